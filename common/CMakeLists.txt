@@ -1,0 +1,12 @@
+add_library(sinew_common STATIC
+    src/Config.cpp
+    src/Dmm.cpp
+    src/Log.cpp
+    src/Protocol.cpp
+    src/Random.cpp
+    src/Scenario.cpp
+    src/robots/Quadruped.cpp)
+target_include_directories(sinew_common PUBLIC include)
+target_link_libraries(sinew_common
+    PUBLIC sinew_proto spdlog::spdlog fmt::fmt
+    PRIVATE yaml-cpp)

@@ -1,0 +1,33 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "sinew/v1/wire.pb.h"
+
+namespace sinew {
+
+// Every message between master and worker is two ZeroMQ frames (after the
+// ROUTER's identity frame): this header, then one serialised v1::Envelope.
+// The version is in the header so a mismatched peer is told apart before any
+// parsing (docs/protocol.md).
+inline constexpr std::string_view kProtocolHeader = "SINEW01";
+inline constexpr std::uint32_t kProtocolVersion = 1;
+
+std::string encode_envelope(const v1::Envelope& envelope);
+
+enum class DecodeStatus {
+  kOk,
+  kBadHeader,   // not our protocol, or another version of it
+  kTooLarge,    // body over the size limit: refused before parsing
+  kMalformed,   // the body does not parse, or holds no message
+};
+
+// Checks the header and size, then parses. Never throws.
+DecodeStatus decode_envelope(std::string_view header, std::string_view body,
+                             std::size_t max_bytes, v1::Envelope& out);
+
+const char* to_string(DecodeStatus status);
+
+}  // namespace sinew

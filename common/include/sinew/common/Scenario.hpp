@@ -1,0 +1,45 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sinew/v1/config.pb.h"
+
+namespace sinew {
+
+using v1::ScenarioConfig;
+
+// Checks what the schema's ranges cannot: a robot description's names and
+// references. Throws ConfigError naming the key path under `where`.
+void check_scenario(const ScenarioConfig& scenario, const std::string& where);
+
+// The scenario a worker receives: the same config with the robot compiled to
+// an explicit description (generators run here, on the master), so workers
+// need nothing but the task to evaluate it.
+ScenarioConfig compile_scenario(const ScenarioConfig& scenario);
+
+// A stable 64-bit hash of a scenario's deterministic serialisation; the
+// master sends a scenario once per worker and then only its hash.
+std::uint64_t scenario_hash(const ScenarioConfig& scenario);
+
+// One real-valued gene: its bounds and how evolution treats it.
+struct GeneSpec {
+  double lo = 0.0;
+  double hi = 1.0;
+  bool circular = false;    // wraps around [lo, hi) instead of clamping
+  bool has_initial = false; // starts at `initial` instead of uniform in bounds
+  double initial = 0.0;
+};
+
+// The genome a scenario's controller needs: the genes in order, grouped in
+// blocks (one muscle group each) that crossover exchanges whole.
+struct GeneLayout {
+  std::vector<GeneSpec> genes;
+  int block_size = 1;
+};
+
+// Throws ConfigError if the controller has no real-valued genome.
+GeneLayout gene_layout(const ScenarioConfig& compiled_scenario);
+
+}  // namespace sinew

@@ -1,0 +1,25 @@
+#pragma once
+
+#include <cstdint>
+
+#include "sinew/common/Random.hpp"
+
+namespace sinew {
+
+// The evaluation seed of one trial of one individual: a counter-based hash of
+// where it sits in the run, so it never depends on evaluation order, worker
+// count or restarts (DESIGN.md, "Determinism").
+constexpr std::uint64_t evaluation_seed(std::uint64_t run_seed, std::uint32_t generation,
+                                        std::uint32_t individual, std::uint32_t trial) {
+  std::uint64_t h = mix64(run_seed ^ 0x5eed5eed5eed5eedULL);
+  h = mix64(h ^ generation);
+  h = mix64(h ^ individual);
+  return mix64(h ^ trial);
+}
+
+// The seed of the master's evolutionary random stream for a run.
+constexpr std::uint64_t evolution_seed(std::uint64_t run_seed) {
+  return mix64(run_seed ^ 0xe401e401e401e401ULL);
+}
+
+}  // namespace sinew

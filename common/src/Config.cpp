@@ -1,0 +1,488 @@
+#include "sinew/common/Config.hpp"
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/message.h>
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/common/Scenario.hpp"
+#include "sinew/v1/options.pb.h"
+
+namespace sinew {
+namespace {
+
+namespace pb = google::protobuf;
+using FD = pb::FieldDescriptor;
+
+[[noreturn]] void fail(const std::string& where, const std::string& path, const std::string& what) {
+  std::string prefix = where.empty() ? "" : where + ": ";
+  if (!path.empty()) prefix += path + ": ";
+  throw ConfigError(prefix + what);
+}
+
+std::string join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string scalar_of(const YAML::Node& node, const std::string& where, const std::string& path,
+                      const char* expected) {
+  if (!node.IsScalar()) {
+    fail(where, path, std::string("expected ") + expected + ", got " +
+                          (node.IsMap() ? "a mapping" : node.IsSequence() ? "a list" : "no value"));
+  }
+  return node.Scalar();
+}
+
+double parse_double(const std::string& text, const std::string& where, const std::string& path) {
+  double value = 0.0;
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (!text.empty() && *begin == '+') ++begin;
+  auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (ec != std::errc() || ptr != end || text.empty() || !std::isfinite(value)) {
+    fail(where, path, "expected a number, got '" + text + "'");
+  }
+  return value;
+}
+
+template <typename Int>
+Int parse_int(const std::string& text, const std::string& where, const std::string& path) {
+  Int value{};
+  auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec == std::errc::result_out_of_range) {
+    fail(where, path, "'" + text + "' does not fit the field's integer type");
+  }
+  if (ec != std::errc() || ptr != text.data() + text.size() || text.empty()) {
+    fail(where, path, "expected an integer, got '" + text + "'");
+  }
+  return value;
+}
+
+bool parse_bool(const std::string& text, const std::string& where, const std::string& path) {
+  if (text == "true" || text == "True" || text == "yes") return true;
+  if (text == "false" || text == "False" || text == "no") return false;
+  fail(where, path, "expected true or false, got '" + text + "'");
+}
+
+const pb::EnumValueDescriptor* parse_enum(const pb::EnumDescriptor* type, const std::string& text,
+                                          const std::string& where, const std::string& path) {
+  for (int i = 0; i < type->value_count(); ++i) {
+    const auto* value = type->value(i);
+    std::string lower = value->name();
+    for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (text == value->name() || text == lower) return value;
+  }
+  std::string names;
+  for (int i = 0; i < type->value_count(); ++i) {
+    std::string lower = type->value(i)->name();
+    for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    names += (i ? ", " : "") + lower;
+  }
+  fail(where, path, "'" + text + "' is not one of: " + names);
+}
+
+void set_scalar(const YAML::Node& node, pb::Message& msg, const FD* field, bool repeated,
+                const std::string& where, const std::string& path) {
+  const auto* refl = msg.GetReflection();
+  switch (field->cpp_type()) {
+    case FD::CPPTYPE_DOUBLE:
+    case FD::CPPTYPE_FLOAT: {
+      double v = parse_double(scalar_of(node, where, path, "a number"), where, path);
+      if (field->cpp_type() == FD::CPPTYPE_DOUBLE) {
+        repeated ? refl->AddDouble(&msg, field, v) : refl->SetDouble(&msg, field, v);
+      } else {
+        auto f = static_cast<float>(v);
+        repeated ? refl->AddFloat(&msg, field, f) : refl->SetFloat(&msg, field, f);
+      }
+      break;
+    }
+    case FD::CPPTYPE_INT32: {
+      auto v = parse_int<std::int32_t>(scalar_of(node, where, path, "an integer"), where, path);
+      repeated ? refl->AddInt32(&msg, field, v) : refl->SetInt32(&msg, field, v);
+      break;
+    }
+    case FD::CPPTYPE_INT64: {
+      auto v = parse_int<std::int64_t>(scalar_of(node, where, path, "an integer"), where, path);
+      repeated ? refl->AddInt64(&msg, field, v) : refl->SetInt64(&msg, field, v);
+      break;
+    }
+    case FD::CPPTYPE_UINT32: {
+      auto v = parse_int<std::uint32_t>(scalar_of(node, where, path, "an integer"), where, path);
+      repeated ? refl->AddUInt32(&msg, field, v) : refl->SetUInt32(&msg, field, v);
+      break;
+    }
+    case FD::CPPTYPE_UINT64: {
+      auto v = parse_int<std::uint64_t>(scalar_of(node, where, path, "an integer"), where, path);
+      repeated ? refl->AddUInt64(&msg, field, v) : refl->SetUInt64(&msg, field, v);
+      break;
+    }
+    case FD::CPPTYPE_BOOL: {
+      bool v = parse_bool(scalar_of(node, where, path, "true or false"), where, path);
+      repeated ? refl->AddBool(&msg, field, v) : refl->SetBool(&msg, field, v);
+      break;
+    }
+    case FD::CPPTYPE_ENUM: {
+      const auto* v =
+          parse_enum(field->enum_type(), scalar_of(node, where, path, "a name"), where, path);
+      repeated ? refl->AddEnum(&msg, field, v) : refl->SetEnum(&msg, field, v);
+      break;
+    }
+    case FD::CPPTYPE_STRING: {
+      std::string v = scalar_of(node, where, path, "a string");
+      repeated ? refl->AddString(&msg, field, v) : refl->SetString(&msg, field, v);
+      break;
+    }
+    case FD::CPPTYPE_MESSAGE:
+      break;  // handled by the caller
+  }
+}
+
+void fill(const YAML::Node& node, pb::Message& msg, const std::string& where,
+          const std::string& path) {
+  if (node.IsNull()) return;  // an empty section keeps its defaults
+  if (!node.IsMap()) fail(where, path, "expected a mapping of keys to values");
+  const auto* desc = msg.GetDescriptor();
+  const auto* refl = msg.GetReflection();
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    const std::string key_path = join(path, key);
+    const FD* field = desc->FindFieldByName(key);
+    if (field == nullptr) fail(where, key_path, "unknown key");
+    if (field->containing_oneof() != nullptr) {
+      const FD* set = refl->GetOneofFieldDescriptor(msg, field->containing_oneof());
+      if (set != nullptr && set != field) {
+        fail(where, key_path, "cannot be given together with '" + set->name() + "'");
+      }
+    }
+    const YAML::Node& value = item.second;
+    if (field->is_repeated()) {
+      if (!value.IsSequence()) fail(where, key_path, "expected a list");
+      refl->ClearField(&msg, field);
+      for (std::size_t i = 0; i < value.size(); ++i) {
+        const std::string elem_path = key_path + "[" + std::to_string(i) + "]";
+        if (field->cpp_type() == FD::CPPTYPE_MESSAGE) {
+          fill(value[i], *refl->AddMessage(&msg, field), where, elem_path);
+        } else {
+          set_scalar(value[i], msg, field, true, where, elem_path);
+        }
+      }
+    } else if (field->cpp_type() == FD::CPPTYPE_MESSAGE) {
+      fill(value, *refl->MutableMessage(&msg, field), where, key_path);
+    } else {
+      if (value.IsNull()) fail(where, key_path, "has no value");
+      set_scalar(value, msg, field, false, where, key_path);
+    }
+  }
+}
+
+double numeric_value(const pb::Message& msg, const FD* field, int index) {
+  const auto* refl = msg.GetReflection();
+  const bool rep = index >= 0;
+  switch (field->cpp_type()) {
+    case FD::CPPTYPE_DOUBLE:
+      return rep ? refl->GetRepeatedDouble(msg, field, index) : refl->GetDouble(msg, field);
+    case FD::CPPTYPE_FLOAT:
+      return rep ? refl->GetRepeatedFloat(msg, field, index) : refl->GetFloat(msg, field);
+    case FD::CPPTYPE_INT32:
+      return rep ? refl->GetRepeatedInt32(msg, field, index) : refl->GetInt32(msg, field);
+    case FD::CPPTYPE_INT64:
+      return static_cast<double>(rep ? refl->GetRepeatedInt64(msg, field, index)
+                                     : refl->GetInt64(msg, field));
+    case FD::CPPTYPE_UINT32:
+      return rep ? refl->GetRepeatedUInt32(msg, field, index) : refl->GetUInt32(msg, field);
+    case FD::CPPTYPE_UINT64:
+      return static_cast<double>(rep ? refl->GetRepeatedUInt64(msg, field, index)
+                                     : refl->GetUInt64(msg, field));
+    default:
+      return 0.0;
+  }
+}
+
+std::string format_number(double v) {
+  char buf[64];
+  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, ptr) : std::to_string(v);
+}
+
+void check_ranges(const pb::Message& msg, const std::string& where, const std::string& path) {
+  const auto* refl = msg.GetReflection();
+  std::vector<const FD*> fields;
+  refl->ListFields(msg, &fields);
+  for (const FD* field : fields) {
+    const std::string key_path = join(path, field->name());
+    if (field->cpp_type() == FD::CPPTYPE_MESSAGE) {
+      if (field->is_repeated()) {
+        for (int i = 0; i < refl->FieldSize(msg, field); ++i) {
+          check_ranges(refl->GetRepeatedMessage(msg, field, i), where,
+                       key_path + "[" + std::to_string(i) + "]");
+        }
+      } else {
+        check_ranges(refl->GetMessage(msg, field), where, key_path);
+      }
+      continue;
+    }
+    const auto& opts = field->options();
+    const bool has_min = opts.HasExtension(v1::range_min);
+    const bool has_max = opts.HasExtension(v1::range_max);
+    if (!has_min && !has_max) continue;
+    const int count = field->is_repeated() ? refl->FieldSize(msg, field) : 1;
+    for (int i = 0; i < count; ++i) {
+      const double v = numeric_value(msg, field, field->is_repeated() ? i : -1);
+      const std::string p =
+          field->is_repeated() ? key_path + "[" + std::to_string(i) + "]" : key_path;
+      if (has_min && v < opts.GetExtension(v1::range_min)) {
+        fail(where, p,
+             format_number(v) + " is below the minimum " +
+                 format_number(opts.GetExtension(v1::range_min)));
+      }
+      if (has_max && v > opts.GetExtension(v1::range_max)) {
+        fail(where, p,
+             format_number(v) + " is above the maximum " +
+                 format_number(opts.GetExtension(v1::range_max)));
+      }
+    }
+  }
+}
+
+void emit_scalar(YAML::Emitter& out, const pb::Message& msg, const FD* field, int index) {
+  const auto* refl = msg.GetReflection();
+  const bool rep = index >= 0;
+  switch (field->cpp_type()) {
+    case FD::CPPTYPE_DOUBLE:
+    case FD::CPPTYPE_FLOAT:
+      out << format_number(numeric_value(msg, field, index));
+      break;
+    case FD::CPPTYPE_INT32:
+    case FD::CPPTYPE_INT64:
+      out << std::to_string(rep ? refl->GetRepeatedInt64(msg, field, index)
+                                : (field->cpp_type() == FD::CPPTYPE_INT32
+                                       ? refl->GetInt32(msg, field)
+                                       : refl->GetInt64(msg, field)));
+      break;
+    case FD::CPPTYPE_UINT32:
+      out << std::to_string(rep ? refl->GetRepeatedUInt32(msg, field, index)
+                                : refl->GetUInt32(msg, field));
+      break;
+    case FD::CPPTYPE_UINT64:
+      out << std::to_string(rep ? refl->GetRepeatedUInt64(msg, field, index)
+                                : refl->GetUInt64(msg, field));
+      break;
+    case FD::CPPTYPE_BOOL:
+      out << ((rep ? refl->GetRepeatedBool(msg, field, index) : refl->GetBool(msg, field))
+                  ? "true"
+                  : "false");
+      break;
+    case FD::CPPTYPE_ENUM: {
+      std::string name = (rep ? refl->GetRepeatedEnum(msg, field, index)
+                              : refl->GetEnum(msg, field))
+                             ->name();
+      for (auto& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      out << name;
+      break;
+    }
+    case FD::CPPTYPE_STRING:
+      out << YAML::DoubleQuoted
+          << (rep ? refl->GetRepeatedString(msg, field, index) : refl->GetString(msg, field));
+      break;
+    case FD::CPPTYPE_MESSAGE:
+      break;
+  }
+}
+
+void emit(YAML::Emitter& out, const pb::Message& msg) {
+  const auto* refl = msg.GetReflection();
+  std::vector<const FD*> fields;
+  refl->ListFields(msg, &fields);  // in field-number order
+  out << YAML::BeginMap;
+  for (const FD* field : fields) {
+    out << YAML::Key << field->name() << YAML::Value;
+    if (field->is_repeated()) {
+      out << YAML::BeginSeq;
+      for (int i = 0; i < refl->FieldSize(msg, field); ++i) {
+        if (field->cpp_type() == FD::CPPTYPE_MESSAGE) {
+          emit(out, refl->GetRepeatedMessage(msg, field, i));
+        } else {
+          emit_scalar(out, msg, field, i);
+        }
+      }
+      out << YAML::EndSeq;
+    } else if (field->cpp_type() == FD::CPPTYPE_MESSAGE) {
+      emit(out, refl->GetMessage(msg, field));
+    } else {
+      emit_scalar(out, msg, field, -1);
+    }
+  }
+  out << YAML::EndMap;
+}
+
+void apply_override(YAML::Node& root, const ConfigOverride& o) {
+  YAML::Node node = root;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = o.path.find('.', start);
+    const std::string key = o.path.substr(start, dot == std::string::npos ? dot : dot - start);
+    if (key.empty()) throw ConfigError("--set " + o.path + ": empty key in path");
+    if (dot == std::string::npos) {
+      node[key] = YAML::Load(o.value);
+      return;
+    }
+    if (!node[key] || node[key].IsNull()) node[key] = YAML::Node(YAML::NodeType::Map);
+    if (!node[key].IsMap()) throw ConfigError("--set " + o.path + ": '" + key + "' is not a section");
+    node.reset(node[key]);
+    start = dot + 1;
+  }
+}
+
+void check_order(double lo, double hi, const std::string& where, const std::string& path_lo,
+                 const std::string& path_hi) {
+  if (!(lo < hi)) {
+    fail(where, path_lo, format_number(lo) + " must be below " + path_hi + " (" +
+                             format_number(hi) + ")");
+  }
+}
+
+void check_rules(const ExperimentConfig& c, const std::string& where) {
+  const auto& ga = c.ga();
+  if (ga.tournament_size() > ga.population()) {
+    fail(where, "ga.tournament_size", "must not exceed ga.population");
+  }
+  if (ga.elitism() >= ga.population()) fail(where, "ga.elitism", "must be below ga.population");
+  const auto& s = c.scenario();
+  if (s.control_period() < s.timestep()) {
+    fail(where, "scenario.control_period", "must be at least scenario.timestep");
+  }
+  if (s.duration() < s.timestep()) fail(where, "scenario.duration", "must be at least one timestep");
+  if (s.controller().has_dmm()) {
+    const auto& d = s.controller().dmm();
+    const std::string p = "scenario.controller.dmm.";
+    check_order(d.mu_min(), d.mu_max(), where, p + "mu_min", p + "mu_max");
+    check_order(d.sigma2_min(), d.sigma2_max(), where, p + "sigma2_min", p + "sigma2_max");
+    check_order(d.alpha_min(), d.alpha_max(), where, p + "alpha_min", p + "alpha_max");
+  }
+  check_scenario(s, where);
+}
+
+}  // namespace
+
+void yaml_to_message(const YAML::Node& node, pb::Message& msg, const std::string& where) {
+  fill(node, msg, where, "");
+}
+
+void validate_ranges(const pb::Message& msg, const std::string& where) {
+  check_ranges(msg, where, "");
+}
+
+void materialize_defaults(pb::Message& msg) {
+  const auto* desc = msg.GetDescriptor();
+  const auto* refl = msg.GetReflection();
+  for (int i = 0; i < desc->field_count(); ++i) {
+    const FD* field = desc->field(i);
+    if (field->is_repeated()) {
+      if (field->cpp_type() == FD::CPPTYPE_MESSAGE) {
+        for (int k = 0; k < refl->FieldSize(msg, field); ++k) {
+          materialize_defaults(*refl->MutableRepeatedMessage(&msg, field, k));
+        }
+      }
+      continue;
+    }
+    if (field->containing_oneof() != nullptr && !refl->HasField(msg, field)) continue;
+    switch (field->cpp_type()) {
+      case FD::CPPTYPE_MESSAGE:
+        materialize_defaults(*refl->MutableMessage(&msg, field));
+        break;
+      case FD::CPPTYPE_DOUBLE:
+        refl->SetDouble(&msg, field, refl->GetDouble(msg, field));
+        break;
+      case FD::CPPTYPE_FLOAT:
+        refl->SetFloat(&msg, field, refl->GetFloat(msg, field));
+        break;
+      case FD::CPPTYPE_INT32:
+        refl->SetInt32(&msg, field, refl->GetInt32(msg, field));
+        break;
+      case FD::CPPTYPE_INT64:
+        refl->SetInt64(&msg, field, refl->GetInt64(msg, field));
+        break;
+      case FD::CPPTYPE_UINT32:
+        refl->SetUInt32(&msg, field, refl->GetUInt32(msg, field));
+        break;
+      case FD::CPPTYPE_UINT64:
+        refl->SetUInt64(&msg, field, refl->GetUInt64(msg, field));
+        break;
+      case FD::CPPTYPE_BOOL:
+        refl->SetBool(&msg, field, refl->GetBool(msg, field));
+        break;
+      case FD::CPPTYPE_ENUM:
+        refl->SetEnum(&msg, field, refl->GetEnum(msg, field));
+        break;
+      case FD::CPPTYPE_STRING:
+        refl->SetString(&msg, field, refl->GetString(msg, field));
+        break;
+    }
+  }
+}
+
+std::string message_to_yaml(const pb::Message& msg) {
+  YAML::Emitter out;
+  emit(out, msg);
+  return std::string(out.c_str()) + "\n";
+}
+
+ConfigOverride parse_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("--set '" + text + "': expected KEY=VALUE, e.g. ga.population=50");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+void resolve_experiment(ExperimentConfig& config, const std::string& where) {
+  auto* scenario = config.mutable_scenario();
+  if (scenario->robot().kind_case() == v1::RobotConfig::KIND_NOT_SET) {
+    scenario->mutable_robot()->mutable_quadruped();
+  }
+  if (scenario->controller().kind_case() == v1::ControllerConfig::KIND_NOT_SET) {
+    scenario->mutable_controller()->mutable_dmm();
+  }
+  materialize_defaults(config);
+  validate_ranges(config, where);
+  check_rules(config, where);
+}
+
+ExperimentConfig parse_experiment(const std::string& yaml_text, const std::string& where,
+                                  const std::vector<ConfigOverride>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(where + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  for (const auto& o : overrides) {
+    try {
+      apply_override(root, o);
+    } catch (const YAML::Exception& e) {
+      throw ConfigError("--set " + o.path + ": " + e.msg);
+    }
+  }
+  ExperimentConfig config;
+  fill(root, config, where, "");
+  resolve_experiment(config, where);
+  return config;
+}
+
+ExperimentConfig load_experiment(const std::filesystem::path& file,
+                                 const std::vector<ConfigOverride>& overrides) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file.string() + ": cannot open the config file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_experiment(text.str(), file.string(), overrides);
+}
+
+}  // namespace sinew

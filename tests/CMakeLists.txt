@@ -1,0 +1,25 @@
+# One test binary per component; a test file per source file inside each.
+include(GoogleTest)
+
+function(sinew_test name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(srcs)
+    add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/support/TestPaths.cpp)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
+    target_compile_definitions(${name} PRIVATE
+        SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        SINEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
+endfunction()
+
+sinew_test(test_common common sinew_common)
+sinew_test(test_worker worker sinew_sim)
+sinew_test(test_master master sinew_master)
+# In-process evolution with real physics: links both sides, as only tests may.
+sinew_test(test_evolution evolution sinew_master sinew_sim)
+sinew_test(test_integration integration sinew_common)
+if(TARGET test_integration)
+  add_dependencies(test_integration sinew sinew-worker sinew-eval)
+endif()
