@@ -22,7 +22,8 @@ using FD = pb::FieldDescriptor;
 
 [[noreturn]] void fail(const std::string& where, const std::string& path, const std::string& what) {
   std::string prefix = where.empty() ? "" : where + ": ";
-  if (!path.empty()) prefix += path + ": ";
+  if (!path.empty())
+    prefix += path + ": ";
   throw ConfigError(prefix + what);
 }
 
@@ -33,8 +34,11 @@ std::string join(const std::string& path, const std::string& key) {
 std::string scalar_of(const YAML::Node& node, const std::string& where, const std::string& path,
                       const char* expected) {
   if (!node.IsScalar()) {
-    fail(where, path, std::string("expected ") + expected + ", got " +
-                          (node.IsMap() ? "a mapping" : node.IsSequence() ? "a list" : "no value"));
+    fail(where, path,
+         std::string("expected ") + expected + ", got " +
+             (node.IsMap()        ? "a mapping"
+              : node.IsSequence() ? "a list"
+                                  : "no value"));
   }
   return node.Scalar();
 }
@@ -43,7 +47,8 @@ double parse_double(const std::string& text, const std::string& where, const std
   double value = 0.0;
   const char* begin = text.data();
   const char* end = begin + text.size();
-  if (!text.empty() && *begin == '+') ++begin;
+  if (!text.empty() && *begin == '+')
+    ++begin;
   auto [ptr, ec] = std::from_chars(begin, end, value);
   if (ec != std::errc() || ptr != end || text.empty() || !std::isfinite(value)) {
     fail(where, path, "expected a number, got '" + text + "'");
@@ -65,8 +70,10 @@ Int parse_int(const std::string& text, const std::string& where, const std::stri
 }
 
 bool parse_bool(const std::string& text, const std::string& where, const std::string& path) {
-  if (text == "true" || text == "True" || text == "yes") return true;
-  if (text == "false" || text == "False" || text == "no") return false;
+  if (text == "true" || text == "True" || text == "yes")
+    return true;
+  if (text == "false" || text == "False" || text == "no")
+    return false;
   fail(where, path, "expected true or false, got '" + text + "'");
 }
 
@@ -75,13 +82,16 @@ const pb::EnumValueDescriptor* parse_enum(const pb::EnumDescriptor* type, const 
   for (int i = 0; i < type->value_count(); ++i) {
     const auto* value = type->value(i);
     std::string lower = value->name();
-    for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (text == value->name() || text == lower) return value;
+    for (auto& c : lower)
+      c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (text == value->name() || text == lower)
+      return value;
   }
   std::string names;
   for (int i = 0; i < type->value_count(); ++i) {
     std::string lower = type->value(i)->name();
-    for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (auto& c : lower)
+      c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     names += (i ? ", " : "") + lower;
   }
   fail(where, path, "'" + text + "' is not one of: " + names);
@@ -145,15 +155,18 @@ void set_scalar(const YAML::Node& node, pb::Message& msg, const FD* field, bool 
 
 void fill(const YAML::Node& node, pb::Message& msg, const std::string& where,
           const std::string& path) {
-  if (node.IsNull()) return;  // an empty section keeps its defaults
-  if (!node.IsMap()) fail(where, path, "expected a mapping of keys to values");
+  if (node.IsNull())
+    return;  // an empty section keeps its defaults
+  if (!node.IsMap())
+    fail(where, path, "expected a mapping of keys to values");
   const auto* desc = msg.GetDescriptor();
   const auto* refl = msg.GetReflection();
   for (const auto& item : node) {
     const std::string key = item.first.as<std::string>();
     const std::string key_path = join(path, key);
     const FD* field = desc->FindFieldByName(key);
-    if (field == nullptr) fail(where, key_path, "unknown key");
+    if (field == nullptr)
+      fail(where, key_path, "unknown key");
     if (field->containing_oneof() != nullptr) {
       const FD* set = refl->GetOneofFieldDescriptor(msg, field->containing_oneof());
       if (set != nullptr && set != field) {
@@ -162,7 +175,8 @@ void fill(const YAML::Node& node, pb::Message& msg, const std::string& where,
     }
     const YAML::Node& value = item.second;
     if (field->is_repeated()) {
-      if (!value.IsSequence()) fail(where, key_path, "expected a list");
+      if (!value.IsSequence())
+        fail(where, key_path, "expected a list");
       refl->ClearField(&msg, field);
       for (std::size_t i = 0; i < value.size(); ++i) {
         const std::string elem_path = key_path + "[" + std::to_string(i) + "]";
@@ -175,7 +189,8 @@ void fill(const YAML::Node& node, pb::Message& msg, const std::string& where,
     } else if (field->cpp_type() == FD::CPPTYPE_MESSAGE) {
       fill(value, *refl->MutableMessage(&msg, field), where, key_path);
     } else {
-      if (value.IsNull()) fail(where, key_path, "has no value");
+      if (value.IsNull())
+        fail(where, key_path, "has no value");
       set_scalar(value, msg, field, false, where, key_path);
     }
   }
@@ -230,7 +245,8 @@ void check_ranges(const pb::Message& msg, const std::string& where, const std::s
     const auto& opts = field->options();
     const bool has_min = opts.HasExtension(v1::range_min);
     const bool has_max = opts.HasExtension(v1::range_max);
-    if (!has_min && !has_max) continue;
+    if (!has_min && !has_max)
+      continue;
     const int count = field->is_repeated() ? refl->FieldSize(msg, field) : 1;
     for (int i = 0; i < count; ++i) {
       const double v = numeric_value(msg, field, field->is_repeated() ? i : -1);
@@ -279,10 +295,10 @@ void emit_scalar(YAML::Emitter& out, const pb::Message& msg, const FD* field, in
                   : "false");
       break;
     case FD::CPPTYPE_ENUM: {
-      std::string name = (rep ? refl->GetRepeatedEnum(msg, field, index)
-                              : refl->GetEnum(msg, field))
-                             ->name();
-      for (auto& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      std::string name =
+          (rep ? refl->GetRepeatedEnum(msg, field, index) : refl->GetEnum(msg, field))->name();
+      for (auto& c : name)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
       out << name;
       break;
     }
@@ -327,13 +343,16 @@ void apply_override(YAML::Node& root, const ConfigOverride& o) {
   while (true) {
     const std::size_t dot = o.path.find('.', start);
     const std::string key = o.path.substr(start, dot == std::string::npos ? dot : dot - start);
-    if (key.empty()) throw ConfigError("--set " + o.path + ": empty key in path");
+    if (key.empty())
+      throw ConfigError("--set " + o.path + ": empty key in path");
     if (dot == std::string::npos) {
       node[key] = YAML::Load(o.value);
       return;
     }
-    if (!node[key] || node[key].IsNull()) node[key] = YAML::Node(YAML::NodeType::Map);
-    if (!node[key].IsMap()) throw ConfigError("--set " + o.path + ": '" + key + "' is not a section");
+    if (!node[key] || node[key].IsNull())
+      node[key] = YAML::Node(YAML::NodeType::Map);
+    if (!node[key].IsMap())
+      throw ConfigError("--set " + o.path + ": '" + key + "' is not a section");
     node.reset(node[key]);
     start = dot + 1;
   }
@@ -342,8 +361,8 @@ void apply_override(YAML::Node& root, const ConfigOverride& o) {
 void check_order(double lo, double hi, const std::string& where, const std::string& path_lo,
                  const std::string& path_hi) {
   if (!(lo < hi)) {
-    fail(where, path_lo, format_number(lo) + " must be below " + path_hi + " (" +
-                             format_number(hi) + ")");
+    fail(where, path_lo,
+         format_number(lo) + " must be below " + path_hi + " (" + format_number(hi) + ")");
   }
 }
 
@@ -352,12 +371,14 @@ void check_rules(const ExperimentConfig& c, const std::string& where) {
   if (ga.tournament_size() > ga.population()) {
     fail(where, "ga.tournament_size", "must not exceed ga.population");
   }
-  if (ga.elitism() >= ga.population()) fail(where, "ga.elitism", "must be below ga.population");
+  if (ga.elitism() >= ga.population())
+    fail(where, "ga.elitism", "must be below ga.population");
   const auto& s = c.scenario();
   if (s.control_period() < s.timestep()) {
     fail(where, "scenario.control_period", "must be at least scenario.timestep");
   }
-  if (s.duration() < s.timestep()) fail(where, "scenario.duration", "must be at least one timestep");
+  if (s.duration() < s.timestep())
+    fail(where, "scenario.duration", "must be at least one timestep");
   if (s.controller().has_dmm()) {
     const auto& d = s.controller().dmm();
     const std::string p = "scenario.controller.dmm.";
@@ -391,7 +412,8 @@ void materialize_defaults(pb::Message& msg) {
       }
       continue;
     }
-    if (field->containing_oneof() != nullptr && !refl->HasField(msg, field)) continue;
+    if (field->containing_oneof() != nullptr && !refl->HasField(msg, field))
+      continue;
     switch (field->cpp_type()) {
       case FD::CPPTYPE_MESSAGE:
         materialize_defaults(*refl->MutableMessage(&msg, field));
@@ -462,7 +484,8 @@ ExperimentConfig parse_experiment(const std::string& yaml_text, const std::strin
   } catch (const YAML::Exception& e) {
     throw ConfigError(where + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root || root.IsNull())
+    root = YAML::Node(YAML::NodeType::Map);
   for (const auto& o : overrides) {
     try {
       apply_override(root, o);
@@ -479,7 +502,8 @@ ExperimentConfig parse_experiment(const std::string& yaml_text, const std::strin
 ExperimentConfig load_experiment(const std::filesystem::path& file,
                                  const std::vector<ConfigOverride>& overrides) {
   std::ifstream in(file);
-  if (!in) throw ConfigError(file.string() + ": cannot open the config file");
+  if (!in)
+    throw ConfigError(file.string() + ": cannot open the config file");
   std::stringstream text;
   text << in.rdbuf();
   return parse_experiment(text.str(), file.string(), overrides);

@@ -25,14 +25,17 @@ GeneLayout dmm_gene_layout(const v1::DmmConfig& cfg, int groups) {
 bool decode_dmm(std::span<const double> genes, int groups, int nodes_per_group,
                 std::vector<MuscleNode>& out) {
   const auto count = static_cast<std::size_t>(groups * nodes_per_group);
-  if (genes.size() != count * kDmmGenesPerNode) return false;
+  if (genes.size() != count * kDmmGenesPerNode)
+    return false;
   out.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
     const double* g = &genes[i * kDmmGenesPerNode];
     for (int k = 0; k < kDmmGenesPerNode; ++k) {
-      if (!std::isfinite(g[k])) return false;
+      if (!std::isfinite(g[k]))
+        return false;
     }
-    if (g[1] <= 0.0 || g[2] < 0.0) return false;
+    if (g[1] <= 0.0 || g[2] < 0.0)
+      return false;
     out[i] = {g[0], g[1], g[2], g[3]};
   }
   return true;

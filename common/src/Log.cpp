@@ -30,10 +30,14 @@ void setup_logging(const std::string& name, spdlog::level::level_enum level,
 }
 
 spdlog::level::level_enum parse_log_level(const std::string& text) {
-  if (text == "debug") return spdlog::level::debug;
-  if (text == "info") return spdlog::level::info;
-  if (text == "warn") return spdlog::level::warn;
-  if (text == "error") return spdlog::level::err;
+  if (text == "debug")
+    return spdlog::level::debug;
+  if (text == "info")
+    return spdlog::level::info;
+  if (text == "warn")
+    return spdlog::level::warn;
+  if (text == "error")
+    return spdlog::level::err;
   throw ConfigError("--log-level: '" + text + "' is not one of: debug, info, warn, error");
 }
 

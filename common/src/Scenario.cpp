@@ -12,14 +12,16 @@
 namespace sinew {
 
 void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
-  if (!scenario.robot().has_description()) return;
+  if (!scenario.robot().has_description())
+    return;
   const auto& robot = scenario.robot().description();
   const std::string base = (where.empty() ? "" : where + ": ") + "scenario.robot.description.";
   std::set<std::string> names;
   for (int i = 0; i < robot.bodies_size(); ++i) {
     const auto& b = robot.bodies(i);
     const std::string p = base + "bodies[" + std::to_string(i) + "]";
-    if (b.name().empty()) throw ConfigError(p + ".name: every body needs a name");
+    if (b.name().empty())
+      throw ConfigError(p + ".name: every body needs a name");
     if (!names.insert(b.name()).second) {
       throw ConfigError(p + ".name: '" + b.name() + "' is used twice");
     }
@@ -27,9 +29,11 @@ void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
     const bool ok = b.shape() == v1::Body::BOX       ? s.x() > 0 && s.y() > 0 && s.z() > 0
                     : b.shape() == v1::Body::CAPSULE ? s.x() > 0 && s.z() >= 0
                                                      : s.x() > 0;
-    if (!ok) throw ConfigError(p + ".size: dimensions must be positive for its shape");
+    if (!ok)
+      throw ConfigError(p + ".size: dimensions must be positive for its shape");
   }
-  if (robot.bodies_size() == 0) throw ConfigError(base + "bodies: a robot needs at least one body");
+  if (robot.bodies_size() == 0)
+    throw ConfigError(base + "bodies: a robot needs at least one body");
   if (!names.contains(robot.torso())) {
     throw ConfigError(base + "torso: '" + robot.torso() + "' is not one of the bodies");
   }
@@ -41,7 +45,8 @@ void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
         throw ConfigError(p + ": body '" + *end + "' is not one of the bodies");
       }
     }
-    if (j.parent() == j.child()) throw ConfigError(p + ": parent and child are the same body");
+    if (j.parent() == j.child())
+      throw ConfigError(p + ": parent and child are the same body");
     if (!(j.lo1() < j.hi1()) || !(j.lo2() < j.hi2())) {
       throw ConfigError(p + ": each lower limit must be below its upper limit");
     }
@@ -80,7 +85,8 @@ GeneLayout gene_layout(const ScenarioConfig& compiled) {
   if (compiled.controller().has_dmm()) {
     int groups = 0;
     for (const auto& j : robot.joints()) {
-      if (j.type() == v1::Joint::UNIVERSAL) ++groups;
+      if (j.type() == v1::Joint::UNIVERSAL)
+        ++groups;
     }
     if (groups == 0) {
       throw ConfigError("scenario.controller.dmm: the robot has no 2-DOF joint to drive");

@@ -4,8 +4,12 @@
 
 namespace sinew::test {
 
-std::filesystem::path source_dir() { return SINEW_SOURCE_DIR; }
-std::filesystem::path binary_dir() { return SINEW_BINARY_DIR; }
+std::filesystem::path source_dir() {
+  return SINEW_SOURCE_DIR;
+}
+std::filesystem::path binary_dir() {
+  return SINEW_BINARY_DIR;
+}
 
 std::filesystem::path scratch_dir(const std::string& name) {
   auto dir = binary_dir() / "test-scratch" / (name + "-" + std::to_string(::getpid()));

@@ -19,14 +19,14 @@ std::string encode_envelope(const v1::Envelope& envelope);
 
 enum class DecodeStatus {
   kOk,
-  kBadHeader,   // not our protocol, or another version of it
-  kTooLarge,    // body over the size limit: refused before parsing
-  kMalformed,   // the body does not parse, or holds no message
+  kBadHeader,  // not our protocol, or another version of it
+  kTooLarge,   // body over the size limit: refused before parsing
+  kMalformed,  // the body does not parse, or holds no message
 };
 
 // Checks the header and size, then parses. Never throws.
-DecodeStatus decode_envelope(std::string_view header, std::string_view body,
-                             std::size_t max_bytes, v1::Envelope& out);
+DecodeStatus decode_envelope(std::string_view header, std::string_view body, std::size_t max_bytes,
+                             v1::Envelope& out);
 
 const char* to_string(DecodeStatus status);
 

@@ -27,8 +27,8 @@ std::uint64_t scenario_hash(const ScenarioConfig& scenario);
 struct GeneSpec {
   double lo = 0.0;
   double hi = 1.0;
-  bool circular = false;    // wraps around [lo, hi) instead of clamping
-  bool has_initial = false; // starts at `initial` instead of uniform in bounds
+  bool circular = false;     // wraps around [lo, hi) instead of clamping
+  bool has_initial = false;  // starts at `initial` instead of uniform in bounds
   double initial = 0.0;
 };
 

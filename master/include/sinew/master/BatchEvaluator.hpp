@@ -1,0 +1,29 @@
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "sinew/v1/wire.pb.h"
+
+namespace sinew::master {
+
+// One seam between evolution and evaluation (STYLE.md, SharpNEAT's batch
+// evaluators): the evolutionary loop hands over a generation's tasks and gets
+// one result per task, in task order, however and wherever they were run. The
+// ZeroMQ dispatcher is one implementation; tests use an in-process one.
+class BatchEvaluator {
+ public:
+  virtual ~BatchEvaluator() = default;
+
+  // Evaluates every task and returns results[i] for tasks[i]. Blocks until
+  // all are done. Throws Interrupted if a stop was requested meanwhile.
+  virtual std::vector<v1::Result> evaluate(std::span<const v1::Task> tasks) = 0;
+
+  // Workers (or evaluation slots) currently serving, for the progress line.
+  virtual int workers() const = 0;
+};
+
+// Thrown out of evaluate() when the run is asked to stop (SIGINT/SIGTERM).
+struct Interrupted {};
+
+}  // namespace sinew::master

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <sys/types.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sinew::master {
+
+// Worker processes on this machine, started by `sinew run` so that one
+// command runs an experiment. Each is the real sinew-worker binary talking to
+// the master over loopback, exactly as a remote one would. A worker that dies
+// is started again (reap()); all are stopped with SIGTERM on destruction.
+class LocalWorkers {
+ public:
+  // Finds sinew-worker beside the running binary (or in the build tree's
+  // worker/ folder, or $SINEW_WORKER). Throws sinew::Error if none is found.
+  static std::filesystem::path find_worker_binary();
+
+  LocalWorkers(std::filesystem::path binary, std::string endpoint, std::filesystem::path log_dir);
+  ~LocalWorkers();
+
+  LocalWorkers(const LocalWorkers&) = delete;
+  LocalWorkers& operator=(const LocalWorkers&) = delete;
+
+  void start(int count);
+  // Collects exited workers and starts replacements; cheap, call often.
+  void reap();
+  void stop();
+  int running() const;
+
+ private:
+  pid_t spawn(int index);
+
+  std::filesystem::path binary_;
+  std::string endpoint_;
+  std::filesystem::path log_dir_;
+  std::vector<pid_t> pids_;  // index = worker number; 0 if not running
+  int restarts_ = 0;
+};
+
+}  // namespace sinew::master

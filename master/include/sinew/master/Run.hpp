@@ -1,0 +1,52 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "sinew/master/BatchEvaluator.hpp"
+#include "sinew/v1/config.pb.h"
+
+namespace sinew::master {
+
+// What one generation came to, for the progress line and callers.
+struct GenerationReport {
+  std::uint32_t generation = 0;
+  std::uint32_t generations = 0;
+  double best = 0.0;
+  double mean = 0.0;
+  double evaluations_per_second = 0.0;
+  int workers = 0;
+};
+
+struct RunOptions {
+  std::filesystem::path out_dir;  // the run directory; created, must not hold results
+  // Called after each generation (the progress line). May be empty.
+  std::function<void(const GenerationReport&)> on_generation;
+};
+
+struct RunSummary {
+  std::uint32_t generations_done = 0;
+  double best_fitness = 0.0;
+  std::uint32_t best_generation = 0;
+  bool interrupted = false;
+};
+
+// Creates the run directory, or throws sinew::Error naming it if it cannot be
+// created or already holds a run. Writes the resolved config as config.yaml.
+void prepare_run_directory(const std::filesystem::path& dir, const v1::ExperimentConfig& config);
+
+// Runs a GA experiment to the end (or until the evaluator is interrupted),
+// writing into a prepared run directory:
+//   generations.csv  one row per generation, deterministic columns only
+//   timings.csv      wall time, evaluations per second, workers: not deterministic
+//   champions/gen_NNNNN.json  each generation's best (a v1::ChampionRecord)
+//   champions/best.json       the best of the run so far
+// The loop reads: select and reproduce, evaluate, record. Results are applied
+// in individual order, so outputs depend only on the config and its seed.
+RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& evaluator,
+                          const RunOptions& options);
+
+}  // namespace sinew::master

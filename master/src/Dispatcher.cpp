@@ -1,0 +1,431 @@
+#include "sinew/master/Dispatcher.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <zmq.hpp>
+#include <zmq_addon.hpp>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/common/Protocol.hpp"
+#include "sinew/common/Scenario.hpp"
+
+namespace sinew::master {
+namespace {
+
+std::string printable(const std::string& identity) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned char c : identity) {
+    out += hex[c >> 4];
+    out += hex[c & 15];
+  }
+  return out;
+}
+
+bool same_task(const v1::TaskId& a, const v1::TaskId& b) {
+  return a.generation() == b.generation() && a.individual() == b.individual() &&
+         a.trial() == b.trial();
+}
+
+}  // namespace
+
+Dispatcher::Dispatcher(DispatcherOptions options, v1::ScenarioConfig scenario)
+    : options_(std::move(options)),
+      scenario_(std::move(scenario)),
+      scenario_hash_(sinew::scenario_hash(scenario_)),
+      context_(std::make_unique<zmq::context_t>(1)),
+      socket_(std::make_unique<zmq::socket_t>(*context_, zmq::socket_type::router)) {
+  socket_->set(zmq::sockopt::linger, 0);
+  socket_->set(zmq::sockopt::router_mandatory, 1);
+  // Oversized messages make libzmq drop the peer before we read a byte; the
+  // slack leaves room for the header frame and framing.
+  socket_->set(zmq::sockopt::maxmsgsize,
+               static_cast<std::int64_t>(options_.config.max_message_bytes()) + 1024);
+  try {
+    socket_->bind(options_.bind);
+  } catch (const zmq::error_t& e) {
+    throw Error("cannot bind " + options_.bind + ": " + e.what());
+  }
+  endpoint_ = socket_->get(zmq::sockopt::last_endpoint);
+}
+
+Dispatcher::~Dispatcher() = default;
+
+int Dispatcher::workers() const {
+  int n = 0;
+  for (const auto& [id, s] : sessions_) {
+    if (s.state == SessionState::kReady)
+      ++n;
+  }
+  return n;
+}
+
+std::size_t Dispatcher::credit(const Session& s) const {
+  return s.slots + static_cast<std::size_t>(options_.config.prefetch());
+}
+
+bool Dispatcher::send(const std::string& identity, const v1::Envelope& envelope) {
+  const std::string body = encode_envelope(envelope);
+  std::array<zmq::const_buffer, 3> frames = {
+      zmq::buffer(identity), zmq::buffer(kProtocolHeader.data(), kProtocolHeader.size()),
+      zmq::buffer(body)};
+  try {
+    auto sent = zmq::send_multipart(*socket_, frames, zmq::send_flags::dontwait);
+    if (!sent)
+      return false;
+  } catch (const zmq::error_t& e) {
+    // EHOSTUNREACH: the peer is gone (router_mandatory). Its session expires.
+    return false;
+  }
+  if (auto it = sessions_.find(identity); it != sessions_.end())
+    it->second.last_sent = Clock::now();
+  return true;
+}
+
+void Dispatcher::send_reject(const std::string& identity, const std::string& reason, bool retry) {
+  v1::Envelope env;
+  env.mutable_reject()->set_reason(reason);
+  env.mutable_reject()->set_retry(retry);
+  send(identity, env);
+  ++stats_.workers_rejected;
+}
+
+void Dispatcher::log_peer_problem(const std::string& identity, const std::string& what) {
+  // Rate-limited: a hostile or broken peer must not flood the log.
+  const auto now = Clock::now();
+  if (now - last_problem_log_ < std::chrono::seconds(1)) {
+    ++problems_suppressed_;
+    return;
+  }
+  if (problems_suppressed_ > 0) {
+    spdlog::warn("peer {}: {} ({} similar problems not logged)", printable(identity), what,
+                 problems_suppressed_);
+  } else {
+    spdlog::warn("peer {}: {}", printable(identity), what);
+  }
+  problems_suppressed_ = 0;
+  last_problem_log_ = now;
+}
+
+void Dispatcher::poll_once(std::chrono::milliseconds timeout) {
+  std::vector<zmq::pollitem_t> items = {{socket_->handle(), 0, ZMQ_POLLIN, 0}};
+  zmq::poll(items, timeout);
+  // Drain whatever is queued, but bound the work per call so heartbeats and
+  // liveness checks still run under a flood.
+  for (int i = 0; i < 10000; ++i) {
+    std::vector<zmq::message_t> frames;
+    zmq::recv_result_t got;
+    try {
+      got = zmq::recv_multipart(*socket_, std::back_inserter(frames), zmq::recv_flags::dontwait);
+    } catch (const zmq::error_t&) {
+      ++stats_.messages_malformed;
+      continue;
+    }
+    if (!got)
+      break;
+    const std::string identity = frames.empty() ? std::string() : frames[0].to_string();
+    if (frames.size() != 3) {
+      ++stats_.messages_malformed;
+      log_peer_problem(identity, "message with " + std::to_string(frames.size()) +
+                                     " frames instead of 3, dropped");
+      continue;
+    }
+    handle_message(identity, frames[1].to_string_view(), frames[2].to_string_view());
+  }
+}
+
+void Dispatcher::handle_message(const std::string& identity, std::string_view header,
+                                std::string_view body) {
+  v1::Envelope env;
+  const DecodeStatus status = decode_envelope(
+      header, body, static_cast<std::size_t>(options_.config.max_message_bytes()), env);
+  if (status == DecodeStatus::kBadHeader && header.starts_with("SINEW")) {
+    // Our protocol, another version: tell the worker why before it retries.
+    ++stats_.messages_malformed;
+    send_reject(identity, "protocol mismatch: master speaks " + std::string(kProtocolHeader) +
+                              ", worker sent " + std::string(header.substr(0, 16)));
+    log_peer_problem(identity, "rejected: protocol " + std::string(header.substr(0, 16)));
+    return;
+  }
+  if (status != DecodeStatus::kOk) {
+    ++stats_.messages_malformed;
+    log_peer_problem(identity, std::string(to_string(status)) + ", dropped");
+    return;
+  }
+  if (env.has_hello()) {
+    on_hello(identity, env.hello());
+    return;
+  }
+  auto it = sessions_.find(identity);
+  if (it == sessions_.end() || it->second.state != SessionState::kReady) {
+    // Not (or no longer) a known worker. A worker that outlived its session
+    // is told so, and says hello again.
+    if (env.has_heartbeat() || env.has_result()) {
+      send_reject(identity, "unknown session: say hello first", true);
+    }
+    if (it != sessions_.end())
+      sessions_.erase(it);
+    return;
+  }
+  Session& session = it->second;
+  session.last_seen = Clock::now();
+  switch (env.body_case()) {
+    case v1::Envelope::kResult:
+      on_result(identity, session, env.result());
+      break;
+    case v1::Envelope::kHeartbeat:
+      break;
+    case v1::Envelope::kGoodbye:
+      spdlog::info("worker {} said goodbye: {}", session.worker_id, env.goodbye().reason());
+      expire(identity, session, "said goodbye");
+      sessions_.erase(identity);
+      break;
+    default:
+      ++stats_.messages_malformed;
+      log_peer_problem(identity, "unexpected message from a worker, dropped");
+      break;
+  }
+}
+
+void Dispatcher::on_hello(const std::string& identity, const v1::Hello& hello) {
+  if (hello.protocol_version() != kProtocolVersion) {
+    send_reject(identity, "protocol version " + std::to_string(hello.protocol_version()) +
+                              " is not supported; the master speaks version " +
+                              std::to_string(kProtocolVersion));
+    log_peer_problem(identity,
+                     "rejected: protocol version " + std::to_string(hello.protocol_version()));
+    return;
+  }
+  if (hello.slots() == 0 || hello.slots() > 1024) {
+    send_reject(identity, "slots must be between 1 and 1024, got " + std::to_string(hello.slots()));
+    return;
+  }
+  if (auto it = sessions_.find(identity); it != sessions_.end()) {
+    // The same socket saying hello again: start its session afresh.
+    expire(identity, it->second, "said hello again");
+  }
+  Session s;
+  s.worker_id = hello.worker_id().substr(0, 128);
+  s.host = hello.host().substr(0, 256);
+  s.pid = hello.pid();
+  s.slots = hello.slots();
+  s.last_seen = Clock::now();
+  s.last_sent = s.last_seen;
+  sessions_[identity] = std::move(s);
+  ++stats_.workers_joined;
+  spdlog::info("worker {} joined (host {}, pid {}, {} slot{})", hello.worker_id(), hello.host(),
+               hello.pid(), hello.slots(), hello.slots() == 1 ? "" : "s");
+  v1::Envelope env;
+  auto* w = env.mutable_welcome();
+  w->set_run_id(options_.run_id);
+  w->set_heartbeat_interval_ms(static_cast<std::uint32_t>(options_.config.heartbeat_interval_ms()));
+  w->set_liveness(static_cast<std::uint32_t>(options_.config.liveness()));
+  send(identity, env);
+}
+
+void Dispatcher::on_result(const std::string& identity, Session& session,
+                           const v1::Result& result) {
+  if (!batch_) {
+    ++stats_.results_duplicate;
+    return;
+  }
+  Batch& b = *batch_;
+  const auto index = static_cast<std::size_t>(result.id().individual());
+  // Tasks of a batch are indexed by position; the id must match that task.
+  std::size_t found = b.tasks.size();
+  if (index < b.tasks.size() && same_task(b.tasks[index].id(), result.id())) {
+    found = index;
+  } else {
+    for (std::size_t i = 0; i < b.tasks.size(); ++i) {
+      if (same_task(b.tasks[i].id(), result.id())) {
+        found = i;
+        break;
+      }
+    }
+  }
+  if (found == b.tasks.size()) {
+    // A stale generation's result, or an id we never issued.
+    ++stats_.results_duplicate;
+    return;
+  }
+  session.outstanding.erase(found);
+  if (b.results[found]) {
+    ++stats_.results_duplicate;
+    return;
+  }
+  const bool outcome_known =
+      v1::Outcome_IsValid(result.outcome()) && result.outcome() != v1::OUTCOME_FAILED;
+  if (!outcome_known || !std::isfinite(result.fitness()) || result.metrics_size() > 256) {
+    ++stats_.results_invalid;
+    log_peer_problem(identity, "invalid result for individual " + std::to_string(found));
+    requeue(found, "invalid result");
+    return;
+  }
+  if (result.outcome() == v1::OUTCOME_INTERNAL_ERROR) {
+    spdlog::warn("worker {} failed individual {}: {}", session.worker_id, found,
+                 result.error().substr(0, 200));
+    requeue(found, "worker error");
+    return;
+  }
+  for (const auto& m : result.metrics()) {
+    if (!std::isfinite(m.value()) || m.name().size() > 64) {
+      ++stats_.results_invalid;
+      log_peer_problem(identity, "non-finite or oversized metric, result dropped");
+      requeue(found, "invalid result");
+      return;
+    }
+  }
+  b.results[found] = result;
+  b.assigned_to[found].clear();
+  ++b.done;
+  ++stats_.results_accepted;
+}
+
+void Dispatcher::requeue(std::size_t index, const char* why) {
+  Batch& b = *batch_;
+  if (b.results[index])
+    return;
+  b.assigned_to[index].clear();
+  if (b.attempts[index] >= static_cast<std::uint32_t>(options_.config.max_attempts())) {
+    v1::Result failed;
+    *failed.mutable_id() = b.tasks[index].id();
+    failed.set_outcome(v1::OUTCOME_FAILED);
+    failed.set_fitness(0.0);
+    failed.set_error(std::string("gave up after ") + std::to_string(b.attempts[index]) +
+                     " attempts; last: " + why);
+    b.results[index] = std::move(failed);
+    ++b.done;
+    ++stats_.tasks_failed;
+    spdlog::warn("individual {} scored failed after {} attempts ({})", index, b.attempts[index],
+                 why);
+    return;
+  }
+  b.queue.push_front(index);
+  ++stats_.tasks_requeued;
+}
+
+void Dispatcher::expire(const std::string& identity, Session& session, const char* why) {
+  if (session.state == SessionState::kExpired)
+    return;
+  session.state = SessionState::kExpired;
+  ++stats_.workers_expired;
+  if (batch_) {
+    for (std::size_t index : session.outstanding) {
+      if (batch_->assigned_to[index] == identity)
+        requeue(index, why);
+    }
+  }
+  session.outstanding.clear();
+  spdlog::info("worker {} left ({})", session.worker_id, why);
+}
+
+void Dispatcher::check_liveness() {
+  const auto now = Clock::now();
+  const auto interval = std::chrono::milliseconds(options_.config.heartbeat_interval_ms());
+  const auto window = interval * options_.config.liveness();
+  for (auto it = sessions_.begin(); it != sessions_.end();) {
+    Session& s = it->second;
+    if (s.state == SessionState::kReady && now - s.last_seen > window) {
+      expire(it->first, s, "silent past its liveness");
+    }
+    if (s.state == SessionState::kExpired) {
+      it = sessions_.erase(it);  // memory stays bounded as workers come and go
+      continue;
+    }
+    if (now - s.last_sent >= interval) {
+      v1::Envelope env;
+      env.mutable_heartbeat();
+      if (!send(it->first, env)) {
+        expire(it->first, s, "unreachable");
+        it = sessions_.erase(it);
+        continue;
+      }
+    }
+    ++it;
+  }
+}
+
+void Dispatcher::assign_work() {
+  Batch& b = *batch_;
+  for (auto& [identity, s] : sessions_) {
+    if (b.queue.empty())
+      return;
+    while (s.state == SessionState::kReady && s.outstanding.size() < credit(s) &&
+           !b.queue.empty()) {
+      const std::size_t index = b.queue.front();
+      v1::Envelope env;
+      v1::Task* task = env.mutable_task();
+      *task = b.tasks[index];
+      task->mutable_id()->set_attempt(b.attempts[index]);
+      task->set_scenario_hash(scenario_hash_);
+      if (!s.has_scenario)
+        *task->mutable_scenario() = scenario_;
+      if (!send(identity, env)) {
+        expire(identity, s, "unreachable");
+        break;
+      }
+      b.queue.pop_front();
+      s.has_scenario = true;
+      s.outstanding.insert(index);
+      b.assigned_to[index] = identity;
+      ++b.attempts[index];
+      ++stats_.tasks_sent;
+    }
+  }
+}
+
+std::vector<v1::Result> Dispatcher::evaluate(std::span<const v1::Task> tasks) {
+  batch_.emplace();
+  Batch& b = *batch_;
+  b.tasks = tasks;
+  b.results.resize(tasks.size());
+  b.attempts.assign(tasks.size(), 0);
+  b.assigned_to.assign(tasks.size(), std::string());
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+    b.queue.push_back(i);
+  for (auto& [id, s] : sessions_)
+    s.outstanding.clear();
+
+  const auto interval = std::chrono::milliseconds(options_.config.heartbeat_interval_ms());
+  const auto tick = std::min(interval / 4, std::chrono::milliseconds(100));
+  while (b.done < tasks.size()) {
+    if (options_.stop != nullptr && options_.stop->load()) {
+      batch_.reset();
+      throw Interrupted{};
+    }
+    assign_work();
+    poll_once(tick);
+    check_liveness();
+    if (options_.on_tick)
+      options_.on_tick();
+  }
+  std::vector<v1::Result> out;
+  out.reserve(tasks.size());
+  for (auto& r : b.results)
+    out.push_back(std::move(*r));
+  batch_.reset();
+  return out;
+}
+
+void Dispatcher::serve_for(std::chrono::milliseconds duration) {
+  const auto end = Clock::now() + duration;
+  while (Clock::now() < end) {
+    if (options_.stop != nullptr && options_.stop->load())
+      return;
+    poll_once(std::min(std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now()),
+                       std::chrono::milliseconds(50)));
+    check_liveness();
+    if (options_.on_tick)
+      options_.on_tick();
+  }
+}
+
+void Dispatcher::say_goodbye(const std::string& reason) {
+  v1::Envelope env;
+  env.mutable_goodbye()->set_reason(reason);
+  for (const auto& [identity, s] : sessions_)
+    send(identity, env);
+}
+
+}  // namespace sinew::master

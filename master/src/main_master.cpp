@@ -1,0 +1,222 @@
+// sinew: runs experiments. `sinew run CONFIG` starts the master and, by
+// default, one local worker process per core, and writes a run directory.
+
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+#include <thread>
+
+#include "sinew/common/Config.hpp"
+#include "sinew/common/Error.hpp"
+#include "sinew/common/Log.hpp"
+#include "sinew/common/Scenario.hpp"
+#include "sinew/master/Dispatcher.hpp"
+#include "sinew/master/LocalWorkers.hpp"
+#include "sinew/master/Run.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace sinew;
+
+std::atomic<bool> g_stop{false};
+
+void on_signal(int) {
+  g_stop.store(true);
+}
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::string timestamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
+  return buf;
+}
+
+bool is_loopback(const std::string& endpoint) {
+  return endpoint.starts_with("tcp://127.") || endpoint.starts_with("tcp://localhost:") ||
+         endpoint.starts_with("tcp://[::1]") || endpoint.starts_with("ipc://") ||
+         endpoint.starts_with("inproc://");
+}
+
+struct RunArgs {
+  std::string config;
+  std::vector<std::string> sets;
+  int workers = -1;
+  std::string bind = "tcp://127.0.0.1:*";
+  std::string out;
+  int generations = 0;
+  long long seed = -1;
+  std::string log_level = "info";
+  bool quiet = false;
+};
+
+std::vector<ConfigOverride> overrides_of(const RunArgs& a) {
+  std::vector<ConfigOverride> out;
+  for (const auto& s : a.sets)
+    out.push_back(parse_override(s));
+  if (a.generations > 0)
+    out.push_back({"generations", std::to_string(a.generations)});
+  if (a.seed >= 0)
+    out.push_back({"seed", std::to_string(a.seed)});
+  return out;
+}
+
+int command_run(const RunArgs& a) {
+  setup_logging("sinew", parse_log_level(a.log_level));
+  const v1::ExperimentConfig config = load_experiment(a.config, overrides_of(a));
+  const int workers = a.workers >= 0
+                          ? a.workers
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+  const fs::path dir =
+      a.out.empty() ? fs::path("runs") / (config.name() + "-" + timestamp()) : fs::path(a.out);
+  install_signal_handlers();
+
+  std::unique_ptr<master::LocalWorkers> local;
+  master::DispatcherOptions opts;
+  opts.bind = a.bind;
+  opts.config = config.dispatch();
+  opts.run_id = dir.filename().string();
+  opts.stop = &g_stop;
+  opts.on_tick = [&local] {
+    if (local)
+      local->reap();
+  };
+  // Bind before writing anything, so a bad address leaves no empty run.
+  master::Dispatcher dispatcher(opts, compile_scenario(config.scenario()));
+  fs::path worker_binary;
+  if (workers > 0)
+    worker_binary = master::LocalWorkers::find_worker_binary();
+
+  master::prepare_run_directory(dir, config);
+  setup_logging("sinew", parse_log_level(a.log_level), dir / "log.txt");
+  spdlog::info("run {}: {} generations of {} ({}), seed {}", dir.string(), config.generations(),
+               config.ga().population(), config.name(), config.seed());
+  spdlog::info("master listening on {}", dispatcher.endpoint());
+  if (!is_loopback(dispatcher.endpoint())) {
+    spdlog::warn(
+        "bound beyond loopback ({}) without encryption: any host that reaches it can "
+        "join as a worker",
+        dispatcher.endpoint());
+  }
+  if (workers > 0) {
+    local = std::make_unique<master::LocalWorkers>(worker_binary, dispatcher.endpoint(),
+                                                   dir / "workers");
+    local->start(workers);
+  } else {
+    spdlog::info("waiting for workers: sinew-worker --connect {}", dispatcher.endpoint());
+  }
+
+  master::RunOptions run_opts;
+  run_opts.out_dir = dir;
+  if (!a.quiet) {
+    run_opts.on_generation = [](const master::GenerationReport& r) {
+      spdlog::info("gen {:>{}}/{}  best {:.5g}  mean {:.5g}  {:.1f} evals/s  {} worker{}",
+                   r.generation + 1, std::to_string(r.generations).size(), r.generations, r.best,
+                   r.mean, r.evaluations_per_second, r.workers, r.workers == 1 ? "" : "s");
+    };
+  }
+  const master::RunSummary summary = master::run_experiment(config, dispatcher, run_opts);
+  dispatcher.say_goodbye(summary.interrupted ? "run interrupted" : "run finished");
+  if (local)
+    local->stop();
+
+  const auto& st = dispatcher.stats();
+  spdlog::info(
+      "dispatch: {} tasks sent, {} results, {} duplicates dropped, {} invalid, {} "
+      "malformed messages, {} requeued, {} failed, {} workers joined",
+      st.tasks_sent, st.results_accepted, st.results_duplicate, st.results_invalid,
+      st.messages_malformed, st.tasks_requeued, st.tasks_failed, st.workers_joined);
+  if (summary.interrupted) {
+    spdlog::warn("interrupted after {} generations; results so far are in {}",
+                 summary.generations_done, dir.string());
+    return 130;
+  }
+  std::cout << "results: " << dir.string() << "\n"
+            << "best fitness " << summary.best_fitness << " (generation " << summary.best_generation
+            << ")\n"
+            << "check the champion: sinew-eval --config " << (dir / "config.yaml").string()
+            << " --champion " << (dir / "champions" / "best.json").string() << "\n";
+  return 0;
+}
+
+int command_config(const std::string& file, const std::vector<std::string>& sets) {
+  std::vector<ConfigOverride> overrides;
+  for (const auto& s : sets)
+    overrides.push_back(parse_override(s));
+  std::cout << message_to_yaml(load_experiment(file, overrides));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sinew: distributed evolution of robot controllers (master)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "sinew 0.1.0");
+
+  RunArgs run;
+  auto* run_cmd = app.add_subcommand("run", "Run an experiment: the master plus local workers");
+  run_cmd->add_option("config", run.config, "Experiment config (YAML)")->required();
+  run_cmd->add_option("-w,--workers", run.workers,
+                      "Local worker processes to start (default: one per core; 0: wait for "
+                      "external workers to connect)");
+  run_cmd
+      ->add_option("-b,--bind", run.bind,
+                   "ZeroMQ endpoint to listen on; '*' as port picks a free one")
+      ->capture_default_str();
+  run_cmd->add_option("-o,--out", run.out, "Run directory (default: runs/NAME-TIMESTAMP)");
+  run_cmd->add_option("-g,--generations", run.generations, "Override the number of generations");
+  run_cmd->add_option("--seed", run.seed, "Override the run seed");
+  run_cmd->add_option("-s,--set", run.sets,
+                      "Override a config key: KEY=VALUE, e.g. ga.population=50");
+  run_cmd->add_option("--log-level", run.log_level, "debug, info, warn or error")
+      ->capture_default_str();
+  run_cmd->add_flag("-q,--quiet", run.quiet, "No progress line");
+
+  std::string config_file;
+  std::vector<std::string> config_sets;
+  auto* cfg_cmd =
+      app.add_subcommand("config", "Check a config and print it resolved, defaults filled in");
+  cfg_cmd->add_option("config", config_file, "Experiment config (YAML)")->required();
+  cfg_cmd->add_option("-s,--set", config_sets, "Override a config key: KEY=VALUE");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : sinew::kExitUsage;
+  }
+  try {
+    if (*run_cmd)
+      return command_run(run);
+    if (*cfg_cmd)
+      return command_config(config_file, config_sets);
+  } catch (const sinew::ConfigError& e) {
+    std::cerr << "sinew: " << e.what() << "\n";
+    return sinew::kExitUsage;
+  } catch (const sinew::Error& e) {
+    std::cerr << "sinew: " << e.what() << "\n";
+    return sinew::kExitFailure;
+  } catch (const std::exception& e) {
+    std::cerr << "sinew: internal error: " << e.what() << "\n";
+    return sinew::kExitFailure;
+  }
+  return 0;
+}

@@ -1,0 +1,150 @@
+#include <gmock/gmock.h>
+#include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "sinew/common/Config.hpp"
+#include "sinew/common/Error.hpp"
+#include "support/TestPaths.hpp"
+
+namespace sinew {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string error_of(const std::string& yaml, const std::vector<ConfigOverride>& o = {}) {
+  try {
+    parse_experiment(yaml, "test.yaml", o);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, EmptyFileGivesTheDefaults) {
+  const auto c = parse_experiment("", "empty.yaml");
+  EXPECT_EQ(c.ga().population(), 100);
+  EXPECT_EQ(c.ga().tournament_size(), 2);
+  EXPECT_DOUBLE_EQ(c.ga().crossover_rate(), 0.1);
+  EXPECT_DOUBLE_EQ(c.ga().mutation_rate(), 0.025);
+  EXPECT_DOUBLE_EQ(c.scenario().duration(), 5.0);
+  EXPECT_DOUBLE_EQ(c.scenario().control_period(), 0.02);
+  EXPECT_TRUE(c.scenario().robot().has_quadruped());
+  EXPECT_TRUE(c.scenario().controller().has_dmm());
+  EXPECT_EQ(c.scenario().controller().dmm().nodes_per_group(), 4);
+  // Defaults are materialised, so the saved config shows them.
+  EXPECT_TRUE(c.ga().has_population());
+  EXPECT_TRUE(c.scenario().physics().has_friction());
+}
+
+TEST(Config, ValuesOverrideDefaults) {
+  const auto c = parse_experiment(
+      "seed: 7\nga:\n  population: 30\nscenario:\n  physics:\n    stepper: exact\n", "t.yaml");
+  EXPECT_EQ(c.seed(), 7u);
+  EXPECT_EQ(c.ga().population(), 30);
+  EXPECT_EQ(c.scenario().physics().stepper(), v1::PhysicsConfig::EXACT);
+}
+
+TEST(Config, UnknownKeyNamesItsPath) {
+  EXPECT_EQ(error_of("ga:\n  popsize: 3\n"), "test.yaml: ga.popsize: unknown key");
+  EXPECT_EQ(error_of("scenario:\n  physics:\n    frction: 1\n"),
+            "test.yaml: scenario.physics.frction: unknown key");
+}
+
+TEST(Config, WrongTypesAreNamed) {
+  EXPECT_EQ(error_of("ga:\n  population: many\n"),
+            "test.yaml: ga.population: expected an integer, got 'many'");
+  EXPECT_EQ(error_of("ga:\n  population: 2.5\n"),
+            "test.yaml: ga.population: expected an integer, got '2.5'");
+  EXPECT_EQ(error_of("ga: 5\n"), "test.yaml: ga: expected a mapping of keys to values");
+  EXPECT_EQ(error_of("ga:\n  crossover_rate: [1]\n"),
+            "test.yaml: ga.crossover_rate: expected a number, got a list");
+  EXPECT_THAT(error_of("scenario:\n  physics:\n    stepper: fast\n"),
+              HasSubstr("scenario.physics.stepper: 'fast' is not one of: quick, exact"));
+  EXPECT_EQ(error_of("seed: -1\n"), "test.yaml: seed: expected an integer, got '-1'");
+  EXPECT_EQ(error_of("ga:\n  population: 99999999999\n"),
+            "test.yaml: ga.population: '99999999999' does not fit the field's integer type");
+  EXPECT_EQ(error_of("scenario:\n  duration: nan\n"),
+            "test.yaml: scenario.duration: expected a number, got 'nan'");
+  EXPECT_EQ(error_of("name:\n"), "test.yaml: name: has no value");
+}
+
+TEST(Config, OutOfRangeValuesAreNamed) {
+  EXPECT_EQ(error_of("ga:\n  crossover_rate: 1.5\n"),
+            "test.yaml: ga.crossover_rate: 1.5 is above the maximum 1");
+  EXPECT_EQ(error_of("ga:\n  population: 1\n"),
+            "test.yaml: ga.population: 1 is below the minimum 2");
+  EXPECT_EQ(error_of("scenario:\n  timestep: 0\n"),
+            "test.yaml: scenario.timestep: 0 is below the minimum 1e-05");
+}
+
+TEST(Config, CrossFieldRulesAreChecked) {
+  EXPECT_THAT(error_of("ga:\n  population: 4\n  tournament_size: 5\n"),
+              HasSubstr("ga.tournament_size: must not exceed ga.population"));
+  EXPECT_THAT(error_of("scenario:\n  timestep: 0.01\n  control_period: 0.005\n"),
+              HasSubstr("scenario.control_period: must be at least scenario.timestep"));
+  EXPECT_THAT(error_of("scenario:\n  controller:\n    dmm:\n      mu_min: 1\n      mu_max: 0\n"),
+              HasSubstr("scenario.controller.dmm.mu_min: 1 must be below"));
+}
+
+TEST(Config, OneofMembersExcludeEachOther) {
+  EXPECT_THAT(error_of("scenario:\n  robot:\n    quadruped: {}\n    description: {}\n"),
+              HasSubstr("scenario.robot.description: cannot be given together with 'quadruped'"));
+}
+
+TEST(Config, RobotDescriptionReferencesAreChecked) {
+  const std::string yaml =
+      "scenario:\n  robot:\n    description:\n      torso: body\n      bodies:\n"
+      "        - {name: body, size: {x: 0.1, y: 0.1, z: 0.1}}\n      joints:\n"
+      "        - {name: j, parent: body, child: leg}\n";
+  EXPECT_THAT(
+      error_of(yaml),
+      HasSubstr("scenario.robot.description.joints[0]: body 'leg' is not one of the bodies"));
+}
+
+TEST(Config, OverridesAreCheckedLikeKeys) {
+  const auto c = parse_experiment("", "t.yaml", {parse_override("ga.population=12")});
+  EXPECT_EQ(c.ga().population(), 12);
+  EXPECT_EQ(error_of("", {parse_override("ga.populaton=12")}),
+            "test.yaml: ga.populaton: unknown key");
+  EXPECT_EQ(error_of("", {parse_override("ga.population=x")}),
+            "test.yaml: ga.population: expected an integer, got 'x'");
+  EXPECT_THROW(parse_override("ga.population"), ConfigError);
+}
+
+TEST(Config, MissingFileIsNamed) {
+  try {
+    load_experiment("/nonexistent/x.yaml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/x.yaml: cannot open the config file");
+  }
+}
+
+TEST(Config, YamlSyntaxErrorsGiveTheLine) {
+  EXPECT_THAT(error_of("ga:\n  population: [1, 2\n"), HasSubstr("test.yaml: line"));
+}
+
+TEST(Config, ResolvedYamlParsesBackToTheSameConfig) {
+  const auto c = parse_experiment("seed: 3\nscenario:\n  physics:\n    cfm: 1.25e-7\n", "t.yaml");
+  const std::string text = message_to_yaml(c);
+  const auto again = parse_experiment(text, "resolved.yaml");
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(c, again)) << text;
+  EXPECT_EQ(message_to_yaml(again), text);
+}
+
+TEST(Config, EveryShippedConfigLoads) {
+  int count = 0;
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(test::source_dir() / "configs")) {
+    if (entry.path().extension() != ".yaml")
+      continue;
+    EXPECT_NO_THROW(load_experiment(entry.path())) << entry.path();
+    ++count;
+  }
+  EXPECT_GE(count, 2);
+}
+
+}  // namespace
+}  // namespace sinew

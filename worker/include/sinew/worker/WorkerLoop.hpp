@@ -1,0 +1,32 @@
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+namespace sinew::worker {
+
+struct WorkerOptions {
+  std::string endpoint;  // the master's, e.g. tcp://127.0.0.1:5555
+  std::string id;        // shown in the master's log; defaults to host:pid
+  // Used until the master's welcome says otherwise.
+  std::chrono::milliseconds heartbeat_interval{1000};
+  int liveness = 5;
+  std::chrono::milliseconds backoff_initial{250};
+  std::chrono::milliseconds backoff_max{8000};
+  std::size_t max_message_bytes = 64u << 20;
+  const std::atomic<bool>* stop = nullptr;  // set by a signal handler
+  // Test hooks: speak another protocol header or version than ours.
+  std::string protocol_header;
+  std::uint32_t protocol_version = 0;
+};
+
+// The worker's life (docs/protocol.md): connect, hello, then evaluate tasks
+// and return results, one at a time, sending heartbeats while idle. A master
+// silent past its liveness, or gone, means a fresh socket and hello again
+// after an exponential backoff. Returns 0 when stopped, 1 when the master
+// rejects the worker for good (the reason is logged).
+int run_worker(const WorkerOptions& options);
+
+}  // namespace sinew::worker

@@ -1,0 +1,254 @@
+#include "sinew/worker/WorkerLoop.hpp"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <thread>
+#include <zmq.hpp>
+#include <zmq_addon.hpp>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/common/Protocol.hpp"
+#include "sinew/common/Scenario.hpp"
+#include "sinew/worker/Simulation.hpp"
+
+namespace sinew::worker {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string host_name() {
+  char buf[256] = {};
+  ::gethostname(buf, sizeof buf - 1);
+  return buf;
+}
+
+// Compiled scenarios by hash. A worker seldom sees more than one; the bound
+// keeps a long-lived worker that serves many runs from growing.
+class ScenarioCache {
+ public:
+  std::shared_ptr<const CompiledScenario> find(std::uint64_t hash) const {
+    auto it = entries_.find(hash);
+    return it == entries_.end() ? nullptr : it->second;
+  }
+  void put(std::uint64_t hash, std::shared_ptr<const CompiledScenario> s) {
+    if (entries_.size() >= 8)
+      entries_.clear();
+    entries_[hash] = std::move(s);
+  }
+
+ private:
+  std::map<std::uint64_t, std::shared_ptr<const CompiledScenario>> entries_;
+};
+
+enum class SessionEnd { kStopped, kReconnect, kRejected };
+
+class Session {
+ public:
+  Session(zmq::context_t& ctx, const WorkerOptions& opts, ScenarioCache& cache)
+      : opts_(opts), cache_(cache), socket_(ctx, zmq::socket_type::dealer) {
+    socket_.set(zmq::sockopt::linger, 0);
+    socket_.set(zmq::sockopt::maxmsgsize, static_cast<std::int64_t>(opts.max_message_bytes) + 1024);
+    socket_.connect(opts.endpoint);
+    header_ = opts.protocol_header.empty() ? std::string(kProtocolHeader) : opts.protocol_header;
+    interval_ = opts.heartbeat_interval;
+    liveness_ = opts.liveness;
+  }
+
+  bool welcomed() const { return welcomed_; }
+
+  SessionEnd run() {
+    send_hello();
+    last_heard_ = Clock::now();
+    while (!stopped()) {
+      std::vector<zmq::pollitem_t> items = {{socket_.handle(), 0, ZMQ_POLLIN, 0}};
+      zmq::poll(items, std::min(interval_ / 4, std::chrono::milliseconds(100)));
+      std::vector<zmq::message_t> frames;
+      while (zmq::recv_multipart(socket_, std::back_inserter(frames), zmq::recv_flags::dontwait)) {
+        last_heard_ = Clock::now();
+        if (auto end = handle(frames))
+          return *end;
+        frames.clear();
+        if (stopped())
+          break;
+      }
+      const auto now = Clock::now();
+      if (now - last_heard_ > interval_ * liveness_) {
+        spdlog::warn(
+            "master {} silent for {} ms; reconnecting", opts_.endpoint,
+            std::chrono::duration_cast<std::chrono::milliseconds>(now - last_heard_).count());
+        return SessionEnd::kReconnect;
+      }
+      if (now - last_sent_ >= interval_) {
+        v1::Envelope env;
+        if (welcomed_) {
+          env.mutable_heartbeat();
+        } else {
+          fill_hello(env);  // the master may have been away: ask again
+        }
+        send(env);
+      }
+    }
+    if (welcomed_) {
+      v1::Envelope bye;
+      bye.mutable_goodbye()->set_reason("worker stopping");
+      send(bye);
+    }
+    return SessionEnd::kStopped;
+  }
+
+ private:
+  bool stopped() const { return opts_.stop != nullptr && opts_.stop->load(); }
+
+  void fill_hello(v1::Envelope& env) const {
+    auto* h = env.mutable_hello();
+    h->set_protocol_version(opts_.protocol_version != 0 ? opts_.protocol_version
+                                                        : kProtocolVersion);
+    h->set_worker_id(opts_.id);
+    h->set_host(host_name());
+    h->set_pid(static_cast<std::uint32_t>(::getpid()));
+    h->set_slots(1);
+    h->add_capabilities("ga-real");
+    h->add_capabilities("dmm");
+  }
+
+  void send_hello() {
+    v1::Envelope env;
+    fill_hello(env);
+    send(env);
+  }
+
+  void send(const v1::Envelope& env) {
+    const std::string body = encode_envelope(env);
+    std::array<zmq::const_buffer, 2> frames = {zmq::buffer(header_), zmq::buffer(body)};
+    // DEALER queues while disconnected; dontwait so a full queue never blocks us.
+    (void)zmq::send_multipart(socket_, frames, zmq::send_flags::dontwait);
+    last_sent_ = Clock::now();
+  }
+
+  std::optional<SessionEnd> handle(std::vector<zmq::message_t>& frames) {
+    if (frames.size() != 2) {
+      spdlog::warn("dropped a message of {} frames from the master", frames.size());
+      return std::nullopt;
+    }
+    v1::Envelope env;
+    const auto status = decode_envelope(frames[0].to_string_view(), frames[1].to_string_view(),
+                                        opts_.max_message_bytes, env);
+    if (status != DecodeStatus::kOk) {
+      spdlog::warn("dropped a message from the master: {}", to_string(status));
+      return std::nullopt;
+    }
+    switch (env.body_case()) {
+      case v1::Envelope::kWelcome: {
+        welcomed_ = true;
+        const auto& w = env.welcome();
+        if (w.heartbeat_interval_ms() > 0)
+          interval_ = std::chrono::milliseconds(w.heartbeat_interval_ms());
+        if (w.liveness() > 0)
+          liveness_ = static_cast<int>(w.liveness());
+        spdlog::info("welcomed by {} (run {})", opts_.endpoint, w.run_id());
+        return std::nullopt;
+      }
+      case v1::Envelope::kReject:
+        if (env.reject().retry()) {
+          spdlog::info("master asks for a new hello: {}", env.reject().reason());
+          return SessionEnd::kReconnect;
+        }
+        spdlog::error("rejected by the master {}: {}", opts_.endpoint, env.reject().reason());
+        return SessionEnd::kRejected;
+      case v1::Envelope::kTask:
+        on_task(env.task());
+        return std::nullopt;
+      case v1::Envelope::kHeartbeat:
+        return std::nullopt;
+      case v1::Envelope::kGoodbye:
+        spdlog::info("master said goodbye: {}", env.goodbye().reason());
+        return SessionEnd::kReconnect;
+      default:
+        spdlog::warn("dropped an unexpected message from the master");
+        return std::nullopt;
+    }
+  }
+
+  void on_task(const v1::Task& task) {
+    const auto start = Clock::now();
+    v1::Envelope env;
+    v1::Result* result = env.mutable_result();
+    try {
+      std::shared_ptr<const CompiledScenario> scenario = cache_.find(task.scenario_hash());
+      if (!scenario && task.has_scenario()) {
+        if (scenario_hash(task.scenario()) != task.scenario_hash()) {
+          throw Error("the scenario does not match its hash");
+        }
+        scenario = compile(task.scenario());
+        cache_.put(task.scenario_hash(), scenario);
+      }
+      if (!scenario)
+        throw Error("unknown scenario " + std::to_string(task.scenario_hash()));
+      *result = evaluate(*scenario, task.genome(), task.seed());
+    } catch (const std::exception& e) {
+      result->Clear();
+      result->set_outcome(v1::OUTCOME_INTERNAL_ERROR);
+      result->set_fitness(0.0);
+      result->set_error(e.what());
+    }
+    *result->mutable_id() = task.id();
+    result->set_wall_seconds(std::chrono::duration<double>(Clock::now() - start).count());
+    send(env);
+  }
+
+  const WorkerOptions& opts_;
+  ScenarioCache& cache_;
+  zmq::socket_t socket_;
+  std::string header_;
+  std::chrono::milliseconds interval_;
+  int liveness_;
+  bool welcomed_ = false;
+  Clock::time_point last_heard_;
+  Clock::time_point last_sent_;
+};
+
+void sleep_unless_stopped(std::chrono::milliseconds d, const std::atomic<bool>* stop) {
+  const auto end = Clock::now() + d;
+  while (Clock::now() < end) {
+    if (stop != nullptr && stop->load())
+      return;
+    std::this_thread::sleep_for(std::min(std::chrono::milliseconds(20),
+                                         std::chrono::duration_cast<std::chrono::milliseconds>(
+                                             end - Clock::now() + std::chrono::milliseconds(1))));
+  }
+}
+
+}  // namespace
+
+int run_worker(const WorkerOptions& options) {
+  init_physics();
+  zmq::context_t ctx(1);
+  ScenarioCache cache;
+  auto backoff = options.backoff_initial;
+  spdlog::info("worker {} connecting to {}", options.id, options.endpoint);
+  while (options.stop == nullptr || !options.stop->load()) {
+    SessionEnd end;
+    bool was_welcomed = false;
+    {
+      Session session(ctx, options, cache);
+      end = session.run();
+      was_welcomed = session.welcomed();
+    }
+    if (end == SessionEnd::kStopped)
+      break;
+    if (end == SessionEnd::kRejected)
+      return 1;
+    if (was_welcomed)
+      backoff = options.backoff_initial;  // it was there: retry soon
+    sleep_unless_stopped(backoff, options.stop);
+    backoff = std::min(backoff * 2, options.backoff_max);
+  }
+  spdlog::info("worker {} stopped", options.id);
+  return 0;
+}
+
+}  // namespace sinew::worker
