@@ -1,14 +1,18 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "sinew/v1/wire.pb.h"
 
 namespace sinew::worker {
 
 // Process-wide ODE set-up (dInitODE2 and per-thread data). Call once from
-// main before any evaluation; safe to call again.
+// main before any evaluation; safe to call again. compile() and evaluate()
+// call it too, so forgetting it is harmless.
 void init_physics();
 
 // A scenario compiled once: the immutable robot model (bodies, joints,
@@ -19,13 +23,48 @@ class CompiledScenario;
 
 // Compiles a scenario whose robot is an explicit description (the master
 // sends it so; see common/Scenario.hpp compile_scenario). Throws
-// sinew::ConfigError naming the problem if the scenario cannot be simulated.
+// sinew::ConfigError naming the problem if the scenario cannot be simulated
+// (missing description, unknown body, zero or parallel joint axes, limits
+// outside (-pi, pi), no DMM controller, ...): nothing that compile() accepts
+// may make ODE abort later.
 std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenario);
 
+// Sizes of a compiled scenario, for tools and tests.
+struct ModelInfo {
+  int bodies = 0;
+  int joints = 0;
+  int motor_axes = 0;     // 2 per universal joint, 1 per hinge
+  int touch_sensors = 0;  // bodies with touch_sensor set, in body order
+  int muscle_groups = 0;  // one per universal joint, in joint order
+  int genes = 0;          // the genome length evaluate() expects
+  int steps = 0;          // physics steps in a full evaluation
+  int steps_per_control = 0;
+};
+ModelInfo describe(const CompiledScenario& scenario);
+
+// What one evaluation did, step by step (filled only when asked for: it
+// costs memory, not time). Sample k is the state after physics step k.
+struct EvaluationTrace {
+  int motor_axes = 0;
+  int touch_sensors = 0;
+  std::vector<double> time;                           // s, one per step
+  std::vector<std::array<double, 3>> torso_position;  // m, world frame, one per step
+  std::vector<double> torso_up;     // z of the torso's local z axis in world (1 upright)
+  std::vector<double> target;       // rad, steps x motor_axes: servo targets
+  std::vector<double> angle;        // rad, steps x motor_axes: joint angles before the step
+  std::vector<std::uint8_t> touch;  // steps x touch_sensors: 1 if touching the ground
+  // m, one per step: the largest gap between a joint's anchor as seen from
+  // its two bodies (0 for a perfectly solved constraint).
+  std::vector<double> joint_error;
+};
+
 struct EvaluationOptions {
-  // Replace the controller by fixed motor targets (every axis at 0 rad):
-  // the same world stepped the same way, for measuring physics alone.
+  // Replace the controller by fixed motor targets (every axis at 0 rad,
+  // clamped into its limits): the same world stepped the same way, for
+  // measuring physics alone. The genome is then ignored.
   bool physics_only = false;
+  // If set, filled with the evaluation's trajectory (cleared first).
+  EvaluationTrace* trace = nullptr;
 };
 
 // Evaluates one genome: fitness = f(genome, scenario, seed). Every random
@@ -33,10 +72,14 @@ struct EvaluationOptions {
 // built fresh in a fixed order, so the result is bit-identical however many
 // other evaluations ran before in this process. Never throws: a genome that
 // does not fit gives OUTCOME_INVALID_GENOME, a blow-up OUTCOME_UNSTABLE (with
-// fitness 0). Metrics: distance, mean_torso_height, final_torso_x/y/z,
-// simulated_time. Not thread-safe (ODE's global RNG): one evaluation at a
-// time per process.
-v1::Result evaluate(const CompiledScenario& scenario, const v1::Genome& genome,
-                    std::uint64_t seed, const EvaluationOptions& options = {});
+// fitness 0), anything else unexpected OUTCOME_INTERNAL_ERROR; `error` says
+// why. Metrics: distance, mean_torso_height, final_torso_x/y/z,
+// simulated_time (docs/physics.md defines them). Not thread-safe (ODE's
+// global RNG): one evaluation at a time per process.
+v1::Result evaluate(const CompiledScenario& scenario, const v1::Genome& genome, std::uint64_t seed,
+                    const EvaluationOptions& options = {});
+
+// The value of the named metric in `result`, or NaN if it has none.
+double metric(const v1::Result& result, const std::string& name);
 
 }  // namespace sinew::worker

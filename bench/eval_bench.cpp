@@ -1,0 +1,63 @@
+// sinew_bench_eval: evaluations per second of the chapter 6 quadruped, full
+// DMM evaluation against physics alone (docs/performance.md).
+
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "bench_support.hpp"
+#include "sinew/worker/Simulation.hpp"
+
+namespace {
+
+constexpr int kGenomes = 64;  // cycled through, so one lucky genome does not decide
+
+struct Fixture {
+  sinew::v1::ScenarioConfig scenario = sinew::bench::chapter6_scenario();
+  std::shared_ptr<const sinew::worker::CompiledScenario> compiled =
+      (sinew::worker::init_physics(), sinew::worker::compile(scenario));
+  std::vector<sinew::v1::Genome> genomes = [this] {
+    std::vector<sinew::v1::Genome> g;
+    for (int i = 0; i < kGenomes; ++i)
+      g.push_back(sinew::bench::random_genome(scenario, 1000 + i));
+    return g;
+  }();
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+void run(benchmark::State& state, bool physics_only) {
+  const Fixture& f = fixture();
+  sinew::worker::EvaluationOptions options;
+  options.physics_only = physics_only;
+  std::size_t i = 0;
+  double fitness = 0.0;
+  for (auto _ : state) {
+    const auto r = sinew::worker::evaluate(*f.compiled, f.genomes[i % kGenomes], i, options);
+    fitness += r.fitness();
+    ++i;
+  }
+  benchmark::DoNotOptimize(fitness);
+  state.counters["evals_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * sinew::worker::describe(*f.compiled).steps,
+      benchmark::Counter::kIsRate);
+}
+
+void BM_FullEvaluation(benchmark::State& state) {
+  run(state, false);
+}
+void BM_PhysicsOnly(benchmark::State& state) {
+  run(state, true);
+}
+
+}  // namespace
+
+BENCHMARK(BM_FullEvaluation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_PhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,189 @@
+// sinew-eval: evaluates one genome outside a run, exactly as a worker would,
+// to replay a champion or check a config. Prints the result on stdout.
+
+#include <google/protobuf/util/json_util.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sinew/common/Config.hpp"
+#include "sinew/common/Error.hpp"
+#include "sinew/common/Scenario.hpp"
+#include "sinew/worker/Simulation.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace pbu = google::protobuf::util;
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw sinew::ConfigError(path.string() + ": cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad())
+    throw sinew::ConfigError(path.string() + ": cannot read file");
+  return text.str();
+}
+
+void parse_json(const fs::path& path, google::protobuf::Message& msg) {
+  const auto status = pbu::JsonStringToMessage(read_file(path), &msg);
+  if (!status.ok()) {
+    throw sinew::ConfigError(path.string() + ": not a " + msg.GetDescriptor()->name() +
+                             " in JSON: " + std::string(status.message()));
+  }
+}
+
+// One line per value, full precision: the output a script can diff.
+void print_text(const sinew::v1::Result& r) {
+  std::printf("fitness %.17g\n", r.fitness());
+  std::printf("outcome %s\n", sinew::v1::Outcome_Name(r.outcome()).c_str());
+  for (const auto& m : r.metrics())
+    std::printf("%s %.17g\n", m.name().c_str(), m.value());
+  if (r.has_error())
+    std::printf("error %s\n", r.error().c_str());
+}
+
+void write_trace(const fs::path& path, const sinew::worker::EvaluationTrace& t) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out)
+    throw sinew::ConfigError(path.string() + ": cannot create file");
+  out << "time,torso_x,torso_y,torso_z,torso_up";
+  for (int i = 0; i < t.touch_sensors; ++i)
+    out << ",touch_" << i;
+  for (int i = 0; i < t.motor_axes; ++i)
+    out << ",target_" << i;
+  for (int i = 0; i < t.motor_axes; ++i)
+    out << ",angle_" << i;
+  out << '\n';
+  char num[32];
+  auto put = [&](double v) {
+    std::snprintf(num, sizeof num, ",%.17g", v);
+    out << num;
+  };
+  const auto axes = static_cast<std::size_t>(t.motor_axes);
+  const auto touches = static_cast<std::size_t>(t.touch_sensors);
+  for (std::size_t k = 0; k < t.time.size(); ++k) {
+    std::snprintf(num, sizeof num, "%.17g", t.time[k]);
+    out << num;
+    for (double v : t.torso_position[k])
+      put(v);
+    put(t.torso_up[k]);
+    for (std::size_t i = 0; i < touches; ++i)
+      out << ',' << int{t.touch[k * touches + i]};
+    for (std::size_t i = 0; i < axes; ++i)
+      put(t.target[k * axes + i]);
+    for (std::size_t i = 0; i < axes; ++i)
+      put(t.angle[k * axes + i]);
+    out << '\n';
+  }
+  if (!out.flush())
+    throw sinew::ConfigError(path.string() + ": cannot write file");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Evaluates one genome in the scenario of an experiment config, as a worker would, and\n"
+      "prints fitness, outcome and each metric, one per line at full precision.\n"
+      "Example: sinew-eval --config RUN/config.yaml --champion RUN/champions/gen_00003.json"};
+  std::string config_file;
+  std::string champion_file;
+  std::string genome_file;
+  std::string trace_file;
+  std::optional<std::uint64_t> seed;
+  std::vector<std::string> overrides;
+  bool json = false;
+  bool physics_only = false;
+  app.add_option("--config", config_file, "experiment config (YAML), e.g. a run's config.yaml")
+      ->required();
+  auto* champion = app.add_option("--champion", champion_file,
+                                  "a ChampionRecord JSON (champions/gen_NNNNN.json); its genome "
+                                  "and evaluation seed are used");
+  auto* genome = app.add_option("--genome", genome_file, "a bare Genome JSON ({\"genes\": [...]})");
+  champion->excludes(genome);
+  app.add_option("--seed", seed,
+                 "evaluation seed (default: the champion's seed, or 0 with --genome)");
+  app.add_option("--set", overrides, "override a config key, e.g. --set scenario.duration=10");
+  app.add_flag("--json", json, "print the Result message as JSON instead of lines");
+  app.add_flag("--physics-only", physics_only,
+               "hold every joint at 0 rad instead of running the controller");
+  app.add_option("--trace", trace_file, "write the step-by-step trajectory to this CSV file");
+  try {
+    app.parse(argc, argv);
+    if (champion->count() == 0 && genome->count() == 0) {
+      throw CLI::RequiredError("--champion or --genome");
+    }
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "sinew-eval: " << e.what() << " (see --help)\n";
+    return sinew::kExitUsage;
+  }
+
+  try {
+    std::vector<sinew::ConfigOverride> parsed;
+    for (const auto& o : overrides)
+      parsed.push_back(sinew::parse_override(o));
+    if (!fs::exists(config_file))
+      throw sinew::ConfigError(config_file + ": no such file");
+    const auto config = sinew::load_experiment(config_file, parsed);
+
+    sinew::v1::Genome g;
+    std::uint64_t eval_seed = 0;
+    if (!champion_file.empty()) {
+      sinew::v1::ChampionRecord record;
+      parse_json(champion_file, record);
+      if (!record.has_genome())
+        throw sinew::ConfigError(champion_file + ": has no genome");
+      g = record.genome();
+      eval_seed = record.seed();
+    } else {
+      parse_json(genome_file, g);
+    }
+    if (seed)
+      eval_seed = *seed;
+
+    sinew::worker::init_physics();
+    const auto compiled = sinew::worker::compile(sinew::compile_scenario(config.scenario()));
+    sinew::worker::EvaluationTrace trace;
+    sinew::worker::EvaluationOptions options;
+    options.physics_only = physics_only;
+    if (!trace_file.empty())
+      options.trace = &trace;
+    const auto result = sinew::worker::evaluate(*compiled, g, eval_seed, options);
+    if (!trace_file.empty())
+      write_trace(trace_file, trace);
+
+    if (json) {
+      std::string text;
+      pbu::JsonPrintOptions opts;
+      opts.add_whitespace = true;
+      opts.always_print_primitive_fields = true;
+      opts.preserve_proto_field_names = true;
+      const auto status = pbu::MessageToJsonString(result, &text, opts);
+      if (!status.ok())
+        throw sinew::Error("cannot print the result as JSON");
+      std::cout << text;
+    } else {
+      print_text(result);
+    }
+    return 0;
+  } catch (const sinew::ConfigError& e) {
+    std::cerr << "sinew-eval: " << e.what() << '\n';
+    return sinew::kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "sinew-eval: " << e.what() << '\n';
+    return sinew::kExitFailure;
+  }
+}

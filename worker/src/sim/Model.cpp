@@ -1,0 +1,235 @@
+#include "sim/Model.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <unordered_map>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/common/Scenario.hpp"
+
+namespace sinew::worker {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kMinSize = 1e-5;  // m
+
+bool finite(const Vec3& v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+double norm(const Vec3& v) {
+  return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+Vec3 to_vec(const v1::Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw ConfigError("scenario." + path + ": " + what);
+}
+
+Vec3 unit_axis(const v1::Vec3& axis, const std::string& path) {
+  Vec3 a = to_vec(axis);
+  const double n = norm(a);
+  if (!finite(a) || !(n > 1e-9))
+    fail(path, "an axis must be a finite non-zero vector");
+  for (double& c : a)
+    c /= n;
+  return a;
+}
+
+void check_finite(double value, const std::string& path) {
+  if (!std::isfinite(value))
+    fail(path, "must be a finite number");
+}
+
+// Universal joint angles wrap at +-pi, which would flip the servo's sign:
+// keep every stop strictly inside.
+void check_limits(double lo, double hi, const std::string& path) {
+  check_finite(lo, path);
+  check_finite(hi, path);
+  if (!(lo < hi))
+    fail(path, "the lower limit must be below the upper limit");
+  if (!(lo > -kPi && hi < kPi))
+    fail(path, "limits must lie strictly inside (-pi, pi) rad");
+}
+
+BodyModel compile_body(const v1::Body& b, const std::string& path) {
+  BodyModel m;
+  m.name = b.name();
+  m.shape = b.shape();
+  m.size = to_vec(b.size());
+  m.mass = b.mass();
+  m.position = to_vec(b.position());
+  if (!finite(m.size) || !finite(m.position) || !std::isfinite(m.mass)) {
+    fail(path, "sizes, mass and position must be finite");
+  }
+  // Far outside these, ODE's inertia checks (assertions that abort) can fail.
+  if (!(m.mass >= 1e-9 && m.mass <= 1e9))
+    fail(path + ".mass", "must be within 1e-9..1e9 kg");
+  for (double d : m.size) {
+    if (d > 1e5)
+      fail(path + ".size", "dimensions must be at most 1e5 m");
+  }
+  switch (m.shape) {
+    case v1::Body::BOX:
+      if (!(m.size[0] >= kMinSize && m.size[1] >= kMinSize && m.size[2] >= kMinSize)) {
+        fail(path + ".size", "a box needs three extents of at least 1e-5 m");
+      }
+      break;
+    case v1::Body::CAPSULE:
+      if (!(m.size[0] >= kMinSize && m.size[2] >= 0)) {
+        fail(path + ".size",
+             "a capsule needs a radius (x) of at least 1e-5 m and a length (z) >= 0");
+      }
+      break;
+    case v1::Body::SPHERE:
+      if (!(m.size[0] >= kMinSize))
+        fail(path + ".size", "a sphere needs a radius (x) of at least 1e-5 m");
+      break;
+  }
+  if (b.has_z_axis()) {
+    const Vec3 z = to_vec(b.z_axis());
+    if (!finite(z))
+      fail(path + ".z_axis", "must be finite");
+    const double n = norm(z);
+    if (n > 1e-12) {
+      m.z_axis = {z[0] / n, z[1] / n, z[2] / n};
+      // An axis already along +z needs no rotation; skipping it keeps the
+      // body's frame exactly the world's.
+      m.rotated = !(m.z_axis[0] == 0 && m.z_axis[1] == 0 && m.z_axis[2] > 0);
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenario) {
+  init_physics();
+  if (!scenario.robot().has_description()) {
+    fail("robot", "needs an explicit description (run compile_scenario on the master)");
+  }
+  check_scenario(scenario, "");
+  const auto& robot = scenario.robot().description();
+  auto out = std::make_shared<CompiledScenario>();
+
+  std::unordered_map<std::string, int> index;
+  for (int i = 0; i < robot.bodies_size(); ++i) {
+    const std::string path = "robot.description.bodies[" + std::to_string(i) + "]";
+    BodyModel body = compile_body(robot.bodies(i), path);
+    if (robot.bodies(i).touch_sensor())
+      body.touch_sensor = out->touch_sensors++;
+    index.emplace(body.name, i);
+    out->bodies.push_back(std::move(body));
+  }
+  out->torso = index.at(robot.torso());
+
+  int groups = 0;
+  for (int i = 0; i < robot.joints_size(); ++i) {
+    const auto& j = robot.joints(i);
+    const std::string path = "robot.description.joints[" + std::to_string(i) + "]";
+    JointModel m;
+    m.name = j.name();
+    m.type = j.type();
+    m.parent = index.at(j.parent());
+    m.child = index.at(j.child());
+    m.anchor = to_vec(j.anchor());
+    if (!finite(m.anchor))
+      fail(path + ".anchor", "must be finite");
+    m.axis1 = unit_axis(j.axis1(), path + ".axis1");
+    m.axes = m.type == v1::Joint::UNIVERSAL ? 2 : 1;
+    m.first_axis = out->motor_axes;
+    out->motor_axes += m.axes;
+    check_limits(j.lo1(), j.hi1(), path + ".lo1/hi1");
+    m.lo[0] = j.lo1();
+    m.hi[0] = j.hi1();
+    if (m.type == v1::Joint::UNIVERSAL) {
+      m.axis2 = unit_axis(j.axis2(), path + ".axis2");
+      const double dot =
+          m.axis1[0] * m.axis2[0] + m.axis1[1] * m.axis2[1] + m.axis1[2] * m.axis2[2];
+      if (std::abs(dot) > 0.99)
+        fail(path, "axis1 and axis2 must not be (nearly) parallel");
+      check_limits(j.lo2(), j.hi2(), path + ".lo2/hi2");
+      m.lo[1] = j.lo2();
+      m.hi[1] = j.hi2();
+      m.muscle_group = groups++;
+    }
+    m.max_force = j.max_force();
+    m.max_speed = j.max_speed();
+    check_finite(m.max_force, path + ".max_force");
+    check_finite(m.max_speed, path + ".max_speed");
+    if (m.max_force < 0 || m.max_speed < 0)
+      fail(path, "max_force and max_speed must be >= 0");
+    out->joints.push_back(std::move(m));
+  }
+
+  const auto& p = scenario.physics();
+  PhysicsModel& ph = out->physics;
+  ph.gravity = p.gravity();
+  ph.quick = p.stepper() == v1::PhysicsConfig::QUICK;
+  ph.iterations = p.quickstep_iterations();
+  ph.erp = p.erp();
+  ph.cfm = p.cfm();
+  ph.friction = p.friction();
+  ph.contact_erp = p.contact_erp();
+  ph.contact_cfm = p.contact_cfm();
+  ph.max_contacts = p.max_contacts();
+  ph.blowup_speed = p.blowup_speed();
+  ph.blowup_distance = p.blowup_distance();
+  for (double v : {ph.gravity, ph.erp, ph.cfm, ph.friction, ph.contact_erp, ph.contact_cfm,
+                   ph.blowup_speed, ph.blowup_distance}) {
+    check_finite(v, "physics");
+  }
+  if (ph.iterations < 1)
+    fail("physics.quickstep_iterations", "must be at least 1");
+  if (ph.max_contacts < 1 || ph.max_contacts > kMaxContactsLimit) {
+    fail("physics.max_contacts", "must be within 1.." + std::to_string(kMaxContactsLimit));
+  }
+
+  ControlModel& c = out->control;
+  c.timestep = scenario.timestep();
+  if (!(c.timestep > 0) || !std::isfinite(c.timestep))
+    fail("timestep", "must be positive");
+  const double duration = scenario.duration();
+  if (!(duration > 0) || !std::isfinite(duration))
+    fail("duration", "must be positive");
+  const double steps = std::round(duration / c.timestep);
+  if (steps > 1e9)
+    fail("duration", "needs more than 1e9 steps");
+  c.steps = std::max(1, static_cast<int>(steps));
+  const double per_control = std::round(scenario.control_period() / c.timestep);
+  if (!std::isfinite(per_control))
+    fail("control_period", "must be finite");
+  c.steps_per_control = static_cast<int>(std::clamp(per_control, 1.0, 1e9));
+  c.control_period = c.steps_per_control * c.timestep;
+
+  if (!scenario.controller().has_dmm()) {
+    fail("controller", "the simulation only knows the DMM controller so far");
+  }
+  const auto& dmm = scenario.controller().dmm();
+  c.signal_frequency = dmm.signal_frequency();
+  check_finite(c.signal_frequency, "controller.dmm.signal_frequency");
+  c.nodes_per_group = dmm.nodes_per_group();
+  if (c.nodes_per_group < 1)
+    fail("controller.dmm.nodes_per_group", "must be at least 1");
+  c.muscle_groups = groups;
+  c.genes = static_cast<int>(gene_layout(scenario).genes.size());
+  return out;
+}
+
+ModelInfo describe(const CompiledScenario& s) {
+  ModelInfo info;
+  info.bodies = static_cast<int>(s.bodies.size());
+  info.joints = static_cast<int>(s.joints.size());
+  info.motor_axes = s.motor_axes;
+  info.touch_sensors = s.touch_sensors;
+  info.muscle_groups = s.control.muscle_groups;
+  info.genes = s.control.genes;
+  info.steps = s.control.steps;
+  info.steps_per_control = s.control.steps_per_control;
+  return info;
+}
+
+}  // namespace sinew::worker

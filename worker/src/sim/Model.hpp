@@ -1,0 +1,87 @@
+#pragma once
+
+// The immutable half of the model/data split: a scenario compiled once into
+// plain numbers, checked so that nothing built from it can make ODE abort.
+// World.hpp builds the mutable half from it for each evaluation.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "sinew/worker/Simulation.hpp"
+
+namespace sinew::worker {
+
+using Vec3 = std::array<double, 3>;
+
+struct BodyModel {
+  std::string name;
+  v1::Body::Shape shape = v1::Body::BOX;
+  Vec3 size{};            // m: box extents; x = radius, z = length for capsules
+  double mass = 1.0;      // kg
+  Vec3 position{};        // m, centre of mass, world frame
+  bool rotated = false;   // whether z_axis turns the body
+  Vec3 z_axis{0, 0, 1};   // unit vector: where the local z axis points
+  int touch_sensor = -1;  // index into touch buffers, or -1
+};
+
+struct JointModel {
+  std::string name;
+  v1::Joint::Type type = v1::Joint::UNIVERSAL;
+  int parent = 0;              // body index
+  int child = 0;               // body index
+  Vec3 anchor{};               // m, world frame
+  Vec3 axis1{};                // unit, world frame
+  Vec3 axis2{};                // unit, world frame; universal only
+  int axes = 2;                // motor axes: 2 universal, 1 hinge
+  int first_axis = 0;          // index of axis 1 in per-axis buffers
+  std::array<double, 2> lo{};  // rad, per axis
+  std::array<double, 2> hi{};  // rad, per axis
+  double max_force = 0.0;      // N m per axis; 0 = passive
+  double max_speed = 0.0;      // rad/s per axis
+  int muscle_group = -1;       // DMM group driving it, -1 if none
+};
+
+struct PhysicsModel {
+  double gravity = 9.81;  // m/s^2, along -z
+  bool quick = true;      // dWorldQuickStep, else dWorldStep
+  int iterations = 20;    // quickstep only
+  double erp = 0.2;
+  double cfm = 1e-5;
+  double friction = 1.0;  // Coulomb coefficient (dContactApprox1)
+  double contact_erp = 0.3;
+  double contact_cfm = 1e-4;
+  int max_contacts = 4;           // per colliding geom pair
+  double blowup_speed = 100;      // m/s
+  double blowup_distance = 1000;  // m
+};
+
+struct ControlModel {
+  double timestep = 0.005;        // s
+  int steps = 0;                  // physics steps per evaluation
+  int steps_per_control = 1;      // physics steps between controller updates
+  double control_period = 0.02;   // s: steps_per_control * timestep
+  double signal_frequency = 1.0;  // Hz, of the DMM's driving sinusoid
+  int nodes_per_group = 4;
+  int muscle_groups = 0;
+  int genes = 0;
+};
+
+// Fixed world settings that the config does not expose (docs/physics.md).
+inline constexpr double kSurfaceLayer = 0.001;          // m of allowed penetration
+inline constexpr double kMaxCorrectingVelocity = 10.0;  // m/s, contact push-out cap
+inline constexpr double kBlowupAngularSpeed = 1000.0;   // rad/s
+inline constexpr int kMaxContactsLimit = 64;            // schema maximum of max_contacts
+
+class CompiledScenario {
+ public:
+  std::vector<BodyModel> bodies;   // creation order = description order
+  std::vector<JointModel> joints;  // creation order = controller order
+  int torso = 0;                   // body index
+  int motor_axes = 0;
+  int touch_sensors = 0;
+  PhysicsModel physics;
+  ControlModel control;
+};
+
+}  // namespace sinew::worker

@@ -1,0 +1,189 @@
+#include "sinew/worker/Simulation.hpp"
+
+#include <ode/ode.h>
+
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+
+#include "sim/DmmController.hpp"
+#include "sim/Model.hpp"
+#include "sim/World.hpp"
+#include "sinew/common/Random.hpp"
+
+namespace sinew::worker {
+namespace {
+
+void add_metric(v1::Result& r, const char* name, double value) {
+  auto* m = r.add_metrics();
+  m->set_name(name);
+  m->set_value(value);
+}
+
+std::string describe_blowup(const CompiledScenario& model, const Blowup& b, double t) {
+  const std::string body = "body '" + model.bodies[static_cast<std::size_t>(b.body)].name + "'";
+  const std::string when = " at t = " + std::to_string(t) + " s";
+  switch (b.kind) {
+    case Blowup::NON_FINITE:
+      return body + " has a non-finite position or velocity" + when;
+    case Blowup::SPEED:
+      return body + " moves at " + std::to_string(b.value) + " m/s" + when;
+    case Blowup::ANGULAR_SPEED:
+      return body + " spins at " + std::to_string(b.value) + " rad/s" + when;
+    case Blowup::DISTANCE:
+      return body + " is " + std::to_string(b.value) + " m from the origin" + when;
+    case Blowup::NONE:
+      break;
+  }
+  return "unstable";
+}
+
+// Per-evaluation buffers, sized before the loop so the loop allocates nothing.
+struct Buffers {
+  std::vector<double> angles;   // rad, per motor axis
+  std::vector<double> targets;  // rad, per motor axis
+};
+
+void reserve_trace(EvaluationTrace& t, const CompiledScenario& model) {
+  const auto steps = static_cast<std::size_t>(model.control.steps);
+  t = EvaluationTrace{};
+  t.motor_axes = model.motor_axes;
+  t.touch_sensors = model.touch_sensors;
+  t.time.reserve(steps);
+  t.torso_position.reserve(steps);
+  t.torso_up.reserve(steps);
+  t.target.reserve(steps * static_cast<std::size_t>(model.motor_axes));
+  t.angle.reserve(steps * static_cast<std::size_t>(model.motor_axes));
+  t.touch.reserve(steps * static_cast<std::size_t>(model.touch_sensors));
+  t.joint_error.reserve(steps);
+}
+
+v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uint64_t seed,
+               const EvaluationOptions& options) {
+  v1::Result result;
+  DmmController controller;
+  if (!options.physics_only) {
+    std::string error;
+    if (!controller.load(model, genome, error)) {
+      result.set_outcome(v1::OUTCOME_INVALID_GENOME);
+      result.set_fitness(0.0);
+      result.set_error(error);
+      return result;
+    }
+  }
+
+  const auto axes = static_cast<std::size_t>(model.motor_axes);
+  Buffers buf{std::vector<double>(axes, 0.0), std::vector<double>(axes, 0.0)};
+  EvaluationTrace* trace = options.trace;
+  if (trace != nullptr)
+    reserve_trace(*trace, model);
+
+  // quickstep draws from ODE's one process-global RNG (above 8 iterations):
+  // seed it from the evaluation seed before anything touches the world.
+  dRandSetSeed(static_cast<unsigned long>(mix64(seed) >> 32));
+  World world(model);
+
+  const ControlModel& c = model.control;
+  const Vec3 start = world.position(model.torso);
+  Vec3 last = start;        // m, torso position in the last trusted state
+  double height_sum = 0.0;  // m, torso z summed over completed steps
+  int steps_done = 0;
+  Blowup blowup;
+  for (int k = 0; k <= c.steps; ++k) {
+    // The state after step k-1 is checked before anything uses it.
+    blowup = world.find_blowup();
+    if (blowup)
+      break;
+    if (k > 0) {
+      steps_done = k;
+      const Vec3 torso = world.position(model.torso);
+      last = torso;
+      height_sum += torso[2];
+      if (trace != nullptr) {
+        trace->time.push_back(k * c.timestep);
+        trace->torso_position.push_back(torso);
+        trace->torso_up.push_back(world.up(model.torso));
+        trace->target.insert(trace->target.end(), buf.targets.begin(), buf.targets.end());
+        trace->angle.insert(trace->angle.end(), buf.angles.begin(), buf.angles.end());
+        const std::uint8_t* touch = world.touch();
+        trace->touch.insert(trace->touch.end(), touch, touch + model.touch_sensors);
+        trace->joint_error.push_back(world.joint_error());
+      }
+    }
+    if (k == c.steps)
+      break;
+
+    world.read_angles(buf.angles.data());  // sense
+    if (k % c.steps_per_control == 0) {    // control
+      if (options.physics_only) {
+        fixed_targets(model, buf.targets.data());
+      } else {
+        controller.targets(k * c.timestep, buf.targets.data());
+      }
+    }
+    world.actuate(buf.targets.data(), buf.angles.data());  // actuate
+    world.collide();                                       // contacts and touch sensors
+    world.step();                                          // physics
+  }
+
+  // Score: the last trusted state.
+  const Vec3& end = last;
+  const double dx = end[0] - start[0];
+  const double dy = end[1] - start[1];
+  const double distance = std::sqrt(dx * dx + dy * dy);
+  const double simulated_time = steps_done * c.timestep;
+  if (blowup) {
+    result.set_outcome(v1::OUTCOME_UNSTABLE);
+    result.set_fitness(0.0);
+    result.set_error("unstable simulation: " + describe_blowup(model, blowup, simulated_time));
+  } else {
+    result.set_outcome(v1::OUTCOME_OK);
+    result.set_fitness(distance);
+  }
+  // An unstable run reports distance 0 like its fitness; its pose and mean
+  // height are those of the steps it completed (all finite).
+  add_metric(result, "distance", blowup ? 0.0 : distance);
+  add_metric(result, "mean_torso_height", steps_done > 0 ? height_sum / steps_done : start[2]);
+  add_metric(result, "final_torso_x", end[0]);
+  add_metric(result, "final_torso_y", end[1]);
+  add_metric(result, "final_torso_z", end[2]);
+  add_metric(result, "simulated_time", simulated_time);
+  return result;
+}
+
+}  // namespace
+
+void init_physics() {
+  static std::once_flag once;
+  std::call_once(once, [] { dInitODE2(0); });
+  thread_local bool thread_ready = false;
+  if (!thread_ready) {
+    dAllocateODEDataForThread(dAllocateMaskAll);
+    thread_ready = true;
+  }
+}
+
+v1::Result evaluate(const CompiledScenario& scenario, const v1::Genome& genome, std::uint64_t seed,
+                    const EvaluationOptions& options) {
+  try {
+    init_physics();
+    return run(scenario, genome, seed, options);
+  } catch (const std::exception& e) {
+    v1::Result result;
+    result.set_outcome(v1::OUTCOME_INTERNAL_ERROR);
+    result.set_fitness(0.0);
+    result.set_error(std::string("evaluation failed: ") + e.what());
+    return result;
+  }
+}
+
+double metric(const v1::Result& result, const std::string& name) {
+  for (const auto& m : result.metrics()) {
+    if (m.name() == name)
+      return m.value();
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace sinew::worker

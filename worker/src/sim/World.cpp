@@ -1,0 +1,280 @@
+#include "sim/World.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace sinew::worker {
+namespace {
+
+// Collision categories. The space drops pairs whose bits do not match
+// before the near callback runs (docs/physics.md, "Contacts").
+constexpr unsigned long kRobotBit = 1;
+constexpr unsigned long kGroundBit = 2;
+
+void set_mass(dMass* m, const BodyModel& b) {
+  switch (b.shape) {
+    case v1::Body::BOX:
+      dMassSetBoxTotal(m, b.mass, b.size[0], b.size[1], b.size[2]);
+      break;
+    case v1::Body::CAPSULE:
+      dMassSetCapsuleTotal(m, b.mass, 3, b.size[0], b.size[2]);  // 3: along local z
+      break;
+    case v1::Body::SPHERE:
+      dMassSetSphereTotal(m, b.mass, b.size[0]);
+      break;
+  }
+}
+
+dGeomID make_geom(dSpaceID space, const BodyModel& b) {
+  switch (b.shape) {
+    case v1::Body::BOX:
+      return dCreateBox(space, b.size[0], b.size[1], b.size[2]);
+    case v1::Body::CAPSULE:
+      return dCreateCapsule(space, b.size[0], b.size[2]);
+    case v1::Body::SPHERE:
+      return dCreateSphere(space, b.size[0]);
+  }
+  return nullptr;
+}
+
+double dot(const Vec3& a, const Vec3& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+// ODE recomputes a universal joint's reference frame each time one axis is
+// set, and complains (leaving garbage until the other is set) when the new
+// axis is parallel to the current other one. Going through an axis
+// perpendicular to both the final axis2 and the current axis2 avoids every
+// parallel pair: axis1 := t, axis2 := final, axis1 := final.
+void set_universal_axes(dJointID j, const Vec3& axis1, const Vec3& axis2) {
+  dVector3 current2;
+  dJointGetUniversalAxis2(j, current2);
+  Vec3 t{axis2[1] * current2[2] - axis2[2] * current2[1],
+         axis2[2] * current2[0] - axis2[0] * current2[2],
+         axis2[0] * current2[1] - axis2[1] * current2[0]};
+  const double n = std::sqrt(dot(t, t));
+  if (n > 1e-6) {
+    for (double& c : t)
+      c /= n;
+  } else {
+    t = axis1;  // axis2 is already (anti)parallel to current2, axis1 is not
+  }
+  dJointSetUniversalAxis1(j, t[0], t[1], t[2]);
+  dJointSetUniversalAxis2(j, axis2[0], axis2[1], axis2[2]);
+  dJointSetUniversalAxis1(j, axis1[0], axis1[1], axis1[2]);
+}
+
+}  // namespace
+
+World::World(const CompiledScenario& model) : model_(model) {
+  const PhysicsModel& p = model.physics;
+  world_ = dWorldCreate();
+  dWorldSetGravity(world_, 0, 0, -p.gravity);
+  // ERP and CFM are copied into joints when they are created: set them first.
+  dWorldSetERP(world_, p.erp);
+  dWorldSetCFM(world_, p.cfm);
+  dWorldSetQuickStepNumIterations(world_, p.iterations);
+  dWorldSetContactSurfaceLayer(world_, kSurfaceLayer);
+  dWorldSetContactMaxCorrectingVel(world_, kMaxCorrectingVelocity);
+
+  // A simple space: the hash space aborts the process on blown-up AABBs.
+  space_ = dSimpleSpaceCreate(nullptr);
+  contact_group_ = dJointGroupCreate(0);
+  ground_ = dCreatePlane(space_, 0, 0, 1, 0);
+  dGeomSetCategoryBits(ground_, kGroundBit);
+  dGeomSetCollideBits(ground_, kRobotBit);
+  dGeomSetData(ground_, nullptr);
+
+  surface_.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+  surface_.mu = p.friction;
+  surface_.soft_erp = p.contact_erp;
+  surface_.soft_cfm = p.contact_cfm;
+  contacts_.resize(static_cast<std::size_t>(p.max_contacts));
+  touch_.assign(static_cast<std::size_t>(model.touch_sensors), 0);
+
+  bodies_.reserve(model.bodies.size());
+  for (const BodyModel& b : model.bodies) {
+    dBodyID body = dBodyCreate(world_);
+    dBodySetPosition(body, b.position[0], b.position[1], b.position[2]);
+    if (b.rotated) {
+      dMatrix3 r;
+      dRFromZAxis(r, b.z_axis[0], b.z_axis[1], b.z_axis[2]);
+      dBodySetRotation(body, r);
+    }
+    dMass m;
+    set_mass(&m, b);
+    dBodySetMass(body, &m);
+    dGeomID geom = make_geom(space_, b);
+    dGeomSetBody(geom, body);
+    dGeomSetCategoryBits(geom, kRobotBit);
+    dGeomSetCollideBits(geom, kGroundBit | kRobotBit);
+    // Geom data: touch sensor index + 1, or 0 for none.
+    dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(b.touch_sensor + 1)));
+    bodies_.push_back(body);
+  }
+
+  joints_.reserve(model.joints.size());
+  for (const JointModel& jm : model.joints) {
+    dBodyID parent = bodies_[static_cast<std::size_t>(jm.parent)];
+    dBodyID child = bodies_[static_cast<std::size_t>(jm.child)];
+    dJointID j = nullptr;
+    if (jm.type == v1::Joint::UNIVERSAL) {
+      j = dJointCreateUniversal(world_, nullptr);
+      dJointAttach(j, parent, child);
+      dJointSetUniversalAnchor(j, jm.anchor[0], jm.anchor[1], jm.anchor[2]);
+      set_universal_axes(j, jm.axis1, jm.axis2);
+      dJointSetUniversalParam(j, dParamLoStop, jm.lo[0]);
+      dJointSetUniversalParam(j, dParamHiStop, jm.hi[0]);
+      dJointSetUniversalParam(j, dParamLoStop2, jm.lo[1]);
+      dJointSetUniversalParam(j, dParamHiStop2, jm.hi[1]);
+      dJointSetUniversalParam(j, dParamFMax, jm.max_force);
+      dJointSetUniversalParam(j, dParamFMax2, jm.max_force);
+    } else {
+      j = dJointCreateHinge(world_, nullptr);
+      dJointAttach(j, parent, child);
+      dJointSetHingeAnchor(j, jm.anchor[0], jm.anchor[1], jm.anchor[2]);
+      dJointSetHingeAxis(j, jm.axis1[0], jm.axis1[1], jm.axis1[2]);
+      dJointSetHingeParam(j, dParamLoStop, jm.lo[0]);
+      dJointSetHingeParam(j, dParamHiStop, jm.hi[0]);
+      dJointSetHingeParam(j, dParamFMax, jm.max_force);
+    }
+    joints_.push_back(j);
+  }
+}
+
+World::~World() {
+  dJointGroupDestroy(contact_group_);
+  dSpaceDestroy(space_);  // destroys its geoms
+  dWorldDestroy(world_);  // destroys bodies and joints
+}
+
+Blowup World::find_blowup() const {
+  const PhysicsModel& p = model_.physics;
+  const double v2max = p.blowup_speed * p.blowup_speed;
+  const double w2max = kBlowupAngularSpeed * kBlowupAngularSpeed;
+  const double d2max = p.blowup_distance * p.blowup_distance;
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const dReal* x = dBodyGetPosition(bodies_[i]);
+    const dReal* v = dBodyGetLinearVel(bodies_[i]);
+    const dReal* w = dBodyGetAngularVel(bodies_[i]);
+    const double x2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+    const double v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    const double w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    const int b = static_cast<int>(i);
+    // A NaN anywhere makes its sum NaN; an infinity makes it inf or NaN.
+    if (!std::isfinite(x2) || !std::isfinite(v2) || !std::isfinite(w2)) {
+      return {Blowup::NON_FINITE, b, 0.0};
+    }
+    if (v2 > v2max)
+      return {Blowup::SPEED, b, std::sqrt(v2)};
+    if (w2 > w2max)
+      return {Blowup::ANGULAR_SPEED, b, std::sqrt(w2)};
+    if (x2 > d2max)
+      return {Blowup::DISTANCE, b, std::sqrt(x2)};
+  }
+  return {};
+}
+
+void World::read_angles(double* angles) const {
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    const JointModel& jm = model_.joints[i];
+    double* a = angles + jm.first_axis;
+    if (jm.type == v1::Joint::UNIVERSAL) {
+      dJointGetUniversalAngles(joints_[i], &a[0], &a[1]);
+    } else {
+      a[0] = dJointGetHingeAngle(joints_[i]);
+    }
+  }
+}
+
+void World::actuate(const double* targets, const double* angles) {
+  const double gain = 1.0 / model_.control.control_period;  // 1/s
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    const JointModel& jm = model_.joints[i];
+    const int k = jm.first_axis;
+    const double v1 = std::clamp(gain * (targets[k] - angles[k]), -jm.max_speed, jm.max_speed);
+    if (jm.type == v1::Joint::UNIVERSAL) {
+      const double v2 =
+          std::clamp(gain * (targets[k + 1] - angles[k + 1]), -jm.max_speed, jm.max_speed);
+      dJointSetUniversalParam(joints_[i], dParamVel, v1);
+      dJointSetUniversalParam(joints_[i], dParamVel2, v2);
+    } else {
+      dJointSetHingeParam(joints_[i], dParamVel, v1);
+    }
+  }
+}
+
+void World::near_callback(void* data, dGeomID a, dGeomID b) {
+  static_cast<World*>(data)->contact(a, b);
+}
+
+void World::contact(dGeomID a, dGeomID b) {
+  dBodyID ba = dGeomGetBody(a);
+  dBodyID bb = dGeomGetBody(b);
+  // Bodies joined by a joint (hip and thigh) overlap by design.
+  if (ba && bb && dAreConnectedExcluding(ba, bb, dJointTypeContact))
+    return;
+  const int n =
+      dCollide(a, b, static_cast<int>(contacts_.size()), &contacts_[0].geom, sizeof(dContact));
+  if (n <= 0)
+    return;
+  for (int i = 0; i < n; ++i) {
+    dContact& c = contacts_[static_cast<std::size_t>(i)];
+    c.surface = surface_;
+    dJointID joint = dJointCreateContact(world_, contact_group_, &c);
+    dJointAttach(joint, ba, bb);
+  }
+  if (a == ground_ || b == ground_) {
+    const auto sensor = reinterpret_cast<std::intptr_t>(dGeomGetData(a == ground_ ? b : a));
+    if (sensor > 0)
+      touch_[static_cast<std::size_t>(sensor - 1)] = 1;
+  }
+}
+
+void World::collide() {
+  std::fill(touch_.begin(), touch_.end(), std::uint8_t{0});
+  dSpaceCollide(space_, this, &World::near_callback);
+}
+
+void World::step() {
+  const double dt = model_.control.timestep;
+  if (model_.physics.quick) {
+    dWorldQuickStep(world_, dt);
+  } else {
+    dWorldStep(world_, dt);
+  }
+  dJointGroupEmpty(contact_group_);
+}
+
+double World::joint_error() const {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    dVector3 a;
+    dVector3 b;
+    if (model_.joints[i].type == v1::Joint::UNIVERSAL) {
+      dJointGetUniversalAnchor(joints_[i], a);
+      dJointGetUniversalAnchor2(joints_[i], b);
+    } else {
+      dJointGetHingeAnchor(joints_[i], a);
+      dJointGetHingeAnchor2(joints_[i], b);
+    }
+    const double d2 = (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                      (a[2] - b[2]) * (a[2] - b[2]);
+    worst = std::max(worst, d2);
+  }
+  return std::sqrt(worst);
+}
+
+Vec3 World::position(int body) const {
+  const dReal* x = dBodyGetPosition(bodies_[static_cast<std::size_t>(body)]);
+  return {x[0], x[1], x[2]};
+}
+
+double World::up(int body) const {
+  // Row-major 3x4: the local z axis in world coordinates is column 2.
+  const dReal* r = dBodyGetRotation(bodies_[static_cast<std::size_t>(body)]);
+  return r[10];
+}
+
+}  // namespace sinew::worker

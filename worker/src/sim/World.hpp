@@ -1,0 +1,75 @@
+#pragma once
+
+// The mutable half of the model/data split: one ODE world per evaluation,
+// built from a CompiledScenario in a fixed order and destroyed with it. Each
+// method is one stage of the step loop; none allocates or logs.
+
+#include <ode/ode.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "sim/Model.hpp"
+
+namespace sinew::worker {
+
+// Why a state is not trusted any more (see World::find_blowup).
+struct Blowup {
+  enum Kind { NONE, NON_FINITE, SPEED, ANGULAR_SPEED, DISTANCE };
+  Kind kind = NONE;
+  int body = -1;       // index of the first offending body
+  double value = 0.0;  // the offending magnitude (m/s, rad/s, m)
+  explicit operator bool() const { return kind != NONE; }
+};
+
+class World {
+ public:
+  // Builds the world: settings, ground plane, bodies, then joints, in
+  // description order. The caller has seeded ODE's RNG already.
+  explicit World(const CompiledScenario& model);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // First body whose state is non-finite or beyond the blow-up limits.
+  // Call before collision: a blown-up state must never reach the collider.
+  Blowup find_blowup() const;
+
+  // Joint angles, rad, one per motor axis (model.motor_axes).
+  void read_angles(double* angles) const;
+
+  // Velocity servo on every motor axis: speed (target - angle) / control
+  // period, within +-max_speed, under the joint's max_force.
+  void actuate(const double* targets, const double* angles);
+
+  // Contacts for this step; also sets touch() for sensor bodies.
+  void collide();
+  // One physics step, then the contacts are dropped.
+  void step();
+
+  // m: the largest gap between a joint's anchor on its two bodies.
+  double joint_error() const;
+
+  Vec3 position(int body) const;
+  // z component of the body's local z axis in the world frame.
+  double up(int body) const;
+  // One flag per touch sensor: 1 if it touched the ground in the last collide().
+  const std::uint8_t* touch() const { return touch_.data(); }
+
+ private:
+  static void near_callback(void* data, dGeomID a, dGeomID b);
+  void contact(dGeomID a, dGeomID b);
+
+  const CompiledScenario& model_;
+  dWorldID world_ = nullptr;
+  dSpaceID space_ = nullptr;
+  dJointGroupID contact_group_ = nullptr;
+  dGeomID ground_ = nullptr;
+  dSurfaceParameters surface_{};
+  std::vector<dBodyID> bodies_;
+  std::vector<dJointID> joints_;
+  std::vector<dContact> contacts_;   // max_contacts scratch for dCollide
+  std::vector<std::uint8_t> touch_;  // one per touch sensor
+};
+
+}  // namespace sinew::worker
