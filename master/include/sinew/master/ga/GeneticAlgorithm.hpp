@@ -12,33 +12,63 @@ namespace sinew::ga {
 
 using Genes = std::vector<double>;
 
-// The chapter 6 genetic algorithm over real-valued genomes (SPEC.md):
-// tournament selection, optional elitism, crossover that takes whole blocks
-// (muscle groups) from either parent, per-parameter Gaussian mutation
-// relative to the current value, genes kept within their bounds (circular
-// genes wrap). Every decision draws from the Rng passed in, so a generation
-// is a pure function of (population, fitness, rng state).
+// The chapter 6 genetic algorithm over real-valued genomes (SPEC.md,
+// docs/ga.md): tournament selection, optional elitism, crossover that takes
+// whole blocks (muscle groups) from either parent, per-parameter Gaussian
+// mutation relative to the current value, genes kept within their bounds
+// (circular genes wrap). Every decision draws from the Rng passed in, in the
+// order documented on each function and in docs/ga.md, so a generation is a
+// pure function of (population, fitness, rng state).
+//
+// Immutable after construction; const member functions are safe to call from
+// several threads at once, each with its own Rng.
 class GeneticAlgorithm {
  public:
+  // Throws ConfigError naming the field if the config is out of range
+  // (elitism must be below population) or the layout is unusable: no genes,
+  // block_size < 1 or not dividing the gene count, non-finite bounds, lo > hi,
+  // a circular gene with lo == hi, or an initial value outside the bounds.
   GeneticAlgorithm(v1::GaConfig config, GeneLayout layout);
 
   const v1::GaConfig& config() const { return config_; }
   const GeneLayout& layout() const { return layout_; }
 
   // config.population() genomes: genes with an initial value start there,
-  // the others uniform within their bounds.
+  // the others uniform in [lo, hi). Draws: genome by genome, gene by gene,
+  // one uniform per gene without an initial value.
   std::vector<Genes> initial_population(Rng& rng) const;
 
-  // The next generation, from this one and its fitness (same order; NaN
-  // counts as the worst). The elites come first, unchanged.
+  // config.population() genomes, from this generation and its fitness (same
+  // order, same non-zero size; NaN counts as the worst). The min(elitism,
+  // population.size()) best come first, unchanged, best first, ties to the
+  // lower index; they draw nothing. Each other child, in order, draws:
+  //   tournament (parent a); one uniform, always (crossover or not);
+  //   if crossover: tournament (parent b, may equal a), then crossover(a, b);
+  //   mutate(child).
+  // Throws sinew::Error if the sizes disagree or a genome does not match the
+  // layout.
   std::vector<Genes> next_generation(std::span<const Genes> population,
                                      std::span<const double> fitness, Rng& rng) const;
 
   // The operators, public so tests can measure them alone.
+
+  // Index of the winner of tournament_size contestants drawn uniformly with
+  // replacement (one below(n) each, in order); the highest fitness wins, ties
+  // go to the first drawn, NaN loses to any number. fitness must be non-empty.
   std::size_t tournament(std::span<const double> fitness, Rng& rng) const;
+  // Uniform block crossover: each block of layout.block_size genes, in order,
+  // draws one uniform u and comes whole from a if u < 1/2, else from b.
+  // a and b must both match the layout.
   Genes crossover(const Genes& a, const Genes& b, Rng& rng) const;
-  // Returns how many genes changed.
+  // Each gene, in order, draws one uniform; with probability mutation_rate it
+  // then draws one normal and moves by N(0, sd), where
+  //   sd = max(mutation_sigma * |v|, mutation_sigma_floor * (hi - lo)).
+  // Then repairs the genome. Returns how many genes drew a step (a step can
+  // leave a gene where it was if repair clamps it back to the bound it sat on).
   std::size_t mutate(Genes& genes, Rng& rng) const;
+  // Clamps each gene to [lo, hi], or wraps a circular one into [lo, hi).
+  // Identity on genes already within bounds. NaN becomes lo; +-inf clamps on a
+  // clamped gene and becomes lo on a circular one. Draws nothing.
   void repair(Genes& genes) const;
 
  private:
