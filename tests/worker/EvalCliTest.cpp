@@ -1,0 +1,164 @@
+// sinew-eval as a user runs it: replays a champion exactly as evaluate()
+// scores it, and fails with one line naming the bad file and exit code 2.
+
+#include <gmock/gmock.h>
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/worker/Simulation.hpp"
+#include "support/TestPaths.hpp"
+#include "worker/Fixtures.hpp"
+
+namespace sinew::worker {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+struct Output {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class EvalCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    binary_ = test::binary_dir() / "worker" / "sinew-eval";
+    if (!fs::exists(binary_))
+      GTEST_SKIP() << "build the sinew-eval target first";
+    dir_ = test::scratch_dir("eval_cli");
+    std::ofstream(dir_ / "config.yaml") << "name: cli\nscenario: {duration: 1}\n";
+  }
+
+  Output run(const std::string& args) const {
+    const fs::path out = dir_ / "stdout.txt";
+    const fs::path err = dir_ / "stderr.txt";
+    const std::string cmd = "cd '" + dir_.string() + "' && '" + binary_.string() + "' " + args +
+                            " >'" + out.string() + "' 2>'" + err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    Output o;
+    o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    o.out = slurp(out);
+    o.err = slurp(err);
+    return o;
+  }
+
+  void write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+  }
+
+  fs::path binary_;
+  fs::path dir_;
+};
+
+// The champion file exactly as the master writes it.
+std::string champion_json(const v1::Genome& g, std::uint64_t seed) {
+  v1::ChampionRecord record;
+  record.set_generation(3);
+  record.set_seed(seed);
+  *record.mutable_genome() = g;
+  google::protobuf::util::JsonPrintOptions opts;
+  opts.add_whitespace = true;
+  opts.preserve_proto_field_names = true;
+  opts.always_print_primitive_fields = true;
+  std::string json;
+  EXPECT_TRUE(google::protobuf::util::MessageToJsonString(record, &json, opts).ok());
+  return json;
+}
+
+TEST_F(EvalCli, ReplaysAChampionBitForBit) {
+  const auto scenario = test::scenario_from_yaml("scenario: {duration: 1}");
+  const v1::Genome g = test::random_genome(scenario, 11);
+  write("champion.json", champion_json(g, 12345));
+  const v1::Result expected = evaluate(*compile(scenario), g, 12345);
+
+  const Output o = run("--config config.yaml --champion champion.json");
+  ASSERT_EQ(o.code, 0) << o.err;
+  char line[64];
+  std::snprintf(line, sizeof line, "fitness %.17g\n", expected.fitness());
+  EXPECT_THAT(o.out, StartsWith(std::string(line) + "outcome OUTCOME_OK\n"));
+  for (const auto& m : expected.metrics()) {
+    std::snprintf(line, sizeof line, "%s %.17g\n", m.name().c_str(), m.value());
+    EXPECT_THAT(o.out, HasSubstr(line));
+  }
+
+  // --seed overrides the champion's seed; --json prints the Result.
+  const Output other = run("--config config.yaml --champion champion.json --seed 1 --json");
+  ASSERT_EQ(other.code, 0) << other.err;
+  v1::Result parsed;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(other.out, &parsed).ok()) << other.out;
+  const v1::Result seed1 = evaluate(*compile(scenario), g, 1);
+  EXPECT_TRUE(test::identical(parsed, seed1));
+}
+
+TEST_F(EvalCli, EvaluatesABareGenome) {
+  const auto scenario = test::scenario_from_yaml("scenario: {duration: 1}");
+  const v1::Genome g = test::random_genome(scenario, 4);
+  std::string json;
+  ASSERT_TRUE(google::protobuf::util::MessageToJsonString(g, &json).ok());
+  write("genome.json", json);
+  const Output o = run("--config config.yaml --genome genome.json --seed 9");
+  ASSERT_EQ(o.code, 0) << o.err;
+  char line[64];
+  std::snprintf(line, sizeof line, "fitness %.17g\n", evaluate(*compile(scenario), g, 9).fitness());
+  EXPECT_THAT(o.out, StartsWith(line));
+}
+
+TEST_F(EvalCli, BadInputExitsWithUsageNamingTheFile) {
+  write("broken.json", "{\"genome\": ");
+  write("short.json", "{\"genes\": [1, 2, 3]}");
+  write("bad.yaml", "ga: {population: -5}\n");
+
+  Output o = run("--config missing.yaml --genome short.json");
+  EXPECT_EQ(o.code, kExitUsage);
+  EXPECT_THAT(o.err, HasSubstr("missing.yaml"));
+
+  o = run("--config config.yaml --champion broken.json");
+  EXPECT_EQ(o.code, kExitUsage);
+  EXPECT_THAT(o.err, HasSubstr("broken.json"));
+
+  o = run("--config config.yaml --champion nowhere.json");
+  EXPECT_EQ(o.code, kExitUsage);
+  EXPECT_THAT(o.err, HasSubstr("nowhere.json"));
+
+  o = run("--config bad.yaml --genome short.json");
+  EXPECT_EQ(o.code, kExitUsage);
+  EXPECT_THAT(o.err, HasSubstr("bad.yaml"));
+  EXPECT_THAT(o.err, HasSubstr("ga.population"));
+
+  o = run("--config config.yaml");  // neither --champion nor --genome
+  EXPECT_EQ(o.code, kExitUsage);
+
+  // A genome that does not fit is a result, not a usage error.
+  o = run("--config config.yaml --genome short.json");
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("outcome OUTCOME_INVALID_GENOME"));
+}
+
+TEST_F(EvalCli, HelpSaysWhatItDoes) {
+  const Output o = run("--help");
+  EXPECT_EQ(o.code, 0);
+  EXPECT_THAT(o.out, HasSubstr("--champion"));
+  EXPECT_THAT(o.out, HasSubstr("--genome"));
+  EXPECT_THAT(o.out, HasSubstr("--seed"));
+}
+
+}  // namespace
+}  // namespace sinew::worker
