@@ -276,6 +276,9 @@ void Dispatcher::on_result(const std::string& identity, Session& session,
       return;
     }
   }
+  const double turnaround = std::chrono::duration<double>(Clock::now() - b.sent_at[found]).count();
+  ++turnarounds_;
+  mean_turnaround_s_ += (turnaround - mean_turnaround_s_) / static_cast<double>(turnarounds_);
   b.results[found] = result;
   b.assigned_to[found].clear();
   ++b.done;
@@ -346,6 +349,29 @@ void Dispatcher::check_liveness() {
   }
 }
 
+Dispatcher::Clock::duration Dispatcher::task_deadline() const {
+  const auto floor = std::chrono::milliseconds(options_.config.min_task_deadline_ms());
+  const auto observed = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(10.0 * mean_turnaround_s_));
+  return std::max<Clock::duration>(floor, observed);
+}
+
+void Dispatcher::check_deadlines() {
+  Batch& b = *batch_;
+  const auto now = Clock::now();
+  const auto deadline = task_deadline();
+  for (std::size_t i = 0; i < b.tasks.size(); ++i) {
+    if (b.results[i] || b.assigned_to[i].empty() || now - b.sent_at[i] < deadline)
+      continue;
+    // The worker may still answer; the first valid result wins either way.
+    if (auto it = sessions_.find(b.assigned_to[i]); it != sessions_.end()) {
+      it->second.outstanding.erase(i);
+    }
+    ++stats_.deadlines_missed;
+    requeue(i, "deadline passed");
+  }
+}
+
 void Dispatcher::assign_work() {
   Batch& b = *batch_;
   for (auto& [identity, s] : sessions_) {
@@ -369,6 +395,7 @@ void Dispatcher::assign_work() {
       s.has_scenario = true;
       s.outstanding.insert(index);
       b.assigned_to[index] = identity;
+      b.sent_at[index] = Clock::now();
       ++b.attempts[index];
       ++stats_.tasks_sent;
     }
@@ -382,6 +409,7 @@ std::vector<v1::Result> Dispatcher::evaluate(std::span<const v1::Task> tasks) {
   b.results.resize(tasks.size());
   b.attempts.assign(tasks.size(), 0);
   b.assigned_to.assign(tasks.size(), std::string());
+  b.sent_at.assign(tasks.size(), Clock::time_point{});
   for (std::size_t i = 0; i < tasks.size(); ++i)
     b.queue.push_back(i);
   for (auto& [id, s] : sessions_)
@@ -397,8 +425,10 @@ std::vector<v1::Result> Dispatcher::evaluate(std::span<const v1::Task> tasks) {
     assign_work();
     poll_once(tick);
     check_liveness();
-    if (options_.on_tick)
+    check_deadlines();
+    if (options_.on_tick) {
       options_.on_tick();
+    }
   }
   std::vector<v1::Result> out;
   out.reserve(tasks.size());

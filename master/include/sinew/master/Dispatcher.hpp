@@ -41,7 +41,8 @@ struct DispatcherStats {
   std::uint64_t workers_rejected = 0;
   std::uint64_t workers_expired = 0;
   std::uint64_t tasks_requeued = 0;
-  std::uint64_t tasks_failed = 0;  // gave up after max_attempts
+  std::uint64_t tasks_failed = 0;      // gave up after max_attempts
+  std::uint64_t deadlines_missed = 0;  // tasks sent again because the first went unanswered
 };
 
 // The load-balancing broker inside the master (DESIGN.md, "Master and worker
@@ -99,9 +100,10 @@ class Dispatcher final : public BatchEvaluator {
   struct Batch {
     std::span<const v1::Task> tasks;
     std::vector<std::optional<v1::Result>> results;
-    std::vector<std::uint32_t> attempts;   // attempts started per task
-    std::vector<std::string> assigned_to;  // session identity, empty if queued
-    std::deque<std::size_t> queue;         // task indices waiting for a worker
+    std::vector<std::uint32_t> attempts;     // attempts started per task
+    std::vector<std::string> assigned_to;    // session identity, empty if queued
+    std::vector<Clock::time_point> sent_at;  // when the current attempt went out
+    std::deque<std::size_t> queue;           // task indices waiting for a worker
     std::size_t done = 0;
   };
 
@@ -111,6 +113,8 @@ class Dispatcher final : public BatchEvaluator {
   void on_result(const std::string& identity, Session& session, const v1::Result& result);
   void assign_work();
   void check_liveness();
+  void check_deadlines();
+  Clock::duration task_deadline() const;
   void expire(const std::string& identity, Session& session, const char* why);
   void requeue(std::size_t index, const char* why);
   bool send(const std::string& identity, const v1::Envelope& envelope);
@@ -129,6 +133,8 @@ class Dispatcher final : public BatchEvaluator {
   DispatcherStats stats_;
   Clock::time_point last_problem_log_{};
   std::uint64_t problems_suppressed_ = 0;
+  double mean_turnaround_s_ = 0.0;  // running mean of send-to-result time
+  std::uint64_t turnarounds_ = 0;
 };
 
 }  // namespace sinew::master

@@ -1,0 +1,283 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <functional>
+#include <thread>
+#include <zmq.hpp>
+#include <zmq_addon.hpp>
+
+#include "sinew/common/Config.hpp"
+#include "sinew/common/Error.hpp"
+#include "sinew/common/Protocol.hpp"
+#include "sinew/common/Scenario.hpp"
+#include "sinew/master/Dispatcher.hpp"
+
+namespace sinew::master {
+namespace {
+
+using namespace std::chrono_literals;
+
+v1::ScenarioConfig scenario() {
+  return compile_scenario(parse_experiment("", "t").scenario());
+}
+
+std::vector<v1::Task> make_tasks(int n, std::uint32_t generation = 0) {
+  std::vector<v1::Task> tasks(n);
+  for (int i = 0; i < n; ++i) {
+    tasks[i].mutable_id()->set_generation(generation);
+    tasks[i].mutable_id()->set_individual(static_cast<std::uint32_t>(i));
+    tasks[i].set_seed(1000 + i);
+    tasks[i].mutable_genome()->add_genes(i);
+  }
+  return tasks;
+}
+
+DispatcherOptions options(int heartbeat_ms = 50, int liveness = 4) {
+  DispatcherOptions o;
+  o.bind = "tcp://127.0.0.1:*";
+  o.config.set_heartbeat_interval_ms(heartbeat_ms);
+  o.config.set_liveness(liveness);
+  o.config.set_prefetch(1);
+  o.config.set_max_attempts(3);
+  o.config.set_max_message_bytes(1 << 20);
+  o.config.set_min_task_deadline_ms(300);
+  return o;
+}
+
+// A scripted worker on a thread: says hello, then answers each task with
+// what `answer` returns (nullopt: stay silent, as a frozen worker would).
+class FakeWorker {
+ public:
+  using Answer = std::function<std::optional<v1::Result>(const v1::Task&)>;
+
+  FakeWorker(const std::string& endpoint, Answer answer, std::uint32_t version = kProtocolVersion,
+             bool heartbeats = true)
+      : thread_([=, this] { run(endpoint, answer, version, heartbeats); }) {}
+  ~FakeWorker() {
+    stop_ = true;
+    thread_.join();
+  }
+
+  int tasks_seen() const { return tasks_seen_; }
+  int max_in_flight() const { return max_in_flight_; }
+  bool saw_scenario_once() const { return scenarios_ == 1; }
+  std::optional<v1::Reject> reject() const {
+    std::lock_guard lock(mu_);
+    return reject_;
+  }
+
+ private:
+  void send(zmq::socket_t& s, const v1::Envelope& env) {
+    const std::string body = encode_envelope(env);
+    std::array<zmq::const_buffer, 2> frames = {
+        zmq::buffer(kProtocolHeader.data(), kProtocolHeader.size()), zmq::buffer(body)};
+    (void)zmq::send_multipart(s, frames);
+  }
+
+  void run(const std::string& endpoint, const Answer& answer, std::uint32_t version,
+           bool heartbeats) {
+    zmq::context_t ctx(1);
+    zmq::socket_t s(ctx, zmq::socket_type::dealer);
+    s.set(zmq::sockopt::linger, 0);
+    s.connect(endpoint);
+    v1::Envelope hello;
+    hello.mutable_hello()->set_protocol_version(version);
+    hello.mutable_hello()->set_worker_id("fake");
+    hello.mutable_hello()->set_slots(1);
+    send(s, hello);
+    auto last_beat = std::chrono::steady_clock::now();
+    std::deque<v1::Task> inbox;
+    while (!stop_) {
+      std::vector<zmq::message_t> frames;
+      while (zmq::recv_multipart(s, std::back_inserter(frames), zmq::recv_flags::dontwait)) {
+        v1::Envelope env;
+        if (decode_envelope(frames[0].to_string_view(), frames[1].to_string_view(), 1 << 22, env) ==
+            DecodeStatus::kOk) {
+          if (env.has_task()) {
+            inbox.push_back(env.task());
+            scenarios_ += env.task().has_scenario();
+            ++tasks_seen_;
+            max_in_flight_ = std::max(max_in_flight_.load(), static_cast<int>(inbox.size()));
+          } else if (env.has_reject()) {
+            std::lock_guard lock(mu_);
+            if (!reject_)
+              reject_ = env.reject();  // a real worker stops at the first
+          }
+        }
+        frames.clear();
+      }
+      if (!inbox.empty()) {
+        const v1::Task task = inbox.front();
+        inbox.pop_front();
+        if (auto result = answer(task)) {
+          v1::Envelope env;
+          *env.mutable_result() = *result;
+          send(s, env);
+        }
+      }
+      if (heartbeats && std::chrono::steady_clock::now() - last_beat > 20ms) {
+        v1::Envelope beat;
+        beat.mutable_heartbeat();
+        send(s, beat);
+        last_beat = std::chrono::steady_clock::now();
+      }
+      std::this_thread::sleep_for(2ms);
+    }
+  }
+
+  std::atomic<bool> stop_{false};
+  std::atomic<int> tasks_seen_{0};
+  std::atomic<int> max_in_flight_{0};
+  std::atomic<int> scenarios_{0};
+  mutable std::mutex mu_;
+  std::optional<v1::Reject> reject_;
+  std::thread thread_;
+};
+
+v1::Result ok(const v1::Task& t, double fitness) {
+  v1::Result r;
+  *r.mutable_id() = t.id();
+  r.set_outcome(v1::OUTCOME_OK);
+  r.set_fitness(fitness);
+  return r;
+}
+
+FakeWorker::Answer echo(std::chrono::milliseconds delay = 0ms) {
+  return [delay](const v1::Task& t) -> std::optional<v1::Result> {
+    std::this_thread::sleep_for(delay);
+    return ok(t, t.genome().genes(0) * 2);
+  };
+}
+
+TEST(Dispatcher, ResultsComeBackInTaskOrderFromUnevenWorkers) {
+  Dispatcher d(options(), scenario());
+  FakeWorker fast(d.endpoint(), echo());
+  FakeWorker slow(d.endpoint(), echo(5ms));
+  const auto tasks = make_tasks(40);
+  const auto results = d.evaluate(tasks);
+  ASSERT_EQ(results.size(), 40u);
+  for (int i = 0; i < 40; ++i) {
+    EXPECT_EQ(results[i].id().individual(), static_cast<std::uint32_t>(i));
+    EXPECT_EQ(results[i].fitness(), 2.0 * i);
+  }
+  EXPECT_EQ(fast.tasks_seen() + slow.tasks_seen(), 40);
+  EXPECT_GT(fast.tasks_seen(), slow.tasks_seen());  // pulled, not pushed round-robin
+  EXPECT_EQ(d.stats().results_accepted, 40u);
+}
+
+TEST(Dispatcher, CreditBoundsTasksInFlightAndScenarioIsSentOnce) {
+  Dispatcher d(options(), scenario());
+  FakeWorker w(d.endpoint(), echo(3ms));
+  const auto tasks = make_tasks(20);
+  d.evaluate(tasks);
+  EXPECT_LE(w.max_in_flight(), 2);  // 1 slot + prefetch 1
+  EXPECT_TRUE(w.saw_scenario_once());
+}
+
+TEST(Dispatcher, SilentWorkersTasksGoToAnotherWorker) {
+  Dispatcher d(options(50, 3), scenario());
+  std::atomic<bool> freeze{true};
+  // Takes tasks, never answers, sends no heartbeats: dead after 150 ms.
+  FakeWorker frozen(
+      d.endpoint(), [](const v1::Task&) { return std::nullopt; }, kProtocolVersion, false);
+  d.serve_for(100ms);  // let the frozen one join first and grab work
+  FakeWorker good(d.endpoint(), echo(1ms));
+  const auto tasks = make_tasks(10);
+  const auto results = d.evaluate(tasks);
+  for (int i = 0; i < 10; ++i)
+    EXPECT_EQ(results[i].fitness(), 2.0 * i);
+  EXPECT_GE(d.stats().workers_expired, 1u);
+  EXPECT_GE(d.stats().tasks_requeued, 1u);
+  EXPECT_GE(frozen.tasks_seen(), 1);
+}
+
+TEST(Dispatcher, WrongProtocolVersionIsRejectedForGood) {
+  Dispatcher d(options(), scenario());
+  FakeWorker old(d.endpoint(), echo(), 99);
+  d.serve_for(200ms);
+  const auto reject = old.reject();
+  ASSERT_TRUE(reject.has_value());
+  EXPECT_FALSE(reject->retry());
+  EXPECT_NE(reject->reason().find("version 99"), std::string::npos) << reject->reason();
+  EXPECT_EQ(d.workers(), 0);
+}
+
+TEST(Dispatcher, BadResultsAreDroppedAndTheRunGoesOn) {
+  Dispatcher d(options(), scenario());
+  int calls = 0;
+  FakeWorker liar(d.endpoint(), [&calls](const v1::Task& t) -> std::optional<v1::Result> {
+    ++calls;
+    v1::Result r = ok(t, std::nan(""));  // non-finite fitness
+    if (calls % 2 == 0)
+      r.mutable_id()->set_generation(77);  // a task never issued
+    return r;
+  });
+  d.serve_for(100ms);
+  FakeWorker good(d.endpoint(), echo(1ms));
+  const auto tasks = make_tasks(12);
+  const auto results = d.evaluate(tasks);
+  for (int i = 0; i < 12; ++i) {
+    // Either the good worker's answer, or failed after 3 bad attempts; never the lie.
+    EXPECT_TRUE(std::isfinite(results[i].fitness()));
+    if (results[i].outcome() == v1::OUTCOME_OK) {
+      EXPECT_EQ(results[i].fitness(), 2.0 * i);
+    }
+  }
+  EXPECT_GE(d.stats().results_invalid + d.stats().results_duplicate, 1u);
+}
+
+TEST(Dispatcher, TaskThatAlwaysFailsIsScoredFailedAfterMaxAttempts) {
+  Dispatcher d(options(), scenario());
+  FakeWorker w(d.endpoint(), [](const v1::Task& t) -> std::optional<v1::Result> {
+    if (t.id().individual() == 2) {
+      v1::Result r = ok(t, 0);
+      r.set_outcome(v1::OUTCOME_INTERNAL_ERROR);
+      r.set_error("crashed");
+      return r;
+    }
+    return ok(t, 1.0);
+  });
+  const auto tasks = make_tasks(5);
+  const auto results = d.evaluate(tasks);
+  EXPECT_EQ(results[2].outcome(), v1::OUTCOME_FAILED);
+  EXPECT_EQ(results[2].fitness(), 0.0);
+  EXPECT_NE(results[2].error().find("3 attempts"), std::string::npos) << results[2].error();
+  EXPECT_EQ(results[3].outcome(), v1::OUTCOME_OK);
+  EXPECT_EQ(d.stats().tasks_failed, 1u);
+}
+
+TEST(Dispatcher, GarbageFromAStrangerDoesNotStopService) {
+  Dispatcher d(options(), scenario());
+  zmq::context_t ctx(1);
+  zmq::socket_t stranger(ctx, zmq::socket_type::dealer);
+  stranger.set(zmq::sockopt::linger, 0);
+  stranger.connect(d.endpoint());
+  for (int i = 0; i < 50; ++i) {
+    std::string junk(static_cast<std::size_t>(i * 7 + 1), static_cast<char>(i));
+    stranger.send(zmq::buffer(junk), zmq::send_flags::none);  // one frame: wrong shape
+    std::array<zmq::const_buffer, 2> two = {
+        zmq::buffer(kProtocolHeader.data(), kProtocolHeader.size()), zmq::buffer(junk)};
+    (void)zmq::send_multipart(stranger, two);  // right shape, garbage body
+  }
+  FakeWorker good(d.endpoint(), echo());
+  const auto tasks = make_tasks(8);
+  const auto results = d.evaluate(tasks);
+  for (int i = 0; i < 8; ++i)
+    EXPECT_EQ(results[i].fitness(), 2.0 * i);
+  EXPECT_GE(d.stats().messages_malformed, 50u);
+}
+
+TEST(Dispatcher, BadBindAddressIsNamed) {
+  DispatcherOptions o = options();
+  o.bind = "tcp://999.1.1.1:5";
+  try {
+    Dispatcher d(o, scenario());
+    FAIL() << "bound";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("tcp://999.1.1.1:5"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace sinew::master
