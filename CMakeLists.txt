@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SINEW_BUILD_TESTS "Build the test suite" ON)
 option(SINEW_BUILD_BENCH "Build the benchmarks" ON)
+option(SINEW_BUILD_INTEGRATION_TESTS "Build the multi-process and whole-run tests" ON)
 option(SINEW_WERROR "Treat warnings as errors" OFF)
 
 # No -ffast-math and no -march=native: both change floating-point results and

@@ -110,7 +110,13 @@ void Dispatcher::log_peer_problem(const std::string& identity, const std::string
 
 void Dispatcher::poll_once(std::chrono::milliseconds timeout) {
   std::vector<zmq::pollitem_t> items = {{socket_->handle(), 0, ZMQ_POLLIN, 0}};
-  zmq::poll(items, timeout);
+  try {
+    zmq::poll(items, timeout);
+  } catch (const zmq::error_t& e) {
+    if (e.num() == EINTR)
+      return;  // a signal: the caller checks its stop flag
+    throw;
+  }
   // Drain whatever is queued, but bound the work per call so heartbeats and
   // liveness checks still run under a flood.
   for (int i = 0; i < 10000; ++i) {

@@ -65,7 +65,13 @@ class Session {
     last_heard_ = Clock::now();
     while (!stopped()) {
       std::vector<zmq::pollitem_t> items = {{socket_.handle(), 0, ZMQ_POLLIN, 0}};
-      zmq::poll(items, std::min(interval_ / 4, std::chrono::milliseconds(100)));
+      try {
+        zmq::poll(items, std::min(interval_ / 4, std::chrono::milliseconds(100)));
+      } catch (const zmq::error_t& e) {
+        if (e.num() != EINTR)
+          throw;
+        continue;  // a signal: the loop condition checks the stop flag
+      }
       std::vector<zmq::message_t> frames;
       while (zmq::recv_multipart(socket_, std::back_inserter(frames), zmq::recv_flags::dontwait)) {
         last_heard_ = Clock::now();

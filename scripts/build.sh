@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Configures and builds a CMake preset (default: release).
+# Usage: scripts/build.sh [release|asan] [extra cmake --build args...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+preset=${1:-release}
+shift || true
+cmake --preset "$preset" >/dev/null
+cmake --build --preset "$preset" "$@"

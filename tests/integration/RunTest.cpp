@@ -1,0 +1,197 @@
+// Whole runs with real processes on loopback: the sinew master, sinew-worker
+// processes and sinew-eval, as a user starts them.
+
+#include <gmock/gmock.h>
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <charconv>
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include "sinew/v1/wire.pb.h"
+#include "support/Process.hpp"
+#include "support/TestPaths.hpp"
+
+namespace sinew::test {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using namespace std::chrono_literals;
+
+std::string sinew() {
+  return (binary_dir() / "master" / "sinew").string();
+}
+std::string worker() {
+  return (binary_dir() / "worker" / "sinew-worker").string();
+}
+std::string evaluator() {
+  return (binary_dir() / "worker" / "sinew-eval").string();
+}
+std::string quickstart() {
+  return (source_dir() / "configs" / "quickstart.yaml").string();
+}
+
+// Three short generations of the quick-start experiment.
+std::vector<std::string> short_run(const fs::path& out, int workers) {
+  return {sinew(),
+          "run",
+          quickstart(),
+          "--generations",
+          "3",
+          "--set",
+          "ga.population=16",
+          "--workers",
+          std::to_string(workers),
+          "--out",
+          out.string(),
+          "--quiet"};
+}
+
+int data_rows(const fs::path& csv) {
+  const std::string text = read_file(csv);
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1;
+}
+
+v1::ChampionRecord champion(const fs::path& file) {
+  v1::ChampionRecord record;
+  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(read_file(file), &record).ok()) << file;
+  return record;
+}
+
+int free_port() {
+  // Ports from a range the kernel does not hand out on its own; a clash with
+  // another test would make the bind fail loudly, not pass wrongly.
+  std::random_device rd;
+  return 20000 + static_cast<int>(rd() % 20000);
+}
+
+TEST(Run, TwoWorkersGiveByteIdenticalOutputsToOneWorker) {
+  const fs::path dir = scratch_dir("two-vs-one");
+  const auto one = run_program(short_run(dir / "one", 1));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto two = run_program(short_run(dir / "two", 2));
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+
+  EXPECT_EQ(data_rows(dir / "one" / "generations.csv"), 3);
+  EXPECT_TRUE(fs::exists(dir / "one" / "champions" / "gen_00002.json"));
+  EXPECT_EQ(expect_same_outputs(dir / "one", dir / "two"), 2 + 4);  // 3 generations + best
+  // The run did real work: somebody walked.
+  EXPECT_GT(champion(dir / "one" / "champions" / "best.json").fitness(), 0.0);
+  EXPECT_THAT(one.out, HasSubstr("results: " + (dir / "one").string()));
+  // Timing-dependent facts live apart from the compared outputs.
+  EXPECT_EQ(data_rows(dir / "two" / "timings.csv"), 3);
+  EXPECT_TRUE(fs::exists(dir / "two" / "log.txt"));
+}
+
+TEST(Run, ExternalWorkersJoinAMasterThatWaits) {
+  const fs::path dir = scratch_dir("external");
+  const auto reference = run_program(short_run(dir / "local", 1));
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+
+  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(free_port());
+  auto args = short_run(dir / "remote", 0);
+  args.insert(args.end(), {"--bind", endpoint});
+  Background master(args, dir / "master.log");
+  std::this_thread::sleep_for(300ms);
+  Background w1({worker(), "--connect", endpoint, "--id", "ext-1"}, dir / "w1.log");
+  Background w2({worker(), "--connect", endpoint, "--id", "ext-2"}, dir / "w2.log");
+  ASSERT_EQ(master.wait(120s), 0) << read_file(dir / "master.log");
+  expect_same_outputs(dir / "local", dir / "remote");
+
+  // Workers outlive a run (they wait for the next master) and stop cleanly.
+  w1.signal(SIGTERM);
+  w2.signal(SIGTERM);
+  EXPECT_EQ(w1.wait(10s), 0) << read_file(dir / "w1.log");
+  EXPECT_EQ(w2.wait(10s), 0) << read_file(dir / "w2.log");
+}
+
+TEST(Run, WorkerStartedBeforeItsMasterConnectsWhenItComes) {
+  const fs::path dir = scratch_dir("early-worker");
+  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(free_port());
+  Background w({worker(), "--connect", endpoint}, dir / "w.log");
+  std::this_thread::sleep_for(1500ms);  // a few reconnect attempts with backoff
+  auto args = short_run(dir / "run", 0);
+  args.insert(args.end(), {"--bind", endpoint});
+  const auto run = run_program(args, 120s);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(data_rows(dir / "run" / "generations.csv"), 3);
+}
+
+TEST(Run, ChampionReEvaluatesToItsRecordedFitness) {
+  const fs::path dir = scratch_dir("champion");
+  ASSERT_EQ(run_program(short_run(dir / "run", 2)).exit_code, 0);
+  const fs::path best = dir / "run" / "champions" / "best.json";
+  const auto record = champion(best);
+  const auto eval = run_program({evaluator(), "--config", (dir / "run" / "config.yaml").string(),
+                                 "--champion", best.string()});
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  // "fitness <value>" with the value printed to round-trip precision.
+  const auto pos = eval.out.find("fitness ");
+  ASSERT_NE(pos, std::string::npos) << eval.out;
+  const std::string value = eval.out.substr(pos + 8, eval.out.find('\n', pos) - pos - 8);
+  EXPECT_EQ(std::stod(value), record.fitness()) << eval.out;
+}
+
+TEST(Run, ConfigErrorsExitWithCode2AndWriteNothing) {
+  const fs::path dir = scratch_dir("bad-config");
+  const fs::path bad = dir / "bad.yaml";
+  std::ofstream(bad) << "ga:\n  populaton: 10\n";
+  const auto r = run_program({sinew(), "run", bad.string(), "--out", (dir / "run").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "sinew: " + bad.string() + ": ga.populaton: unknown key\n");
+  EXPECT_FALSE(fs::exists(dir / "run"));
+
+  const auto missing = run_program({sinew(), "run", (dir / "nope.yaml").string()});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("nope.yaml: cannot open the config file"));
+
+  const auto range = run_program({sinew(), "run", quickstart(), "--set", "ga.mutation_rate=2",
+                                  "--out", (dir / "run").string()});
+  EXPECT_EQ(range.exit_code, 2);
+  EXPECT_THAT(range.err, HasSubstr("ga.mutation_rate: 2 is above the maximum 1"));
+  EXPECT_FALSE(fs::exists(dir / "run"));
+}
+
+TEST(Run, AnExistingRunIsNeverOverwritten) {
+  const fs::path dir = scratch_dir("no-overwrite");
+  ASSERT_EQ(run_program(short_run(dir / "run", 1)).exit_code, 0);
+  const std::string before = read_file(dir / "run" / "generations.csv");
+  const auto again = run_program(short_run(dir / "run", 1));
+  EXPECT_NE(again.exit_code, 0);
+  EXPECT_THAT(again.err, HasSubstr("already holds a run"));
+  EXPECT_EQ(read_file(dir / "run" / "generations.csv"), before);
+}
+
+TEST(Run, WorkerOfAnotherProtocolVersionIsRejectedAndExitsNonZero) {
+  const fs::path dir = scratch_dir("version");
+  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(free_port());
+  auto args = short_run(dir / "run", 0);
+  args.insert(args.end(), {"--bind", endpoint});
+  Background master(args, dir / "master.log");
+  std::this_thread::sleep_for(300ms);
+  const auto w = run_program({worker(), "--connect", endpoint, "--protocol-version", "9"}, 30s);
+  EXPECT_EQ(w.exit_code, 1);
+  EXPECT_THAT(w.err, HasSubstr("rejected by the master"));
+  EXPECT_THAT(w.err, HasSubstr("protocol version 9"));
+  master.signal(SIGINT);
+  EXPECT_EQ(master.wait(10s), 130);
+}
+
+TEST(Run, HelpExplainsTheCommands) {
+  const auto help = run_program({sinew(), "run", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.out, HasSubstr("--workers"));
+  EXPECT_THAT(help.out, HasSubstr("--bind"));
+  const auto whelp = run_program({worker(), "--help"});
+  EXPECT_EQ(whelp.exit_code, 0);
+  EXPECT_THAT(whelp.out, HasSubstr("--connect"));
+  const auto none = run_program({worker()});
+  EXPECT_EQ(none.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace sinew::test
