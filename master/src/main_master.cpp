@@ -198,16 +198,25 @@ int main(int argc, char** argv) {
   cfg_cmd->add_option("config", config_file, "Experiment config (YAML)")->required();
   cfg_cmd->add_option("-s,--set", config_sets, "Override a config key: KEY=VALUE");
 
+  auto* keys_cmd = app.add_subcommand(
+      "keys", "Print every config key (type, default, range, unit, meaning) as Markdown");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : sinew::kExitUsage;
   }
   try {
-    if (*run_cmd)
+    if (*run_cmd) {
       return command_run(run);
-    if (*cfg_cmd)
+    }
+    if (*cfg_cmd) {
       return command_config(config_file, config_sets);
+    }
+    if (*keys_cmd) {
+      std::cout << sinew::config_reference_markdown();
+      return 0;
+    }
   } catch (const sinew::ConfigError& e) {
     std::cerr << "sinew: " << e.what() << "\n";
     return sinew::kExitUsage;

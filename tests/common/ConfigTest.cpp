@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
@@ -144,6 +145,22 @@ TEST(Config, EveryShippedConfigLoads) {
     ++count;
   }
   EXPECT_GE(count, 2);
+}
+
+}  // namespace
+}  // namespace sinew
+
+namespace sinew {
+namespace {
+
+TEST(Config, ReferenceDocMatchesTheSchema) {
+  std::ifstream in(test::source_dir() / "docs" / "configuration.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find(config_reference_markdown()), std::string::npos)
+      << "docs/configuration.md is out of date: regenerate its table with `sinew keys`";
+  EXPECT_NE(config_reference_markdown().find("| `ga.crossover_rate` | number | 0.1 | 0 .. 1 |"),
+            std::string::npos);
 }
 
 }  // namespace

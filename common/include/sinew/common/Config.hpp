@@ -59,3 +59,12 @@ ExperimentConfig parse_experiment(const std::string& yaml_text, const std::strin
 void resolve_experiment(ExperimentConfig& config, const std::string& where);
 
 }  // namespace sinew
+
+namespace sinew {
+
+// A Markdown table of every config key of `ExperimentConfig`: dotted path,
+// type, default, range, unit and help, from the schema itself. The docs'
+// configuration reference is this text (`sinew keys`).
+std::string config_reference_markdown();
+
+}  // namespace sinew
