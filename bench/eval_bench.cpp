@@ -22,6 +22,17 @@ struct Fixture {
       g.push_back(sinew::bench::random_genome(scenario, 1000 + i));
     return g;
   }();
+  // Every alpha 0: the controller runs but commands 0, so the robot stands
+  // exactly as in physics_only. Separates the controller's own cost from
+  // the cost of simulating a moving robot.
+  std::vector<sinew::v1::Genome> slack = [this] {
+    std::vector<sinew::v1::Genome> g = genomes;
+    for (auto& genome : g) {
+      for (int k = 2; k < genome.genes_size(); k += 4)
+        genome.set_genes(k, 0.0);
+    }
+    return g;
+  }();
 };
 
 const Fixture& fixture() {
@@ -29,14 +40,15 @@ const Fixture& fixture() {
   return f;
 }
 
-void run(benchmark::State& state, bool physics_only) {
+void run(benchmark::State& state, bool physics_only, bool slack = false) {
   const Fixture& f = fixture();
+  const auto& genomes = slack ? f.slack : f.genomes;
   sinew::worker::EvaluationOptions options;
   options.physics_only = physics_only;
   std::size_t i = 0;
   double fitness = 0.0;
   for (auto _ : state) {
-    const auto r = sinew::worker::evaluate(*f.compiled, f.genomes[i % kGenomes], i, options);
+    const auto r = sinew::worker::evaluate(*f.compiled, genomes[i % kGenomes], i, options);
     fitness += r.fitness();
     ++i;
   }
@@ -54,10 +66,14 @@ void BM_FullEvaluation(benchmark::State& state) {
 void BM_PhysicsOnly(benchmark::State& state) {
   run(state, true);
 }
+void BM_ControllerAtRest(benchmark::State& state) {
+  run(state, false, true);
+}
 
 }  // namespace
 
 BENCHMARK(BM_FullEvaluation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_PhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_ControllerAtRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 BENCHMARK_MAIN();

@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   bool random_theta = false;
   bool physics_only = false;
   int show = 0;
+  bool list = false;
+  std::uint64_t seed_offset = 0;
   std::vector<std::string> overrides;
   app.add_option("-n,--count", count, "genomes to evaluate");
   app.add_option("--first", first, "seed of the first genome (genome i uses first + i)");
@@ -45,12 +47,15 @@ int main(int argc, char** argv) {
   app.add_flag("--physics-only", physics_only, "hold every joint at 0 rad");
   app.add_option("--show", show,
                  "print the torso's height and uprightness over time for this many");
+  app.add_option("--seed-offset", seed_offset,
+                 "evaluation seed = genome seed + this (to measure seed sensitivity)");
+  app.add_flag("--list", list, "print each genome's outcome and distance");
   CLI11_PARSE(app, argc, argv);
 
   sinew::worker::init_physics();
   const auto scenario = sinew::bench::chapter6_scenario(overrides);
   const auto compiled = sinew::worker::compile(scenario);
-  std::vector<double> distance, height, final_z, min_up, joint_error, mean_gap;
+  std::vector<double> distance, height, final_z, min_up, joint_error, mean_gap, contacts;
   int unstable = 0, invalid = 0, flipped = 0, tipped = 0;
   sinew::worker::EvaluationTrace trace;
   sinew::worker::EvaluationOptions options;
@@ -61,7 +66,7 @@ int main(int argc, char** argv) {
     const std::uint64_t seed = first + static_cast<std::uint64_t>(i);
     const auto genome = sinew::bench::random_genome(scenario, seed, random_theta);
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = sinew::worker::evaluate(*compiled, genome, seed, options);
+    const auto r = sinew::worker::evaluate(*compiled, genome, seed + seed_offset, options);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (i < show) {
       std::printf("genome %llu:", static_cast<unsigned long long>(seed));
@@ -70,6 +75,10 @@ int main(int argc, char** argv) {
                     trace.torso_position[k][2], trace.torso_up[k], trace.joint_error[k] * 1e3);
       }
       std::printf("\n");
+    }
+    if (list) {
+      std::printf("genome %llu %s %.6f\n", static_cast<unsigned long long>(seed),
+                  sinew::v1::Outcome_Name(r.outcome()).c_str(), r.fitness());
     }
     if (r.outcome() == sinew::v1::OUTCOME_UNSTABLE) {
       ++unstable;
@@ -94,6 +103,10 @@ int main(int argc, char** argv) {
     for (double g : trace.joint_error)
       gap_sum += g;
     mean_gap.push_back(gap_sum / static_cast<double>(trace.joint_error.size()) * 1000.0);
+    double contact_sum = 0.0;
+    for (int c : trace.contacts)
+      contact_sum += c;
+    contacts.push_back(contact_sum / static_cast<double>(trace.contacts.size()));
     if (trace.torso_up.back() < 0)
       ++flipped;
     if (trace.torso_up.back() < 0.5)
@@ -109,6 +122,7 @@ int main(int argc, char** argv) {
   summary("min torso up", min_up);
   summary("max joint gap mm", joint_error);
   summary("mean joint gap mm", mean_gap);
+  summary("contacts per step", contacts);
   std::printf("evaluations/s %.1f (with trace recording)\n", count / seconds);
   return 0;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <span>
+#include <string>
 
 namespace sinew::worker {
 
@@ -39,6 +40,10 @@ bool DmmController::load(const CompiledScenario& model, const v1::Genome& genome
     error = "the genome does not decode into muscle groups";
     return false;
   }
+  directions_.resize(nodes_.size());
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    directions_[i] = {std::cos(nodes_[i].theta), std::sin(nodes_[i].theta)};
+  }
   return true;
 }
 
@@ -53,8 +58,14 @@ void DmmController::targets(double t, double* out) const {
         target[a] = command_to_target(0.0, j.lo[a], j.hi[a]);
       continue;
     }
-    const std::span<const MuscleNode> group(nodes_.data() + j.muscle_group * n, n);
-    const AxisCommand cmd = muscle_group_command(group, x);
+    // muscle_group_command(), with the node directions precomputed: the
+    // same operations in the same order, so the same bits.
+    AxisCommand cmd;
+    for (std::size_t i = j.muscle_group * n; i < (j.muscle_group + 1) * n; ++i) {
+      const double a = muscle_activation(nodes_[i], x);
+      cmd.axis1 += a * directions_[i][0];
+      cmd.axis2 += a * directions_[i][1];
+    }
     target[0] = command_to_target(cmd.axis1, j.lo[0], j.hi[0]);
     target[1] = command_to_target(cmd.axis2, j.lo[1], j.hi[1]);
   }

@@ -3,6 +3,7 @@
 // The chapter 6 controller: one muscle group per universal joint, all driven
 // by one sinusoid x(t) = sin(2 pi f t). Its commands become servo targets.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,9 @@ class DmmController {
  private:
   const CompiledScenario* model_ = nullptr;
   std::vector<MuscleNode> nodes_;  // muscle_groups x nodes_per_group
+  // (cos theta, sin theta) per node, computed once: the same values
+  // muscle_group_command would compute at every update.
+  std::vector<std::array<double, 2>> directions_;
 };
 
 // Targets of EvaluationOptions::physics_only: 0 rad, clamped into the limits.

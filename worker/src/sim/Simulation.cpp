@@ -57,6 +57,7 @@ void reserve_trace(EvaluationTrace& t, const CompiledScenario& model) {
   t.angle.reserve(steps * static_cast<std::size_t>(model.motor_axes));
   t.touch.reserve(steps * static_cast<std::size_t>(model.touch_sensors));
   t.joint_error.reserve(steps);
+  t.contacts.reserve(steps);
 }
 
 v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uint64_t seed,
@@ -109,6 +110,7 @@ v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uin
         const std::uint8_t* touch = world.touch();
         trace->touch.insert(trace->touch.end(), touch, touch + model.touch_sensors);
         trace->joint_error.push_back(world.joint_error());
+        trace->contacts.push_back(world.contacts());
       }
     }
     if (k == c.steps)

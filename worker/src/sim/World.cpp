@@ -219,6 +219,7 @@ void World::contact(dGeomID a, dGeomID b) {
       dCollide(a, b, static_cast<int>(contacts_.size()), &contacts_[0].geom, sizeof(dContact));
   if (n <= 0)
     return;
+  contact_count_ += n;
   for (int i = 0; i < n; ++i) {
     dContact& c = contacts_[static_cast<std::size_t>(i)];
     c.surface = surface_;
@@ -234,6 +235,7 @@ void World::contact(dGeomID a, dGeomID b) {
 
 void World::collide() {
   std::fill(touch_.begin(), touch_.end(), std::uint8_t{0});
+  contact_count_ = 0;
   dSpaceCollide(space_, this, &World::near_callback);
 }
 

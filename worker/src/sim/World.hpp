@@ -55,6 +55,8 @@ class World {
   double up(int body) const;
   // One flag per touch sensor: 1 if it touched the ground in the last collide().
   const std::uint8_t* touch() const { return touch_.data(); }
+  // Contact points created by the last collide().
+  int contacts() const { return contact_count_; }
 
  private:
   static void near_callback(void* data, dGeomID a, dGeomID b);
@@ -70,6 +72,7 @@ class World {
   std::vector<dJointID> joints_;
   std::vector<dContact> contacts_;   // max_contacts scratch for dCollide
   std::vector<std::uint8_t> touch_;  // one per touch sensor
+  int contact_count_ = 0;            // contact points of the last collide()
 };
 
 }  // namespace sinew::worker

@@ -56,6 +56,7 @@ struct EvaluationTrace {
   // m, one per step: the largest gap between a joint's anchor as seen from
   // its two bodies (0 for a perfectly solved constraint).
   std::vector<double> joint_error;
+  std::vector<int> contacts;  // contact points created for each step
 };
 
 struct EvaluationOptions {
