@@ -21,7 +21,7 @@ cd "$repo"
 workers=2
 if [ $# -gt 0 ] && [ "$1" != "--" ]; then
   case "$1" in
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *[!0-9]*|'') echo "docker-up: N must be a number of workers, got '$1'" >&2; exit 2 ;;
   esac
   workers="$1"
