@@ -48,8 +48,9 @@ LocalWorkers::~LocalWorkers() {
 pid_t LocalWorkers::spawn(int index) {
   const std::string id = "local-" + std::to_string(index);
   const std::string log = (log_dir_ / (id + ".log")).string();
-  std::vector<std::string> args = {binary_.string(), "--connect", endpoint_,     "--id", id,
-                                   "--log-file",     log,         "--log-level", "warn"};
+  std::vector<std::string> args = {
+      binary_.string(), "--connect", endpoint_,     "--id", id,
+      "--log-file",     log,         "--log-level", "warn", "--exit-with-parent"};
   std::vector<char*> argv;
   for (auto& a : args)
     argv.push_back(a.data());

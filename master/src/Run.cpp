@@ -1,11 +1,15 @@
 #include "sinew/master/Run.hpp"
 
+#include <fcntl.h>
 #include <google/protobuf/util/json_util.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <numeric>
 
@@ -15,6 +19,7 @@
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
 #include "sinew/master/ga/GeneticAlgorithm.hpp"
+#include "sinew/v1/checkpoint.pb.h"
 
 namespace sinew::master {
 namespace {
@@ -35,17 +40,30 @@ double metric(const v1::Result& r, const std::string& name) {
   return 0.0;
 }
 
-// Writes `text` to `path` atomically: a temporary file, flushed, renamed.
+// Writes `text` to `path` atomically: a temporary file, written, synced to
+// disk, renamed over the old one. A crash leaves the old file or the new one.
 void write_file_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out)
-      throw Error(tmp.string() + ": cannot write");
+  const std::string tmp = path.string() + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw Error(tmp + ": cannot create: " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0) {
+      ::close(fd);
+      throw Error(tmp + ": cannot write: " + std::strerror(errno));
+    }
+    done += static_cast<std::size_t>(n);
   }
-  fs::rename(tmp, path);
+  if (::fsync(fd) != 0 || ::close(fd) != 0)
+    throw Error(tmp + ": cannot sync: " + std::strerror(errno));
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec)
+    throw Error(path.string() + ": cannot replace: " + ec.message());
 }
 
 std::string champion_json(const v1::ChampionRecord& record) {
@@ -62,12 +80,23 @@ std::string champion_json(const v1::ChampionRecord& record) {
 
 class CsvFile {
  public:
-  CsvFile(const fs::path& path, const std::string& header) : path_(path) {
-    out_.open(path, std::ios::binary | std::ios::trunc);
+  // Starts a new file with `header`, or, when `keep_rows` >= 0, keeps the
+  // header and the first keep_rows rows of an existing one (a resumed run).
+  CsvFile(const fs::path& path, const std::string& header, long keep_rows = -1) : path_(path) {
+    std::string kept = header + "\n";
+    if (keep_rows >= 0) {
+      std::ifstream in(path, std::ios::binary);
+      std::string line;
+      std::getline(in, line);
+      if (line != header)
+        throw Error(path.string() + ": not the expected CSV header");
+      for (long i = 0; i < keep_rows && std::getline(in, line); ++i)
+        kept += line + "\n";
+    }
+    write_file_atomically(path, kept);
+    out_.open(path, std::ios::binary | std::ios::app);
     if (!out_)
-      throw Error(path.string() + ": cannot create");
-    out_ << header << '\n';
-    out_.flush();
+      throw Error(path.string() + ": cannot open");
   }
   // Each row is flushed at once, so a crash loses at most the row in hand.
   void row(const std::string& line) {
@@ -81,6 +110,23 @@ class CsvFile {
   fs::path path_;
   std::ofstream out_;
 };
+
+std::uint64_t config_hash(const v1::ExperimentConfig& config) {
+  const std::string text = message_to_yaml(config);
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+const char* kGenerationsHeader =
+    "generation,evaluations,best_fitness,mean_fitness,median_fitness,worst_fitness,"
+    "best_individual,best_distance,best_mean_torso_height,mean_torso_height,unstable,invalid,"
+    "failed";
+const char* kTimingsHeader =
+    "generation,wall_seconds,evaluations_per_second,workers,elapsed_seconds";
 
 struct GenerationStats {
   double best = 0, mean = 0, median = 0, worst = 0;
@@ -128,34 +174,87 @@ void prepare_run_directory(const fs::path& dir, const v1::ExperimentConfig& conf
   write_file_atomically(dir / "config.yaml", message_to_yaml(config));
 }
 
+v1::ExperimentConfig load_run_config(const fs::path& dir) {
+  if (!fs::exists(dir / "checkpoint.pb")) {
+    throw Error(dir.string() + ": no checkpoint.pb to resume from");
+  }
+  return load_experiment(dir / "config.yaml");
+}
+
 RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& evaluator,
                           const RunOptions& options) {
   using Clock = std::chrono::steady_clock;
   const fs::path dir = options.out_dir;
   const v1::ScenarioConfig scenario = compile_scenario(config.scenario());
   const ga::GeneticAlgorithm algorithm(config.ga(), gene_layout(scenario));
-  Rng rng(evolution_seed(config.seed()));
-
-  CsvFile generations(dir / "generations.csv",
-                      "generation,evaluations,best_fitness,mean_fitness,median_fitness,"
-                      "worst_fitness,best_individual,best_distance,best_mean_torso_height,"
-                      "mean_torso_height,unstable,invalid,failed");
-  CsvFile timings(dir / "timings.csv",
-                  "generation,wall_seconds,evaluations_per_second,workers,elapsed_seconds");
-
-  RunSummary summary;
-  std::vector<ga::Genes> population = algorithm.initial_population(rng);
-  std::vector<double> fitness;
-  std::vector<v1::Task> tasks(population.size());
-  const auto run_start = Clock::now();
-  std::uint64_t evaluations = 0;
+  const std::uint64_t hash = config_hash(config);
   const auto total = static_cast<std::uint32_t>(config.generations());
 
-  for (std::uint32_t gen = 0; gen < total; ++gen) {
-    if (gen > 0)
-      population = algorithm.next_generation(population, fitness, rng);
+  // The state after a generation is recorded: what a checkpoint holds.
+  Rng rng(evolution_seed(config.seed()));
+  std::vector<ga::Genes> population;
+  std::vector<double> fitness;
+  std::uint32_t first = 0;
+  std::uint64_t evaluations = 0;
+  v1::ChampionRecord best;
+  RunSummary summary;
 
-    for (std::size_t i = 0; i < population.size(); ++i) {
+  long keep_rows = -1;
+  if (options.resume) {
+    v1::GaCheckpoint cp;
+    std::ifstream in(dir / "checkpoint.pb", std::ios::binary);
+    if (!in || !cp.ParseFromIstream(&in)) {
+      throw Error((dir / "checkpoint.pb").string() + ": cannot read the checkpoint");
+    }
+    if (cp.config_hash() != hash) {
+      throw Error((dir / "checkpoint.pb").string() + ": belongs to another config than " +
+                  (dir / "config.yaml").string());
+    }
+    rng.set_state(cp.rng_state());
+    for (const auto& g : cp.population())
+      population.emplace_back(g.genes().begin(), g.genes().end());
+    fitness.assign(cp.fitness().begin(), cp.fitness().end());
+    first = cp.generation() + 1;
+    evaluations = cp.evaluations();
+    best = cp.best();
+    summary.best_fitness = best.fitness();
+    summary.best_generation = best.generation();
+    summary.generations_done = first;
+    keep_rows = static_cast<long>(first);
+    write_file_atomically(dir / "champions" / "best.json", champion_json(best));
+    spdlog::info("resuming {} after generation {}", dir.string(), cp.generation());
+  } else {
+    population = algorithm.initial_population(rng);
+  }
+
+  CsvFile generations(dir / "generations.csv", kGenerationsHeader, keep_rows);
+  CsvFile timings(dir / "timings.csv", kTimingsHeader, keep_rows);
+
+  auto save_checkpoint = [&](std::uint32_t gen, const std::vector<ga::Genes>& pop,
+                             const std::vector<double>& fit, const Rng& state) {
+    v1::GaCheckpoint cp;
+    cp.set_generation(gen);
+    for (const auto& g : pop)
+      cp.add_population()->mutable_genes()->Assign(g.begin(), g.end());
+    cp.mutable_fitness()->Assign(fit.begin(), fit.end());
+    cp.set_rng_state(state.state());
+    cp.set_evaluations(evaluations);
+    *cp.mutable_best() = best;
+    cp.set_config_hash(hash);
+    write_file_atomically(dir / "checkpoint.pb", cp.SerializeAsString());
+  };
+
+  std::vector<v1::Task> tasks(population.size());
+  const auto run_start = Clock::now();
+  for (std::uint32_t gen = first; gen < total; ++gen) {
+    // Breed from the recorded state; keep it until this generation is done,
+    // so an interruption can still checkpoint it.
+    const Rng rng_before = rng;
+    std::vector<ga::Genes> bred =
+        gen == 0 ? population : algorithm.next_generation(population, fitness, rng);
+
+    tasks.resize(bred.size());
+    for (std::size_t i = 0; i < bred.size(); ++i) {
       v1::Task& t = tasks[i];
       t.Clear();
       const auto individual = static_cast<std::uint32_t>(i);
@@ -163,7 +262,7 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
       t.mutable_id()->set_individual(individual);
       t.mutable_id()->set_trial(0);
       t.mutable_genome()->set_id((static_cast<std::uint64_t>(gen) << 32) | individual);
-      t.mutable_genome()->mutable_genes()->Assign(population[i].begin(), population[i].end());
+      t.mutable_genome()->mutable_genes()->Assign(bred[i].begin(), bred[i].end());
       t.set_seed(evaluation_seed(config.seed(), gen, individual, 0));
     }
 
@@ -172,22 +271,25 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     try {
       results = evaluator.evaluate(tasks);
     } catch (const Interrupted&) {
+      if (gen > 0)
+        save_checkpoint(gen - 1, population, fitness, rng_before);
       summary.interrupted = true;
       return summary;
     }
     const double wall = std::chrono::duration<double>(Clock::now() - gen_start).count();
     evaluations += results.size();
+    population = std::move(bred);
 
     fitness.resize(results.size());
     for (std::size_t i = 0; i < results.size(); ++i)
       fitness[i] = results[i].fitness();
     const GenerationStats s = summarise(results);
-    const v1::Result& best = results[s.best_index];
+    const v1::Result& top = results[s.best_index];
 
     generations.row(std::to_string(gen) + "," + std::to_string(evaluations) + "," + number(s.best) +
                     "," + number(s.mean) + "," + number(s.median) + "," + number(s.worst) + "," +
-                    std::to_string(s.best_index) + "," + number(metric(best, "distance")) + "," +
-                    number(metric(best, "mean_torso_height")) + "," + number(s.mean_torso_height) +
+                    std::to_string(s.best_index) + "," + number(metric(top, "distance")) + "," +
+                    number(metric(top, "mean_torso_height")) + "," + number(s.mean_torso_height) +
                     "," + std::to_string(s.unstable) + "," + std::to_string(s.invalid) + "," +
                     std::to_string(s.failed));
 
@@ -195,9 +297,9 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     record.set_generation(gen);
     record.set_individual(static_cast<std::uint32_t>(s.best_index));
     record.set_seed(tasks[s.best_index].seed());
-    record.set_fitness(best.fitness());
-    record.set_outcome(best.outcome());
-    *record.mutable_metrics() = best.metrics();
+    record.set_fitness(top.fitness());
+    record.set_outcome(top.outcome());
+    *record.mutable_metrics() = top.metrics();
     *record.mutable_genome() = tasks[s.best_index].genome();
     char name[32];
     std::snprintf(name, sizeof name, "gen_%05u.json", gen);
@@ -206,9 +308,14 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     if (gen == 0 || s.best > summary.best_fitness) {
       summary.best_fitness = s.best;
       summary.best_generation = gen;
+      best = record;
       write_file_atomically(dir / "champions" / "best.json", json);
     }
     summary.generations_done = gen + 1;
+    if ((gen + 1) % static_cast<std::uint32_t>(config.checkpoint_every()) == 0 ||
+        gen + 1 == total) {
+      save_checkpoint(gen, population, fitness, rng);
+    }
 
     const double eps = wall > 0 ? static_cast<double>(results.size()) / wall : 0.0;
     const double elapsed = std::chrono::duration<double>(Clock::now() - run_start).count();

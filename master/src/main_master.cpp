@@ -65,6 +65,7 @@ struct RunArgs {
   long long seed = -1;
   std::string log_level = "info";
   bool quiet = false;
+  std::string resume;
 };
 
 std::vector<ConfigOverride> overrides_of(const RunArgs& a) {
@@ -80,13 +81,24 @@ std::vector<ConfigOverride> overrides_of(const RunArgs& a) {
 
 int command_run(const RunArgs& a) {
   setup_logging("sinew", parse_log_level(a.log_level));
-  const v1::ExperimentConfig config = load_experiment(a.config, overrides_of(a));
+  const bool resuming = !a.resume.empty();
+  if (resuming && (!a.config.empty() || !overrides_of(a).empty() || !a.out.empty())) {
+    throw ConfigError(
+        "--resume takes the run's own config: give no CONFIG, --set, --generations, "
+        "--seed or --out with it");
+  }
+  if (!resuming && a.config.empty()) {
+    throw ConfigError("run: give a CONFIG file (or --resume RUN_DIR)");
+  }
+  const v1::ExperimentConfig config =
+      resuming ? master::load_run_config(a.resume) : load_experiment(a.config, overrides_of(a));
   const int workers = a.workers >= 0
                           ? a.workers
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
-  const fs::path dir =
-      a.out.empty() ? fs::path("runs") / (config.name() + "-" + timestamp()) : fs::path(a.out);
+  const fs::path dir = resuming        ? fs::path(a.resume)
+                       : a.out.empty() ? fs::path("runs") / (config.name() + "-" + timestamp())
+                                       : fs::path(a.out);
   install_signal_handlers();
 
   std::unique_ptr<master::LocalWorkers> local;
@@ -105,7 +117,9 @@ int command_run(const RunArgs& a) {
   if (workers > 0)
     worker_binary = master::LocalWorkers::find_worker_binary();
 
-  master::prepare_run_directory(dir, config);
+  if (!resuming) {
+    master::prepare_run_directory(dir, config);
+  }
   setup_logging("sinew", parse_log_level(a.log_level), dir / "log.txt");
   spdlog::info("run {}: {} generations of {} ({}), seed {}", dir.string(), config.generations(),
                config.ga().population(), config.name(), config.seed());
@@ -126,6 +140,7 @@ int command_run(const RunArgs& a) {
 
   master::RunOptions run_opts;
   run_opts.out_dir = dir;
+  run_opts.resume = resuming;
   if (!a.quiet) {
     run_opts.on_generation = [](const master::GenerationReport& r) {
       spdlog::info("gen {:>{}}/{}  best {:.5g}  mean {:.5g}  {:.1f} evals/s  {} worker{}",
@@ -145,8 +160,10 @@ int command_run(const RunArgs& a) {
       st.tasks_sent, st.results_accepted, st.results_duplicate, st.results_invalid,
       st.messages_malformed, st.tasks_requeued, st.tasks_failed, st.workers_joined);
   if (summary.interrupted) {
-    spdlog::warn("interrupted after {} generations; results so far are in {}",
-                 summary.generations_done, dir.string());
+    spdlog::warn(
+        "interrupted after {} generations; results so far are in {}; continue with: "
+        "sinew run --resume {}",
+        summary.generations_done, dir.string(), dir.string());
     return 130;
   }
   std::cout << "results: " << dir.string() << "\n"
@@ -174,7 +191,9 @@ int main(int argc, char** argv) {
 
   RunArgs run;
   auto* run_cmd = app.add_subcommand("run", "Run an experiment: the master plus local workers");
-  run_cmd->add_option("config", run.config, "Experiment config (YAML)")->required();
+  run_cmd->add_option("config", run.config, "Experiment config (YAML)");
+  run_cmd->add_option("--resume", run.resume,
+                      "Continue the run in this directory from its last checkpoint");
   run_cmd->add_option("-w,--workers", run.workers,
                       "Local worker processes to start (default: one per core; 0: wait for "
                       "external workers to connect)");

@@ -2,6 +2,7 @@
 // evaluation needs arrives with the task.
 
 #include <signal.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   std::string log_file;
   std::string log_level = "info";
   int heartbeat_ms = 1000;
+  bool exit_with_parent = false;
   app.add_option("-c,--connect", opts.endpoint, "The master's endpoint, e.g. tcp://10.0.0.5:5555")
       ->required();
   app.add_option("--id", opts.id, "Name shown in the master's log (default: HOST:PID)");
@@ -42,6 +44,9 @@ int main(int argc, char** argv) {
       ->group("");
   app.add_option("--protocol-header", opts.protocol_header,
                  "Send another protocol header (for testing the master's checks)")
+      ->group("");
+  app.add_flag("--exit-with-parent", exit_with_parent,
+               "Stop when the process that started this one dies (used by `sinew run`)")
       ->group("");
   try {
     app.parse(argc, argv);
@@ -62,6 +67,13 @@ int main(int argc, char** argv) {
   opts.heartbeat_interval = std::chrono::milliseconds(heartbeat_ms);
   opts.stop = &g_stop;
 
+  if (exit_with_parent) {
+    // A master killed with SIGKILL cannot stop its local workers; the kernel
+    // tells them instead.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() == 1)
+      return 0;
+  }
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);

@@ -25,6 +25,8 @@ struct RunOptions {
   std::filesystem::path out_dir;  // the run directory; created, must not hold results
   // Called after each generation (the progress line). May be empty.
   std::function<void(const GenerationReport&)> on_generation;
+  // Continue the run in out_dir from its checkpoint instead of starting one.
+  bool resume = false;
 };
 
 struct RunSummary {
@@ -38,12 +40,22 @@ struct RunSummary {
 // created or already holds a run. Writes the resolved config as config.yaml.
 void prepare_run_directory(const std::filesystem::path& dir, const v1::ExperimentConfig& config);
 
+// Loads a run directory's resolved config, for --resume. Throws
+// sinew::Error naming the directory if it holds no resumable run.
+v1::ExperimentConfig load_run_config(const std::filesystem::path& dir);
+
 // Runs a GA experiment to the end (or until the evaluator is interrupted),
 // writing into a prepared run directory:
 //   generations.csv  one row per generation, deterministic columns only
 //   timings.csv      wall time, evaluations per second, workers: not deterministic
 //   champions/gen_NNNNN.json  each generation's best (a v1::ChampionRecord)
 //   champions/best.json       the best of the run so far
+//   checkpoint.pb    state after the last checkpointed generation (a
+//                    v1::GaCheckpoint), every config.checkpoint_every
+//                    generations, at the end and when interrupted
+// With options.resume it continues from checkpoint.pb: rows and champions
+// past the checkpoint are rewritten, so the finished run is byte-identical
+// to one that never stopped.
 // The loop reads: select and reproduce, evaluate, record. Results are applied
 // in individual order, so outputs depend only on the config and its seed.
 RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& evaluator,

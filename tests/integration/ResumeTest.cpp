@@ -1,0 +1,111 @@
+// Checkpoints and --resume with real processes: a run stopped by SIGINT, or
+// killed with SIGKILL, and resumed, ends byte-identical to one never stopped.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <thread>
+
+#include "support/Process.hpp"
+#include "support/TestPaths.hpp"
+
+namespace sinew::test {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using namespace std::chrono_literals;
+
+std::string sinew() {
+  return (binary_dir() / "master" / "sinew").string();
+}
+
+std::vector<std::string> run_args(const fs::path& out) {
+  return {sinew(),
+          "run",
+          (source_dir() / "configs" / "quickstart.yaml").string(),
+          "--generations",
+          "8",
+          "--set",
+          "ga.population=16",
+          "--set",
+          "checkpoint_every=2",
+          "--workers",
+          "2",
+          "--out",
+          out.string(),
+          "--quiet"};
+}
+
+int rows(const fs::path& csv) {
+  const std::string text = read_file(csv);
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1;
+}
+
+// Waits until the run has recorded at least `n` generations.
+bool wait_for_rows(const fs::path& csv, int n, std::chrono::seconds limit = 60s) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (fs::exists(csv) && rows(csv) >= n)
+      return true;
+    std::this_thread::sleep_for(5ms);
+  }
+  return false;
+}
+
+class Resume : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    reference_ = new fs::path(scratch_dir("resume-reference") / "run");
+    const auto r = run_program(run_args(*reference_));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    ASSERT_EQ(rows(*reference_ / "generations.csv"), 8);
+  }
+  static void TearDownTestSuite() { delete reference_; }
+  static fs::path* reference_;
+};
+fs::path* Resume::reference_ = nullptr;
+
+TEST_F(Resume, AfterSigintContinuesExactly) {
+  const fs::path dir = scratch_dir("resume-sigint") / "run";
+  Background master(run_args(dir), dir.parent_path() / "master.log");
+  ASSERT_TRUE(wait_for_rows(dir / "generations.csv", 3));
+  master.signal(SIGINT);
+  EXPECT_EQ(master.wait(30s), 130) << read_file(dir.parent_path() / "master.log");
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.pb"));
+  EXPECT_LT(rows(dir / "generations.csv"), 8);
+
+  const auto resumed = run_program({sinew(), "run", "--resume", dir.string(), "--quiet"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(expect_same_outputs(*reference_, dir), 2 + 9);
+  EXPECT_EQ(read_file(*reference_ / "checkpoint.pb"), read_file(dir / "checkpoint.pb"));
+}
+
+TEST_F(Resume, AfterSigkillContinuesExactly) {
+  const fs::path dir = scratch_dir("resume-sigkill") / "run";
+  {
+    Background master(run_args(dir), dir.parent_path() / "master.log");
+    // Past a checkpoint (every 2 generations), before the end.
+    ASSERT_TRUE(wait_for_rows(dir / "generations.csv", 5));
+    master.signal(SIGKILL);
+    EXPECT_EQ(master.wait(10s), 128 + SIGKILL);
+  }
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.pb"));
+  const auto resumed = run_program({sinew(), "run", "--resume", dir.string(), "--quiet"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(expect_same_outputs(*reference_, dir), 2 + 9);
+}
+
+TEST_F(Resume, RefusesWhatItCannotResume) {
+  const fs::path dir = scratch_dir("resume-bad");
+  const auto none = run_program({sinew(), "run", "--resume", (dir / "missing").string()});
+  EXPECT_NE(none.exit_code, 0);
+  EXPECT_THAT(none.err, HasSubstr("no checkpoint.pb to resume from"));
+  const auto mixed = run_program({sinew(), "run", "--resume", reference_->string(), "--seed", "4"});
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_THAT(mixed.err, HasSubstr("--resume takes the run's own config"));
+}
+
+}  // namespace
+}  // namespace sinew::test
