@@ -57,6 +57,18 @@ int main(int argc, char** argv) {
   const auto compiled = sinew::worker::compile(scenario);
   std::vector<double> distance, height, final_z, min_up, joint_error, mean_gap, contacts;
   int unstable = 0, invalid = 0, flipped = 0, tipped = 0;
+  // Joint stops per motor axis, to count how often an axis sits on a stop.
+  std::vector<double> lo, hi;
+  for (const auto& j : scenario.robot().description().joints()) {
+    lo.push_back(j.lo1());
+    hi.push_back(j.hi1());
+    if (j.type() == sinew::v1::Joint::UNIVERSAL) {
+      lo.push_back(j.lo2());
+      hi.push_back(j.hi2());
+    }
+  }
+  std::vector<double> at_stop, past_limit;
+  const double stop_margin = 0.05;  // rad, kStopMargin in worker/src/sim/Model.hpp
   sinew::worker::EvaluationTrace trace;
   sinew::worker::EvaluationOptions options;
   options.physics_only = physics_only;
@@ -103,6 +115,19 @@ int main(int argc, char** argv) {
     for (double g : trace.joint_error)
       gap_sum += g;
     mean_gap.push_back(gap_sum / static_cast<double>(trace.joint_error.size()) * 1000.0);
+    std::size_t on_stop = 0;
+    std::size_t past = 0;
+    for (std::size_t k = 0; k < trace.angle.size(); ++k) {
+      const std::size_t a = k % lo.size();
+      if (trace.angle[k] <= lo[a] || trace.angle[k] >= hi[a])
+        ++past;
+      if (trace.angle[k] <= lo[a] - stop_margin || trace.angle[k] >= hi[a] + stop_margin) {
+        ++on_stop;
+      }
+    }
+    const auto samples = static_cast<double>(trace.angle.size());
+    at_stop.push_back(100.0 * static_cast<double>(on_stop) / samples);
+    past_limit.push_back(100.0 * static_cast<double>(past) / samples);
     double contact_sum = 0.0;
     for (int c : trace.contacts)
       contact_sum += c;
@@ -123,6 +148,8 @@ int main(int argc, char** argv) {
   summary("max joint gap mm", joint_error);
   summary("mean joint gap mm", mean_gap);
   summary("contacts per step", contacts);
+  summary("% axis-steps past lo/hi", past_limit);
+  summary("% axis-steps on stop", at_stop);
   std::printf("evaluations/s %.1f (with trace recording)\n", count / seconds);
   return 0;
 }

@@ -102,7 +102,8 @@ TEST(Builder, RejectsJointsOdeCannotBuild) {
 
   auto wide = base;
   joint(wide)->set_lo2(-3.2);
-  EXPECT_THAT(compile_error(wide), HasSubstr("joints[0].lo2/hi2: limits must lie strictly inside"));
+  EXPECT_THAT(compile_error(wide),
+              HasSubstr("joints[0].lo2/hi2: limits must lie strictly inside (-pi + 0.05"));
 
   auto nan = base;
   joint(nan)->set_max_force(std::nan(""));

@@ -18,11 +18,11 @@ using test::random_genome;
 using ::testing::HasSubstr;
 
 // See GoldenResult.
-constexpr double kGoldenFitness = 0.064043539193500074;
-constexpr double kGoldenX = -0.054923218493182401;
-constexpr double kGoldenY = 0.032939565613097077;
-constexpr double kGoldenZ = 0.1084545153442429;
-constexpr double kGoldenHeight = 0.12067775123738303;
+constexpr double kGoldenFitness = 0.09554021647745263;
+constexpr double kGoldenX = -0.087738200998954977;
+constexpr double kGoldenY = -0.037814561349108447;
+constexpr double kGoldenZ = 0.1017475273015671;
+constexpr double kGoldenHeight = 0.11987524399795767;
 
 class Chapter6 : public ::testing::Test {
  protected:

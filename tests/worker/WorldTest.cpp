@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "sinew/worker/Simulation.hpp"
 #include "worker/Fixtures.hpp"
@@ -89,6 +90,26 @@ TEST(Servo, HalfACommandGoesHalfWayAndSpeedIsLimited) {
   EXPECT_GT(after_tenth, 0.3);
 }
 
+// Any pair of non-parallel axes builds without ODE complaining (it does when
+// one axis is set parallel to the other's current value) and servos both
+// axes to their targets.
+TEST(Builder, UniversalAxesInAnyOrientation) {
+  const char* const axes[][2] = {{"{y: 1}", "{x: 1}"},  {"{x: 1}", "{y: 1}"},
+                                 {"{x: 1}", "{y: -1}"}, {"{z: 1}", "{x: 1}"},
+                                 {"{y: 1}", "{z: 1}"},  {"{x: 1, y: 1}", "{x: -1, y: 1, z: 0.5}"}};
+  const long before = physics_warnings();
+  for (const auto& pair : axes) {
+    std::string yaml = kFloating;
+    yaml.replace(yaml.find("axis1: {y: 1}") + 7, 6, pair[0]);
+    yaml.replace(yaml.find("axis2: {x: 1}") + 7, 6, pair[1]);
+    const Outcome r = simulate(yaml.c_str(), one_node(2.0, std::numbers::pi / 4));
+    ASSERT_EQ(r.result.outcome(), v1::OUTCOME_OK) << pair[0] << " " << pair[1];
+    EXPECT_NEAR(r.trace.angle[r.trace.angle.size() - 2], 0.8, 0.02) << pair[0] << " " << pair[1];
+    EXPECT_NEAR(r.trace.angle.back(), 0.4, 0.02) << pair[0] << " " << pair[1];
+  }
+  EXPECT_EQ(physics_warnings(), before);
+}
+
 // z_axis turns a body: two capsules laid along x rest on their sides.
 TEST(Builder, ZAxisLaysCapsulesDown) {
   const char* const kLog = R"(
@@ -111,6 +132,7 @@ scenario:
   // standing up it would be 0.07 m up.
   EXPECT_NEAR(metric(r.result, "final_torso_z"), 0.02, 0.0015);
   EXPECT_NEAR(r.trace.torso_up.back(), 0.0, 1e-3);  // local z is horizontal
+  EXPECT_EQ(physics_warnings(), 0);
   // Both touch the ground once they have dropped the 1 cm.
   EXPECT_EQ(r.trace.touch[0], 0);
   EXPECT_EQ(r.trace.touch[r.trace.touch.size() - 2], 1);

@@ -56,7 +56,7 @@ void write_trace(const fs::path& path, const sinew::worker::EvaluationTrace& t) 
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out)
     throw sinew::ConfigError(path.string() + ": cannot create file");
-  out << "time,torso_x,torso_y,torso_z,torso_up";
+  out << "time,torso_x,torso_y,torso_z,torso_up,joint_gap,contacts";
   for (int i = 0; i < t.touch_sensors; ++i)
     out << ",touch_" << i;
   for (int i = 0; i < t.motor_axes; ++i)
@@ -77,6 +77,8 @@ void write_trace(const fs::path& path, const sinew::worker::EvaluationTrace& t) 
     for (double v : t.torso_position[k])
       put(v);
     put(t.torso_up[k]);
+    put(t.joint_error[k]);
+    out << ',' << t.contacts[k];
     for (std::size_t i = 0; i < touches; ++i)
       out << ',' << int{t.touch[k * touches + i]};
     for (std::size_t i = 0; i < axes; ++i)

@@ -45,14 +45,14 @@ void check_finite(double value, const std::string& path) {
 }
 
 // Universal joint angles wrap at +-pi, which would flip the servo's sign:
-// keep every stop strictly inside.
+// keep every stop (the limit plus kStopMargin) strictly inside.
 void check_limits(double lo, double hi, const std::string& path) {
   check_finite(lo, path);
   check_finite(hi, path);
   if (!(lo < hi))
     fail(path, "the lower limit must be below the upper limit");
-  if (!(lo > -kPi && hi < kPi))
-    fail(path, "limits must lie strictly inside (-pi, pi) rad");
+  if (!(lo - kStopMargin > -kPi && hi + kStopMargin < kPi))
+    fail(path, "limits must lie strictly inside (-pi + 0.05, pi - 0.05) rad");
 }
 
 BodyModel compile_body(const v1::Body& b, const std::string& path) {

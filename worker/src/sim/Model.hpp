@@ -71,7 +71,14 @@ struct ControlModel {
 inline constexpr double kSurfaceLayer = 0.001;          // m of allowed penetration
 inline constexpr double kMaxCorrectingVelocity = 10.0;  // m/s, contact push-out cap
 inline constexpr double kBlowupAngularSpeed = 1000.0;   // rad/s
-inline constexpr int kMaxContactsLimit = 64;            // schema maximum of max_contacts
+// rad: ODE's hard stops sit this far beyond a joint's lo/hi, the servo's
+// range. At a stop ODE replaces the velocity motor by an explicit torque of
+// the full max_force, however small the requested speed; a servo holding a
+// target exactly on the stop would get that kick every time it touched it.
+// With the stops just outside, only a load that overpowers the motor reaches
+// them (docs/physics.md, "Joint stops").
+inline constexpr double kStopMargin = 0.05;
+inline constexpr int kMaxContactsLimit = 64;  // schema maximum of max_contacts
 
 class CompiledScenario {
  public:

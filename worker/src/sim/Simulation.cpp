@@ -2,7 +2,10 @@
 
 #include <ode/ode.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <exception>
 #include <limits>
 #include <mutex>
@@ -154,11 +157,28 @@ v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uin
   return result;
 }
 
+std::atomic<long> warnings{0};
+
+// ODE's own message handler prints the same; this one also counts.
+void on_ode_message(int num, const char* msg, va_list ap) {
+  warnings.fetch_add(1, std::memory_order_relaxed);
+  std::fprintf(stderr, "ODE Message %d: ", num);
+  std::vfprintf(stderr, msg, ap);
+  std::fputc('\n', stderr);
+}
+
 }  // namespace
+
+long physics_warnings() {
+  return warnings.load(std::memory_order_relaxed);
+}
 
 void init_physics() {
   static std::once_flag once;
-  std::call_once(once, [] { dInitODE2(0); });
+  std::call_once(once, [] {
+    dInitODE2(0);
+    dSetMessageHandler(&on_ode_message);
+  });
   thread_local bool thread_ready = false;
   if (!thread_ready) {
     dAllocateODEDataForThread(dAllocateMaskAll);

@@ -124,10 +124,10 @@ World::World(const CompiledScenario& model) : model_(model) {
       dJointAttach(j, parent, child);
       dJointSetUniversalAnchor(j, jm.anchor[0], jm.anchor[1], jm.anchor[2]);
       set_universal_axes(j, jm.axis1, jm.axis2);
-      dJointSetUniversalParam(j, dParamLoStop, jm.lo[0]);
-      dJointSetUniversalParam(j, dParamHiStop, jm.hi[0]);
-      dJointSetUniversalParam(j, dParamLoStop2, jm.lo[1]);
-      dJointSetUniversalParam(j, dParamHiStop2, jm.hi[1]);
+      dJointSetUniversalParam(j, dParamLoStop, jm.lo[0] - kStopMargin);
+      dJointSetUniversalParam(j, dParamHiStop, jm.hi[0] + kStopMargin);
+      dJointSetUniversalParam(j, dParamLoStop2, jm.lo[1] - kStopMargin);
+      dJointSetUniversalParam(j, dParamHiStop2, jm.hi[1] + kStopMargin);
       dJointSetUniversalParam(j, dParamFMax, jm.max_force);
       dJointSetUniversalParam(j, dParamFMax2, jm.max_force);
     } else {
@@ -135,8 +135,8 @@ World::World(const CompiledScenario& model) : model_(model) {
       dJointAttach(j, parent, child);
       dJointSetHingeAnchor(j, jm.anchor[0], jm.anchor[1], jm.anchor[2]);
       dJointSetHingeAxis(j, jm.axis1[0], jm.axis1[1], jm.axis1[2]);
-      dJointSetHingeParam(j, dParamLoStop, jm.lo[0]);
-      dJointSetHingeParam(j, dParamHiStop, jm.hi[0]);
+      dJointSetHingeParam(j, dParamLoStop, jm.lo[0] - kStopMargin);
+      dJointSetHingeParam(j, dParamHiStop, jm.hi[0] + kStopMargin);
       dJointSetHingeParam(j, dParamFMax, jm.max_force);
     }
     joints_.push_back(j);

@@ -80,6 +80,11 @@ struct EvaluationOptions {
 v1::Result evaluate(const CompiledScenario& scenario, const v1::Genome& genome, std::uint64_t seed,
                     const EvaluationOptions& options = {});
 
+// How many warnings ODE has printed (to stderr) in this process, for
+// example about degenerate joint axes. compile() is meant to make this
+// impossible; tests check that it stays 0.
+long physics_warnings();
+
 // The value of the named metric in `result`, or NaN if it has none.
 double metric(const v1::Result& result, const std::string& name);
 
