@@ -291,11 +291,15 @@ void Dispatcher::on_result(const std::string& identity, Session& session,
   ++stats_.results_accepted;
 }
 
-void Dispatcher::requeue(std::size_t index, const char* why) {
+void Dispatcher::requeue(std::size_t index, const char* why, bool charge) {
   Batch& b = *batch_;
-  if (b.results[index])
+  if (b.results[index]) {
     return;
+  }
   b.assigned_to[index].clear();
+  if (!charge && b.attempts[index] > 0) {
+    --b.attempts[index];  // never started: this attempt does not count
+  }
   if (b.attempts[index] >= static_cast<std::uint32_t>(options_.config.max_attempts())) {
     v1::Result failed;
     *failed.mutable_id() = b.tasks[index].id();
@@ -320,9 +324,22 @@ void Dispatcher::expire(const std::string& identity, Session& session, const cha
   session.state = SessionState::kExpired;
   ++stats_.workers_expired;
   if (batch_) {
+    // A worker evaluates its tasks in the order sent: only the oldest was
+    // running when it died, so only that one is charged an attempt (a genome
+    // that kills its worker still runs out of attempts; a worker killed from
+    // outside costs nothing).
+    Batch& b = *batch_;
+    std::optional<std::size_t> running;
     for (std::size_t index : session.outstanding) {
-      if (batch_->assigned_to[index] == identity)
-        requeue(index, why);
+      if (b.assigned_to[index] == identity &&
+          (!running || b.sent_at[index] < b.sent_at[*running])) {
+        running = index;
+      }
+    }
+    for (std::size_t index : session.outstanding) {
+      if (b.assigned_to[index] == identity) {
+        requeue(index, why, running && index == *running);
+      }
     }
   }
   session.outstanding.clear();

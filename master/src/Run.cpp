@@ -111,6 +111,21 @@ class CsvFile {
   std::ofstream out_;
 };
 
+// Rows of a CSV whose first column (generation) is below `generation`.
+long count_rows_through(const fs::path& path, std::uint32_t generation) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::getline(in, line);
+  long n = 0;
+  while (std::getline(in, line)) {
+    if (std::stoul(line.substr(0, line.find(','))) >= generation) {
+      break;
+    }
+    ++n;
+  }
+  return n;
+}
+
 std::uint64_t config_hash(const v1::ExperimentConfig& config) {
   const std::string text = message_to_yaml(config);
   std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -229,6 +244,10 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
 
   CsvFile generations(dir / "generations.csv", kGenerationsHeader, keep_rows);
   CsvFile timings(dir / "timings.csv", kTimingsHeader, keep_rows);
+  // Evaluations given up after max_attempts, with the last reason (which can
+  // depend on timing, so it is kept out of generations.csv).
+  CsvFile failures(dir / "failures.csv", "generation,individual,reason",
+                   options.resume ? count_rows_through(dir / "failures.csv", first) : -1);
 
   auto save_checkpoint = [&](std::uint32_t gen, const std::vector<ga::Genes>& pop,
                              const std::vector<double>& fit, const Rng& state) {
@@ -281,8 +300,15 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     population = std::move(bred);
 
     fitness.resize(results.size());
-    for (std::size_t i = 0; i < results.size(); ++i)
+    for (std::size_t i = 0; i < results.size(); ++i) {
       fitness[i] = results[i].fitness();
+      if (results[i].outcome() == v1::OUTCOME_FAILED) {
+        std::string reason = results[i].error();
+        std::replace(reason.begin(), reason.end(), ',', ';');
+        std::replace(reason.begin(), reason.end(), '\n', ' ');
+        failures.row(std::to_string(gen) + "," + std::to_string(i) + "," + reason);
+      }
+    }
     const GenerationStats s = summarise(results);
     const v1::Result& top = results[s.best_index];
 

@@ -28,20 +28,26 @@ std::string host_name() {
 
 // Compiled scenarios by hash. A worker seldom sees more than one; the bound
 // keeps a long-lived worker that serves many runs from growing.
+struct CachedScenario {
+  std::shared_ptr<const CompiledScenario> compiled;
+  v1::FaultInjectionConfig faults;  // test-only switches of that scenario
+};
+
 class ScenarioCache {
  public:
-  std::shared_ptr<const CompiledScenario> find(std::uint64_t hash) const {
+  const CachedScenario* find(std::uint64_t hash) const {
     auto it = entries_.find(hash);
-    return it == entries_.end() ? nullptr : it->second;
+    return it == entries_.end() ? nullptr : &it->second;
   }
-  void put(std::uint64_t hash, std::shared_ptr<const CompiledScenario> s) {
-    if (entries_.size() >= 8)
+  const CachedScenario* put(std::uint64_t hash, CachedScenario s) {
+    if (entries_.size() >= 8) {
       entries_.clear();
-    entries_[hash] = std::move(s);
+    }
+    return &(entries_[hash] = std::move(s));
   }
 
  private:
-  std::map<std::uint64_t, std::shared_ptr<const CompiledScenario>> entries_;
+  std::map<std::uint64_t, CachedScenario> entries_;
 };
 
 enum class SessionEnd { kStopped, kReconnect, kRejected };
@@ -184,17 +190,23 @@ class Session {
     v1::Envelope env;
     v1::Result* result = env.mutable_result();
     try {
-      std::shared_ptr<const CompiledScenario> scenario = cache_.find(task.scenario_hash());
-      if (!scenario && task.has_scenario()) {
+      const CachedScenario* scenario = cache_.find(task.scenario_hash());
+      if (scenario == nullptr && task.has_scenario()) {
         if (scenario_hash(task.scenario()) != task.scenario_hash()) {
           throw Error("the scenario does not match its hash");
         }
-        scenario = compile(task.scenario());
-        cache_.put(task.scenario_hash(), scenario);
+        scenario = cache_.put(task.scenario_hash(),
+                              {compile(task.scenario()), task.scenario().fault_injection()});
       }
-      if (!scenario)
+      if (scenario == nullptr) {
         throw Error("unknown scenario " + std::to_string(task.scenario_hash()));
-      *result = evaluate(*scenario, task.genome(), task.seed());
+      }
+      const auto& faults = scenario->faults;
+      if (faults.crash_worker() && task.genome().genes_size() > 0 &&
+          task.genome().genes(0) > faults.crash_gene_above()) {
+        std::abort();  // fault injection: a genome that kills its worker every time
+      }
+      *result = evaluate(*scenario->compiled, task.genome(), task.seed());
     } catch (const std::exception& e) {
       result->Clear();
       result->set_outcome(v1::OUTCOME_INTERNAL_ERROR);

@@ -116,7 +116,9 @@ class Dispatcher final : public BatchEvaluator {
   void check_deadlines();
   Clock::duration task_deadline() const;
   void expire(const std::string& identity, Session& session, const char* why);
-  void requeue(std::size_t index, const char* why);
+  // Puts a task back in the queue; `charge` counts the lost attempt, and a
+  // task out of attempts is scored failed instead.
+  void requeue(std::size_t index, const char* why, bool charge = true);
   bool send(const std::string& identity, const v1::Envelope& envelope);
   void send_reject(const std::string& identity, const std::string& reason, bool retry = false);
   void log_peer_problem(const std::string& identity, const std::string& what);

@@ -1,0 +1,174 @@
+// Fault injection with real processes on loopback: workers killed at random
+// moments, frozen mid-task, and a genome that crashes its worker every time.
+// A run's outputs must not change, and no evaluation may be lost.
+
+#include <dirent.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include "support/Process.hpp"
+#include "support/TestPaths.hpp"
+
+namespace sinew::test {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using namespace std::chrono_literals;
+
+std::string sinew() {
+  return (binary_dir() / "master" / "sinew").string();
+}
+std::string worker() {
+  return (binary_dir() / "worker" / "sinew-worker").string();
+}
+
+// Short runs with fast heartbeats, so dead workers are noticed in 0.5 s.
+std::vector<std::string> run_args(const fs::path& out, int workers, int generations = 6,
+                                  std::vector<std::string> extra = {}) {
+  std::vector<std::string> a = {sinew(),
+                                "run",
+                                (source_dir() / "configs" / "quickstart.yaml").string(),
+                                "--generations",
+                                std::to_string(generations),
+                                "--set",
+                                "ga.population=24",
+                                "--set",
+                                "dispatch.heartbeat_interval_ms=100",
+                                "--set",
+                                "dispatch.min_task_deadline_ms=2000",
+                                "--workers",
+                                std::to_string(workers),
+                                "--out",
+                                out.string(),
+                                "--quiet"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> out;
+  DIR* proc = ::opendir("/proc");
+  if (proc == nullptr)
+    return out;
+  while (dirent* e = ::readdir(proc)) {
+    const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
+    if (pid <= 0)
+      continue;
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    std::getline(stat, line);
+    const auto close = line.rfind(')');
+    if (close == std::string::npos)
+      continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent && state != 'Z')
+      out.push_back(pid);
+  }
+  ::closedir(proc);
+  return out;
+}
+
+int column_sum(const fs::path& csv, const std::string& column) {
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  int index = 0;
+  for (std::size_t start = 0, comma;; start = comma + 1, ++index) {
+    comma = header.find(',', start);
+    if (header.substr(start, comma - start) == column)
+      break;
+    if (comma == std::string::npos)
+      return -1;
+  }
+  int sum = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string cell;
+    for (int i = 0; i <= index; ++i)
+      std::getline(row, cell, ',');
+    sum += std::stoi(cell);
+  }
+  return sum;
+}
+
+TEST(Faults, WorkersKilledAtRandomMomentsChangeNothing) {
+  const fs::path dir = scratch_dir("sigkill-workers");
+  const auto reference = run_program(run_args(dir / "reference", 2));
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+
+  Background master(run_args(dir / "killed", 2), dir / "master.log");
+  std::mt19937 rng(12345);
+  int kills = 0;
+  int code = -1;
+  while ((code = master.wait(std::chrono::milliseconds(100 + rng() % 300))) == -1) {
+    const auto workers = children_of(master.pid());
+    if (!workers.empty()) {
+      ::kill(workers[rng() % workers.size()], SIGKILL);
+      ++kills;
+    }
+  }
+  EXPECT_EQ(code, 0) << read_file(dir / "master.log");
+  EXPECT_GE(kills, 3);
+  expect_same_outputs(dir / "reference", dir / "killed");
+  EXPECT_THAT(read_file(dir / "killed" / "log.txt"), HasSubstr("starting it again"));
+  std::cout << "[ faults ] " << kills << " workers killed, outputs identical\n";
+}
+
+TEST(Faults, FrozenWorkerIsNotWaitedFor) {
+  const fs::path dir = scratch_dir("sigstop");
+  const auto reference = run_program(run_args(dir / "reference", 1));
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+
+  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(20000 + ::getpid() % 20000);
+  auto args = run_args(dir / "frozen", 0);
+  args.insert(args.end(), {"--bind", endpoint});
+  Background master(args, dir / "master.log");
+  Background a({worker(), "--connect", endpoint, "--id", "a"}, dir / "a.log");
+  Background b({worker(), "--connect", endpoint, "--id", "b"}, dir / "b.log");
+  // Freeze one worker in the middle of the run, task in hand.
+  while (!fs::exists(dir / "frozen" / "generations.csv") ||
+         read_file(dir / "frozen" / "generations.csv").find("\n1,") == std::string::npos) {
+    std::this_thread::sleep_for(5ms);
+  }
+  a.signal(SIGSTOP);
+  EXPECT_EQ(master.wait(60s), 0) << read_file(dir / "master.log");
+  expect_same_outputs(dir / "reference", dir / "frozen");
+  EXPECT_THAT(read_file(dir / "frozen" / "log.txt"), HasSubstr("worker a left"));
+  a.signal(SIGCONT);
+  a.signal(SIGTERM);
+  b.signal(SIGTERM);
+  EXPECT_EQ(a.wait(10s), 0);
+  EXPECT_EQ(b.wait(10s), 0);
+}
+
+TEST(Faults, GenomeThatCrashesItsWorkerIsScoredFailedAndTheRunGoesOn) {
+  const fs::path dir = scratch_dir("crash-genome");
+  // First genes are uniform in [-1, 1]: about one in ten genomes kills its worker.
+  const std::vector<std::string> crash = {"--set", "scenario.fault_injection.crash_worker=true",
+                                          "--set", "scenario.fault_injection.crash_gene_above=0.8"};
+  const auto two = run_program(run_args(dir / "two", 2, 3, crash));
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const int failed = column_sum(dir / "two" / "generations.csv", "failed");
+  EXPECT_GE(failed, 1);
+  const std::string failures = read_file(dir / "two" / "failures.csv");
+  EXPECT_THAT(failures, HasSubstr("gave up after 3 attempts"));
+  EXPECT_EQ(static_cast<int>(std::count(failures.begin(), failures.end(), '\n')) - 1, failed);
+  // Deterministic all the same: one worker gives the same outputs.
+  const auto one = run_program(run_args(dir / "one", 1, 3, crash));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  expect_same_outputs(dir / "one", dir / "two");
+  std::cout << "[ faults ] " << failed << " evaluations scored failed after crashing workers\n";
+}
+
+}  // namespace
+}  // namespace sinew::test
