@@ -170,5 +170,28 @@ TEST(Faults, GenomeThatCrashesItsWorkerIsScoredFailedAndTheRunGoesOn) {
   std::cout << "[ faults ] " << failed << " evaluations scored failed after crashing workers\n";
 }
 
+TEST(Faults, OneWorkerCommandRunsSeveralProcessesAndRestartsCrashedOnes) {
+  const fs::path dir = scratch_dir("processes");
+  const std::vector<std::string> crash = {"--set", "scenario.fault_injection.crash_worker=true",
+                                          "--set", "scenario.fault_injection.crash_gene_above=0.8"};
+  const auto reference = run_program(run_args(dir / "reference", 1, 3, crash));
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+
+  const std::string endpoint =
+      "tcp://127.0.0.1:" + std::to_string(20000 + (::getpid() + 7) % 20000);
+  auto args = run_args(dir / "supervised", 0, 3, crash);
+  args.insert(args.end(), {"--bind", endpoint});
+  Background master(args, dir / "master.log");
+  Background supervisor({worker(), "--connect", endpoint, "--processes", "2", "--id", "box"},
+                        dir / "supervisor.log");
+  ASSERT_EQ(master.wait(120s), 0) << read_file(dir / "master.log");
+  expect_same_outputs(dir / "reference", dir / "supervised");
+  EXPECT_THAT(read_file(dir / "supervisor.log"), HasSubstr("starting it again"));
+  EXPECT_THAT(read_file(dir / "supervised" / "log.txt"), HasSubstr("worker box/1 joined"));
+  EXPECT_EQ(children_of(supervisor.pid()).size(), 2u);
+  supervisor.signal(SIGTERM);
+  EXPECT_EQ(supervisor.wait(10s), 0) << read_file(dir / "supervisor.log");
+}
+
 }  // namespace
 }  // namespace sinew::test

@@ -2,12 +2,19 @@
 // evaluation needs arrives with the task.
 
 #include <signal.h>
+#include <spdlog/spdlog.h>
 #include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <iostream>
+#include <thread>
+#include <vector>
 
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Log.hpp"
@@ -20,6 +27,82 @@ void on_signal(int) {
   g_stop.store(true);
 }
 
+int run_one(const sinew::worker::WorkerOptions& opts) {
+  try {
+    return sinew::worker::run_worker(opts);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return sinew::kExitFailure;
+  }
+}
+
+// --processes N: N evaluation processes under one supervisor, so a machine
+// needs one command. A child that crashes (a genome that kills it, an OOM
+// kill) is started again; one that the master rejected for good is not.
+// SIGINT/SIGTERM reach the children, which finish their evaluation and stop.
+int supervise(sinew::worker::WorkerOptions opts, int processes) {
+  std::vector<pid_t> pids(static_cast<std::size_t>(processes), 0);
+  const std::string base_id = opts.id;
+  auto start = [&](std::size_t k) {
+    opts.id = base_id + "/" + std::to_string(k);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+      std::_Exit(run_one(opts));
+    }
+    if (pid < 0) {
+      spdlog::error("cannot start an evaluation process: {}", std::strerror(errno));
+    }
+    pids[k] = pid > 0 ? pid : 0;
+  };
+  for (std::size_t k = 0; k < pids.size(); ++k) {
+    start(k);
+  }
+  spdlog::info("supervising {} evaluation processes", processes);
+  int rejected = 0;
+  int restarts = 0;
+  while (true) {
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno != EINTR) {
+        break;  // no children left
+      }
+      if (g_stop.load()) {
+        for (pid_t p : pids) {
+          if (p > 0) {
+            ::kill(p, SIGTERM);
+          }
+        }
+      }
+      continue;
+    }
+    const auto it = std::find(pids.begin(), pids.end(), pid);
+    if (it == pids.end()) {
+      continue;
+    }
+    const auto k = static_cast<std::size_t>(it - pids.begin());
+    *it = 0;
+    if (g_stop.load()) {
+      continue;
+    }
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 1) {
+      ++rejected;  // rejected by the master: its reason is in the log
+      continue;
+    }
+    ++restarts;
+    spdlog::warn("evaluation process {} {} {}; starting it again", k,
+                 WIFSIGNALED(status) ? "killed by signal" : "exited with status",
+                 WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status));
+    // Pace restarts so a genome that kills every process cannot spin the CPU.
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::min(50 * restarts, 1000)));
+    if (!g_stop.load()) {
+      start(k);
+    }
+  }
+  return rejected == processes ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -30,6 +113,7 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   int heartbeat_ms = 1000;
   bool exit_with_parent = false;
+  int processes = 1;
   app.add_option("-c,--connect", opts.endpoint, "The master's endpoint, e.g. tcp://10.0.0.5:5555")
       ->required();
   app.add_option("--id", opts.id, "Name shown in the master's log (default: HOST:PID)");
@@ -45,6 +129,10 @@ int main(int argc, char** argv) {
   app.add_option("--protocol-header", opts.protocol_header,
                  "Send another protocol header (for testing the master's checks)")
       ->group("");
+  app.add_option("-p,--processes", processes,
+                 "Evaluation processes to run, restarted if they crash (e.g. one per core)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
   app.add_flag("--exit-with-parent", exit_with_parent,
                "Stop when the process that started this one dies (used by `sinew run`)")
       ->group("");
@@ -79,10 +167,5 @@ int main(int argc, char** argv) {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
-  try {
-    return sinew::worker::run_worker(opts);
-  } catch (const std::exception& e) {
-    std::cerr << "sinew-worker: " << e.what() << "\n";
-    return sinew::kExitFailure;
-  }
+  return processes > 1 ? supervise(opts, processes) : run_one(opts);
 }
