@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
@@ -255,6 +256,13 @@ void Dispatcher::on_result(const std::string& identity, Session& session,
     ++stats_.results_duplicate;
     return;
   }
+  const auto& holders = b.holders[found];
+  if (std::find(holders.begin(), holders.end(), identity) == holders.end()) {
+    // Only a worker that was sent this task may answer it.
+    ++stats_.results_invalid;
+    log_peer_problem(identity, "result for a task it was never sent, dropped");
+    return;
+  }
   session.outstanding.erase(found);
   if (b.results[found]) {
     ++stats_.results_duplicate;
@@ -419,6 +427,7 @@ void Dispatcher::assign_work() {
       s.outstanding.insert(index);
       b.assigned_to[index] = identity;
       b.sent_at[index] = Clock::now();
+      b.holders[index].push_back(identity);
       ++b.attempts[index];
       ++stats_.tasks_sent;
     }
@@ -433,6 +442,7 @@ std::vector<v1::Result> Dispatcher::evaluate(std::span<const v1::Task> tasks) {
   b.attempts.assign(tasks.size(), 0);
   b.assigned_to.assign(tasks.size(), std::string());
   b.sent_at.assign(tasks.size(), Clock::time_point{});
+  b.holders.assign(tasks.size(), {});
   for (std::size_t i = 0; i < tasks.size(); ++i)
     b.queue.push_back(i);
   for (auto& [id, s] : sessions_)

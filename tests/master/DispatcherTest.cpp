@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <set>
 #include <thread>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
@@ -51,9 +52,12 @@ class FakeWorker {
  public:
   using Answer = std::function<std::optional<v1::Result>(const v1::Task&)>;
 
+  // Extra results to send each loop, given the individuals this worker was sent.
+  using Forge = std::function<std::vector<v1::Result>(const std::set<std::uint32_t>&)>;
+
   FakeWorker(const std::string& endpoint, Answer answer, std::uint32_t version = kProtocolVersion,
-             bool heartbeats = true)
-      : thread_([=, this] { run(endpoint, answer, version, heartbeats); }) {}
+             bool heartbeats = true, Forge forge = {})
+      : thread_([=, this] { run(endpoint, answer, version, heartbeats, forge); }) {}
   ~FakeWorker() {
     stop_ = true;
     thread_.join();
@@ -62,6 +66,10 @@ class FakeWorker {
   int tasks_seen() const { return tasks_seen_; }
   int max_in_flight() const { return max_in_flight_; }
   bool saw_scenario_once() const { return scenarios_ == 1; }
+  std::set<std::uint32_t> given() const {
+    std::lock_guard lock(mu_);
+    return given_;
+  }
   std::optional<v1::Reject> reject() const {
     std::lock_guard lock(mu_);
     return reject_;
@@ -76,7 +84,7 @@ class FakeWorker {
   }
 
   void run(const std::string& endpoint, const Answer& answer, std::uint32_t version,
-           bool heartbeats) {
+           bool heartbeats, const Forge& forge) {
     zmq::context_t ctx(1);
     zmq::socket_t s(ctx, zmq::socket_type::dealer);
     s.set(zmq::sockopt::linger, 0);
@@ -88,6 +96,7 @@ class FakeWorker {
     send(s, hello);
     auto last_beat = std::chrono::steady_clock::now();
     std::deque<v1::Task> inbox;
+    std::set<std::uint32_t> mine;
     while (!stop_) {
       std::vector<zmq::message_t> frames;
       while (zmq::recv_multipart(s, std::back_inserter(frames), zmq::recv_flags::dontwait)) {
@@ -96,6 +105,9 @@ class FakeWorker {
             DecodeStatus::kOk) {
           if (env.has_task()) {
             inbox.push_back(env.task());
+            mine.insert(env.task().id().individual());
+            std::lock_guard lock(mu_);
+            given_ = mine;
             scenarios_ += env.task().has_scenario();
             ++tasks_seen_;
             max_in_flight_ = std::max(max_in_flight_.load(), static_cast<int>(inbox.size()));
@@ -116,6 +128,13 @@ class FakeWorker {
           send(s, env);
         }
       }
+      if (forge) {
+        for (const auto& r : forge(mine)) {
+          v1::Envelope env;
+          *env.mutable_result() = r;
+          send(s, env);
+        }
+      }
       if (heartbeats && std::chrono::steady_clock::now() - last_beat > 20ms) {
         v1::Envelope beat;
         beat.mutable_heartbeat();
@@ -132,6 +151,7 @@ class FakeWorker {
   std::atomic<int> scenarios_{0};
   mutable std::mutex mu_;
   std::optional<v1::Reject> reject_;
+  std::set<std::uint32_t> given_;
   std::thread thread_;
 };
 
@@ -266,6 +286,39 @@ TEST(Dispatcher, GarbageFromAStrangerDoesNotStopService) {
   for (int i = 0; i < 8; ++i)
     EXPECT_EQ(results[i].fitness(), 2.0 * i);
   EXPECT_GE(d.stats().messages_malformed, 50u);
+}
+
+TEST(Dispatcher, ResultsForTasksNotSentToThatWorkerAreRefused) {
+  Dispatcher d(options(), scenario());
+  const auto tasks = make_tasks(8);
+  // A worker that answers its own tasks truly, and also claims every other
+  // task with a forged fitness.
+  FakeWorker spoofer(d.endpoint(), echo(10ms), kProtocolVersion, true,
+                     [&tasks](const std::set<std::uint32_t>& mine) {
+                       std::vector<v1::Result> forged;
+                       for (const auto& t : tasks) {
+                         if (!mine.contains(t.id().individual()))
+                           forged.push_back(ok(t, 999.0));
+                       }
+                       return forged;
+                     });
+  FakeWorker good(d.endpoint(), echo(10ms));
+  d.serve_for(50ms);
+  const auto results = d.evaluate(tasks);
+  // A forgery is only ever accepted from a worker that was sent the task
+  // (it raced its own true answer); a task sent to the other worker never.
+  const auto given = spoofer.given();
+  int true_results = 0;
+  for (std::uint32_t i = 0; i < 8; ++i) {
+    if (results[i].fitness() == 999.0) {
+      EXPECT_TRUE(given.contains(i)) << "forged result accepted for individual " << i;
+    } else {
+      EXPECT_EQ(results[i].fitness(), 2.0 * i);
+      ++true_results;
+    }
+  }
+  EXPECT_GE(true_results, 1);
+  EXPECT_GE(d.stats().results_invalid, 1u);
 }
 
 TEST(Dispatcher, BadBindAddressIsNamed) {

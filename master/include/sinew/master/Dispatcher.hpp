@@ -100,10 +100,11 @@ class Dispatcher final : public BatchEvaluator {
   struct Batch {
     std::span<const v1::Task> tasks;
     std::vector<std::optional<v1::Result>> results;
-    std::vector<std::uint32_t> attempts;     // attempts started per task
-    std::vector<std::string> assigned_to;    // session identity, empty if queued
-    std::vector<Clock::time_point> sent_at;  // when the current attempt went out
-    std::deque<std::size_t> queue;           // task indices waiting for a worker
+    std::vector<std::uint32_t> attempts;            // attempts started per task
+    std::vector<std::string> assigned_to;           // session identity, empty if queued
+    std::vector<Clock::time_point> sent_at;         // when the current attempt went out
+    std::vector<std::vector<std::string>> holders;  // every session sent each task
+    std::deque<std::size_t> queue;                  // task indices waiting for a worker
     std::size_t done = 0;
   };
 
