@@ -63,6 +63,10 @@ int Dispatcher::workers() const {
 }
 
 std::size_t Dispatcher::credit(const Session& s) const {
+  // On probation until its first valid result: one task at a time.
+  if (s.results_ok == 0) {
+    return 1;
+  }
   return s.slots + static_cast<std::size_t>(options_.config.prefetch());
 }
 
@@ -90,6 +94,15 @@ void Dispatcher::send_reject(const std::string& identity, const std::string& rea
   env.mutable_reject()->set_retry(retry);
   send(identity, env);
   ++stats_.workers_rejected;
+}
+
+bool Dispatcher::reject_budget() {
+  const auto now = Clock::now();
+  if (now - reject_window_start_ >= std::chrono::seconds(1)) {
+    reject_window_start_ = now;
+    rejects_in_window_ = 0;
+  }
+  return ++rejects_in_window_ <= 200;
 }
 
 void Dispatcher::log_peer_problem(const std::string& identity, const std::string& what) {
@@ -168,7 +181,8 @@ void Dispatcher::handle_message(const std::string& identity, std::string_view he
   if (it == sessions_.end() || it->second.state != SessionState::kReady) {
     // Not (or no longer) a known worker. A worker that outlived its session
     // is told so, and says hello again.
-    if (env.has_heartbeat() || env.has_result()) {
+    // Rejects are rate-limited so a flood from strangers is not echoed back.
+    if ((env.has_heartbeat() || env.has_result()) && reject_budget()) {
       send_reject(identity, "unknown session: say hello first", true);
     }
     if (it != sessions_.end())
@@ -295,6 +309,7 @@ void Dispatcher::on_result(const std::string& identity, Session& session,
   mean_turnaround_s_ += (turnaround - mean_turnaround_s_) / static_cast<double>(turnarounds_);
   b.results[found] = result;
   b.assigned_to[found].clear();
+  ++session.results_ok;
   ++b.done;
   ++stats_.results_accepted;
 }
@@ -345,13 +360,35 @@ void Dispatcher::expire(const std::string& identity, Session& session, const cha
       }
     }
     for (std::size_t index : session.outstanding) {
-      if (b.assigned_to[index] == identity) {
-        requeue(index, why, running && index == *running);
+      if (b.assigned_to[index] != identity) {
+        continue;
       }
+      requeue(index, why, running && index == *running && charges(session, index, why));
     }
   }
   session.outstanding.clear();
   spdlog::info("worker {} left ({})", session.worker_id, why);
+}
+
+bool Dispatcher::charges(const Session& session, std::size_t index, const char* why) {
+  if (std::string_view(why) == "said goodbye") {
+    return false;  // a clean stop is not the task's fault
+  }
+  if (session.results_ok > 0) {
+    return true;
+  }
+  // An unproven worker's first loss of a task is forgiven: it may be a
+  // stranger, not a genome that kills workers.
+  return batch_->unproven_losses[index]++ > 0;
+}
+
+bool Dispatcher::any_proven() const {
+  for (const auto& [id, s] : sessions_) {
+    if (s.state == SessionState::kReady && s.results_ok > 0) {
+      return true;
+    }
+  }
+  return false;
 }
 
 void Dispatcher::check_liveness() {
@@ -410,7 +447,19 @@ void Dispatcher::assign_work() {
       return;
     while (s.state == SessionState::kReady && s.outstanding.size() < credit(s) &&
            !b.queue.empty()) {
-      const std::size_t index = b.queue.front();
+      // A task already lost once by an unproven worker waits for a proven
+      // one, so strangers that take work and vanish cannot sink a task
+      // (unless no proven worker is left to take it).
+      auto pick = b.queue.begin();
+      if (s.results_ok == 0 && any_proven()) {
+        while (pick != b.queue.end() && b.unproven_losses[*pick] > 0) {
+          ++pick;
+        }
+        if (pick == b.queue.end()) {
+          break;
+        }
+      }
+      const std::size_t index = *pick;
       v1::Envelope env;
       v1::Task* task = env.mutable_task();
       *task = b.tasks[index];
@@ -422,7 +471,7 @@ void Dispatcher::assign_work() {
         expire(identity, s, "unreachable");
         break;
       }
-      b.queue.pop_front();
+      b.queue.erase(pick);
       s.has_scenario = true;
       s.outstanding.insert(index);
       b.assigned_to[index] = identity;
@@ -443,6 +492,7 @@ std::vector<v1::Result> Dispatcher::evaluate(std::span<const v1::Task> tasks) {
   b.assigned_to.assign(tasks.size(), std::string());
   b.sent_at.assign(tasks.size(), Clock::time_point{});
   b.holders.assign(tasks.size(), {});
+  b.unproven_losses.assign(tasks.size(), 0);
   for (std::size_t i = 0; i < tasks.size(); ++i)
     b.queue.push_back(i);
   for (auto& [id, s] : sessions_)

@@ -188,6 +188,11 @@ TEST(Faults, OneWorkerCommandRunsSeveralProcessesAndRestartsCrashedOnes) {
   expect_same_outputs(dir / "reference", dir / "supervised");
   EXPECT_THAT(read_file(dir / "supervisor.log"), HasSubstr("starting it again"));
   EXPECT_THAT(read_file(dir / "supervised" / "log.txt"), HasSubstr("worker box/1 joined"));
+  // Both evaluation processes are up again (a restart takes 0.1 s).
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (children_of(supervisor.pid()).size() != 2 && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(10ms);
+  }
   EXPECT_EQ(children_of(supervisor.pid()).size(), 2u);
   supervisor.signal(SIGTERM);
   EXPECT_EQ(supervisor.wait(10s), 0) << read_file(dir / "supervisor.log");

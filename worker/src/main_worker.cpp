@@ -60,7 +60,6 @@ int supervise(sinew::worker::WorkerOptions opts, int processes) {
   }
   spdlog::info("supervising {} evaluation processes", processes);
   int rejected = 0;
-  int restarts = 0;
   while (true) {
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, 0);
@@ -90,12 +89,11 @@ int supervise(sinew::worker::WorkerOptions opts, int processes) {
       ++rejected;  // rejected by the master: its reason is in the log
       continue;
     }
-    ++restarts;
     spdlog::warn("evaluation process {} {} {}; starting it again", k,
                  WIFSIGNALED(status) ? "killed by signal" : "exited with status",
                  WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status));
     // Pace restarts so a genome that kills every process cannot spin the CPU.
-    std::this_thread::sleep_for(std::chrono::milliseconds(std::min(50 * restarts, 1000)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
     if (!g_stop.load()) {
       start(k);
     }

@@ -92,6 +92,7 @@ class Dispatcher final : public BatchEvaluator {
     std::uint32_t pid = 0;
     std::uint32_t slots = 1;
     bool has_scenario = false;
+    std::uint64_t results_ok = 0;       // valid results delivered; 0 means on probation
     std::set<std::size_t> outstanding;  // task indices in the current batch
     Clock::time_point last_seen;
     Clock::time_point last_sent;
@@ -104,6 +105,7 @@ class Dispatcher final : public BatchEvaluator {
     std::vector<std::string> assigned_to;           // session identity, empty if queued
     std::vector<Clock::time_point> sent_at;         // when the current attempt went out
     std::vector<std::vector<std::string>> holders;  // every session sent each task
+    std::vector<std::uint32_t> unproven_losses;     // times lost by workers on probation
     std::deque<std::size_t> queue;                  // task indices waiting for a worker
     std::size_t done = 0;
   };
@@ -122,8 +124,12 @@ class Dispatcher final : public BatchEvaluator {
   void requeue(std::size_t index, const char* why, bool charge = true);
   bool send(const std::string& identity, const v1::Envelope& envelope);
   void send_reject(const std::string& identity, const std::string& reason, bool retry = false);
+  bool reject_budget();  // at most 200 session rejects a second
   void log_peer_problem(const std::string& identity, const std::string& what);
   std::size_t credit(const Session& session) const;
+  // Whether losing `index` with this session counts as a failed attempt.
+  bool charges(const Session& session, std::size_t index, const char* why);
+  bool any_proven() const;
 
   DispatcherOptions options_;
   v1::ScenarioConfig scenario_;
@@ -136,6 +142,8 @@ class Dispatcher final : public BatchEvaluator {
   DispatcherStats stats_;
   Clock::time_point last_problem_log_{};
   std::uint64_t problems_suppressed_ = 0;
+  Clock::time_point reject_window_start_{};
+  int rejects_in_window_ = 0;
   double mean_turnaround_s_ = 0.0;  // running mean of send-to-result time
   std::uint64_t turnarounds_ = 0;
 };
