@@ -5,7 +5,9 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 
+#include <fstream>
 #include <random>
 #include <thread>
 #include <zmq.hpp>
@@ -180,6 +182,58 @@ TEST(Fuzz, MasterKeepsServingAndOutputsAreUnchanged) {
   }
   std::cout << "[ fuzz ] " << stats.messages << " hostile messages (" << stats.bytes / 1024
             << " KiB) sent during the run; outputs identical\n";
+}
+
+long resident_kib(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmRSS:", 0) == 0)
+      return std::stol(line.substr(6));
+  }
+  return -1;
+}
+
+TEST(Fuzz, MemoryStaysBoundedAsWorkersComeAndGo) {
+  const fs::path dir = scratch_dir("churn");
+  const std::string endpoint =
+      "tcp://127.0.0.1:" + std::to_string(20000 + (::getpid() + 29) % 20000);
+  auto args = run_args(dir / "run", 0);
+  args[4] = "100000";  // generations: the run outlives the test
+  args.insert(args.end(), {"--bind", endpoint});
+  Background master(args, dir / "master.log");
+  zmq::context_t ctx(1);
+  v1::Envelope hello;
+  hello.mutable_hello()->set_protocol_version(kProtocolVersion);
+  hello.mutable_hello()->set_slots(1);
+  hello.mutable_hello()->set_worker_id("churn");
+  const std::string body = hello.SerializeAsString();
+  long after_warmup = 0;
+  int welcomed = 0;
+  for (int cycle = 1; cycle <= 1000; ++cycle) {
+    zmq::socket_t s(ctx, zmq::socket_type::dealer);
+    s.set(zmq::sockopt::linger, 0);
+    s.set(zmq::sockopt::rcvtimeo, 2000);
+    s.connect(endpoint);
+    std::array<zmq::const_buffer, 2> two = {
+        zmq::buffer(kProtocolHeader.data(), kProtocolHeader.size()), zmq::buffer(body)};
+    (void)zmq::send_multipart(s, two);
+    std::vector<zmq::message_t> reply;
+    if (zmq::recv_multipart(s, std::back_inserter(reply)))
+      ++welcomed;
+    if (cycle == 100)
+      after_warmup = resident_kib(master.pid());
+  }
+  std::this_thread::sleep_for(1500ms);  // expired sessions are swept each heartbeat
+  const long after = resident_kib(master.pid());
+  EXPECT_GE(welcomed, 990);
+  ASSERT_GT(after_warmup, 0);
+  EXPECT_LT(after - after_warmup, 4096)
+      << "resident memory grew from " << after_warmup << " KiB to " << after << " KiB";
+  std::cout << "[ churn ] 1000 connect/hello/disconnect cycles: master RSS " << after_warmup
+            << " KiB after 100, " << after << " KiB after 1000\n";
+  master.signal(SIGTERM);
+  EXPECT_EQ(master.wait(10s), 130);
 }
 
 }  // namespace
