@@ -5,7 +5,8 @@ set(SINEW_PROTOS
     ${CMAKE_CURRENT_SOURCE_DIR}/sinew/v1/robot.proto
     ${CMAKE_CURRENT_SOURCE_DIR}/sinew/v1/config.proto
     ${CMAKE_CURRENT_SOURCE_DIR}/sinew/v1/wire.proto
-    ${CMAKE_CURRENT_SOURCE_DIR}/sinew/v1/checkpoint.proto)
+    ${CMAKE_CURRENT_SOURCE_DIR}/sinew/v1/checkpoint.proto
+    ${CMAKE_CURRENT_SOURCE_DIR}/sinew/v1/neat.proto)
 
 set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${GEN_DIR})
