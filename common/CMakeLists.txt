@@ -2,6 +2,8 @@ add_library(sinew_common STATIC
     src/Config.cpp
     src/Dmm.cpp
     src/Log.cpp
+    src/neat/Genome.cpp
+    src/neat/Network.cpp
     src/Protocol.cpp
     src/Random.cpp
     src/Scenario.cpp
@@ -10,3 +12,8 @@ target_include_directories(sinew_common PUBLIC include)
 target_link_libraries(sinew_common
     PUBLIC sinew_proto spdlog::spdlog fmt::fmt
     PRIVATE yaml-cpp)
+
+# CURVE key handling needs libzmq; kept apart so sinew_common does not link it.
+add_library(sinew_curve STATIC src/Curve.cpp)
+target_include_directories(sinew_curve PUBLIC include)
+target_link_libraries(sinew_curve PUBLIC sinew_common PRIVATE PkgConfig::ZMQ)

@@ -7,7 +7,7 @@ target_link_libraries(sinew_sim PUBLIC sinew_common PRIVATE PkgConfig::ODE Eigen
 
 add_library(sinew_worker_loop STATIC src/WorkerLoop.cpp)
 target_include_directories(sinew_worker_loop PUBLIC include PRIVATE src)
-target_link_libraries(sinew_worker_loop PUBLIC sinew_sim PkgConfig::ZMQ Threads::Threads)
+target_link_libraries(sinew_worker_loop PUBLIC sinew_sim sinew_curve PkgConfig::ZMQ Threads::Threads)
 
 add_executable(sinew-worker src/main_worker.cpp)
 target_link_libraries(sinew-worker PRIVATE sinew_worker_loop CLI11::CLI11)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
 
@@ -12,6 +13,70 @@
 #include "sinew/common/Scenario.hpp"
 
 namespace sinew::master {
+
+// The ZeroMQ authentication (ZAP, RFC 27) handler for CURVE: a thread
+// answering libzmq's requests on inproc://zeromq.zap.01. A key not in the
+// allowlist gets 400, as does any request it does not understand, so the
+// master fails closed. Started before the ROUTER binds.
+class ZapHandler {
+ public:
+  ZapHandler(zmq::context_t& ctx, std::set<std::string> allowed)
+      : socket_(ctx, zmq::socket_type::rep), allowed_(std::move(allowed)) {
+    socket_.set(zmq::sockopt::linger, 0);
+    socket_.bind("inproc://zeromq.zap.01");
+    thread_ = std::thread([this] { serve(); });
+  }
+  ~ZapHandler() {
+    stop_ = true;
+    thread_.join();
+  }
+  std::uint64_t refused() const { return refused_; }
+
+ private:
+  void serve() {
+    while (!stop_) {
+      std::vector<zmq::pollitem_t> items = {{socket_.handle(), 0, ZMQ_POLLIN, 0}};
+      try {
+        zmq::poll(items, std::chrono::milliseconds(50));
+        std::vector<zmq::message_t> req;
+        if (!zmq::recv_multipart(socket_, std::back_inserter(req), zmq::recv_flags::dontwait)) {
+          continue;
+        }
+        const std::string version = req.size() > 0 ? req[0].to_string() : "";
+        const std::string id = req.size() > 1 ? req[1].to_string() : "";
+        bool ok = false;
+        if (req.size() >= 7 && version == "1.0" && req[5].to_string() == "CURVE" &&
+            req[6].size() == 32) {
+          char z85[41] = {};
+          zmq_z85_encode(z85, static_cast<const std::uint8_t*>(req[6].data()), 32);
+          ok = allowed_.contains(z85);
+          if (!ok) {
+            ++refused_;
+            spdlog::warn("refused a worker with an unknown CURVE key {}", z85);
+          }
+        }
+        std::array<zmq::const_buffer, 6> reply = {
+            zmq::buffer(std::string_view("1.0")),
+            zmq::buffer(id),
+            zmq::buffer(std::string_view(ok ? "200" : "400")),
+            zmq::buffer(std::string_view(ok ? "OK" : "key not allowed")),
+            zmq::buffer(std::string_view("")),
+            zmq::buffer(std::string_view(""))};
+        (void)zmq::send_multipart(socket_, reply);
+      } catch (const zmq::error_t& e) {
+        if (e.num() == ETERM)
+          return;
+      }
+    }
+  }
+
+  zmq::socket_t socket_;
+  std::set<std::string> allowed_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> refused_{0};
+  std::thread thread_;
+};
+
 namespace {
 
 std::string printable(const std::string& identity) {
@@ -39,6 +104,12 @@ Dispatcher::Dispatcher(DispatcherOptions options, v1::ScenarioConfig scenario)
       socket_(std::make_unique<zmq::socket_t>(*context_, zmq::socket_type::router)) {
   socket_->set(zmq::sockopt::linger, 0);
   socket_->set(zmq::sockopt::router_mandatory, 1);
+  if (options_.curve) {
+    zap_ = std::make_unique<ZapHandler>(*context_, options_.curve_allowed_keys);
+    socket_->set(zmq::sockopt::curve_server, 1);
+    socket_->set(zmq::sockopt::curve_secretkey, options_.curve_secret_key);
+    socket_->set(zmq::sockopt::zap_domain, "sinew");
+  }
   // Oversized messages make libzmq drop the peer before we read a byte; the
   // slack leaves room for the header frame and framing.
   socket_->set(zmq::sockopt::maxmsgsize,
@@ -51,7 +122,10 @@ Dispatcher::Dispatcher(DispatcherOptions options, v1::ScenarioConfig scenario)
   endpoint_ = socket_->get(zmq::sockopt::last_endpoint);
 }
 
-Dispatcher::~Dispatcher() = default;
+Dispatcher::~Dispatcher() {
+  socket_.reset();  // before the handler and the context
+  zap_.reset();
+}
 
 int Dispatcher::workers() const {
   int n = 0;

@@ -38,8 +38,12 @@ fs::path LocalWorkers::find_worker_binary() {
               "; set SINEW_WORKER to its path");
 }
 
-LocalWorkers::LocalWorkers(fs::path binary, std::string endpoint, fs::path log_dir)
-    : binary_(std::move(binary)), endpoint_(std::move(endpoint)), log_dir_(std::move(log_dir)) {}
+LocalWorkers::LocalWorkers(fs::path binary, std::string endpoint, fs::path log_dir,
+                           std::vector<std::string> extra_args)
+    : binary_(std::move(binary)),
+      endpoint_(std::move(endpoint)),
+      log_dir_(std::move(log_dir)),
+      extra_args_(std::move(extra_args)) {}
 
 LocalWorkers::~LocalWorkers() {
   stop();
@@ -51,6 +55,7 @@ pid_t LocalWorkers::spawn(int index) {
   std::vector<std::string> args = {
       binary_.string(), "--connect", endpoint_,     "--id", id,
       "--log-file",     log,         "--log-level", "warn", "--exit-with-parent"};
+  args.insert(args.end(), extra_args_.begin(), extra_args_.end());
   std::vector<char*> argv;
   for (auto& a : args)
     argv.push_back(a.data());

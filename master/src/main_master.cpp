@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "sinew/common/Config.hpp"
+#include "sinew/common/Curve.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Log.hpp"
 #include "sinew/common/Scenario.hpp"
@@ -66,6 +67,8 @@ struct RunArgs {
   std::string log_level = "info";
   bool quiet = false;
   std::string resume;
+  std::string curve_key;
+  std::string allow_workers;
 };
 
 std::vector<ConfigOverride> overrides_of(const RunArgs& a) {
@@ -107,6 +110,19 @@ int command_run(const RunArgs& a) {
   opts.config = config.dispatch();
   opts.run_id = dir.filename().string();
   opts.stop = &g_stop;
+  CurveKeyPair master_keys;
+  CurveKeyPair local_keys;
+  if (!a.curve_key.empty()) {
+    master_keys = read_curve_secret(a.curve_key);
+    opts.curve = true;
+    opts.curve_secret_key = master_keys.secret_key;
+    opts.curve_allowed_keys = read_curve_allowlist(a.allow_workers);
+    if (workers > 0) {
+      // Local workers get a key pair of their own for this run.
+      local_keys = generate_curve_keypair();
+      opts.curve_allowed_keys.insert(local_keys.public_key);
+    }
+  }
   opts.on_tick = [&local] {
     if (local)
       local->reap();
@@ -124,15 +140,27 @@ int command_run(const RunArgs& a) {
   spdlog::info("run {}: {} generations of {} ({}), seed {}", dir.string(), config.generations(),
                config.ga().population(), config.name(), config.seed());
   spdlog::info("master listening on {}", dispatcher.endpoint());
-  if (!is_loopback(dispatcher.endpoint())) {
+  if (opts.curve) {
+    spdlog::info("CURVE on: {} allowed worker key{}", opts.curve_allowed_keys.size(),
+                 opts.curve_allowed_keys.size() == 1 ? "" : "s");
+  } else if (!is_loopback(dispatcher.endpoint())) {
     spdlog::warn(
         "bound beyond loopback ({}) without encryption: any host that reaches it can "
         "join as a worker",
         dispatcher.endpoint());
   }
   if (workers > 0) {
+    std::vector<std::string> extra;
+    if (opts.curve) {
+      fs::create_directories(dir / "workers");
+      write_curve_keypair(dir / "workers" / "local", local_keys);
+      write_curve_keypair(dir / "workers" / "master", {master_keys.public_key, ""});
+      fs::remove(dir / "workers" / "master.key");  // only the public half is needed
+      extra = {"--curve-key", (dir / "workers" / "local.key").string(), "--master-key",
+               (dir / "workers" / "master.pub").string()};
+    }
     local = std::make_unique<master::LocalWorkers>(worker_binary, dispatcher.endpoint(),
-                                                   dir / "workers");
+                                                   dir / "workers", extra);
     local->start(workers);
   } else {
     spdlog::info("waiting for workers: sinew-worker --connect {}", dispatcher.endpoint());
@@ -217,6 +245,20 @@ int main(int argc, char** argv) {
   cfg_cmd->add_option("config", config_file, "Experiment config (YAML)")->required();
   cfg_cmd->add_option("-s,--set", config_sets, "Override a config key: KEY=VALUE");
 
+  auto* curve_opt = run_cmd->add_option(
+      "--curve-key", run.curve_key,
+      "The master's CURVE key pair (from `sinew keygen`): encrypt, and admit only allowed workers");
+  run_cmd
+      ->add_option("--allow-workers", run.allow_workers,
+                   "File of allowed worker public keys, one per line")
+      ->needs(curve_opt);
+  curve_opt->needs("--allow-workers");
+
+  std::string keygen_prefix;
+  auto* keygen_cmd = app.add_subcommand(
+      "keygen", "Write a CURVE key pair: PREFIX.key (secret, mode 0600) and PREFIX.pub");
+  keygen_cmd->add_option("prefix", keygen_prefix, "Path prefix of the two files")->required();
+
   auto* keys_cmd = app.add_subcommand(
       "keys", "Print every config key (type, default, range, unit, meaning) as Markdown");
 
@@ -231,6 +273,12 @@ int main(int argc, char** argv) {
     }
     if (*cfg_cmd) {
       return command_config(config_file, config_sets);
+    }
+    if (*keygen_cmd) {
+      sinew::write_curve_keypair(keygen_prefix, sinew::generate_curve_keypair());
+      std::cout << "wrote " << keygen_prefix << ".key (secret) and " << keygen_prefix
+                << ".pub (public)\n";
+      return 0;
     }
     if (*keys_cmd) {
       std::cout << sinew::config_reference_markdown();

@@ -58,6 +58,11 @@ class Session {
       : opts_(opts), cache_(cache), socket_(ctx, zmq::socket_type::dealer) {
     socket_.set(zmq::sockopt::linger, 0);
     socket_.set(zmq::sockopt::maxmsgsize, static_cast<std::int64_t>(opts.max_message_bytes) + 1024);
+    if (!opts.curve_server_key.empty()) {
+      socket_.set(zmq::sockopt::curve_serverkey, opts.curve_server_key);
+      socket_.set(zmq::sockopt::curve_publickey, opts.curve_public_key);
+      socket_.set(zmq::sockopt::curve_secretkey, opts.curve_secret_key);
+    }
     socket_.connect(opts.endpoint);
     header_ = opts.protocol_header.empty() ? std::string(kProtocolHeader) : opts.protocol_header;
     interval_ = opts.heartbeat_interval;

@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "sinew/common/Curve.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Log.hpp"
 #include "sinew/worker/WorkerLoop.hpp"
@@ -112,6 +113,8 @@ int main(int argc, char** argv) {
   int heartbeat_ms = 1000;
   bool exit_with_parent = false;
   int processes = 1;
+  std::string curve_key_file;
+  std::string master_key_file;
   app.add_option("-c,--connect", opts.endpoint, "The master's endpoint, e.g. tcp://10.0.0.5:5555")
       ->required();
   app.add_option("--id", opts.id, "Name shown in the master's log (default: HOST:PID)");
@@ -131,6 +134,13 @@ int main(int argc, char** argv) {
                  "Evaluation processes to run, restarted if they crash (e.g. one per core)")
       ->capture_default_str()
       ->check(CLI::Range(1, 4096));
+  auto* curve_opt =
+      app.add_option("--curve-key", curve_key_file,
+                     "This worker's CURVE key pair (from `sinew keygen`): encrypt and "
+                     "authenticate to the master");
+  app.add_option("--master-key", master_key_file, "The master's CURVE public key file (.pub)")
+      ->needs(curve_opt);
+  curve_opt->needs("--master-key");
   app.add_flag("--exit-with-parent", exit_with_parent,
                "Stop when the process that started this one dies (used by `sinew run`)")
       ->group("");
@@ -151,6 +161,17 @@ int main(int argc, char** argv) {
     opts.id = std::string(host) + ":" + std::to_string(::getpid());
   }
   opts.heartbeat_interval = std::chrono::milliseconds(heartbeat_ms);
+  if (!curve_key_file.empty()) {
+    try {
+      const auto pair = sinew::read_curve_secret(curve_key_file);
+      opts.curve_public_key = pair.public_key;
+      opts.curve_secret_key = pair.secret_key;
+      opts.curve_server_key = sinew::read_curve_public(master_key_file);
+    } catch (const std::exception& e) {
+      std::cerr << "sinew-worker: " << e.what() << "\n";
+      return sinew::kExitUsage;
+    }
+  }
   opts.stop = &g_stop;
 
   if (exit_with_parent) {

@@ -22,12 +22,19 @@ class socket_t;
 
 namespace sinew::master {
 
+class ZapHandler;
+
 struct DispatcherOptions {
   std::string bind = "tcp://127.0.0.1:5555";  // "tcp://127.0.0.1:*" picks a free port
   v1::DispatchConfig config;                  // heartbeats, credit, size limit, attempts
   std::string run_id;
   const std::atomic<bool>* stop = nullptr;  // set by a signal handler; checked every poll
   std::function<void()> on_tick;            // called every poll (e.g. to restart local workers)
+  // CURVE: encrypt, and admit only workers whose public key is allowed. The
+  // authentication handler fails closed: any key not in the list is refused.
+  bool curve = false;
+  std::string curve_secret_key;              // the master's, Z85
+  std::set<std::string> curve_allowed_keys;  // workers' public keys, Z85
 };
 
 // Counters of what peers did, for the log and reliability tests.
@@ -136,6 +143,7 @@ class Dispatcher final : public BatchEvaluator {
   std::uint64_t scenario_hash_ = 0;
   std::unique_ptr<zmq::context_t> context_;
   std::unique_ptr<zmq::socket_t> socket_;
+  std::unique_ptr<ZapHandler> zap_;  // CURVE authentication, started before bind
   std::string endpoint_;
   std::map<std::string, Session> sessions_;
   std::optional<Batch> batch_;

@@ -18,7 +18,9 @@ class LocalWorkers {
   // worker/ folder, or $SINEW_WORKER). Throws sinew::Error if none is found.
   static std::filesystem::path find_worker_binary();
 
-  LocalWorkers(std::filesystem::path binary, std::string endpoint, std::filesystem::path log_dir);
+  // `extra_args` are passed to every worker (e.g. its CURVE key files).
+  LocalWorkers(std::filesystem::path binary, std::string endpoint, std::filesystem::path log_dir,
+               std::vector<std::string> extra_args = {});
   ~LocalWorkers();
 
   LocalWorkers(const LocalWorkers&) = delete;
@@ -36,6 +38,7 @@ class LocalWorkers {
   std::filesystem::path binary_;
   std::string endpoint_;
   std::filesystem::path log_dir_;
+  std::vector<std::string> extra_args_;
   std::vector<pid_t> pids_;  // index = worker number; 0 if not running
   int restarts_ = 0;
 };

@@ -17,6 +17,11 @@ struct WorkerOptions {
   std::chrono::milliseconds backoff_max{8000};
   std::size_t max_message_bytes = 64u << 20;
   const std::atomic<bool>* stop = nullptr;  // set by a signal handler
+  // CURVE: the master's public key and this worker's pair, Z85. All empty
+  // means plaintext.
+  std::string curve_server_key;
+  std::string curve_public_key;
+  std::string curve_secret_key;
   // Test hooks: speak another protocol header or version than ours.
   std::string protocol_header;
   std::uint32_t protocol_version = 0;

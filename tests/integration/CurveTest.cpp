@@ -1,0 +1,131 @@
+// CURVE encryption and the allowlist, with real processes on loopback.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <fstream>
+#include <thread>
+
+#include "support/Process.hpp"
+#include "support/TestPaths.hpp"
+
+namespace sinew::test {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using namespace std::chrono_literals;
+
+std::string sinew() {
+  return (binary_dir() / "master" / "sinew").string();
+}
+std::string worker() {
+  return (binary_dir() / "worker" / "sinew-worker").string();
+}
+
+class Curve : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = scratch_dir(std::string("curve-") +
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    for (const char* name : {"master", "good", "stranger"}) {
+      const auto r = run_program({sinew(), "keygen", (dir_ / name).string()});
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+    std::ofstream(dir_ / "allowed.txt") << "# workers allowed to join\n"
+                                        << read_file(dir_ / "good.pub");
+    endpoint_ = "tcp://127.0.0.1:" + std::to_string(20000 + (::getpid() + 41) % 20000);
+  }
+
+  std::vector<std::string> master_args(const fs::path& out, int workers) const {
+    return {sinew(),
+            "run",
+            (source_dir() / "configs" / "quickstart.yaml").string(),
+            "--generations",
+            "2",
+            "--set",
+            "ga.population=10",
+            "--workers",
+            std::to_string(workers),
+            "--bind",
+            endpoint_,
+            "--curve-key",
+            (dir_ / "master.key").string(),
+            "--allow-workers",
+            (dir_ / "allowed.txt").string(),
+            "--out",
+            out.string(),
+            "--quiet"};
+  }
+  std::vector<std::string> worker_args(const std::string& key) const {
+    return {worker(),
+            "--connect",
+            endpoint_,
+            "--id",
+            key,
+            "--curve-key",
+            (dir_ / (key + ".key")).string(),
+            "--master-key",
+            (dir_ / "master.pub").string()};
+  }
+
+  fs::path dir_;
+  std::string endpoint_;
+};
+
+TEST_F(Curve, KeyFilesAreWrittenPrivately) {
+  EXPECT_EQ(fs::status(dir_ / "master.key").permissions() & fs::perms::others_read,
+            fs::perms::none);
+  EXPECT_THAT(read_file(dir_ / "master.key"), HasSubstr("secret = "));
+  EXPECT_EQ(read_file(dir_ / "master.pub").size(), 41u);  // 40 Z85 characters and a newline
+}
+
+TEST_F(Curve, AllowedWorkerWorksAndUnknownOrPlaintextWorkersGetNothing) {
+  Background master(master_args(dir_ / "run", 0), dir_ / "master.log");
+  Background stranger(worker_args("stranger"), dir_ / "stranger.log");
+  Background plaintext({worker(), "--connect", endpoint_, "--id", "plain"}, dir_ / "plain.log");
+  std::this_thread::sleep_for(1500ms);
+  // Neither has been welcomed, so the run has not started.
+  EXPECT_FALSE(fs::exists(dir_ / "run" / "champions" / "gen_00000.json"));
+  const std::string early = read_file(dir_ / "run" / "log.txt");
+  EXPECT_THAT(early, HasSubstr("refused a worker with an unknown CURVE key"));
+  EXPECT_THAT(early, Not(HasSubstr("joined")));
+
+  Background good(worker_args("good"), dir_ / "good.log");
+  ASSERT_EQ(master.wait(60s), 0) << read_file(dir_ / "master.log");
+  const std::string log = read_file(dir_ / "run" / "log.txt");
+  EXPECT_THAT(log, HasSubstr("worker good joined"));
+  EXPECT_THAT(log, Not(HasSubstr("worker stranger joined")));
+  EXPECT_THAT(log, Not(HasSubstr("worker plain joined")));
+  EXPECT_THAT(log, HasSubstr("CURVE on"));
+  EXPECT_THAT(read_file(dir_ / "stranger.log"), Not(HasSubstr("welcomed")));
+  EXPECT_THAT(read_file(dir_ / "plain.log"), Not(HasSubstr("welcomed")));
+}
+
+TEST_F(Curve, LocalWorkersGetKeysOfTheirOwnAndResultsMatchPlaintext) {
+  const auto encrypted = run_program(master_args(dir_ / "encrypted", 2));
+  ASSERT_EQ(encrypted.exit_code, 0) << encrypted.err;
+  const auto plain =
+      run_program({sinew(), "run", (source_dir() / "configs" / "quickstart.yaml").string(),
+                   "--generations", "2", "--set", "ga.population=10", "--workers", "1", "--out",
+                   (dir_ / "plain").string(), "--quiet"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  expect_same_outputs(dir_ / "encrypted", dir_ / "plain");
+  EXPECT_FALSE(fs::exists(dir_ / "encrypted" / "workers" / "master.key"));
+}
+
+TEST_F(Curve, MalformedKeyFilesAreNamed) {
+  std::ofstream(dir_ / "bad.key") << "public = short\n";
+  auto args = master_args(dir_ / "bad", 0);
+  args[std::find(args.begin(), args.end(), "--curve-key") - args.begin() + 1] =
+      (dir_ / "bad.key").string();
+  const auto r = run_program(args);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("bad.key: line 1"));
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
+}  // namespace
+}  // namespace sinew::test
