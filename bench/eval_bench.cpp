@@ -1,8 +1,15 @@
 // sinew_bench_eval: evaluations per second of the chapter 6 quadruped, full
 // DMM evaluation against physics alone (docs/performance.md).
+//
+//   sinew_bench_eval [--set KEY=VALUE ...] [Google Benchmark flags]
+//
+// --set changes the scenario as in a config file, for example
+// --set scenario.physics.stepper=exact.
 
 #include <benchmark/benchmark.h>
 
+#include <cstring>
+#include <string>
 #include <vector>
 
 #include "bench_support.hpp"
@@ -12,8 +19,13 @@ namespace {
 
 constexpr int kGenomes = 64;  // cycled through, so one lucky genome does not decide
 
+std::vector<std::string>& overrides() {
+  static std::vector<std::string> o;
+  return o;
+}
+
 struct Fixture {
-  sinew::v1::ScenarioConfig scenario = sinew::bench::chapter6_scenario();
+  sinew::v1::ScenarioConfig scenario = sinew::bench::chapter6_scenario(overrides());
   std::shared_ptr<const sinew::worker::CompiledScenario> compiled =
       (sinew::worker::init_physics(), sinew::worker::compile(scenario));
   std::vector<sinew::v1::Genome> genomes = [this] {
@@ -76,4 +88,26 @@ BENCHMARK(BM_FullEvaluation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_PhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ControllerAtRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // Take our --set options out before Google Benchmark sees the rest.
+  std::vector<char*> rest{argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--set") == 0 && i + 1 < argc) {
+      overrides().push_back(argv[++i]);
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  int count = static_cast<int>(rest.size());
+  benchmark::Initialize(&count, rest.data());
+  if (benchmark::ReportUnrecognizedArguments(count, rest.data()))
+    return 1;
+  std::string joined;
+  for (const auto& o : overrides())
+    joined += (joined.empty() ? "" : " ") + o;
+  if (!joined.empty())
+    benchmark::AddCustomContext("set", joined);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

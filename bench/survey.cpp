@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   bool physics_only = false;
   int show = 0;
   bool list = false;
+  bool no_trace = false;
   std::uint64_t seed_offset = 0;
   std::vector<std::string> overrides;
   app.add_option("-n,--count", count, "genomes to evaluate");
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
                  "print the torso's height and uprightness over time for this many");
   app.add_option("--seed-offset", seed_offset,
                  "evaluation seed = genome seed + this (to measure seed sensitivity)");
+  app.add_flag("--no-trace", no_trace,
+               "record no trace (for timing or instruction counts; fewer statistics)");
   app.add_flag("--list", list, "print each genome's outcome and distance");
   CLI11_PARSE(app, argc, argv);
 
@@ -72,7 +75,7 @@ int main(int argc, char** argv) {
   sinew::worker::EvaluationTrace trace;
   sinew::worker::EvaluationOptions options;
   options.physics_only = physics_only;
-  options.trace = &trace;
+  options.trace = no_trace ? nullptr : &trace;
   double seconds = 0.0;
   for (int i = 0; i < count; ++i) {
     const std::uint64_t seed = first + static_cast<std::uint64_t>(i);
@@ -80,7 +83,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = sinew::worker::evaluate(*compiled, genome, seed + seed_offset, options);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (i < show) {
+    if (i < show && !no_trace) {
       std::printf("genome %llu:", static_cast<unsigned long long>(seed));
       for (std::size_t k = 0; k < trace.time.size(); k += 50) {
         std::printf(" %.2fs z %.3f up %+.2f gap %.1fmm |", trace.time[k],
@@ -107,6 +110,8 @@ int main(int argc, char** argv) {
     distance.push_back(r.fitness());
     height.push_back(sinew::worker::metric(r, "mean_torso_height"));
     final_z.push_back(sinew::worker::metric(r, "final_torso_z"));
+    if (no_trace)
+      continue;
     const double up = *std::min_element(trace.torso_up.begin(), trace.torso_up.end());
     min_up.push_back(up);
     joint_error.push_back(*std::max_element(trace.joint_error.begin(), trace.joint_error.end()) *
@@ -144,12 +149,14 @@ int main(int argc, char** argv) {
   summary("distance m", distance);
   summary("mean torso z m", height);
   summary("final torso z m", final_z);
-  summary("min torso up", min_up);
-  summary("max joint gap mm", joint_error);
-  summary("mean joint gap mm", mean_gap);
-  summary("contacts per step", contacts);
-  summary("% axis-steps past lo/hi", past_limit);
-  summary("% axis-steps on stop", at_stop);
-  std::printf("evaluations/s %.1f (with trace recording)\n", count / seconds);
+  if (!no_trace) {
+    summary("min torso up", min_up);
+    summary("max joint gap mm", joint_error);
+    summary("mean joint gap mm", mean_gap);
+    summary("contacts per step", contacts);
+    summary("% axis-steps past lo/hi", past_limit);
+    summary("% axis-steps on stop", at_stop);
+  }
+  std::printf("evaluations/s %.1f%s\n", count / seconds, no_trace ? "" : " (with trace recording)");
   return 0;
 }
