@@ -25,8 +25,9 @@ class CompiledScenario;
 // sends it so; see common/Scenario.hpp compile_scenario). Throws
 // sinew::ConfigError naming the problem if the scenario cannot be simulated
 // (missing description, unknown body, zero or parallel joint axes, limits
-// outside (-pi, pi), no DMM controller, ...): nothing that compile() accepts
-// may make ODE abort later.
+// outside (-pi + 0.05, pi - 0.05), no DMM controller, ...): the aim is that
+// nothing compile() accepts makes ODE abort later. A joint's lo/hi are the
+// servo's range; ODE's hard stops sit 0.05 rad beyond (docs/physics.md).
 std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenario);
 
 // Sizes of a compiled scenario, for tools and tests.
