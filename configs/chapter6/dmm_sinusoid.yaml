@@ -6,7 +6,8 @@
 #   controller updated every 20 ms; fitness: distance from the start after 5 s
 # One replicate per seed: sinew run configs/chapter6/dmm_sinusoid.yaml --seed 1
 # (and --seed 2 .. 20). A full replicate is about 1.2M evaluations; at the
-# measured ~45 evaluations per second per core that is ~3.7 core-hours.
+# measured ~50 evaluations per second per core (docs/performance.md) that is
+# about 6.5 core-hours.
 name: ch6-dmm-sinusoid
 seed: 1
 generations: 12000

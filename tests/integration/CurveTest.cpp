@@ -18,13 +18,6 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using namespace std::chrono_literals;
 
-std::string sinew() {
-  return (binary_dir() / "master" / "sinew").string();
-}
-std::string worker() {
-  return (binary_dir() / "worker" / "sinew-worker").string();
-}
-
 class Curve : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -36,7 +29,7 @@ class Curve : public ::testing::Test {
     }
     std::ofstream(dir_ / "allowed.txt") << "# workers allowed to join\n"
                                         << read_file(dir_ / "good.pub");
-    endpoint_ = "tcp://127.0.0.1:" + std::to_string(20000 + (::getpid() + 41) % 20000);
+    endpoint_ = loopback_endpoint(41);
   }
 
   std::vector<std::string> master_args(const fs::path& out, int workers) const {

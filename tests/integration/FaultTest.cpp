@@ -21,13 +21,6 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using namespace std::chrono_literals;
 
-std::string sinew() {
-  return (binary_dir() / "master" / "sinew").string();
-}
-std::string worker() {
-  return (binary_dir() / "worker" / "sinew-worker").string();
-}
-
 // Short runs with fast heartbeats, so dead workers are noticed in 0.5 s.
 std::vector<std::string> run_args(const fs::path& out, int workers, int generations = 6,
                                   std::vector<std::string> extra = {}) {
@@ -129,7 +122,7 @@ TEST(Faults, FrozenWorkerIsNotWaitedFor) {
   const auto reference = run_program(run_args(dir / "reference", 1));
   ASSERT_EQ(reference.exit_code, 0) << reference.err;
 
-  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(20000 + ::getpid() % 20000);
+  const std::string endpoint = loopback_endpoint(0);
   auto args = run_args(dir / "frozen", 0);
   args.insert(args.end(), {"--bind", endpoint});
   Background master(args, dir / "master.log");
@@ -177,8 +170,7 @@ TEST(Faults, OneWorkerCommandRunsSeveralProcessesAndRestartsCrashedOnes) {
   const auto reference = run_program(run_args(dir / "reference", 1, 3, crash));
   ASSERT_EQ(reference.exit_code, 0) << reference.err;
 
-  const std::string endpoint =
-      "tcp://127.0.0.1:" + std::to_string(20000 + (::getpid() + 7) % 20000);
+  const std::string endpoint = loopback_endpoint(7);
   auto args = run_args(dir / "supervised", 0, 3, crash);
   args.insert(args.end(), {"--bind", endpoint});
   Background master(args, dir / "master.log");

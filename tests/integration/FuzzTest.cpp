@@ -159,8 +159,7 @@ TEST(Fuzz, MasterKeepsServingAndOutputsAreUnchanged) {
   const auto reference = run_program(run_args(dir / "reference", 2));
   ASSERT_EQ(reference.exit_code, 0) << reference.err;
 
-  const std::string endpoint =
-      "tcp://127.0.0.1:" + std::to_string(20000 + (::getpid() + 13) % 20000);
+  const std::string endpoint = loopback_endpoint(13);
   auto args = run_args(dir / "fuzzed", 2);
   args.insert(args.end(), {"--bind", endpoint});
   Background master(args, dir / "master.log");
@@ -196,8 +195,7 @@ long resident_kib(pid_t pid) {
 
 TEST(Fuzz, MemoryStaysBoundedAsWorkersComeAndGo) {
   const fs::path dir = scratch_dir("churn");
-  const std::string endpoint =
-      "tcp://127.0.0.1:" + std::to_string(20000 + (::getpid() + 29) % 20000);
+  const std::string endpoint = loopback_endpoint(29);
   auto args = run_args(dir / "run", 0);
   args[4] = "100000";  // generations: the run outlives the test
   args.insert(args.end(), {"--bind", endpoint});

@@ -17,10 +17,6 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using namespace std::chrono_literals;
 
-std::string sinew() {
-  return (binary_dir() / "master" / "sinew").string();
-}
-
 std::vector<std::string> run_args(const fs::path& out) {
   return {sinew(),
           "run",
@@ -38,16 +34,11 @@ std::vector<std::string> run_args(const fs::path& out) {
           "--quiet"};
 }
 
-int rows(const fs::path& csv) {
-  const std::string text = read_file(csv);
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1;
-}
-
 // Waits until the run has recorded at least `n` generations.
 bool wait_for_rows(const fs::path& csv, int n, std::chrono::seconds limit = 60s) {
   const auto end = std::chrono::steady_clock::now() + limit;
   while (std::chrono::steady_clock::now() < end) {
-    if (fs::exists(csv) && rows(csv) >= n)
+    if (fs::exists(csv) && csv_rows(csv) >= n)
       return true;
     std::this_thread::sleep_for(5ms);
   }
@@ -60,7 +51,7 @@ class Resume : public ::testing::Test {
     reference_ = new fs::path(scratch_dir("resume-reference") / "run");
     const auto r = run_program(run_args(*reference_));
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    ASSERT_EQ(rows(*reference_ / "generations.csv"), 8);
+    ASSERT_EQ(csv_rows(*reference_ / "generations.csv"), 8);
   }
   static void TearDownTestSuite() { delete reference_; }
   static fs::path* reference_;
@@ -74,7 +65,7 @@ TEST_F(Resume, AfterSigintContinuesExactly) {
   master.signal(SIGINT);
   EXPECT_EQ(master.wait(30s), 130) << read_file(dir.parent_path() / "master.log");
   ASSERT_TRUE(fs::exists(dir / "checkpoint.pb"));
-  EXPECT_LT(rows(dir / "generations.csv"), 8);
+  EXPECT_LT(csv_rows(dir / "generations.csv"), 8);
 
   const auto resumed = run_program({sinew(), "run", "--resume", dir.string(), "--quiet"});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;

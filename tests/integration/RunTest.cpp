@@ -8,7 +8,6 @@
 
 #include <charconv>
 #include <fstream>
-#include <random>
 #include <thread>
 
 #include "sinew/v1/wire.pb.h"
@@ -21,19 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using namespace std::chrono_literals;
-
-std::string sinew() {
-  return (binary_dir() / "master" / "sinew").string();
-}
-std::string worker() {
-  return (binary_dir() / "worker" / "sinew-worker").string();
-}
-std::string evaluator() {
-  return (binary_dir() / "worker" / "sinew-eval").string();
-}
-std::string quickstart() {
-  return (source_dir() / "configs" / "quickstart.yaml").string();
-}
 
 // Three short generations of the quick-start experiment.
 std::vector<std::string> short_run(const fs::path& out, int workers) {
@@ -51,22 +37,10 @@ std::vector<std::string> short_run(const fs::path& out, int workers) {
           "--quiet"};
 }
 
-int data_rows(const fs::path& csv) {
-  const std::string text = read_file(csv);
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n')) - 1;
-}
-
 v1::ChampionRecord champion(const fs::path& file) {
   v1::ChampionRecord record;
   EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(read_file(file), &record).ok()) << file;
   return record;
-}
-
-int free_port() {
-  // Ports from a range the kernel does not hand out on its own; a clash with
-  // another test would make the bind fail loudly, not pass wrongly.
-  std::random_device rd;
-  return 20000 + static_cast<int>(rd() % 20000);
 }
 
 TEST(Run, TwoWorkersGiveByteIdenticalOutputsToOneWorker) {
@@ -76,14 +50,14 @@ TEST(Run, TwoWorkersGiveByteIdenticalOutputsToOneWorker) {
   const auto two = run_program(short_run(dir / "two", 2));
   ASSERT_EQ(two.exit_code, 0) << two.err;
 
-  EXPECT_EQ(data_rows(dir / "one" / "generations.csv"), 3);
+  EXPECT_EQ(csv_rows(dir / "one" / "generations.csv"), 3);
   EXPECT_TRUE(fs::exists(dir / "one" / "champions" / "gen_00002.json"));
   EXPECT_EQ(expect_same_outputs(dir / "one", dir / "two"), 2 + 4);  // 3 generations + best
   // The run did real work: somebody walked.
   EXPECT_GT(champion(dir / "one" / "champions" / "best.json").fitness(), 0.0);
   EXPECT_THAT(one.out, HasSubstr("results: " + (dir / "one").string()));
   // Timing-dependent facts live apart from the compared outputs.
-  EXPECT_EQ(data_rows(dir / "two" / "timings.csv"), 3);
+  EXPECT_EQ(csv_rows(dir / "two" / "timings.csv"), 3);
   EXPECT_TRUE(fs::exists(dir / "two" / "log.txt"));
 }
 
@@ -92,7 +66,7 @@ TEST(Run, ExternalWorkersJoinAMasterThatWaits) {
   const auto reference = run_program(short_run(dir / "local", 1));
   ASSERT_EQ(reference.exit_code, 0) << reference.err;
 
-  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(free_port());
+  const std::string endpoint = loopback_endpoint(__LINE__);
   auto args = short_run(dir / "remote", 0);
   args.insert(args.end(), {"--bind", endpoint});
   Background master(args, dir / "master.log");
@@ -111,14 +85,14 @@ TEST(Run, ExternalWorkersJoinAMasterThatWaits) {
 
 TEST(Run, WorkerStartedBeforeItsMasterConnectsWhenItComes) {
   const fs::path dir = scratch_dir("early-worker");
-  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(free_port());
+  const std::string endpoint = loopback_endpoint(__LINE__);
   Background w({worker(), "--connect", endpoint}, dir / "w.log");
   std::this_thread::sleep_for(1500ms);  // a few reconnect attempts with backoff
   auto args = short_run(dir / "run", 0);
   args.insert(args.end(), {"--bind", endpoint});
   const auto run = run_program(args, 120s);
   EXPECT_EQ(run.exit_code, 0) << run.err;
-  EXPECT_EQ(data_rows(dir / "run" / "generations.csv"), 3);
+  EXPECT_EQ(csv_rows(dir / "run" / "generations.csv"), 3);
 }
 
 TEST(Run, ChampionReEvaluatesToItsRecordedFitness) {
@@ -168,7 +142,7 @@ TEST(Run, AnExistingRunIsNeverOverwritten) {
 
 TEST(Run, WorkerOfAnotherProtocolVersionIsRejectedAndExitsNonZero) {
   const fs::path dir = scratch_dir("version");
-  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(free_port());
+  const std::string endpoint = loopback_endpoint(__LINE__);
   auto args = short_run(dir / "run", 0);
   args.insert(args.end(), {"--bind", endpoint});
   Background master(args, dir / "master.log");

@@ -2,6 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <fstream>
+#include <iterator>
+
 namespace sinew::test {
 
 std::filesystem::path source_dir() {
@@ -16,6 +20,31 @@ std::filesystem::path scratch_dir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+std::string sinew() {
+  return (binary_dir() / "master" / "sinew").string();
+}
+std::string worker() {
+  return (binary_dir() / "worker" / "sinew-worker").string();
+}
+std::string evaluator() {
+  return (binary_dir() / "worker" / "sinew-eval").string();
+}
+std::string quickstart() {
+  return (source_dir() / "configs" / "quickstart.yaml").string();
+}
+
+std::string loopback_endpoint(int salt) {
+  // Below the kernel's ephemeral range (32768 and up), so no outgoing
+  // connection of another program holds it.
+  return "tcp://127.0.0.1:" + std::to_string(20000 + (::getpid() * 131 + salt * 17) % 12000);
+}
+
+int csv_rows(const std::filesystem::path& csv) {
+  std::ifstream in(csv, std::ios::binary);
+  const auto lines = std::count(std::istreambuf_iterator<char>(in), {}, '\n');
+  return static_cast<int>(lines) - 1;
 }
 
 }  // namespace sinew::test

@@ -13,4 +13,17 @@ std::filesystem::path binary_dir();
 // A fresh, empty directory under the build tree, unique to this test.
 std::filesystem::path scratch_dir(const std::string& name);
 
+// The built programs, and the quick-start config.
+std::string sinew();
+std::string worker();
+std::string evaluator();
+std::string quickstart();
+
+// A loopback endpoint on a port that differs per test process and `salt`,
+// below the range the kernel hands out to outgoing connections.
+std::string loopback_endpoint(int salt);
+
+// Data rows of a CSV file (lines after the header).
+int csv_rows(const std::filesystem::path& csv);
+
 }  // namespace sinew::test

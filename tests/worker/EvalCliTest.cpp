@@ -41,8 +41,7 @@ class EvalCli : public ::testing::Test {
  protected:
   void SetUp() override {
     binary_ = test::binary_dir() / "worker" / "sinew-eval";
-    if (!fs::exists(binary_))
-      GTEST_SKIP() << "build the sinew-eval target first";
+    ASSERT_TRUE(fs::exists(binary_)) << binary_ << " is missing (test_worker depends on it)";
     dir_ = test::scratch_dir("eval_cli");
     std::ofstream(dir_ / "config.yaml") << "name: cli\nscenario: {duration: 1}\n";
   }
