@@ -5,6 +5,6 @@
 # config configs/quickstart.yaml` prints them all.
 name: quickstart
 seed: 1
-generations: 60
+generations: 80
 ga:
   population: 100
