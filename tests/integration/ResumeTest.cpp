@@ -88,6 +88,35 @@ TEST_F(Resume, AfterSigkillContinuesExactly) {
   EXPECT_EQ(expect_same_outputs(*reference_, dir), 2 + 9);
 }
 
+TEST_F(Resume, ExternalWorkerServesTheRestartedMaster) {
+  const fs::path dir = scratch_dir("resume-external") / "run";
+  const std::string endpoint = loopback_endpoint(__LINE__);
+  auto args = run_args(dir);
+  args[std::find(args.begin(), args.end(), "--workers") - args.begin() + 1] = "0";
+  args.insert(args.end(), {"--bind", endpoint});
+  // One worker for both masters: it must notice the first is gone and say
+  // hello to the second.
+  Background w({worker(), "--connect", endpoint, "--id", "survivor", "--heartbeat-ms", "100"},
+               dir.parent_path() / "worker.log");
+  {
+    Background master(args, dir.parent_path() / "master1.log");
+    ASSERT_TRUE(wait_for_rows(dir / "generations.csv", 3));
+    master.signal(SIGKILL);
+    EXPECT_EQ(master.wait(10s), 128 + SIGKILL);
+  }
+  std::vector<std::string> resume = {sinew(), "run",    "--resume", dir.string(), "--workers",
+                                     "0",     "--bind", endpoint,   "--quiet"};
+  const auto resumed = run_program(resume, 120s);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err << read_file(dir.parent_path() / "worker.log");
+  expect_same_outputs(*reference_, dir);
+  const std::string log = read_file(dir / "log.txt");
+  ASSERT_NE(log.find("worker survivor joined"), std::string::npos);
+  EXPECT_NE(log.find("worker survivor joined"), log.rfind("worker survivor joined"))
+      << "the worker should have joined both masters";
+  w.signal(SIGTERM);
+  EXPECT_EQ(w.wait(10s), 0);
+}
+
 TEST_F(Resume, RefusesWhatItCannotResume) {
   const fs::path dir = scratch_dir("resume-bad");
   const auto none = run_program({sinew(), "run", "--resume", (dir / "missing").string()});
