@@ -2,8 +2,6 @@ add_library(sinew_common STATIC
     src/Config.cpp
     src/Dmm.cpp
     src/Log.cpp
-    src/neat/Genome.cpp
-    src/neat/Network.cpp
     src/Protocol.cpp
     src/Random.cpp
     src/Scenario.cpp
