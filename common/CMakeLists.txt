@@ -2,6 +2,8 @@ add_library(sinew_common STATIC
     src/Config.cpp
     src/Dmm.cpp
     src/Log.cpp
+    src/neat/Genome.cpp
+    src/neat/Network.cpp
     src/Protocol.cpp
     src/Random.cpp
     src/Scenario.cpp

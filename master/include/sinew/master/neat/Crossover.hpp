@@ -1,0 +1,31 @@
+#pragma once
+
+#include "sinew/common/Random.hpp"
+#include "sinew/common/neat/Genome.hpp"
+
+namespace sinew::neat {
+
+struct CrossoverOptions {
+  // Matching genes: false, from either parent (one uniform each, mom's if
+  // below 1/2); true, mom's gene with the parents' mean weight.
+  bool average = false;
+  // MultiNEAT's interspecies mating: every unmatched gene of both parents,
+  // instead of only the better parent's.
+  bool take_all = false;
+};
+
+// NEAT crossover of two valid genomes of the same shape (inputs, outputs).
+// The better parent is the fitter one; on equal fitness the one with fewer
+// links; on equal fitness and size one uniform draw (mom's if below 1/2).
+// The baby has every matching gene (see options), every disjoint and excess
+// gene of the better parent (both parents' if take_all), the better
+// parent's neurons (and, with take_all, the other's hidden neurons it
+// lacks). So without take_all the baby has exactly the better parent's
+// topology and is valid whenever the parents are; with take_all it is the
+// union of two valid topologies, also valid. The baby's id is 0.
+// Draws: the tie-break if needed, then one uniform per matching gene unless
+// average.
+Genome crossover(const Genome& mom, double mom_fitness, const Genome& dad, double dad_fitness,
+                 const CrossoverOptions& options, Rng& rng);
+
+}  // namespace sinew::neat

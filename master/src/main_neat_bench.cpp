@@ -1,0 +1,461 @@
+// sinew-neat-bench: NEAT's published benchmarks, run from scratch in this
+// process, many seeds each, printed as the tables of docs/neat.md.
+//
+//   sinew-neat-bench [STUDY ...] [--seeds N] [--jobs J] [--generations G]
+//                    [--population P] [--first-seed S] [--list]
+//
+// With no STUDY it runs the tables: xor-multineat, xor-table71,
+// xor-stanley (100 seeds each) and dpv (20 seeds).
+
+#include <google/protobuf/text_format.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/common/Random.hpp"
+#include "sinew/common/Seeds.hpp"
+#include "sinew/common/neat/Network.hpp"
+#include "sinew/master/neat/Neat.hpp"
+#include "sinew/worker/tasks/PoleBalancing.hpp"
+#include "sinew/worker/tasks/Xor.hpp"
+
+namespace {
+
+using namespace sinew;
+using Clock = std::chrono::steady_clock;
+
+enum class Task { kXor, kSinglePole, kDoublePole, kDoublePoleNoVelocities };
+
+struct Study {
+  std::string name;
+  std::string description;
+  Task task = Task::kXor;
+  v1::NeatConfig config;
+  neat::Network::Options network;
+  std::uint32_t seeds = 100;
+  std::uint32_t generations = 100;  // a run not solved within this many is a failure
+};
+
+// --- Parameter sets ----------------------------------------------------------
+
+// MultiNEAT's own XOR example (examples/TestNEAT_xor.py); every other key
+// at MultiNEAT's default, which Sinew's defaults follow.
+v1::NeatConfig multineat_xor_example() {
+  v1::NeatConfig c;
+  c.set_population(150);
+  c.set_compatibility_threshold(2.0);
+  c.set_min_species(5);
+  c.set_max_species(10);
+  c.set_recurrent_prob(0.0);
+  c.set_max_weight(8.0);
+  auto* m = c.mutable_multineat();
+  m->set_weight_diff_coeff(4.0);
+  m->set_young_age_threshold(15);
+  m->set_species_stagnation(15);
+  m->set_old_age_threshold(35);
+  m->set_overall_mutation_rate(0.8);
+  m->set_mutate_weights_prob(0.9);
+  m->set_weight_mutation_max_power(2.5);
+  m->set_weight_replacement_max_power(5.0);
+  m->set_mutate_weights_severe_prob(0.5);
+  m->set_weight_mutation_rate(0.25);
+  m->set_add_neuron_prob(0.03);
+  m->set_add_link_prob(0.05);
+  m->set_remove_link_prob(0.0);
+  m->set_crossover_rate(0.75);
+  m->set_multipoint_crossover_rate(0.4);
+  m->set_survival_rate(0.2);
+  return c;
+}
+
+// The dissertation's table 7.1, which are Sinew's defaults, at population 150.
+v1::NeatConfig dissertation_table71() {
+  v1::NeatConfig c;
+  c.set_population(150);
+  c.mutable_multineat();
+  return c;
+}
+
+// NEAT 1.2.1's pole2_markov.ne / test.ne parameters (Stanley and
+// Miikkulainen 2002 used these for XOR and the double pole), in Stanley's
+// vocabulary: fixed threshold 3.0, weights clamped at 8.
+v1::NeatConfig stanley_1_2_1() {
+  v1::NeatConfig c;
+  c.set_population(150);
+  c.set_compatibility_threshold(3.0);
+  c.set_dynamic_compatibility(false);
+  c.set_max_weight(8.0);
+  c.set_recurrent_prob(0.0);
+  c.set_interspecies_mating_rate(0.001);
+  c.set_link_tries(20);
+  auto* s = c.mutable_stanley();
+  s->set_c1(1.0);
+  s->set_c2(1.0);
+  s->set_c3(0.4);
+  s->set_age_significance(1.0);
+  s->set_survival_threshold(0.2);
+  s->set_mutate_only_prob(0.25);
+  s->set_mutate_link_weights_prob(0.9);
+  s->set_mutate_add_node_prob(0.03);
+  s->set_mutate_add_link_prob(0.05);
+  s->set_mate_multipoint_prob(0.6);
+  s->set_mate_only_prob(0.2);
+  s->set_dropoff_age(15);
+  s->set_weight_mut_power(2.5);
+  return c;
+}
+
+// NEAT 1.2.1's p2nv.ne (double pole without velocities), population 1000.
+v1::NeatConfig stanley_p2nv() {
+  v1::NeatConfig c = stanley_1_2_1();
+  c.set_population(1000);
+  c.set_compatibility_threshold(4.0);
+  c.set_recurrent_prob(0.05);
+  auto* s = c.mutable_stanley();
+  s->set_c3(3.0);
+  s->set_survival_threshold(0.4);
+  s->set_mutate_link_weights_prob(0.8);
+  s->set_mutate_add_node_prob(0.01);
+  s->set_mutate_add_link_prob(0.3);
+  s->set_weight_mut_power(1.8);
+  return c;
+}
+
+std::vector<Study> all_studies() {
+  const neat::Network::Options ff{v1::NeatNetworkConfig::FEED_FORWARD, 1.0};
+  neat::Network::Options ff_half = ff;
+  ff_half.bias = 0.5;
+  std::vector<Study> s;
+  s.push_back({"xor-multineat", "XOR, MultiNEAT's XOR example parameters", Task::kXor,
+               multineat_xor_example(), ff, 100, 100});
+  s.push_back({"xor-table71", "XOR, the dissertation's table 7.1 parameters", Task::kXor,
+               dissertation_table71(), ff, 100, 100});
+  s.push_back({"xor-stanley", "XOR, NEAT 1.2.1 parameters (Stanley vocabulary)", Task::kXor,
+               stanley_1_2_1(), ff, 100, 100});
+  Study dpv{"dpv",
+            "double pole with velocities, NEAT 1.2.1 parameters",
+            Task::kDoublePole,
+            stanley_1_2_1(),
+            ff_half,
+            20,
+            200};
+  s.push_back(dpv);
+  Study dpv_m{"dpv-multineat",
+              "double pole with velocities, MultiNEAT XOR-example parameters",
+              Task::kDoublePole,
+              multineat_xor_example(),
+              ff_half,
+              20,
+              200};
+  s.push_back(dpv_m);
+  Study dpnv{"dpnv",
+             "double pole without velocities, NEAT 1.2.1 p2nv parameters",
+             Task::kDoublePoleNoVelocities,
+             stanley_p2nv(),
+             ff_half,
+             10,
+             200};
+  s.push_back(dpnv);
+  Study pole1{"pole1",
+              "single pole, NEAT 1.2.1 parameters, random starts",
+              Task::kSinglePole,
+              stanley_1_2_1(),
+              ff,
+              20,
+              100};
+  s.push_back(pole1);
+  return s;
+}
+
+// --- One run -------------------------------------------------------------------
+
+struct RunResult {
+  bool solved = false;
+  std::uint64_t evaluations = 0;     // genomes evaluated up to and including the solving generation
+  std::uint32_t generations = 0;     // generations evaluated
+  std::size_t hidden = 0;            // hidden neurons of the first solver
+  std::size_t links = 0;             // links of the first solver
+  std::uint32_t generalization = 0;  // dpnv only
+  double epoch_seconds = 0.0;        // total time in epoch()
+  std::size_t species = 0;           // at the end
+};
+
+struct Inputs {
+  std::uint32_t inputs;
+  std::uint32_t outputs;
+};
+
+Inputs shape(Task task) {
+  switch (task) {
+    case Task::kXor:
+      return {2, 1};
+    case Task::kSinglePole:
+      return {4, 2};
+    case Task::kDoublePole:
+      return {6, 1};
+    case Task::kDoublePoleNoVelocities:
+      return {3, 1};
+  }
+  return {0, 0};
+}
+
+constexpr std::uint32_t kBalanceSteps = 100000;
+
+bool g_trace = false;  // --trace: one line per generation
+
+RunResult run_one(const Study& study, std::uint64_t seed) {
+  const Inputs io = shape(study.task);
+  const neat::Neat engine(study.config, io.inputs, io.outputs);
+  Rng rng(evolution_seed(seed));
+  neat::Population population = engine.initial_population(rng);
+  RunResult result;
+  std::vector<double> fitness;
+  for (std::uint32_t gen = 0; gen < study.generations; ++gen) {
+    const std::size_t n = population.genomes.size();
+    fitness.assign(n, 0.0);
+    std::ptrdiff_t solver = -1;
+    for (std::size_t i = 0; i < n; ++i) {
+      neat::Network net(population.genomes[i], study.network);
+      switch (study.task) {
+        case Task::kXor: {
+          const auto r = tasks::evaluate_xor(net, 1);
+          fitness[i] = r.fitness;
+          if (r.solved && solver < 0)
+            solver = static_cast<std::ptrdiff_t>(i);
+          break;
+        }
+        case Task::kSinglePole: {
+          Rng start(evaluation_seed(seed, gen, static_cast<std::uint32_t>(i), 0));
+          const auto steps =
+              tasks::balance_single_pole(net, tasks::random_single_pole(start), kBalanceSteps);
+          fitness[i] = static_cast<double>(steps);
+          if (steps == kBalanceSteps && solver < 0)
+            solver = static_cast<std::ptrdiff_t>(i);
+          break;
+        }
+        case Task::kDoublePole: {
+          const auto steps =
+              tasks::balance_double_pole(net, tasks::DoublePole::standard_start(), kBalanceSteps);
+          fitness[i] = static_cast<double>(steps);
+          if (steps == kBalanceSteps && solver < 0)
+            solver = static_cast<std::ptrdiff_t>(i);
+          break;
+        }
+        case Task::kDoublePoleNoVelocities:
+          fitness[i] = tasks::gruau_fitness(net);
+          break;
+      }
+    }
+    if (study.task == Task::kDoublePoleNoVelocities) {
+      // The generation's champion must balance 100,000 steps, then survive
+      // at least 200 of the 625 generalisation starts.
+      const auto best = static_cast<std::size_t>(std::max_element(fitness.begin(), fitness.end()) -
+                                                 fitness.begin());
+      neat::Network net(population.genomes[best], study.network);
+      net.reset();
+      const auto run = tasks::balance_double_pole_no_velocities(
+          net, tasks::DoublePole::standard_start(), kBalanceSteps);
+      if (run.steps == kBalanceSteps) {
+        const std::uint32_t score = tasks::generalization_score(net);
+        result.generalization = std::max(result.generalization, score);
+        if (score >= 200)
+          solver = static_cast<std::ptrdiff_t>(best);
+      }
+    }
+    result.generations = gen + 1;
+    result.evaluations += n;
+    if (g_trace) {
+      double hidden = 0.0;
+      double links = 0.0;
+      for (const auto& g : population.genomes) {
+        hidden += static_cast<double>(g.hidden_count());
+        links += static_cast<double>(g.links.size());
+      }
+      std::printf(
+          "seed %llu gen %u: best %.4f, %zu species, threshold %.3f, mean hidden %.2f, "
+          "mean links %.2f\n",
+          static_cast<unsigned long long>(seed), gen,
+          *std::max_element(fitness.begin(), fitness.end()), population.species.size(),
+          population.compatibility_threshold, hidden / static_cast<double>(n),
+          links / static_cast<double>(n));
+    }
+    if (solver >= 0) {
+      const auto& g = population.genomes[static_cast<std::size_t>(solver)];
+      result.solved = true;
+      result.hidden = g.hidden_count();
+      result.links = g.links.size();
+      break;
+    }
+    const auto t0 = Clock::now();
+    engine.epoch(population, fitness, rng);
+    result.epoch_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  result.species = population.species.size();
+  return result;
+}
+
+// --- Tables ------------------------------------------------------------------------
+
+struct Summary {
+  double mean = 0.0;
+  double sd = 0.0;
+  double median = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+};
+
+Summary summarize(std::vector<double> xs) {
+  Summary s;
+  if (xs.empty())
+    return s;
+  std::sort(xs.begin(), xs.end());
+  double sum = 0.0;
+  for (double x : xs)
+    sum += x;
+  s.mean = sum / static_cast<double>(xs.size());
+  double ss = 0.0;
+  for (double x : xs)
+    ss += (x - s.mean) * (x - s.mean);
+  s.sd = xs.size() > 1 ? std::sqrt(ss / static_cast<double>(xs.size() - 1)) : 0.0;
+  const std::size_t m = xs.size() / 2;
+  s.median = xs.size() % 2 == 1 ? xs[m] : (xs[m - 1] + xs[m]) / 2.0;
+  s.min = xs.front();
+  s.max = xs.back();
+  return s;
+}
+
+void run_study(const Study& study, std::uint64_t first_seed, unsigned jobs) {
+  std::vector<RunResult> results(study.seeds);
+  std::atomic<std::uint32_t> next{0};
+  const auto t0 = Clock::now();
+  auto worker = [&] {
+    for (std::uint32_t i = next++; i < study.seeds; i = next++)
+      results[i] = run_one(study, first_seed + i);
+  };
+  std::vector<std::thread> threads;
+  for (unsigned j = 1; j < jobs; ++j)
+    threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads)
+    t.join();
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+
+  std::vector<double> evals;
+  std::vector<double> gens;
+  std::vector<double> hidden;
+  std::vector<double> links;
+  std::vector<double> generalization;
+  double epoch_seconds = 0.0;
+  std::uint64_t epochs = 0;
+  std::uint32_t failures = 0;
+  for (const RunResult& r : results) {
+    epoch_seconds += r.epoch_seconds;
+    epochs += r.solved ? r.generations - 1 : r.generations;
+    if (!r.solved) {
+      ++failures;
+      continue;
+    }
+    evals.push_back(static_cast<double>(r.evaluations));
+    gens.push_back(static_cast<double>(r.generations));
+    hidden.push_back(static_cast<double>(r.hidden));
+    links.push_back(static_cast<double>(r.links));
+    generalization.push_back(static_cast<double>(r.generalization));
+  }
+  const Summary e = summarize(evals);
+  const Summary g = summarize(gens);
+  const Summary h = summarize(hidden);
+  const Summary l = summarize(links);
+  std::printf("\n%s: %s\n", study.name.c_str(), study.description.c_str());
+  std::printf("population %d, %u seeds from %llu, at most %u generations\n",
+              study.config.population(), study.seeds, static_cast<unsigned long long>(first_seed),
+              study.generations);
+  std::printf(
+      "| solved | failures | evaluations mean (sd) | median | min | max | generations mean |"
+      " hidden neurons mean (sd) | links mean |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  std::printf("| %zu/%u | %u | %.0f (%.0f) | %.0f | %.0f | %.0f | %.1f | %.2f (%.2f) | %.2f |\n",
+              evals.size(), study.seeds, failures, e.mean, e.sd, e.median, e.min, e.max, g.mean,
+              h.mean, h.sd, l.mean);
+  if (study.task == Task::kDoublePoleNoVelocities && !generalization.empty()) {
+    std::printf("generalisation of the solvers (of 625): mean %.1f\n",
+                summarize(generalization).mean);
+  }
+  std::printf("wall %.1f s with %u job(s); epoch() mean %.3f ms over %llu epochs\n", wall, jobs,
+              epochs > 0 ? 1e3 * epoch_seconds / static_cast<double>(epochs) : 0.0,
+              static_cast<unsigned long long>(epochs));
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sinew-neat-bench: NEAT's benchmarks (XOR, pole balancing), fresh runs"};
+  std::vector<std::string> names;
+  std::uint32_t seeds = 0;
+  std::uint32_t generations = 0;
+  int population = 0;
+  std::uint64_t first_seed = 1;
+  unsigned jobs = 1;
+  bool list = false;
+  std::vector<std::string> sets;
+  app.add_option("study", names,
+                 "studies to run (default: xor-multineat xor-table71 "
+                 "xor-stanley dpv)");
+  app.add_option("--seeds", seeds, "runs per study (default: the study's)");
+  app.add_option("--generations", generations, "generations before a run counts as failed");
+  app.add_option("--population", population, "population size (default: the study's)");
+  app.add_option("--first-seed", first_seed, "seed of the first run; the others follow");
+  app.add_option("--jobs", jobs, "runs at once, one thread each")->check(CLI::Range(1u, 256u));
+  app.add_flag("--list", list, "list the studies and exit");
+  app.add_option("--set", sets,
+                 "NeatConfig fields in protobuf text format, merged into every study's, e.g. "
+                 "--set 'multineat { survival_rate: 0.3 }'");
+  app.add_flag("--trace", g_trace, "print one line per generation of every run");
+  CLI11_PARSE(app, argc, argv);
+
+  const std::vector<Study> studies = all_studies();
+  if (list) {
+    for (const Study& s : studies)
+      std::printf("%-14s %s (%u seeds)\n", s.name.c_str(), s.description.c_str(), s.seeds);
+    return 0;
+  }
+  if (names.empty())
+    names = {"xor-multineat", "xor-table71", "xor-stanley", "dpv"};
+  try {
+    for (const std::string& name : names) {
+      const auto it = std::find_if(studies.begin(), studies.end(),
+                                   [&](const Study& s) { return s.name == name; });
+      if (it == studies.end())
+        throw ConfigError("unknown study '" + name + "' (see --list)");
+      Study s = *it;
+      if (seeds > 0)
+        s.seeds = seeds;
+      if (generations > 0)
+        s.generations = generations;
+      if (population > 0)
+        s.config.set_population(population);
+      for (const std::string& text : sets) {
+        if (!google::protobuf::TextFormat::MergeFromString(text, &s.config))
+          throw ConfigError("--set '" + text + "' is not a NeatConfig in text format");
+      }
+      run_study(s, first_seed, jobs);
+    }
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "sinew-neat-bench: %s\n", e.what());
+    return kExitUsage;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "sinew-neat-bench: %s\n", e.what());
+    return kExitFailure;
+  }
+  return 0;
+}

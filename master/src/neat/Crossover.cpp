@@ -1,0 +1,67 @@
+#include "sinew/master/neat/Crossover.hpp"
+
+namespace sinew::neat {
+
+Genome crossover(const Genome& mom, double mom_fitness, const Genome& dad, double dad_fitness,
+                 const CrossoverOptions& options, Rng& rng) {
+  bool mom_better = false;
+  if (mom_fitness != dad_fitness) {
+    mom_better = mom_fitness > dad_fitness;
+  } else if (mom.links.size() != dad.links.size()) {
+    mom_better = mom.links.size() < dad.links.size();
+  } else {
+    mom_better = rng.uniform() < 0.5;
+  }
+  const Genome& better = mom_better ? mom : dad;
+
+  Genome baby;
+  baby.inputs = better.inputs;
+  baby.outputs = better.outputs;
+  baby.links.reserve(options.take_all ? mom.links.size() + dad.links.size() : better.links.size());
+  auto pm = mom.links.begin();
+  auto pd = dad.links.begin();
+  const auto em = mom.links.end();
+  const auto ed = dad.links.end();
+  while (pm != em || pd != ed) {
+    if (pm != em && pd != ed && pm->innovation == pd->innovation) {
+      if (options.average) {
+        LinkGene gene = *pm;
+        gene.weight = (pm->weight + pd->weight) / 2.0;
+        baby.links.push_back(gene);
+      } else {
+        baby.links.push_back(rng.uniform() < 0.5 ? *pm : *pd);
+      }
+      ++pm;
+      ++pd;
+    } else if (pd == ed || (pm != em && pm->innovation < pd->innovation)) {
+      if (mom_better || options.take_all)
+        baby.links.push_back(*pm);
+      ++pm;
+    } else {
+      if (!mom_better || options.take_all)
+        baby.links.push_back(*pd);
+      ++pd;
+    }
+  }
+
+  if (!options.take_all) {
+    baby.neurons = better.neurons;
+  } else {
+    const Genome& other = mom_better ? dad : mom;
+    baby.neurons.reserve(better.neurons.size() + other.hidden_count());
+    auto pb = better.neurons.begin();
+    auto po = other.neurons.begin();
+    while (pb != better.neurons.end() || po != other.neurons.end()) {
+      if (po == other.neurons.end() || (pb != better.neurons.end() && pb->id <= po->id)) {
+        if (po != other.neurons.end() && po->id == pb->id)
+          ++po;
+        baby.neurons.push_back(*pb++);
+      } else {
+        baby.neurons.push_back(*po++);
+      }
+    }
+  }
+  return baby;
+}
+
+}  // namespace sinew::neat

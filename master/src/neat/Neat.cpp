@@ -1,0 +1,472 @@
+#include "sinew/master/neat/Neat.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+#include <utility>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/master/neat/Crossover.hpp"
+#include "sinew/master/neat/Distance.hpp"
+#include "sinew/master/neat/Mutation.hpp"
+
+namespace sinew::neat {
+namespace {
+
+constexpr double kFloorFitness = 1e-10;
+constexpr double kMultineatStagnationPenalty = 1e-7;
+constexpr double kStanleyDropoffPenalty = 0.01;
+constexpr std::uint32_t kStanleyYoungAge = 10;
+constexpr std::uint32_t kStanleyEliteMinOffspring = 6;  // champion kept if offspring > 5
+
+double usable(double f) {
+  return std::isfinite(f) && f > 0.0 ? f : kFloorFitness;
+}
+
+DistanceCoefficients coefficients(const Settings& s) {
+  return {s.excess_coeff, s.disjoint_coeff, s.weight_coeff};
+}
+
+// Genome `index` joins the first species whose representative is within
+// the threshold, or founds a new one.
+void speciate(std::vector<Species>& species, const Genome& genome, std::uint32_t index,
+              const DistanceCoefficients& c, double threshold, std::uint32_t& next_species_id) {
+  for (Species& s : species) {
+    if (compatible(genome, s.representative, c, threshold)) {
+      s.members.push_back(index);
+      return;
+    }
+  }
+  Species founded;
+  founded.id = next_species_id++;
+  founded.representative = genome;
+  founded.members.push_back(index);
+  species.push_back(std::move(founded));
+}
+
+// The parents of a species: its best floor(fraction x size + 1) members
+// (at least one), best first.
+std::size_t parent_count(const Species& s, double fraction) {
+  const double n = static_cast<double>(s.members.size());
+  const auto k = static_cast<std::size_t>(std::floor(fraction * n + 1.0));
+  return std::clamp<std::size_t>(k, 1, s.members.size());
+}
+
+// Offspring per species in proportion to `share`, summing to `total` by
+// largest remainders (ties to the earlier species).
+std::vector<std::uint32_t> largest_remainder(const std::vector<double>& share,
+                                             std::uint32_t total) {
+  const double sum = std::accumulate(share.begin(), share.end(), 0.0);
+  std::vector<std::uint32_t> counts(share.size(), 0);
+  std::vector<std::pair<double, std::size_t>> remainder(share.size());
+  std::uint64_t assigned = 0;
+  for (std::size_t i = 0; i < share.size(); ++i) {
+    const double expected = share[i] / sum * static_cast<double>(total);
+    const double whole = std::floor(expected);
+    counts[i] = static_cast<std::uint32_t>(whole);
+    assigned += counts[i];
+    remainder[i] = {expected - whole, i};
+  }
+  std::stable_sort(remainder.begin(), remainder.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t r = 0; assigned < total; r = (r + 1) % remainder.size()) {
+    ++counts[remainder[r].second];
+    ++assigned;
+  }
+  while (assigned > total) {  // only if rounding pushed a floor up
+    --*std::max_element(counts.begin(), counts.end());
+    --assigned;
+  }
+  return counts;
+}
+
+// One epoch's working state: the ranked, evaluated generation it breeds
+// from. Stages are member functions, called in the order Neat::epoch lists.
+class Epoch {
+ public:
+  Epoch(const Settings& s, Population& p, std::span<const double> fitness, Rng& rng)
+      : s_(s), p_(p), rng_(rng), coefficients_(coefficients(s)) {
+    f_.reserve(fitness.size());
+    for (double f : fitness)
+      f_.push_back(usable(f));
+  }
+
+  // Members best first (ties to the lower index); species by their
+  // leader's fitness (ties to the lower id).
+  void rank() {
+    for (Species& s : p_.species) {
+      std::sort(s.members.begin(), s.members.end(), [this](std::uint32_t a, std::uint32_t b) {
+        return f_[a] > f_[b] || (f_[a] == f_[b] && a < b);
+      });
+    }
+    std::sort(p_.species.begin(), p_.species.end(), [this](const Species& a, const Species& b) {
+      const double fa = f_[a.members.front()];
+      const double fb = f_[b.members.front()];
+      return fa > fb || (fa == fb && a.id < b.id);
+    });
+  }
+
+  // Ages and improvement counters; the best species is the champion's.
+  void update_species() {
+    for (Species& s : p_.species) {
+      ++s.age;
+      ++s.gens_no_improvement;
+      const double leader = f_[s.members.front()];
+      if (leader > s.best_fitness) {
+        s.best_fitness = leader;
+        s.gens_no_improvement = 0;
+      }
+    }
+    const double champion = f_[p_.species.front().members.front()];
+    if (champion > p_.best_fitness_ever) {
+      p_.best_fitness_ever = champion;
+      p_.gens_no_improvement = 0;
+    } else {
+      ++p_.gens_no_improvement;
+    }
+    const std::uint32_t best = p_.species.front().id;
+    if (!s_.stanley_rules() && p_.best_species_id != 0 && p_.best_species_id != best) {
+      // MultiNEAT: a species that loses the lead starts its age again.
+      for (Species& s : p_.species) {
+        if (s.id == p_.best_species_id)
+          s.age = 0;
+      }
+    }
+    p_.best_species_id = best;
+  }
+
+  // Explicit fitness sharing: each species' share is its members' mean
+  // fitness times the vocabulary's age and stagnation multipliers.
+  void share_fitness() {
+    share_.assign(p_.species.size(), 0.0);
+    for (std::size_t i = 0; i < p_.species.size(); ++i) {
+      const Species& s = p_.species[i];
+      double sum = 0.0;
+      for (std::uint32_t m : s.members)
+        sum += f_[m];
+      share_[i] = multiplier(s, i == 0) * sum / static_cast<double>(s.members.size());
+    }
+  }
+
+  void allocate_offspring() {
+    const auto total = static_cast<std::uint32_t>(s_.shared.population());
+    if (s_.stanley_rules() &&
+        p_.gens_no_improvement >= static_cast<std::uint32_t>(s_.stanley.dropoff_age()) + 5) {
+      // NEAT 1.2.1: a population stagnant for dropoff_age + 5 generations
+      // breeds only its best two species, half each.
+      counts_.assign(p_.species.size(), 0);
+      p_.gens_no_improvement = 0;
+      if (p_.species.size() >= 2) {
+        counts_[0] = total / 2;
+        counts_[1] = total - total / 2;
+        p_.species[1].gens_no_improvement = 0;
+      } else {
+        counts_[0] = total;
+      }
+      p_.species[0].gens_no_improvement = 0;
+      return;
+    }
+    counts_ = largest_remainder(share_, total);
+    if (counts_[0] == 0) {  // the champion's species always breeds
+      --*std::max_element(counts_.begin(), counts_.end());
+      counts_[0] = 1;
+    }
+  }
+
+  void steer_threshold() {
+    const auto& c = s_.shared;
+    if (!c.dynamic_compatibility())
+      return;
+    const auto count = static_cast<std::int64_t>(p_.species.size());
+    if (count > c.max_species()) {
+      p_.compatibility_threshold += c.compatibility_modifier();
+    } else if (count < c.min_species()) {
+      p_.compatibility_threshold -= c.compatibility_modifier();
+    }
+    p_.compatibility_threshold =
+        std::max(p_.compatibility_threshold, c.min_compatibility_threshold());
+  }
+
+  // Each species breeds its offspring: the leader first, unchanged (always
+  // under MultiNEAT; under Stanley if it has more than 5 offspring or is the
+  // champion's species), then babies, each placed in the first compatible
+  // species (the species of this generation, then those founded since).
+  void reproduce() {
+    const std::size_t total = static_cast<std::size_t>(s_.shared.population());
+    next_.reserve(total);
+    next_species_ = p_.species;
+    for (Species& s : next_species_) {
+      s.representative = p_.genomes[s.members.front()];  // the leader, as MultiNEAT compares
+      s.members.clear();
+    }
+    parents_.resize(p_.species.size());
+    for (std::size_t i = 0; i < p_.species.size(); ++i)
+      parents_[i] = parent_count(p_.species[i], s_.parent_fraction);
+
+    for (std::size_t si = 0; si < p_.species.size(); ++si) {
+      std::uint32_t count = counts_[si];
+      if (count == 0)
+        continue;
+      const bool elite = !s_.stanley_rules() || count >= kStanleyEliteMinOffspring || si == 0;
+      if (elite) {
+        Genome leader = p_.genomes[p_.species[si].members.front()];
+        leader.id = p_.next_genome_id++;
+        next_species_[si].members.push_back(static_cast<std::uint32_t>(next_.size()));
+        next_.push_back(std::move(leader));
+        --count;
+      }
+      for (; count > 0; --count) {
+        Genome baby = s_.stanley_rules() ? stanley_baby(si) : multineat_baby(si);
+        baby.id = p_.next_genome_id++;
+        const auto index = static_cast<std::uint32_t>(next_.size());
+        next_.push_back(std::move(baby));
+        speciate(next_species_, next_.back(), index, coefficients_, p_.compatibility_threshold,
+                 p_.next_species_id);
+      }
+    }
+
+    std::erase_if(next_species_, [](const Species& s) { return s.members.empty(); });
+    for (Species& s : next_species_)
+      s.representative = next_[s.members.front()];
+    p_.genomes = std::move(next_);
+    p_.species = std::move(next_species_);
+    ++p_.generation;
+  }
+
+ private:
+  double multiplier(const Species& s, bool best) const {
+    double m = 1.0;
+    if (s_.stanley_rules()) {
+      if (s.age <= kStanleyYoungAge)
+        m *= s_.stanley.age_significance();
+      if (s.gens_no_improvement + 1 >= static_cast<std::uint32_t>(s_.stanley.dropoff_age()))
+        m *= kStanleyDropoffPenalty;
+      return m;
+    }
+    const auto& mn = s_.multineat;
+    if (s.age < static_cast<std::uint32_t>(mn.young_age_threshold()))
+      m *= mn.young_age_fitness_boost();
+    if (s.age > static_cast<std::uint32_t>(mn.old_age_threshold()))
+      m *= mn.old_age_penalty();
+    if (!best && s.gens_no_improvement > static_cast<std::uint32_t>(mn.species_stagnation()))
+      m *= kMultineatStagnationPenalty;
+    return m;
+  }
+
+  // A parent of species `si`: uniform among its parents (one draw), or
+  // under MultiNEAT the fittest of tournament_size such draws (the first
+  // drawn on ties).
+  std::uint32_t parent(std::size_t si) {
+    std::size_t best = rng_.below(parents_[si]);
+    if (!s_.stanley_rules()) {
+      for (int d = 1; d < s_.multineat.tournament_size(); ++d)
+        best = std::min<std::size_t>(best, rng_.below(parents_[si]));  // members are best first
+    }
+    return p_.species[si].members[best];
+  }
+
+  // A uniformly drawn species other than `si` (one draw); there must be one.
+  std::size_t other_species(std::size_t si) {
+    std::size_t o = rng_.below(p_.species.size() - 1);
+    return o >= si ? o + 1 : o;
+  }
+
+  Genome mate(std::uint32_t mom, std::uint32_t dad, bool take_all) {
+    const bool average = !rng_.chance(s_.multipoint_prob);
+    return crossover(p_.genomes[mom], f_[mom], p_.genomes[dad], f_[dad], {average, take_all}, rng_);
+  }
+
+  // MultiNEAT: mated with crossover_rate (never in a species of one; the
+  // second parent is another parent of the species, or with
+  // interspecies_mating_rate a parent of another species, taking all
+  // genes), else a clone; a clone is always mutated, a mated baby with
+  // overall_mutation_rate. A species whose parents are one genome clones it.
+  Genome multineat_baby(std::size_t si) {
+    const auto& mn = s_.multineat;
+    const Species& s = p_.species[si];
+    const std::size_t k = parents_[si];
+    const std::uint32_t mom = parent(si);
+    Genome baby;
+    bool mated = false;
+    if (s.members.size() > 1 && rng_.chance(mn.crossover_rate())) {
+      if (p_.species.size() > 1 && rng_.chance(s_.shared.interspecies_mating_rate())) {
+        baby = mate(mom, parent(other_species(si)), true);
+        mated = true;
+      } else if (k > 1) {
+        std::uint32_t dad = parent(si);
+        for (int tries = 0; dad == mom && tries < 32; ++tries)
+          dad = parent(si);
+        if (dad != mom) {
+          baby = mate(mom, dad, false);
+          mated = true;
+        }
+      }
+    }
+    if (!mated)
+      baby = p_.genomes[mom];
+    if (!mated || rng_.chance(mn.overall_mutation_rate()))
+      mutate(baby, p_.innovations, s_, rng_);
+    return baby;
+  }
+
+  // Stanley (NEAT 1.2.1): a mutated clone with mutate_only_prob (always in
+  // a species of one), else mated with a parent of the species (possibly
+  // the same genome) or, with interspecies_mating_rate, the champion of
+  // another species; a mated baby is not mutated with mate_only_prob unless
+  // its parents are the same genome or at distance 0.
+  Genome stanley_baby(std::size_t si) {
+    const Species& s = p_.species[si];
+    const std::uint32_t mom = parent(si);
+    if (s.members.size() == 1 || rng_.chance(s_.stanley.mutate_only_prob())) {
+      Genome baby = p_.genomes[mom];
+      mutate(baby, p_.innovations, s_, rng_);
+      return baby;
+    }
+    std::uint32_t dad = 0;
+    if (p_.species.size() > 1 && rng_.chance(s_.shared.interspecies_mating_rate())) {
+      dad = p_.species[other_species(si)].members.front();
+    } else {
+      dad = parent(si);
+    }
+    Genome baby = mate(mom, dad, false);
+    const bool unmutated = rng_.chance(s_.stanley.mate_only_prob());
+    if (!unmutated || mom == dad ||
+        compatibility_distance(p_.genomes[mom], p_.genomes[dad], coefficients_) == 0.0) {
+      mutate(baby, p_.innovations, s_, rng_);
+    }
+    return baby;
+  }
+
+  const Settings& s_;
+  Population& p_;
+  Rng& rng_;
+  DistanceCoefficients coefficients_;
+  std::vector<double> f_;              // usable fitness, per genome
+  std::vector<double> share_;          // per species
+  std::vector<std::uint32_t> counts_;  // offspring per species
+  std::vector<std::size_t> parents_;   // parent count per species
+  std::vector<Genome> next_;           // the next generation
+  std::vector<Species> next_species_;
+};
+
+}  // namespace
+
+std::vector<std::uint32_t> Population::species_of() const {
+  std::vector<std::uint32_t> of(genomes.size(), 0);
+  for (std::size_t s = 0; s < species.size(); ++s) {
+    for (std::uint32_t m : species[s].members)
+      of[m] = static_cast<std::uint32_t>(s);
+  }
+  return of;
+}
+
+Neat::Neat(const v1::NeatConfig& config, std::uint32_t inputs, std::uint32_t outputs)
+    : settings_(resolve(config)), inputs_(inputs), outputs_(outputs) {
+  if (outputs_ < 1)
+    throw ConfigError("neat: the network needs at least one output");
+}
+
+Population Neat::initial_population(Rng& rng) const {
+  Population p;
+  p.compatibility_threshold = settings_.shared.compatibility_threshold();
+  const Genome seed = seed_genome(inputs_, outputs_, settings_.shared.output_activation());
+  p.innovations = InnovationHistory(seed);
+  const double range = settings_.shared.initial_weight_range();
+  const auto size = static_cast<std::uint32_t>(settings_.shared.population());
+  p.genomes.reserve(size);
+  for (std::uint32_t i = 0; i < size; ++i) {
+    Genome g = seed;
+    g.id = p.next_genome_id++;
+    for (LinkGene& l : g.links)
+      l.weight = rng.uniform(-range, range);
+    p.genomes.push_back(std::move(g));
+  }
+  const DistanceCoefficients c = coefficients(settings_);
+  for (std::uint32_t i = 0; i < size; ++i)
+    speciate(p.species, p.genomes[i], i, c, p.compatibility_threshold, p.next_species_id);
+  return p;
+}
+
+void Neat::epoch(Population& population, std::span<const double> fitness, Rng& rng) const {
+  if (fitness.size() != population.genomes.size() || fitness.empty()) {
+    throw Error("NEAT epoch: " + std::to_string(fitness.size()) + " fitness values for " +
+                std::to_string(population.genomes.size()) + " genomes");
+  }
+  Epoch e(settings_, population, fitness, rng);
+  e.rank();
+  e.update_species();
+  e.share_fitness();
+  e.allocate_offspring();
+  e.steer_threshold();
+  e.reproduce();
+}
+
+v1::NeatState to_proto(const Population& p) {
+  v1::NeatState m;
+  m.set_generation(p.generation);
+  m.mutable_population()->Reserve(static_cast<int>(p.genomes.size()));
+  for (const Genome& g : p.genomes)
+    *m.add_population() = to_proto(g);
+  for (const Species& s : p.species) {
+    auto* out = m.add_species();
+    out->set_id(s.id);
+    out->set_age(s.age);
+    out->set_gens_no_improvement(s.gens_no_improvement);
+    out->set_best_fitness(s.best_fitness);
+    *out->mutable_representative() = to_proto(s.representative);
+    out->mutable_members()->Add(s.members.begin(), s.members.end());
+  }
+  *m.mutable_innovations() = p.innovations.to_proto();
+  m.set_compatibility_threshold(p.compatibility_threshold);
+  m.set_best_fitness_ever(p.best_fitness_ever);
+  m.set_gens_no_improvement(p.gens_no_improvement);
+  m.set_next_genome_id(p.next_genome_id);
+  m.set_next_species_id(p.next_species_id);
+  m.set_best_species_id(p.best_species_id);
+  return m;
+}
+
+Population from_proto(const v1::NeatState& m) {
+  Population p;
+  p.generation = m.generation();
+  p.genomes.reserve(static_cast<std::size_t>(m.population_size()));
+  for (const auto& g : m.population())
+    p.genomes.push_back(from_proto(g));
+  std::vector<int> seen(p.genomes.size(), 0);
+  for (const auto& s : m.species()) {
+    Species out;
+    out.id = s.id();
+    out.age = s.age();
+    out.gens_no_improvement = s.gens_no_improvement();
+    out.best_fitness = s.best_fitness();
+    out.representative = from_proto(s.representative());
+    out.members.assign(s.members().begin(), s.members().end());
+    if (out.members.empty())
+      throw Error("NEAT state: species " + std::to_string(out.id) + " has no members");
+    for (std::uint32_t i : out.members) {
+      if (i >= p.genomes.size()) {
+        throw Error("NEAT state: species " + std::to_string(out.id) + " has member " +
+                    std::to_string(i) + " of " + std::to_string(p.genomes.size()));
+      }
+      ++seen[i];
+    }
+    p.species.push_back(std::move(out));
+  }
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    if (seen[i] != 1) {
+      throw Error("NEAT state: genome " + std::to_string(i) + " is in " + std::to_string(seen[i]) +
+                  " species");
+    }
+  }
+  p.innovations = InnovationHistory::from_proto(m.innovations());
+  p.compatibility_threshold = m.compatibility_threshold();
+  p.best_fitness_ever = m.best_fitness_ever();
+  p.gens_no_improvement = m.gens_no_improvement();
+  p.next_genome_id = m.next_genome_id();
+  p.next_species_id = m.next_species_id();
+  p.best_species_id = m.best_species_id();
+  return p;
+}
+
+}  // namespace sinew::neat
