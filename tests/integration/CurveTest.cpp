@@ -79,11 +79,17 @@ TEST_F(Curve, AllowedWorkerWorksAndUnknownOrPlaintextWorkersGetNothing) {
   Background master(master_args(dir_ / "run", 0), dir_ / "master.log");
   Background stranger(worker_args("stranger"), dir_ / "stranger.log");
   Background plaintext({worker(), "--connect", endpoint_, "--id", "plain"}, dir_ / "plain.log");
-  std::this_thread::sleep_for(1500ms);
+  // The stranger is refused during its handshake (give slow machines time).
+  std::string early;
+  for (int i = 0; i < 200 && early.find("refused a worker") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(50ms);
+    early = read_file(dir_ / "run" / "log.txt");
+  }
+  EXPECT_THAT(early, HasSubstr("refused a worker with an unknown CURVE key"));
+  std::this_thread::sleep_for(500ms);
   // Neither has been welcomed, so the run has not started.
   EXPECT_FALSE(fs::exists(dir_ / "run" / "champions" / "gen_00000.json"));
-  const std::string early = read_file(dir_ / "run" / "log.txt");
-  EXPECT_THAT(early, HasSubstr("refused a worker with an unknown CURVE key"));
+  early = read_file(dir_ / "run" / "log.txt");
   EXPECT_THAT(early, Not(HasSubstr("joined")));
 
   Background good(worker_args("good"), dir_ / "good.log");
