@@ -358,11 +358,14 @@ void run_study(const Study& study, std::uint64_t first_seed, unsigned jobs) {
   double epoch_seconds = 0.0;
   std::uint64_t epochs = 0;
   std::uint32_t failures = 0;
-  for (const RunResult& r : results) {
+  std::string failed_seeds;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const RunResult& r = results[i];
     epoch_seconds += r.epoch_seconds;
     epochs += r.solved ? r.generations - 1 : r.generations;
     if (!r.solved) {
       ++failures;
+      failed_seeds += " " + std::to_string(first_seed + i);
       continue;
     }
     evals.push_back(static_cast<double>(r.evaluations));
@@ -390,6 +393,8 @@ void run_study(const Study& study, std::uint64_t first_seed, unsigned jobs) {
     std::printf("generalisation of the solvers (of 625): mean %.1f\n",
                 summarize(generalization).mean);
   }
+  if (failures > 0)
+    std::printf("failed seeds:%s\n", failed_seeds.c_str());
   std::printf("wall %.1f s with %u job(s); epoch() mean %.3f ms over %llu epochs\n", wall, jobs,
               epochs > 0 ? 1e3 * epoch_seconds / static_cast<double>(epochs) : 0.0,
               static_cast<unsigned long long>(epochs));

@@ -126,6 +126,8 @@ v1::NeatGenome to_proto(const Genome& g) {
     out->set_weight(l.weight);
     if (l.recurrent)
       out->set_recurrent(true);
+    if (!l.enabled)
+      out->set_enabled(false);
   }
   return m;
 }
@@ -140,7 +142,7 @@ Genome from_proto(const v1::NeatGenome& m) {
     g.neurons.push_back({n.id(), n.type(), n.activation()});
   g.links.reserve(static_cast<std::size_t>(m.links_size()));
   for (const auto& l : m.links())
-    g.links.push_back({l.innovation(), l.from(), l.to(), l.weight(), l.recurrent()});
+    g.links.push_back({l.innovation(), l.from(), l.to(), l.weight(), l.recurrent(), l.enabled()});
   const std::string problem = validate(g);
   if (!problem.empty())
     throw Error("invalid NEAT genome " + std::to_string(g.id) + ": " + problem);

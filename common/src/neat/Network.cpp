@@ -49,7 +49,8 @@ std::vector<std::uint32_t> topological_order(const Genome& g,
   const std::size_t first = g.inputs + 1;  // inputs and bias are never computed
   std::vector<std::uint32_t> begin(n + 1, 0);
   for (std::size_t k = 0; k < g.links.size(); ++k) {
-    if (!g.links[k].recurrent && from_pos[k] != to_pos[k] && from_pos[k] >= first)
+    if (g.links[k].enabled && !g.links[k].recurrent && from_pos[k] != to_pos[k] &&
+        from_pos[k] >= first)
       ++begin[to_pos[k] + 1];
   }
   for (std::size_t i = 0; i < n; ++i)
@@ -57,7 +58,8 @@ std::vector<std::uint32_t> topological_order(const Genome& g,
   std::vector<std::uint32_t> sources(begin[n]);
   std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
   for (std::size_t k = 0; k < g.links.size(); ++k) {
-    if (!g.links[k].recurrent && from_pos[k] != to_pos[k] && from_pos[k] >= first)
+    if (g.links[k].enabled && !g.links[k].recurrent && from_pos[k] != to_pos[k] &&
+        from_pos[k] >= first)
       sources[fill[to_pos[k]]++] = from_pos[k];
   }
   enum : std::uint8_t { kNew, kOnPath, kDone };
@@ -121,18 +123,25 @@ Network::Network(const Genome& g, Options options) : options_(options) {
 
   // Rows in evaluation order; links within a row in innovation order.
   std::vector<std::uint32_t> count(neurons_, 0);
-  for (std::uint32_t b : to_pos)
-    ++count[b];
+  std::size_t enabled = 0;
+  for (std::size_t k = 0; k < g.links.size(); ++k) {
+    if (g.links[k].enabled) {
+      ++count[to_pos[k]];
+      ++enabled;
+    }
+  }
   row_begin_.assign(order_.size() + 1, 0);
   std::vector<std::uint32_t> cursor(neurons_, 0);
   for (std::size_t p = 0; p < order_.size(); ++p) {
     row_begin_[p + 1] = row_begin_[p] + count[order_[p]];
     cursor[order_[p]] = row_begin_[p];
   }
-  source_.assign(g.links.size(), 0);
-  weight_.assign(g.links.size(), 0.0);
+  source_.assign(enabled, 0);
+  weight_.assign(enabled, 0.0);
   const bool synchronous = options_.mode != v1::NeatNetworkConfig::FEED_FORWARD;
   for (std::size_t k = 0; k < g.links.size(); ++k) {
+    if (!g.links[k].enabled)
+      continue;
     const std::uint32_t a = from_pos[k];
     const std::uint32_t b = to_pos[k];
     const bool current = !synchronous && !g.links[k].recurrent && rank[a] < rank[b];

@@ -24,13 +24,15 @@ Genome crossover(const Genome& mom, double mom_fitness, const Genome& dad, doubl
   const auto ed = dad.links.end();
   while (pm != em || pd != ed) {
     if (pm != em && pd != ed && pm->innovation == pd->innovation) {
+      LinkGene gene = *pm;
       if (options.average) {
-        LinkGene gene = *pm;
         gene.weight = (pm->weight + pd->weight) / 2.0;
-        baby.links.push_back(gene);
-      } else {
-        baby.links.push_back(rng.uniform() < 0.5 ? *pm : *pd);
+      } else if (rng.uniform() >= 0.5) {
+        gene = *pd;
       }
+      if (!pm->enabled || !pd->enabled)
+        gene.enabled = !rng.chance(options.disable_rate);
+      baby.links.push_back(gene);
       ++pm;
       ++pd;
     } else if (pd == ed || (pm != em && pm->innovation < pd->innovation)) {

@@ -162,14 +162,18 @@ bool add_neuron(Genome& g, InnovationHistory& history, const Settings& s, Rng& r
   candidates.reserve(g.links.size());
   for (std::size_t k = 0; k < g.links.size(); ++k) {
     const LinkGene& l = g.links[k];
-    if (l.from != g.bias_id() && l.from != l.to)
+    if (l.enabled && l.from != g.bias_id() && l.from != l.to)
       candidates.push_back(static_cast<std::uint32_t>(k));
   }
   if (candidates.empty())
     return false;
   const std::size_t k = candidates[rng.below(candidates.size())];
   const LinkGene old = g.links[k];
-  g.links.erase(g.links.begin() + static_cast<std::ptrdiff_t>(k));
+  if (s.stanley_rules()) {
+    g.links[k].enabled = false;
+  } else {
+    g.links.erase(g.links.begin() + static_cast<std::ptrdiff_t>(k));
+  }
   const InnovationHistory::Split split = history.split(old.from, old.to, g);
   insert_neuron(g, {split.neuron, v1::NeatNeuronGene::HIDDEN, s.shared.hidden_activation()});
   insert_link(g, {split.in_link, old.from, split.neuron, 1.0, old.recurrent});

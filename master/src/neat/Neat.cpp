@@ -19,6 +19,7 @@ constexpr double kMultineatStagnationPenalty = 1e-7;
 constexpr double kStanleyDropoffPenalty = 0.01;
 constexpr std::uint32_t kStanleyYoungAge = 10;
 constexpr std::uint32_t kStanleyEliteMinOffspring = 6;  // champion kept if offspring > 5
+constexpr double kStanleyDisableRate = 0.75;
 
 double usable(double f) {
   return std::isfinite(f) && f > 0.0 ? f : kFloorFitness;
@@ -190,8 +191,10 @@ class Epoch {
 
   // Each species breeds its offspring: the leader first, unchanged (always
   // under MultiNEAT; under Stanley if it has more than 5 offspring or is the
-  // champion's species), then babies, each placed in the first compatible
-  // species (the species of this generation, then those founded since).
+  // champion's species), then babies. Every one, the leader's copy too, joins
+  // the first species whose leader it is compatible with (the species of
+  // this generation, best first, then those founded since), so species merge
+  // as the threshold rises.
   void reproduce() {
     const std::size_t total = static_cast<std::size_t>(s_.shared.population());
     next_.reserve(total);
@@ -209,15 +212,10 @@ class Epoch {
       if (count == 0)
         continue;
       const bool elite = !s_.stanley_rules() || count >= kStanleyEliteMinOffspring || si == 0;
-      if (elite) {
-        Genome leader = p_.genomes[p_.species[si].members.front()];
-        leader.id = p_.next_genome_id++;
-        next_species_[si].members.push_back(static_cast<std::uint32_t>(next_.size()));
-        next_.push_back(std::move(leader));
-        --count;
-      }
-      for (; count > 0; --count) {
-        Genome baby = s_.stanley_rules() ? stanley_baby(si) : multineat_baby(si);
+      for (bool leader = elite; count > 0; --count, leader = false) {
+        Genome baby = leader               ? p_.genomes[p_.species[si].members.front()]
+                      : s_.stanley_rules() ? stanley_baby(si)
+                                           : multineat_baby(si);
         baby.id = p_.next_genome_id++;
         const auto index = static_cast<std::uint32_t>(next_.size());
         next_.push_back(std::move(baby));
@@ -274,7 +272,9 @@ class Epoch {
 
   Genome mate(std::uint32_t mom, std::uint32_t dad, bool take_all) {
     const bool average = !rng_.chance(s_.multipoint_prob);
-    return crossover(p_.genomes[mom], f_[mom], p_.genomes[dad], f_[dad], {average, take_all}, rng_);
+    const double disable_rate = s_.stanley_rules() ? kStanleyDisableRate : 0.0;
+    return crossover(p_.genomes[mom], f_[mom], p_.genomes[dad], f_[dad],
+                     {average, take_all, disable_rate}, rng_);
   }
 
   // MultiNEAT: mated with crossover_rate (never in a species of one; the

@@ -25,6 +25,7 @@ struct LinkGene {
   std::uint32_t to = 0;    // neuron id
   double weight = 0.0;
   bool recurrent = false;  // closed a cycle (or is a self-loop) when added
+  bool enabled = true;     // false: kept for crossover and distance, not in the network
 
   bool operator==(const LinkGene&) const = default;
 };

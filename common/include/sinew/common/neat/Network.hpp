@@ -16,7 +16,7 @@ double transfer(Activation activation, double x);
 // of each computed neuron are one contiguous row of (source slot, weight),
 // rows in evaluation order (CSR). Activation allocates nothing.
 //
-// Each activation first writes the inputs and the bias into the neuron
+// Disabled links are left out. Each activation first writes the inputs and the bias into the neuron
 // values, then snapshots every value as "previous", then computes each
 // output and hidden neuron, in evaluation order, as f(sum of w * source),
 // where a link reads its source's current value or its previous one:
@@ -51,7 +51,7 @@ class Network {
   std::size_t input_count() const { return inputs_; }
   std::size_t output_count() const { return outputs_; }
   std::size_t neuron_count() const { return neurons_; }
-  std::size_t link_count() const { return weight_.size(); }
+  std::size_t link_count() const { return weight_.size(); }  // enabled links
   Mode mode() const { return options_.mode; }
 
   // Every neuron's value (current and previous) back to 0, the state a new

@@ -12,6 +12,9 @@ struct CrossoverOptions {
   // MultiNEAT's interspecies mating: every unmatched gene of both parents,
   // instead of only the better parent's.
   bool take_all = false;
+  // Stanley's rule: a matching gene disabled in either parent is disabled
+  // in the baby with this probability (one uniform), else enabled.
+  double disable_rate = 0.0;
 };
 
 // NEAT crossover of two valid genomes of the same shape (inputs, outputs).
@@ -23,8 +26,8 @@ struct CrossoverOptions {
 // lacks). So without take_all the baby has exactly the better parent's
 // topology and is valid whenever the parents are; with take_all it is the
 // union of two valid topologies, also valid. The baby's id is 0.
-// Draws: the tie-break if needed, then one uniform per matching gene unless
-// average.
+// Draws: the tie-break if needed, then per matching gene one uniform unless
+// average, and one more if either parent's is disabled.
 Genome crossover(const Genome& mom, double mom_fitness, const Genome& dad, double dad_fitness,
                  const CrossoverOptions& options, Rng& rng);
 

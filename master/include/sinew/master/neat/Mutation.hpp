@@ -27,11 +27,11 @@ void mutate_weights_multineat(Genome& genome, const Settings& settings, Rng& rng
 // (always moved); then clamped to +-max_weight.
 void mutate_weights_stanley(Genome& genome, const Settings& settings, Rng& rng);
 
-// Splits a uniformly chosen link that is neither from the bias nor a
-// self-loop: the link goes, a hidden neuron (hidden_activation) comes with
-// a link in of weight 1 and a link out of the old weight, both keeping the
-// old link's recurrent flag. Numbers from `history.split`. False if no link
-// qualifies.
+// Splits a uniformly chosen enabled link that is neither from the bias nor
+// a self-loop: the link goes (MultiNEAT) or is disabled (Stanley), a hidden
+// neuron (hidden_activation) comes with a link in of weight 1 and a link
+// out of the old weight, both keeping the old link's recurrent flag.
+// Numbers from `history.split`. False if no link qualifies.
 bool add_neuron(Genome& genome, InnovationHistory& history, const Settings& settings, Rng& rng);
 
 // Adds a link. One uniform decides recurrent (recurrent_prob), and then one
@@ -50,8 +50,8 @@ bool add_link(Genome& genome, InnovationHistory& history, const Settings& settin
 
 // Removes a link (MultiNEAT's remove-link mutation): up to link_tries
 // uniformly drawn links, the first whose loss leaves no hidden neuron
-// without a link in or a link out. False if the genome has fewer than 2
-// links or no draw qualified.
+// without a link in or a link out (disabled links count as links). False if the genome has fewer
+// than 2 links or no draw qualified.
 bool remove_link(Genome& genome, const Settings& settings, Rng& rng);
 
 enum class Mutation { kNone, kAddNeuron, kAddLink, kRemoveLink, kWeights };

@@ -1,0 +1,291 @@
+// Whole NEAT epochs: invariants, determinism, exact checkpoint and resume,
+// the config rules of both vocabularies.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <vector>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/common/Random.hpp"
+#include "sinew/common/neat/Network.hpp"
+#include "sinew/master/neat/Neat.hpp"
+
+namespace sinew::neat {
+namespace {
+
+// XOR's fitness, written out here so the test needs no task library.
+double xor_fitness(const Genome& g) {
+  Network net(g, {v1::NeatNetworkConfig::FEED_FORWARD, 1.0});
+  static constexpr double kPatterns[4][3] = {{0, 0, 0}, {0, 1, 1}, {1, 0, 1}, {1, 1, 0}};
+  double error = 0.0;
+  for (const auto& p : kPatterns) {
+    net.reset();
+    net.activate(p);
+    error += std::fabs(p[2] - net.outputs()[0]);
+  }
+  return (4.0 - error) * (4.0 - error);
+}
+
+std::vector<double> evaluate(const Population& p) {
+  std::vector<double> f;
+  for (const Genome& g : p.genomes)
+    f.push_back(xor_fitness(g));
+  return f;
+}
+
+v1::NeatConfig multineat_config() {
+  v1::NeatConfig c;
+  c.set_population(60);
+  c.set_compatibility_threshold(2.0);
+  c.set_min_species(3);
+  c.set_max_species(6);
+  c.mutable_multineat();
+  return c;
+}
+
+v1::NeatConfig stanley_config() {
+  v1::NeatConfig c;
+  c.set_population(60);
+  c.set_compatibility_threshold(3.0);
+  c.set_dynamic_compatibility(false);
+  c.set_recurrent_prob(0.1);
+  c.mutable_stanley()->set_dropoff_age(5);  // exercise the dropoff and the top-2 rule
+  return c;
+}
+
+std::string state_bytes(const Population& p, const Rng& rng) {
+  v1::NeatState m = to_proto(p);
+  m.set_rng_state(rng.state());
+  return m.SerializeAsString();
+}
+
+void expect_invariants(const Neat& neat, const Population& p) {
+  ASSERT_EQ(p.genomes.size(), static_cast<std::size_t>(neat.settings().shared.population()));
+  std::vector<int> seen(p.genomes.size(), 0);
+  std::set<std::uint32_t> species_ids;
+  for (const Species& s : p.species) {
+    EXPECT_FALSE(s.members.empty());
+    EXPECT_TRUE(species_ids.insert(s.id).second);
+    EXPECT_EQ(validate(s.representative), "");
+    for (std::uint32_t m : s.members) {
+      ASSERT_LT(m, p.genomes.size());
+      ++seen[m];
+    }
+  }
+  std::set<std::uint64_t> ids;
+  // One innovation per (from, to) across the whole population.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> numbers;
+  for (std::size_t i = 0; i < p.genomes.size(); ++i) {
+    const Genome& g = p.genomes[i];
+    EXPECT_EQ(seen[i], 1) << "genome " << i << " in " << seen[i] << " species";
+    EXPECT_EQ(validate(g), "") << "genome " << i;
+    EXPECT_TRUE(ids.insert(g.id).second) << "duplicate genome id " << g.id;
+    EXPECT_LT(g.id, p.next_genome_id);
+    for (const LinkGene& l : g.links) {
+      const auto [it, added] = numbers.try_emplace({l.from, l.to}, l.innovation);
+      EXPECT_EQ(it->second, l.innovation) << l.from << " -> " << l.to;
+      EXPECT_LE(std::fabs(l.weight), neat.settings().shared.max_weight());
+    }
+  }
+}
+
+TEST(NeatEngine, InitialPopulation) {
+  const Neat neat(multineat_config(), 2, 1);
+  Rng rng(1);
+  const Population p = neat.initial_population(rng);
+  expect_invariants(neat, p);
+  EXPECT_EQ(p.generation, 0u);
+  EXPECT_EQ(p.compatibility_threshold, 2.0);
+  for (const Genome& g : p.genomes) {
+    EXPECT_EQ(g.links.size(), 3u);
+    for (const LinkGene& l : g.links)
+      EXPECT_LE(std::fabs(l.weight), 1.0);
+  }
+}
+
+TEST(NeatEngine, EpochsKeepEveryInvariant) {
+  for (const v1::NeatConfig& config : {multineat_config(), stanley_config()}) {
+    const Neat neat(config, 2, 1);
+    Rng rng(7);
+    Population p = neat.initial_population(rng);
+    for (int gen = 0; gen < 40; ++gen) {
+      const std::vector<double> f = evaluate(p);
+      neat.epoch(p, f, rng);
+      expect_invariants(neat, p);
+      ASSERT_EQ(p.generation, static_cast<std::uint32_t>(gen + 1));
+    }
+    std::size_t hidden = 0;
+    for (const Genome& g : p.genomes)
+      hidden += g.hidden_count();
+    EXPECT_GT(hidden, 0u) << "no structure grew in 40 generations";
+  }
+}
+
+TEST(NeatEngine, SpeciesLeadersAreCarriedOverUnchanged) {
+  const Neat neat(multineat_config(), 2, 1);
+  Rng rng(3);
+  Population p = neat.initial_population(rng);
+  for (int gen = 0; gen < 10; ++gen) {
+    const std::vector<double> f = evaluate(p);
+    // Each species' leader (the first of the fittest), and the champion.
+    std::vector<Genome> leaders;
+    std::size_t champion = 0;
+    for (const Species& s : p.species) {
+      std::uint32_t leader = s.members.front();
+      for (std::uint32_t m : s.members) {
+        if (f[m] > f[leader] || (f[m] == f[leader] && m < leader))
+          leader = m;
+      }
+      leaders.push_back(p.genomes[leader]);
+      if (f[leader] > f[champion] || (f[leader] == f[champion] && leader < champion))
+        champion = leader;
+    }
+    const Genome best = p.genomes[champion];
+    neat.epoch(p, f, rng);
+    // The champion comes first, unchanged; every baby that copies a leader
+    // exactly starts its species' offspring.
+    EXPECT_TRUE(p.genomes[0].same_genes(best)) << "generation " << gen;
+    std::size_t copies = 0;
+    for (const Genome& leader : leaders) {
+      for (const Genome& g : p.genomes)
+        copies += g.same_genes(leader) ? 1 : 0;
+    }
+    EXPECT_GE(copies, 1u);
+  }
+}
+
+TEST(NeatEngine, SameSeedSameRun) {
+  for (const v1::NeatConfig& config : {multineat_config(), stanley_config()}) {
+    const Neat neat(config, 2, 1);
+    std::string bytes[2];
+    for (auto& b : bytes) {
+      Rng rng(42);
+      Population p = neat.initial_population(rng);
+      for (int gen = 0; gen < 25; ++gen)
+        neat.epoch(p, evaluate(p), rng);
+      b = state_bytes(p, rng);
+    }
+    EXPECT_EQ(bytes[0], bytes[1]);
+    Rng other(43);
+    Population q = neat.initial_population(other);
+    for (int gen = 0; gen < 25; ++gen)
+      neat.epoch(q, evaluate(q), other);
+    EXPECT_NE(state_bytes(q, other), bytes[0]);
+  }
+}
+
+// Stop after `stop` generations, save, restore from the bytes in a fresh
+// engine, carry on: the same bytes as a run that never stopped.
+TEST(NeatEngine, CheckpointResumeIsExact) {
+  for (const v1::NeatConfig& config : {multineat_config(), stanley_config()}) {
+    constexpr int kTotal = 30;
+    for (int stop : {0, 1, 13}) {
+      const Neat neat(config, 2, 1);
+      Rng rng(99);
+      Population p = neat.initial_population(rng);
+      std::string saved;
+      for (int gen = 0; gen < kTotal; ++gen) {
+        if (gen == stop) {
+          v1::NeatState m = to_proto(p);
+          m.set_rng_state(rng.state());
+          saved = m.SerializeAsString();
+        }
+        neat.epoch(p, evaluate(p), rng);
+      }
+      const std::string uninterrupted = state_bytes(p, rng);
+
+      v1::NeatState m;
+      ASSERT_TRUE(m.ParseFromString(saved));
+      const Neat resumed_engine(config, 2, 1);
+      Population q = from_proto(m);
+      Rng resumed_rng;
+      resumed_rng.set_state(m.rng_state());
+      EXPECT_EQ(q.generation, static_cast<std::uint32_t>(stop));
+      for (int gen = stop; gen < kTotal; ++gen)
+        resumed_engine.epoch(q, evaluate(q), resumed_rng);
+      EXPECT_EQ(state_bytes(q, resumed_rng), uninterrupted)
+          << "vocabulary " << (config.has_stanley() ? "stanley" : "multineat") << ", stop " << stop;
+    }
+  }
+}
+
+TEST(NeatEngine, UnusableFitnessCountsAsTheWorst) {
+  const Neat neat(multineat_config(), 2, 1);
+  Rng rng(5);
+  Population p = neat.initial_population(rng);
+  std::vector<double> f(p.genomes.size(), 1.0);
+  f[0] = std::numeric_limits<double>::quiet_NaN();
+  f[1] = -3.0;
+  f[2] = std::numeric_limits<double>::infinity();
+  f[3] = 5.0;
+  const Genome best = p.genomes[3];
+  neat.epoch(p, f, rng);
+  expect_invariants(neat, p);
+  EXPECT_TRUE(p.genomes[0].same_genes(best));  // the champion's species breeds first
+  std::vector<double> wrong(3, 1.0);
+  EXPECT_THROW(neat.epoch(p, wrong, rng), Error);
+}
+
+TEST(NeatEngine, DynamicThresholdSteersTheSpeciesCount) {
+  v1::NeatConfig c = multineat_config();
+  c.set_compatibility_threshold(0.01);  // far too low: one species per genome
+  c.set_compatibility_modifier(0.5);
+  const Neat neat(c, 2, 1);
+  Rng rng(6);
+  Population p = neat.initial_population(rng);
+  EXPECT_GT(p.species.size(), 30u);
+  for (int gen = 0; gen < 40; ++gen)
+    neat.epoch(p, evaluate(p), rng);
+  EXPECT_GT(p.compatibility_threshold, 1.0);
+  EXPECT_LT(p.species.size(), 30u);
+}
+
+TEST(NeatEngine, StateRejectsBrokenMembership) {
+  const Neat neat(multineat_config(), 2, 1);
+  Rng rng(1);
+  const Population p = neat.initial_population(rng);
+  v1::NeatState m = to_proto(p);
+  m.mutable_species(0)->add_members(0);  // genome 0 twice
+  EXPECT_THROW(from_proto(m), Error);
+  v1::NeatState m2 = to_proto(p);
+  m2.mutable_species(0)->set_members(0, 1000);
+  EXPECT_THROW(from_proto(m2), Error);
+}
+
+TEST(NeatSettings, VocabularyIsTheGivenOne) {
+  v1::NeatConfig c;
+  EXPECT_FALSE(resolve(c).stanley_rules());  // neither given: MultiNEAT
+  EXPECT_EQ(resolve(c).multineat.crossover_rate(), 0.75);
+  EXPECT_EQ(resolve(c).excess_coeff, 1.0);
+  c.mutable_stanley()->set_c3(2.5);
+  const Settings s = resolve(c);
+  EXPECT_TRUE(s.stanley_rules());
+  EXPECT_EQ(s.weight_coeff, 2.5);
+  EXPECT_EQ(s.parent_fraction, 0.2);
+  EXPECT_EQ(s.stanley.dropoff_age(), 200);
+}
+
+TEST(NeatSettings, RejectsBadValues) {
+  v1::NeatConfig c;
+  c.set_min_species(10);
+  c.set_max_species(5);
+  EXPECT_THROW(resolve(c), ConfigError);
+  v1::NeatConfig r;
+  r.mutable_multineat()->set_crossover_rate(1.5);
+  EXPECT_THROW(resolve(r), ConfigError);
+  v1::NeatConfig z;
+  auto* m = z.mutable_multineat();
+  m->set_add_neuron_prob(0);
+  m->set_add_link_prob(0);
+  m->set_remove_link_prob(0);
+  m->set_mutate_weights_prob(0);
+  EXPECT_THROW(resolve(z), ConfigError);
+  EXPECT_THROW(Neat(v1::NeatConfig{}, 2, 0), ConfigError);
+}
+
+}  // namespace
+}  // namespace sinew::neat
