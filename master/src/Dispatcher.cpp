@@ -89,6 +89,16 @@ std::string printable(const std::string& identity) {
   return out;
 }
 
+// A peer's self-description, fit for one log line: printable ASCII only,
+// bounded in length (hostile peers must not forge log lines).
+std::string sanitized(const std::string& text, std::size_t limit) {
+  std::string out;
+  for (char c : text.substr(0, limit)) {
+    out += (c >= 0x20 && c < 0x7f) ? c : '?';
+  }
+  return out;
+}
+
 bool same_task(const v1::TaskId& a, const v1::TaskId& b) {
   return a.generation() == b.generation() && a.individual() == b.individual() &&
          a.trial() == b.trial();
@@ -170,6 +180,17 @@ void Dispatcher::send_reject(const std::string& identity, const std::string& rea
   ++stats_.workers_rejected;
 }
 
+bool Dispatcher::session_log_budget() {
+  // Joins and departures: all of them normally, at most 50 a second under a
+  // flood of hellos (the rest are counted in DispatcherStats).
+  const auto now = Clock::now();
+  if (now - session_log_window_start_ >= std::chrono::seconds(1)) {
+    session_log_window_start_ = now;
+    session_logs_in_window_ = 0;
+  }
+  return ++session_logs_in_window_ <= 50;
+}
+
 bool Dispatcher::reject_budget() {
   const auto now = Clock::now();
   if (now - reject_window_start_ >= std::chrono::seconds(1)) {
@@ -237,9 +258,12 @@ void Dispatcher::handle_message(const std::string& identity, std::string_view he
   if (status == DecodeStatus::kBadHeader && header.starts_with("SINEW")) {
     // Our protocol, another version: tell the worker why before it retries.
     ++stats_.messages_malformed;
-    send_reject(identity, "protocol mismatch: master speaks " + std::string(kProtocolHeader) +
-                              ", worker sent " + std::string(header.substr(0, 16)));
-    log_peer_problem(identity, "rejected: protocol " + std::string(header.substr(0, 16)));
+    const std::string theirs = sanitized(std::string(header), 16);
+    if (reject_budget()) {
+      send_reject(identity, "protocol mismatch: master speaks " + std::string(kProtocolHeader) +
+                                ", worker sent " + theirs);
+    }
+    log_peer_problem(identity, "rejected: protocol " + theirs);
     return;
   }
   if (status != DecodeStatus::kOk) {
@@ -272,7 +296,10 @@ void Dispatcher::handle_message(const std::string& identity, std::string_view he
     case v1::Envelope::kHeartbeat:
       break;
     case v1::Envelope::kGoodbye:
-      spdlog::info("worker {} said goodbye: {}", session.worker_id, env.goodbye().reason());
+      if (session_log_budget()) {
+        spdlog::info("worker {} said goodbye: {}", session.worker_id,
+                     sanitized(env.goodbye().reason(), 200));
+      }
       expire(identity, session, "said goodbye");
       sessions_.erase(identity);
       break;
@@ -285,15 +312,21 @@ void Dispatcher::handle_message(const std::string& identity, std::string_view he
 
 void Dispatcher::on_hello(const std::string& identity, const v1::Hello& hello) {
   if (hello.protocol_version() != kProtocolVersion) {
-    send_reject(identity, "protocol version " + std::to_string(hello.protocol_version()) +
-                              " is not supported; the master speaks version " +
-                              std::to_string(kProtocolVersion));
+    if (reject_budget()) {
+      send_reject(identity, "protocol version " + std::to_string(hello.protocol_version()) +
+                                " is not supported; the master speaks version " +
+                                std::to_string(kProtocolVersion));
+    }
     log_peer_problem(identity,
                      "rejected: protocol version " + std::to_string(hello.protocol_version()));
     return;
   }
   if (hello.slots() == 0 || hello.slots() > 1024) {
-    send_reject(identity, "slots must be between 1 and 1024, got " + std::to_string(hello.slots()));
+    if (reject_budget()) {
+      send_reject(identity,
+                  "slots must be between 1 and 1024, got " + std::to_string(hello.slots()));
+    }
+    log_peer_problem(identity, "rejected: " + std::to_string(hello.slots()) + " slots");
     return;
   }
   if (auto it = sessions_.find(identity); it != sessions_.end()) {
@@ -301,16 +334,18 @@ void Dispatcher::on_hello(const std::string& identity, const v1::Hello& hello) {
     expire(identity, it->second, "said hello again");
   }
   Session s;
-  s.worker_id = hello.worker_id().substr(0, 128);
-  s.host = hello.host().substr(0, 256);
+  s.worker_id = sanitized(hello.worker_id(), 128);
+  s.host = sanitized(hello.host(), 128);
   s.pid = hello.pid();
   s.slots = hello.slots();
   s.last_seen = Clock::now();
   s.last_sent = s.last_seen;
+  if (session_log_budget()) {
+    spdlog::info("worker {} joined (host {}, pid {}, {} slot{})", s.worker_id, s.host, s.pid,
+                 s.slots, s.slots == 1 ? "" : "s");
+  }
   sessions_[identity] = std::move(s);
   ++stats_.workers_joined;
-  spdlog::info("worker {} joined (host {}, pid {}, {} slot{})", hello.worker_id(), hello.host(),
-               hello.pid(), hello.slots(), hello.slots() == 1 ? "" : "s");
   v1::Envelope env;
   auto* w = env.mutable_welcome();
   w->set_run_id(options_.run_id);
@@ -365,8 +400,8 @@ void Dispatcher::on_result(const std::string& identity, Session& session,
     return;
   }
   if (result.outcome() == v1::OUTCOME_INTERNAL_ERROR) {
-    spdlog::warn("worker {} failed individual {}: {}", session.worker_id, found,
-                 result.error().substr(0, 200));
+    log_peer_problem(identity, "worker " + session.worker_id + " failed individual " +
+                                   std::to_string(found) + ": " + sanitized(result.error(), 200));
     requeue(found, "worker error");
     return;
   }
@@ -441,7 +476,9 @@ void Dispatcher::expire(const std::string& identity, Session& session, const cha
     }
   }
   session.outstanding.clear();
-  spdlog::info("worker {} left ({})", session.worker_id, why);
+  if (session_log_budget()) {
+    spdlog::info("worker {} left ({})", session.worker_id, why);
+  }
 }
 
 bool Dispatcher::charges(const Session& session, std::size_t index, const char* why) {

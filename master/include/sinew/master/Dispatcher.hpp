@@ -131,7 +131,8 @@ class Dispatcher final : public BatchEvaluator {
   void requeue(std::size_t index, const char* why, bool charge = true);
   bool send(const std::string& identity, const v1::Envelope& envelope);
   void send_reject(const std::string& identity, const std::string& reason, bool retry = false);
-  bool reject_budget();  // at most 200 session rejects a second
+  bool reject_budget();       // at most 200 rejects a second
+  bool session_log_budget();  // at most 50 join/leave log lines a second
   void log_peer_problem(const std::string& identity, const std::string& what);
   std::size_t credit(const Session& session) const;
   // Whether losing `index` with this session counts as a failed attempt.
@@ -151,6 +152,8 @@ class Dispatcher final : public BatchEvaluator {
   Clock::time_point last_problem_log_{};
   std::uint64_t problems_suppressed_ = 0;
   Clock::time_point reject_window_start_{};
+  Clock::time_point session_log_window_start_{};
+  int session_logs_in_window_ = 0;
   int rejects_in_window_ = 0;
   double mean_turnaround_s_ = 0.0;  // running mean of send-to-result time
   std::uint64_t turnarounds_ = 0;
