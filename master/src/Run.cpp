@@ -348,7 +348,9 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     timings.row(std::to_string(gen) + "," + number(wall) + "," + number(eps) + "," +
                 std::to_string(evaluator.workers()) + "," + number(elapsed));
     if (options.on_generation) {
-      options.on_generation({gen, total, s.best, s.mean, eps, evaluator.workers()});
+      const double per_generation = elapsed / static_cast<double>(gen + 1 - first);
+      const double remaining = per_generation * static_cast<double>(total - gen - 1);
+      options.on_generation({gen, total, s.best, s.mean, eps, evaluator.workers(), remaining});
     }
   }
   return summary;

@@ -171,9 +171,13 @@ int command_run(const RunArgs& a) {
   run_opts.resume = resuming;
   if (!a.quiet) {
     run_opts.on_generation = [](const master::GenerationReport& r) {
-      spdlog::info("gen {:>{}}/{}  best {:.5g}  mean {:.5g}  {:.1f} evals/s  {} worker{}",
-                   r.generation + 1, std::to_string(r.generations).size(), r.generations, r.best,
-                   r.mean, r.evaluations_per_second, r.workers, r.workers == 1 ? "" : "s");
+      const auto left = static_cast<long>(r.remaining_seconds + 0.5);
+      spdlog::info(
+          "gen {:>{}}/{}  best {:.5g}  mean {:.5g}  {:.1f} evals/s  {} worker{}  {}:{:02}:{:02} "
+          "left",
+          r.generation + 1, std::to_string(r.generations).size(), r.generations, r.best, r.mean,
+          r.evaluations_per_second, r.workers, r.workers == 1 ? "" : "s", left / 3600,
+          left / 60 % 60, left % 60);
     };
   }
   const master::RunSummary summary = master::run_experiment(config, dispatcher, run_opts);

@@ -19,6 +19,7 @@ struct GenerationReport {
   double mean = 0.0;
   double evaluations_per_second = 0.0;
   int workers = 0;
+  double remaining_seconds = 0.0;  // estimate, from this run's pace so far
 };
 
 struct RunOptions {
