@@ -8,3 +8,8 @@ target_link_libraries(sinew_bench_eval PRIVATE sinew_sim benchmark::benchmark)
 add_executable(sinew_survey survey.cpp bench_support.cpp)
 target_include_directories(sinew_survey PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sinew_survey PRIVATE sinew_sim CLI11::CLI11)
+
+# NEAT: one epoch at populations 150 and 1000 with 1,000-link genomes, and
+# network activation (docs/performance.md, "NEAT").
+add_executable(sinew_bench_neat neat_bench.cpp)
+target_link_libraries(sinew_bench_neat PRIVATE sinew_master benchmark::benchmark)

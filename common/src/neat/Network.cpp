@@ -1,26 +1,75 @@
 #include "sinew/common/neat/Network.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <utility>
 
 #include "sinew/common/Error.hpp"
 
 namespace sinew::neat {
+namespace {
+
+// 2^(j/64), j = 0 .. 63, correctly rounded.
+constexpr double kExp2Table[64] = {
+    0x1.0000000000000p+0, 0x1.02c9a3e778061p+0, 0x1.059b0d3158574p+0, 0x1.0874518759bc8p+0,
+    0x1.0b5586cf9890fp+0, 0x1.0e3ec32d3d1a2p+0, 0x1.11301d0125b51p+0, 0x1.1429aaea92de0p+0,
+    0x1.172b83c7d517bp+0, 0x1.1a35beb6fcb75p+0, 0x1.1d4873168b9aap+0, 0x1.2063b88628cd6p+0,
+    0x1.2387a6e756238p+0, 0x1.26b4565e27cddp+0, 0x1.29e9df51fdee1p+0, 0x1.2d285a6e4030bp+0,
+    0x1.306fe0a31b715p+0, 0x1.33c08b26416ffp+0, 0x1.371a7373aa9cbp+0, 0x1.3a7db34e59ff7p+0,
+    0x1.3dea64c123422p+0, 0x1.4160a21f72e2ap+0, 0x1.44e086061892dp+0, 0x1.486a2b5c13cd0p+0,
+    0x1.4bfdad5362a27p+0, 0x1.4f9b2769d2ca7p+0, 0x1.5342b569d4f82p+0, 0x1.56f4736b527dap+0,
+    0x1.5ab07dd485429p+0, 0x1.5e76f15ad2148p+0, 0x1.6247eb03a5585p+0, 0x1.6623882552225p+0,
+    0x1.6a09e667f3bcdp+0, 0x1.6dfb23c651a2fp+0, 0x1.71f75e8ec5f74p+0, 0x1.75feb564267c9p+0,
+    0x1.7a11473eb0187p+0, 0x1.7e2f336cf4e62p+0, 0x1.82589994cce13p+0, 0x1.868d99b4492edp+0,
+    0x1.8ace5422aa0dbp+0, 0x1.8f1ae99157736p+0, 0x1.93737b0cdc5e5p+0, 0x1.97d829fde4e50p+0,
+    0x1.9c49182a3f090p+0, 0x1.a0c667b5de565p+0, 0x1.a5503b23e255dp+0, 0x1.a9e6b5579fdbfp+0,
+    0x1.ae89f995ad3adp+0, 0x1.b33a2b84f15fbp+0, 0x1.b7f76f2fb5e47p+0, 0x1.bcc1e904bc1d2p+0,
+    0x1.c199bdd85529cp+0, 0x1.c67f12e57d14bp+0, 0x1.cb720dcef9069p+0, 0x1.d072d4a07897cp+0,
+    0x1.d5818dcfba487p+0, 0x1.da9e603db3285p+0, 0x1.dfc97337b9b5fp+0, 0x1.e502ee78b3ff6p+0,
+    0x1.ea4afa2a490dap+0, 0x1.efa1bee615a27p+0, 0x1.f50765b6e4540p+0, 0x1.fa7c1819e90d8p+0,
+};
+
+}  // namespace
+
+double exp(double x) {
+  if (x != x)
+    return x;
+  if (x > 709.0)
+    return std::numeric_limits<double>::infinity();
+  if (x < -708.0)
+    return 0.0;
+  // x = (k / 64) ln 2 + r, |r| <= ln 2 / 128; e^x = 2^(k >> 6) 2^((k & 63) / 64) e^r.
+  constexpr double kInvLn2N = 0x1.71547652b82fep+6;  // 64 / ln 2
+  constexpr double kLn2HiN = 0x1.62e42fee00000p-7;   // ln 2 / 64, high 32 bits: k kLn2HiN is exact
+  constexpr double kLn2LoN = 0x1.a39ef35793c76p-39;  // the rest of ln 2 / 64
+  constexpr double kShift = 0x1.8p52;                // adding it rounds to an integer
+  const double shifted = x * kInvLn2N + kShift;
+  const double k = shifted - kShift;
+  const auto ki = static_cast<std::int64_t>(std::bit_cast<std::uint64_t>(shifted) -
+                                            std::bit_cast<std::uint64_t>(kShift));
+  const double r = (x - k * kLn2HiN) - k * kLn2LoN;
+  const double p =
+      1.0 + r * (1.0 + r * (0.5 + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0)))));
+  const auto exponent = static_cast<std::uint64_t>((ki >> 6) + 1023) << 52;
+  return (kExp2Table[ki & 63] * p) * std::bit_cast<double>(exponent);
+}
 
 double transfer(Activation activation, double x) {
   switch (activation) {
     case v1::NeatNeuronGene::SIGMOID_STEEPENED:
-      return 1.0 / (1.0 + std::exp(-4.9 * x));
+      return 1.0 / (1.0 + neat::exp(-4.9 * x));
     case v1::NeatNeuronGene::SIGMOID:
-      return 1.0 / (1.0 + std::exp(-x));
+      return 1.0 / (1.0 + neat::exp(-x));
     case v1::NeatNeuronGene::SIGNED_SIGMOID:
-      return 2.0 / (1.0 + std::exp(-4.9 * x)) - 1.0;
+      return 2.0 / (1.0 + neat::exp(-4.9 * x)) - 1.0;
     case v1::NeatNeuronGene::TANH:
       return std::tanh(x);
     case v1::NeatNeuronGene::GAUSSIAN:
-      return std::exp(-x * x);
+      return neat::exp(-x * x);
     case v1::NeatNeuronGene::LINEAR:
       return x;
     case v1::NeatNeuronGene::STEP:
@@ -110,49 +159,89 @@ Network::Network(const Genome& g, Options options) : options_(options) {
     to_pos[k] = static_cast<std::uint32_t>(g.neuron_index(g.links[k].to));
   }
 
+  // Which links read their source's current value: in feed-forward mode
+  // the unflagged ones the depth-first order does not run backwards.
+  std::vector<bool> current(g.links.size(), false);
+  std::vector<std::uint32_t> level(neurons_, 0);  // synchronous: all one level
   if (options_.mode == v1::NeatNetworkConfig::FEED_FORWARD) {
-    order_ = topological_order(g, from_pos, to_pos);
+    const std::vector<std::uint32_t> dfs = topological_order(g, from_pos, to_pos);
+    std::vector<std::uint32_t> rank(neurons_, 0);  // inputs and bias 0, before everything
+    for (std::size_t p = 0; p < dfs.size(); ++p)
+      rank[dfs[p]] = static_cast<std::uint32_t>(p + 1);
+    for (std::size_t k = 0; k < g.links.size(); ++k) {
+      const LinkGene& l = g.links[k];
+      current[k] = l.enabled && !l.recurrent && rank[from_pos[k]] < rank[to_pos[k]];
+    }
+    // Any topological order of the current links computes the same values;
+    // ordering by depth puts independent neurons side by side, so the CPU
+    // overlaps them instead of waiting on each in turn.
+    std::vector<std::uint32_t> depth(neurons_, 0);
+    std::vector<std::vector<std::uint32_t>> into(neurons_);
+    for (std::size_t k = 0; k < g.links.size(); ++k) {
+      if (current[k] && from_pos[k] >= fixed)
+        into[to_pos[k]].push_back(from_pos[k]);
+    }
+    for (std::uint32_t v : dfs) {
+      for (std::uint32_t u : into[v])
+        depth[v] = std::max(depth[v], depth[u] + 1);
+    }
+    order_ = dfs;
+    for (std::uint32_t v : order_)
+      level[v] = depth[v];
   } else {
     order_.reserve(neurons_ - fixed);
     for (std::size_t i = fixed; i < neurons_; ++i)
       order_.push_back(static_cast<std::uint32_t>(i));
   }
-  std::vector<std::uint32_t> rank(neurons_, 0);  // inputs and bias rank 0, before everything
-  for (std::size_t p = 0; p < order_.size(); ++p)
-    rank[order_[p]] = static_cast<std::uint32_t>(p + 1);
+  // Within a level neurons are independent: sort them by transfer function
+  // too, so each level is a run of sums, then one tight loop per function.
+  std::stable_sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return level[a] != level[b] ? level[a] < level[b]
+                                : g.neurons[a].activation < g.neurons[b].activation;
+  });
+  for (std::size_t p = 0; p < order_.size(); ++p) {
+    const std::uint32_t v = order_[p];
+    const bool new_level = p == 0 || level[v] != level[order_[p - 1]];
+    if (new_level)
+      level_begin_.push_back(static_cast<std::uint32_t>(groups_.size()));
+    if (new_level || g.neurons[v].activation != groups_.back().function)
+      groups_.push_back({static_cast<std::uint32_t>(p), 0, g.neurons[v].activation});
+    groups_.back().end = static_cast<std::uint32_t>(p + 1);
+  }
+  level_begin_.push_back(static_cast<std::uint32_t>(groups_.size()));
 
-  // Rows in evaluation order; links within a row in innovation order.
+  // Rows in evaluation order; links within a row in innovation order, the
+  // row padded to a multiple of 4 with weight-0 links from the zero slot
+  // (adding +0 changes no sum: the partial sums start at +0 and so are
+  // never -0), so the inner loop has no remainder branches.
   std::vector<std::uint32_t> count(neurons_, 0);
-  std::size_t enabled = 0;
+  links_ = 0;
   for (std::size_t k = 0; k < g.links.size(); ++k) {
     if (g.links[k].enabled) {
       ++count[to_pos[k]];
-      ++enabled;
+      ++links_;
     }
   }
   row_begin_.assign(order_.size() + 1, 0);
   std::vector<std::uint32_t> cursor(neurons_, 0);
   for (std::size_t p = 0; p < order_.size(); ++p) {
-    row_begin_[p + 1] = row_begin_[p] + count[order_[p]];
+    row_begin_[p + 1] = row_begin_[p] + (count[order_[p]] + 3) / 4 * 4;
     cursor[order_[p]] = row_begin_[p];
   }
-  source_.assign(enabled, 0);
-  weight_.assign(enabled, 0.0);
-  const bool synchronous = options_.mode != v1::NeatNetworkConfig::FEED_FORWARD;
+  const auto zero_slot = static_cast<std::uint32_t>(2 * neurons_);
+  source_.assign(row_begin_.back(), zero_slot);
+  weight_.assign(row_begin_.back(), 0.0);
   for (std::size_t k = 0; k < g.links.size(); ++k) {
     if (!g.links[k].enabled)
       continue;
     const std::uint32_t a = from_pos[k];
     const std::uint32_t b = to_pos[k];
-    const bool current = !synchronous && !g.links[k].recurrent && rank[a] < rank[b];
     const std::uint32_t slot = cursor[b]++;
-    source_[slot] = current ? a : static_cast<std::uint32_t>(neurons_) + a;
+    source_[slot] = current[k] ? a : static_cast<std::uint32_t>(neurons_) + a;
     weight_[slot] = g.links[k].weight;
   }
-  function_.reserve(order_.size());
-  for (std::uint32_t i : order_)
-    function_.push_back(g.neurons[i].activation);
-  values_.assign(2 * neurons_, 0.0);
+  sums_.assign(order_.size(), 0.0);
+  values_.assign(2 * neurons_ + 1, 0.0);
 }
 
 void Network::reset() {
@@ -169,27 +258,34 @@ void Network::activate(const double* inputs) {
   const double* const values = current;
   const std::uint32_t* const source = source_.data();
   const double* const weight = weight_.data();
-  const std::size_t rows = order_.size();
-  for (std::size_t p = 0; p < rows; ++p) {
-    std::uint32_t k = row_begin_[p];
-    const std::uint32_t end = row_begin_[p + 1];
-    double s0 = 0.0;
-    double s1 = 0.0;
-    double s2 = 0.0;
-    double s3 = 0.0;
-    for (; k + 4 <= end; k += 4) {
-      s0 += weight[k] * values[source[k]];
-      s1 += weight[k + 1] * values[source[k + 1]];
-      s2 += weight[k + 2] * values[source[k + 2]];
-      s3 += weight[k + 3] * values[source[k + 3]];
+  const std::uint32_t* const order = order_.data();
+  double* const sums = sums_.data();
+  for (std::size_t l = 0; l + 1 < level_begin_.size(); ++l) {
+    const Group* const first = groups_.data() + level_begin_[l];
+    const Group* const last = groups_.data() + level_begin_[l + 1];
+    for (std::uint32_t p = first->begin; p < (last - 1)->end; ++p) {
+      const std::uint32_t end = row_begin_[p + 1];
+      double s0 = 0.0;
+      double s1 = 0.0;
+      double s2 = 0.0;
+      double s3 = 0.0;
+      for (std::uint32_t k = row_begin_[p]; k < end; k += 4) {
+        s0 += weight[k] * values[source[k]];
+        s1 += weight[k + 1] * values[source[k + 1]];
+        s2 += weight[k + 2] * values[source[k + 2]];
+        s3 += weight[k + 3] * values[source[k + 3]];
+      }
+      sums[p] = (s0 + s1) + (s2 + s3);
     }
-    if (k < end)
-      s0 += weight[k] * values[source[k]];
-    if (k + 1 < end)
-      s1 += weight[k + 1] * values[source[k + 1]];
-    if (k + 2 < end)
-      s2 += weight[k + 2] * values[source[k + 2]];
-    current[order_[p]] = transfer(function_[p], (s0 + s1) + (s2 + s3));
+    for (const Group* group = first; group != last; ++group) {
+      if (group->function == v1::NeatNeuronGene::SIGMOID_STEEPENED) {
+        for (std::uint32_t p = group->begin; p < group->end; ++p)
+          current[order[p]] = 1.0 / (1.0 + neat::exp(-4.9 * sums[p]));
+      } else {
+        for (std::uint32_t p = group->begin; p < group->end; ++p)
+          current[order[p]] = transfer(group->function, sums[p]);
+      }
+    }
   }
 }
 

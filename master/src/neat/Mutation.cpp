@@ -111,13 +111,15 @@ class Topology {
 
 }  // namespace
 
-void mutate_weights_multineat(Genome& g, const Settings& s, Rng& rng) {
+bool mutate_weights_multineat(Genome& g, const Settings& s, Rng& rng) {
   const auto& m = s.multineat;
   const double max_weight = s.shared.max_weight();
   const bool severe = rng.chance(m.mutate_weights_severe_prob());
+  bool changed = false;
   for (LinkGene& l : g.links) {
     if (!rng.chance(m.weight_mutation_rate()))
       continue;
+    const double before = l.weight;
     if (severe) {
       l.weight = rng.uniform(-max_weight, max_weight);
     } else if (rng.chance(m.weight_replacement_rate())) {
@@ -126,7 +128,9 @@ void mutate_weights_multineat(Genome& g, const Settings& s, Rng& rng) {
       l.weight =
           clamp_weight(l.weight + triangular(rng, m.weight_mutation_max_power()), max_weight);
     }
+    changed = changed || l.weight != before;
   }
+  return changed;
 }
 
 void mutate_weights_stanley(Genome& g, const Settings& s, Rng& rng) {
@@ -304,8 +308,9 @@ Mutation mutate(Genome& g, InnovationHistory& history, const Settings& s, Rng& r
           return Mutation::kRemoveLink;
         break;
       default:
-        mutate_weights_multineat(g, s, rng);
-        return Mutation::kWeights;
+        if (mutate_weights_multineat(g, s, rng))
+          return Mutation::kWeights;
+        break;
     }
   }
   return Mutation::kNone;

@@ -16,8 +16,9 @@ namespace sinew::neat {
 // with probability weight_mutation_rate: severe, to uniform in
 // [-max_weight, max_weight]; otherwise replaced, with probability
 // weight_replacement_rate, by (u1 - u2) x weight_replacement_max_power, else
-// moved by (u1 - u2) x weight_mutation_max_power, then clamped.
-void mutate_weights_multineat(Genome& genome, const Settings& settings, Rng& rng);
+// moved by (u1 - u2) x weight_mutation_max_power, then clamped. Returns
+// whether any weight changed (MultiNEAT's did_mutate).
+bool mutate_weights_multineat(Genome& genome, const Settings& settings, Rng& rng);
 
 // NEAT 1.2.1's mutate_link_weights(weight_mut_power, 1.0, GAUSSIAN):
 // severe with probability 1/2. Each link then draws d uniform in
@@ -59,8 +60,8 @@ enum class Mutation { kNone, kAddNeuron, kAddLink, kRemoveLink, kWeights };
 // The vocabulary's mutation of one baby.
 //   MultiNEAT: exactly one mutation, drawn by roulette in proportion to
 //     add_neuron_prob, add_link_prob, remove_link_prob, mutate_weights_prob;
-//     one that fails is drawn again (at most 64 draws; a weight mutation
-//     never fails).
+//     one that fails (a weight mutation fails if it changed no weight) is
+//     drawn again, at most 64 draws in all.
 //   Stanley (NEAT 1.2.1): add a neuron with mutate_add_node_prob; else add a
 //     link with mutate_add_link_prob; else mutate the weights with
 //     mutate_link_weights_prob.
