@@ -530,9 +530,13 @@ void Dispatcher::check_liveness() {
 
 Dispatcher::Clock::duration Dispatcher::task_deadline() const {
   const auto floor = std::chrono::milliseconds(options_.config.min_task_deadline_ms());
-  const auto observed = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(10.0 * mean_turnaround_s_));
-  return std::max<Clock::duration>(floor, observed);
+  // Before any result has been seen, allow real time: one wall second per
+  // simulated second (evaluations run far faster). After, ten times the
+  // mean turnaround observed in this run.
+  const double seconds = turnarounds_ == 0 ? scenario_.duration() : 10.0 * mean_turnaround_s_;
+  const auto derived =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  return std::max<Clock::duration>(floor, derived);
 }
 
 void Dispatcher::check_deadlines() {
