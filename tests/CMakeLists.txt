@@ -19,6 +19,7 @@ sinew_test(test_common common sinew_common)
 sinew_test(test_worker worker sinew_sim)
 add_dependencies(test_worker sinew-eval)  # EvalCliTest runs the built program
 sinew_test(test_master master sinew_master)
+sinew_test(test_tasks tasks sinew_tasks)
 if(SINEW_BUILD_INTEGRATION_TESTS)
   # In-process evolution with real physics: links both sides, as only tests may.
   sinew_test(test_evolution evolution sinew_master sinew_sim)
