@@ -7,7 +7,9 @@ add_library(sinew_common STATIC
     src/Protocol.cpp
     src/Random.cpp
     src/Scenario.cpp
-    src/robots/Quadruped.cpp)
+    src/robots/Hexapod.cpp
+    src/robots/Quadruped.cpp
+    src/robots/Worm.cpp)
 target_include_directories(sinew_common PUBLIC include)
 target_link_libraries(sinew_common
     PUBLIC sinew_proto spdlog::spdlog fmt::fmt

@@ -7,7 +7,9 @@
 
 #include "sinew/common/Dmm.hpp"
 #include "sinew/common/Error.hpp"
+#include "sinew/common/robots/Hexapod.hpp"
 #include "sinew/common/robots/Quadruped.hpp"
+#include "sinew/common/robots/Worm.hpp"
 
 namespace sinew {
 
@@ -57,6 +59,10 @@ ScenarioConfig compile_scenario(const ScenarioConfig& scenario) {
   ScenarioConfig out = scenario;
   if (scenario.robot().has_quadruped()) {
     *out.mutable_robot()->mutable_description() = make_quadruped(scenario.robot().quadruped());
+  } else if (scenario.robot().has_hexapod()) {
+    *out.mutable_robot()->mutable_description() = make_hexapod(scenario.robot().hexapod());
+  } else if (scenario.robot().has_worm()) {
+    *out.mutable_robot()->mutable_description() = make_worm(scenario.robot().worm());
   }
   return out;
 }

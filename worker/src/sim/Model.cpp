@@ -125,6 +125,7 @@ std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenar
     out->bodies.push_back(std::move(body));
   }
   out->torso = index.at(robot.torso());
+  out->self_collision = robot.self_collision();
 
   int groups = 0;
   for (int i = 0; i < robot.joints_size(); ++i) {

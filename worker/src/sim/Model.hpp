@@ -87,6 +87,7 @@ class CompiledScenario {
   int torso = 0;                   // body index
   int motor_axes = 0;
   int touch_sensors = 0;
+  bool self_collision = true;  // robot-robot contacts; ground contacts always
   PhysicsModel physics;
   ControlModel control;
 };

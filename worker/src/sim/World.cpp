@@ -108,7 +108,9 @@ World::World(const CompiledScenario& model) : model_(model) {
     dGeomID geom = make_geom(space_, b);
     dGeomSetBody(geom, body);
     dGeomSetCategoryBits(geom, kRobotBit);
-    dGeomSetCollideBits(geom, kGroundBit | kRobotBit);
+    // Without self-collision the space drops robot-robot pairs before the
+    // near callback; robot-ground pairs still match.
+    dGeomSetCollideBits(geom, model.self_collision ? (kGroundBit | kRobotBit) : kGroundBit);
     // Geom data: touch sensor index + 1, or 0 for none.
     dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(b.touch_sensor + 1)));
     bodies_.push_back(body);
