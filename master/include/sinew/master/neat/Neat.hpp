@@ -17,7 +17,7 @@ struct Species {
   std::uint32_t age = 0;                  // epochs lived through (0 when founded)
   std::uint32_t gens_no_improvement = 0;  // epochs since best_fitness last rose
   double best_fitness = 0.0;              // the best a member ever had
-  Genome representative;                  // babies are compared with it
+  Genome representative;                  // first member; babies meet the leader instead
   std::vector<std::uint32_t> members;     // indices into Population::genomes
 
   bool operator==(const Species&) const = default;
