@@ -184,7 +184,7 @@ struct RunResult {
   std::uint64_t evaluations = 0;     // genomes evaluated up to and including the solving generation
   std::uint32_t generations = 0;     // generations evaluated
   std::size_t hidden = 0;            // hidden neurons of the first solver
-  std::size_t links = 0;             // links of the first solver
+  std::size_t links = 0;             // enabled links of the first solver
   std::uint32_t generalization = 0;  // dpnv only
   double epoch_seconds = 0.0;        // total time in epoch()
   std::size_t species = 0;           // at the end
@@ -293,7 +293,8 @@ RunResult run_one(const Study& study, std::uint64_t seed) {
       const auto& g = population.genomes[static_cast<std::size_t>(solver)];
       result.solved = true;
       result.hidden = g.hidden_count();
-      result.links = g.links.size();
+      result.links = static_cast<std::size_t>(std::count_if(
+          g.links.begin(), g.links.end(), [](const neat::LinkGene& l) { return l.enabled; }));
       break;
     }
     const auto t0 = Clock::now();
@@ -384,7 +385,7 @@ void run_study(const Study& study, std::uint64_t first_seed, unsigned jobs) {
               study.generations);
   std::printf(
       "| solved | failures | evaluations mean (sd) | median | min | max | generations mean |"
-      " hidden neurons mean (sd) | links mean |\n");
+      " hidden neurons mean (sd) | enabled links mean |\n");
   std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   std::printf("| %zu/%u | %u | %.0f (%.0f) | %.0f | %.0f | %.0f | %.1f | %.2f (%.2f) | %.2f |\n",
               evals.size(), study.seeds, failures, e.mean, e.sd, e.median, e.min, e.max, g.mean,
