@@ -20,6 +20,27 @@ std::ptrdiff_t Genome::neuron_index(std::uint32_t neuron_id) const {
   return it - neurons.begin();
 }
 
+void Genome::link_positions(std::vector<std::uint32_t>& from,
+                            std::vector<std::uint32_t>& to) const {
+  // Hidden neuron ids map to indices through a table kept per thread and
+  // cleared after use, so no call pays for more than its own neurons.
+  thread_local std::vector<std::uint32_t> index_of;
+  const std::uint32_t fixed = fixed_count();
+  const std::uint32_t top = neurons.empty() ? 0 : neurons.back().id + 1;
+  if (index_of.size() < top)
+    index_of.resize(top, 0);
+  for (std::size_t i = fixed; i < neurons.size(); ++i)
+    index_of[neurons[i].id] = static_cast<std::uint32_t>(i);
+  from.resize(links.size());
+  to.resize(links.size());
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    from[k] = links[k].from < fixed ? links[k].from : index_of[links[k].from];
+    to[k] = links[k].to < fixed ? links[k].to : index_of[links[k].to];
+  }
+  for (std::size_t i = fixed; i < neurons.size(); ++i)
+    index_of[neurons[i].id] = 0;
+}
+
 Genome seed_genome(std::uint32_t inputs, std::uint32_t outputs, Activation output_activation) {
   Genome g;
   g.inputs = inputs;

@@ -152,12 +152,9 @@ Network::Network(const Genome& g, Options options) : options_(options) {
   neurons_ = g.neurons.size();
   const std::size_t fixed = inputs_ + 1;
 
-  std::vector<std::uint32_t> from_pos(g.links.size());
-  std::vector<std::uint32_t> to_pos(g.links.size());
-  for (std::size_t k = 0; k < g.links.size(); ++k) {
-    from_pos[k] = static_cast<std::uint32_t>(g.neuron_index(g.links[k].from));
-    to_pos[k] = static_cast<std::uint32_t>(g.neuron_index(g.links[k].to));
-  }
+  std::vector<std::uint32_t> from_pos;
+  std::vector<std::uint32_t> to_pos;
+  g.link_positions(from_pos, to_pos);
 
   // Which links read their source's current value: in feed-forward mode
   // the unflagged ones the depth-first order does not run backwards.

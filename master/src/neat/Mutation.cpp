@@ -36,13 +36,10 @@ void insert_neuron(Genome& g, const NeuronGene& neuron) {
 class Topology {
  public:
   explicit Topology(const Genome& g) : n_(g.neurons.size()) {
-    from_.resize(g.links.size());
-    to_.resize(g.links.size());
+    g.link_positions(from_, to_);
     std::vector<std::uint32_t> all_count(n_ + 1, 0);
     std::vector<std::uint32_t> forward_count(n_ + 1, 0);
     for (std::size_t k = 0; k < g.links.size(); ++k) {
-      from_[k] = static_cast<std::uint32_t>(g.neuron_index(g.links[k].from));
-      to_[k] = static_cast<std::uint32_t>(g.neuron_index(g.links[k].to));
       ++all_count[from_[k] + 1];
       if (forward(g.links[k], k))
         ++forward_count[from_[k] + 1];
@@ -245,11 +242,10 @@ bool remove_link(Genome& g, const Settings& s, Rng& rng) {
   const std::size_t n = g.neurons.size();
   std::vector<std::uint32_t> in_degree(n, 0);
   std::vector<std::uint32_t> out_degree(n, 0);
-  std::vector<std::uint32_t> from(g.links.size());
-  std::vector<std::uint32_t> to(g.links.size());
+  std::vector<std::uint32_t> from;
+  std::vector<std::uint32_t> to;
+  g.link_positions(from, to);
   for (std::size_t k = 0; k < g.links.size(); ++k) {
-    from[k] = static_cast<std::uint32_t>(g.neuron_index(g.links[k].from));
-    to[k] = static_cast<std::uint32_t>(g.neuron_index(g.links[k].to));
     if (from[k] != to[k]) {
       ++out_degree[from[k]];
       ++in_degree[to[k]];

@@ -50,6 +50,9 @@ struct Genome {
 
   // Index into `neurons` of the neuron with this id, or -1. O(log n).
   std::ptrdiff_t neuron_index(std::uint32_t neuron_id) const;
+  // The neuron indices of every link's ends (links must join existing
+  // neurons). O(links + neurons) with a per-thread id table.
+  void link_positions(std::vector<std::uint32_t>& from, std::vector<std::uint32_t>& to) const;
 
   // Genes equal, id ignored.
   bool same_genes(const Genome& other) const {

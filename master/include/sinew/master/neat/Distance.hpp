@@ -15,7 +15,8 @@ struct DistanceCoefficients {
 //   excess x E + disjoint x D + weight x mean |w_a - w_b| over matching genes
 // (0 if none match). A link gene of one genome beyond the other's highest
 // innovation is excess; any other unmatched one is disjoint. One merge of
-// the innovation-sorted link lists.
+// the innovation-sorted link lists, from the highest innovation down (the
+// order the weight differences are summed in).
 double compatibility_distance(const Genome& a, const Genome& b, const DistanceCoefficients& c);
 
 // compatibility_distance(a, b, c) <= threshold, with the same arithmetic,
