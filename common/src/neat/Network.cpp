@@ -8,6 +8,10 @@
 #include <limits>
 #include <utility>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "sinew/common/Error.hpp"
 
 namespace sinew::neat {
@@ -33,20 +37,22 @@ constexpr double kExp2Table[64] = {
     0x1.ea4afa2a490dap+0, 0x1.efa1bee615a27p+0, 0x1.f50765b6e4540p+0, 0x1.fa7c1819e90d8p+0,
 };
 
-}  // namespace
+// x = (k / 64) ln 2 + r, |r| <= ln 2 / 128; e^x = 2^(k >> 6) 2^((k & 63) / 64) e^r.
+constexpr double kInvLn2N = 0x1.71547652b82fep+6;  // 64 / ln 2
+constexpr double kLn2HiN = 0x1.62e42fee00000p-7;   // ln 2 / 64, high 32 bits: k kLn2HiN is exact
+constexpr double kLn2LoN = 0x1.a39ef35793c76p-39;  // the rest of ln 2 / 64
+constexpr double kShift = 0x1.8p52;                // adding it rounds to an integer
+constexpr double kExpMax = 709.0;
+constexpr double kExpMin = -708.0;
+constexpr double kSteep = 4.9;
 
-double exp(double x) {
+[[gnu::always_inline]] inline double exp_inline(double x) {
   if (x != x)
     return x;
-  if (x > 709.0)
+  if (x > kExpMax)
     return std::numeric_limits<double>::infinity();
-  if (x < -708.0)
+  if (x < kExpMin)
     return 0.0;
-  // x = (k / 64) ln 2 + r, |r| <= ln 2 / 128; e^x = 2^(k >> 6) 2^((k & 63) / 64) e^r.
-  constexpr double kInvLn2N = 0x1.71547652b82fep+6;  // 64 / ln 2
-  constexpr double kLn2HiN = 0x1.62e42fee00000p-7;   // ln 2 / 64, high 32 bits: k kLn2HiN is exact
-  constexpr double kLn2LoN = 0x1.a39ef35793c76p-39;  // the rest of ln 2 / 64
-  constexpr double kShift = 0x1.8p52;                // adding it rounds to an integer
   const double shifted = x * kInvLn2N + kShift;
   const double k = shifted - kShift;
   const auto ki = static_cast<std::int64_t>(std::bit_cast<std::uint64_t>(shifted) -
@@ -58,10 +64,68 @@ double exp(double x) {
   return (kExp2Table[ki & 63] * p) * std::bit_cast<double>(exponent);
 }
 
+// current[order[p]] = 1 / (1 + e^(-4.9 sums[p])) for p in [begin, end).
+// Two at a time with SSE2 where both are in range: lane by lane the same
+// IEEE operations as exp_inline (the exponent by a logical shift of
+// k + 1023 x 64, equal to (k >> 6) + 1023 for every k in range), so the
+// same bits; a pair with an argument out of range goes the scalar way.
+void sigmoid_steepened(const double* sums, const std::uint32_t* order, double* current,
+                       std::uint32_t begin, std::uint32_t end) {
+  std::uint32_t p = begin;
+#if defined(__SSE2__)
+  const __m128d steep = _mm_set1_pd(-kSteep);
+  const __m128d inv = _mm_set1_pd(kInvLn2N);
+  const __m128d hi = _mm_set1_pd(kLn2HiN);
+  const __m128d lo = _mm_set1_pd(kLn2LoN);
+  const __m128d shift = _mm_set1_pd(kShift);
+  const __m128d one = _mm_set1_pd(1.0);
+  const __m128d c2 = _mm_set1_pd(0.5);
+  const __m128d c3 = _mm_set1_pd(1.0 / 6.0);
+  const __m128d c4 = _mm_set1_pd(1.0 / 24.0);
+  const __m128d c5 = _mm_set1_pd(1.0 / 120.0);
+  const __m128d top = _mm_set1_pd(kExpMax);
+  const __m128d bottom = _mm_set1_pd(kExpMin);
+  const __m128i bias = _mm_set1_epi64x(1023 * 64);
+  for (; p + 2 <= end; p += 2) {
+    const __m128d x = _mm_mul_pd(_mm_loadu_pd(sums + p), steep);
+    if (_mm_movemask_pd(_mm_and_pd(_mm_cmple_pd(x, top), _mm_cmpge_pd(x, bottom))) != 3) {
+      current[order[p]] = 1.0 / (1.0 + exp_inline(-kSteep * sums[p]));
+      current[order[p + 1]] = 1.0 / (1.0 + exp_inline(-kSteep * sums[p + 1]));
+      continue;
+    }
+    const __m128d shifted = _mm_add_pd(_mm_mul_pd(x, inv), shift);
+    const __m128d k = _mm_sub_pd(shifted, shift);
+    const __m128i ki = _mm_sub_epi64(_mm_castpd_si128(shifted), _mm_castpd_si128(shift));
+    const __m128d r = _mm_sub_pd(_mm_sub_pd(x, _mm_mul_pd(k, hi)), _mm_mul_pd(k, lo));
+    __m128d poly = _mm_add_pd(c4, _mm_mul_pd(r, c5));
+    poly = _mm_add_pd(c3, _mm_mul_pd(r, poly));
+    poly = _mm_add_pd(c2, _mm_mul_pd(r, poly));
+    poly = _mm_add_pd(one, _mm_mul_pd(r, poly));
+    poly = _mm_add_pd(one, _mm_mul_pd(r, poly));
+    const auto j0 = static_cast<std::uint64_t>(_mm_cvtsi128_si64(ki)) & 63;
+    const auto j1 = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(ki, ki))) & 63;
+    const __m128d table = _mm_set_pd(kExp2Table[j1], kExp2Table[j0]);
+    const __m128i exponent = _mm_slli_epi64(_mm_srli_epi64(_mm_add_epi64(ki, bias), 6), 52);
+    const __m128d e = _mm_mul_pd(_mm_mul_pd(table, poly), _mm_castsi128_pd(exponent));
+    const __m128d y = _mm_div_pd(one, _mm_add_pd(one, e));
+    _mm_storel_pd(current + order[p], y);
+    _mm_storeh_pd(current + order[p + 1], y);
+  }
+#endif
+  for (; p < end; ++p)
+    current[order[p]] = 1.0 / (1.0 + exp_inline(-kSteep * sums[p]));
+}
+
+}  // namespace
+
+double exp(double x) {
+  return exp_inline(x);
+}
+
 double transfer(Activation activation, double x) {
   switch (activation) {
     case v1::NeatNeuronGene::SIGMOID_STEEPENED:
-      return 1.0 / (1.0 + neat::exp(-4.9 * x));
+      return 1.0 / (1.0 + exp_inline(-kSteep * x));
     case v1::NeatNeuronGene::SIGMOID:
       return 1.0 / (1.0 + neat::exp(-x));
     case v1::NeatNeuronGene::SIGNED_SIGMOID:
@@ -276,8 +340,7 @@ void Network::activate(const double* inputs) {
     }
     for (const Group* group = first; group != last; ++group) {
       if (group->function == v1::NeatNeuronGene::SIGMOID_STEEPENED) {
-        for (std::uint32_t p = group->begin; p < group->end; ++p)
-          current[order[p]] = 1.0 / (1.0 + neat::exp(-4.9 * sums[p]));
+        sigmoid_steepened(sums, order, current, group->begin, group->end);
       } else {
         for (std::uint32_t p = group->begin; p < group->end; ++p)
           current[order[p]] = transfer(group->function, sums[p]);
