@@ -49,6 +49,38 @@ TEST(NeatTransfer, KnownValues) {
   EXPECT_EQ(transfer(kSigmoid, 1e6), 1.0);
 }
 
+TEST(NeatTransfer, OwnExpIsWithinTwoUlpOfLibm) {
+  for (double x = -707.9; x < 708.9; x += 0.0137) {
+    const double ours = exp(x);
+    const double libm = std::exp(x);
+    const double ulp = std::nextafter(libm, INFINITY) - libm;
+    ASSERT_LE(std::fabs(ours - libm), 2.0 * ulp) << x;
+  }
+  EXPECT_EQ(exp(0.0), 1.0);
+  EXPECT_EQ(exp(710.0), INFINITY);
+  EXPECT_EQ(exp(-709.0), 0.0);
+  EXPECT_TRUE(std::isnan(exp(NAN)));
+}
+
+// The network computes steepened sigmoids two at a time (SSE2); each must
+// equal transfer() bit for bit, in range and out of it.
+TEST(NeatTransfer, BatchedSigmoidsEqualTheScalarOnes) {
+  Genome g = seed_genome(1, 9, kSigmoid);
+  const double w[9] = {0.0, 1e-3, -0.7, 3.3, -12.0, 150.0, -150.0, 0.31, 144.5};
+  for (std::size_t o = 0; o < 9; ++o) {
+    g.links[2 * o].weight = w[o];       // input -> output o
+    g.links[2 * o + 1].weight = 0.125;  // bias -> output o
+  }
+  for (const auto& options : {kFeedForward, kSynchronous}) {
+    Network net(g, options);
+    for (double x : {-3.0, -1.0, 0.0, 0.5, 2.0, 1e3}) {
+      net.activate(&x);
+      for (std::size_t o = 0; o < 9; ++o)
+        EXPECT_EQ(net.outputs()[o], transfer(kSigmoid, w[o] * x + 0.125)) << o << " " << x;
+    }
+  }
+}
+
 TEST(NeatGenome, SeedShapeAndIds) {
   const Genome g = seed_genome(3, 2, kSigmoid);
   EXPECT_EQ(validate(g), "");
