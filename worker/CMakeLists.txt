@@ -12,10 +12,8 @@ target_link_libraries(sinew_worker_loop PUBLIC sinew_sim sinew_curve PkgConfig::
 add_executable(sinew-worker src/main_worker.cpp)
 target_link_libraries(sinew-worker PRIVATE sinew_worker_loop CLI11::CLI11)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/main_eval.cpp)
-  add_executable(sinew-eval src/main_eval.cpp)
-  target_link_libraries(sinew-eval PRIVATE sinew_sim CLI11::CLI11)
-endif()
+add_executable(sinew-eval src/main_eval.cpp)
+target_link_libraries(sinew-eval PRIVATE sinew_sim CLI11::CLI11)
 
 # NEAT's benchmark tasks (XOR, pole balancing) in plain C++, no ODE, so the
 # master-side study command (sinew-neat-bench) may link them.
