@@ -8,9 +8,10 @@ add_library(sinew_common STATIC
     src/Random.cpp
     src/Scenario.cpp
     src/robots/Hexapod.cpp
+    src/robots/Legged.cpp
     src/robots/Quadruped.cpp
     src/robots/Worm.cpp)
-target_include_directories(sinew_common PUBLIC include)
+target_include_directories(sinew_common PUBLIC include PRIVATE src)
 target_link_libraries(sinew_common
     PUBLIC sinew_proto spdlog::spdlog fmt::fmt
     PRIVATE yaml-cpp)

@@ -3,16 +3,11 @@
 #include <numbers>
 #include <string>
 
+#include "robots/Legged.hpp"
+
 namespace sinew {
-namespace {
 
-void set(v1::Vec3* v, double x, double y, double z) {
-  v->set_x(x);
-  v->set_y(y);
-  v->set_z(z);
-}
-
-}  // namespace
+using robots::set;
 
 double worm_max_force(const v1::WormConfig& cfg) {
   return cfg.strength() * cfg.mass() * kWormStrengthGravity * cfg.length() / 8.0;
