@@ -25,9 +25,9 @@ using ::testing::HasSubstr;
 using namespace std::chrono_literals;
 
 std::vector<std::string> run_args(const fs::path& out, int workers) {
-  return {(binary_dir() / "master" / "sinew").string(),
+  return {sinew(),
           "run",
-          (source_dir() / "configs" / "quickstart.yaml").string(),
+          quickstart(),
           "--generations",
           "6",
           "--set",
