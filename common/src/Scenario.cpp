@@ -57,6 +57,8 @@ void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
 
 ScenarioConfig compile_scenario(const ScenarioConfig& scenario) {
   ScenarioConfig out = scenario;
+  if (scenario.has_task())
+    return out;
   if (scenario.robot().has_quadruped()) {
     *out.mutable_robot()->mutable_description() = make_quadruped(scenario.robot().quadruped());
   } else if (scenario.robot().has_hexapod()) {
@@ -83,23 +85,96 @@ std::uint64_t scenario_hash(const ScenarioConfig& scenario) {
   return h;
 }
 
+namespace {
+
+int universal_joints(const v1::RobotDescription& robot) {
+  int groups = 0;
+  for (const auto& j : robot.joints()) {
+    if (j.type() == v1::Joint::UNIVERSAL)
+      ++groups;
+  }
+  return groups;
+}
+
+}  // namespace
+
 GeneLayout gene_layout(const ScenarioConfig& compiled) {
+  if (compiled.has_task())
+    return {};
   if (!compiled.robot().has_description()) {
     throw Error("gene_layout needs a compiled scenario (robot description)");
   }
   const auto& robot = compiled.robot().description();
-  if (compiled.controller().has_dmm()) {
-    int groups = 0;
-    for (const auto& j : robot.joints()) {
-      if (j.type() == v1::Joint::UNIVERSAL)
-        ++groups;
-    }
+  const auto& controller = compiled.controller();
+  if (controller.has_network() &&
+      controller.network().mapping() == v1::NetworkControllerConfig::ANN)
+    return {};
+  if (controller.has_dmm() || controller.has_network()) {
+    const int groups = universal_joints(robot);
     if (groups == 0) {
-      throw ConfigError("scenario.controller.dmm: the robot has no 2-DOF joint to drive");
+      throw ConfigError(std::string("scenario.controller.") +
+                        (controller.has_dmm() ? "dmm" : "network.mapping") +
+                        ": the robot has no 2-DOF joint for a muscle group");
     }
-    return dmm_gene_layout(compiled.controller().dmm(), groups);
+    return dmm_gene_layout(controller.has_dmm() ? controller.dmm() : controller.network().dmm(),
+                           groups);
   }
-  throw ConfigError("scenario.controller: this controller has no real-valued genome");
+  throw ConfigError("scenario.controller: no controller is configured");
+}
+
+NetworkShape network_shape(const ScenarioConfig& compiled) {
+  NetworkShape shape;
+  if (compiled.has_task()) {
+    switch (compiled.task().kind()) {
+      case v1::BenchmarkTaskConfig::XOR:
+        shape.inputs = 2, shape.outputs = 1;
+        break;
+      case v1::BenchmarkTaskConfig::SINGLE_POLE:
+        shape.inputs = 4, shape.outputs = 2;
+        break;
+      case v1::BenchmarkTaskConfig::DOUBLE_POLE:
+        shape.inputs = 6, shape.outputs = 1;
+        break;
+      case v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES:
+        shape.inputs = 3, shape.outputs = 1;
+        break;
+    }
+    return shape;
+  }
+  if (!compiled.controller().has_network())
+    throw ConfigError("scenario.controller: this controller has no network");
+  if (!compiled.robot().has_description()) {
+    throw Error("network_shape needs a compiled scenario (robot description)");
+  }
+  const auto& robot = compiled.robot().description();
+  const auto& net = compiled.controller().network();
+  int axes = 0;
+  for (const auto& j : robot.joints())
+    axes += j.type() == v1::Joint::UNIVERSAL ? 2 : 1;
+  int touch = 0;
+  for (const auto& b : robot.bodies())
+    touch += b.touch_sensor() ? 1 : 0;
+  shape.sinusoid_inputs = net.sensors().sinusoid() ? 1 : 0;
+  shape.touch_inputs = net.sensors().touch() ? touch : 0;
+  shape.angle_inputs = net.sensors().joint_angles() ? axes : 0;
+  shape.inputs = shape.sinusoid_inputs + shape.touch_inputs + shape.angle_inputs;
+  const int groups = universal_joints(robot);
+  switch (net.mapping()) {
+    case v1::NetworkControllerConfig::ANN:
+      shape.outputs = axes;
+      break;
+    case v1::NetworkControllerConfig::SC:
+      shape.outputs = groups;
+      break;
+    case v1::NetworkControllerConfig::IC:
+      shape.outputs = groups * net.dmm().nodes_per_group();
+      break;
+  }
+  if (shape.outputs == 0) {
+    throw ConfigError(
+        "scenario.controller.network.mapping: the robot has no joint for the network to drive");
+  }
+  return shape;
 }
 
 }  // namespace sinew

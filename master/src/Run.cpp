@@ -216,7 +216,7 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
 
   long keep_rows = -1;
   if (options.resume) {
-    v1::GaCheckpoint cp;
+    v1::RunCheckpoint cp;
     std::ifstream in(dir / "checkpoint.pb", std::ios::binary);
     if (!in || !cp.ParseFromIstream(&in)) {
       throw Error((dir / "checkpoint.pb").string() + ": cannot read the checkpoint");
@@ -251,7 +251,7 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
 
   auto save_checkpoint = [&](std::uint32_t gen, const std::vector<ga::Genes>& pop,
                              const std::vector<double>& fit, const Rng& state) {
-    v1::GaCheckpoint cp;
+    v1::RunCheckpoint cp;
     cp.set_generation(gen);
     for (const auto& g : pop)
       cp.add_population()->mutable_genes()->Assign(g.begin(), g.end());

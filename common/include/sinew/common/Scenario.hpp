@@ -39,7 +39,23 @@ struct GeneLayout {
   int block_size = 1;
 };
 
-// Throws ConfigError if the controller has no real-valued genome.
+// The real-valued genome of a compiled scenario: the DMM controller's, or
+// the DMM half of a hybrid (sc, ic) network controller's. Empty for an
+// ANN-only controller and a benchmark task.
 GeneLayout gene_layout(const ScenarioConfig& compiled_scenario);
+
+// Sizes of the network a compiled scenario's network controller or
+// benchmark task needs (docs/controllers.md). The bias is the network's own
+// neuron and not counted in `inputs`.
+struct NetworkShape {
+  int inputs = 0;   // sinusoid, then touch sensors, then joint angles (those enabled)
+  int outputs = 0;  // ann: motor axes; sc: muscle groups; ic: groups x nodes per group
+  int sinusoid_inputs = 0;
+  int touch_inputs = 0;
+  int angle_inputs = 0;
+};
+// Throws ConfigError if the scenario has neither a network controller nor
+// a task, or the controller has nothing to drive.
+NetworkShape network_shape(const ScenarioConfig& compiled_scenario);
 
 }  // namespace sinew

@@ -52,7 +52,7 @@ v1::ExperimentConfig load_run_config(const std::filesystem::path& dir);
 //   champions/gen_NNNNN.json  each generation's best (a v1::ChampionRecord)
 //   champions/best.json       the best of the run so far
 //   checkpoint.pb    state after the last checkpointed generation (a
-//                    v1::GaCheckpoint), every config.checkpoint_every
+//                    v1::RunCheckpoint), every config.checkpoint_every
 //                    generations, at the end and when interrupted
 // With options.resume it continues from checkpoint.pb: rows and champions
 // past the checkpoint are rewritten, so the finished run is byte-identical
