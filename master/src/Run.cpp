@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <numeric>
 
 #include "sinew/common/Config.hpp"
@@ -18,7 +19,7 @@
 #include "sinew/common/Random.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
-#include "sinew/master/ga/GeneticAlgorithm.hpp"
+#include "sinew/master/Evolver.hpp"
 #include "sinew/v1/checkpoint.pb.h"
 
 namespace sinew::master {
@@ -139,7 +140,7 @@ std::uint64_t config_hash(const v1::ExperimentConfig& config) {
 const char* kGenerationsHeader =
     "generation,evaluations,best_fitness,mean_fitness,median_fitness,worst_fitness,"
     "best_individual,best_distance,best_mean_torso_height,mean_torso_height,unstable,invalid,"
-    "failed";
+    "failed,best_connections,best_hidden_nodes,species,solved";
 const char* kTimingsHeader =
     "generation,wall_seconds,evaluations_per_second,workers,elapsed_seconds";
 
@@ -148,6 +149,7 @@ struct GenerationStats {
   std::size_t best_index = 0;
   double mean_torso_height = 0;
   int unstable = 0, failed = 0, invalid = 0;
+  int solved = 0;  // evaluations whose "solved" metric is 1 (benchmark tasks)
 };
 
 GenerationStats summarise(const std::vector<v1::Result>& results) {
@@ -164,6 +166,7 @@ GenerationStats summarise(const std::vector<v1::Result>& results) {
     s.unstable += r.outcome() == v1::OUTCOME_UNSTABLE;
     s.failed += r.outcome() == v1::OUTCOME_FAILED;
     s.invalid += r.outcome() == v1::OUTCOME_INVALID_GENOME;
+    s.solved += metric(r, "solved") == 1.0;
   }
   s.best = results[s.best_index].fitness();
   s.mean = std::accumulate(f.begin(), f.end(), 0.0) / static_cast<double>(f.size());
@@ -201,45 +204,52 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
   using Clock = std::chrono::steady_clock;
   const fs::path dir = options.out_dir;
   const v1::ScenarioConfig scenario = compile_scenario(config.scenario());
-  const ga::GeneticAlgorithm algorithm(config.ga(), gene_layout(scenario));
+  const std::unique_ptr<Evolver> evolver = make_evolver(config, scenario);
   const std::uint64_t hash = config_hash(config);
   const auto total = static_cast<std::uint32_t>(config.generations());
 
-  // The state after a generation is recorded: what a checkpoint holds.
+  // The state after a generation is recorded: what a checkpoint holds. It
+  // is kept in memory every generation and written every checkpoint_every,
+  // at the end and when interrupted.
   Rng rng(evolution_seed(config.seed()));
-  std::vector<ga::Genes> population;
   std::vector<double> fitness;
   std::uint32_t first = 0;
   std::uint64_t evaluations = 0;
   v1::ChampionRecord best;
+  v1::RunCheckpoint recorded;
   RunSummary summary;
+  const fs::path checkpoint_path = dir / "checkpoint.pb";
 
   long keep_rows = -1;
   if (options.resume) {
-    v1::RunCheckpoint cp;
-    std::ifstream in(dir / "checkpoint.pb", std::ios::binary);
-    if (!in || !cp.ParseFromIstream(&in)) {
-      throw Error((dir / "checkpoint.pb").string() + ": cannot read the checkpoint");
+    std::ifstream in(checkpoint_path, std::ios::binary);
+    if (!in || !recorded.ParseFromIstream(&in)) {
+      throw Error(checkpoint_path.string() + ": cannot read the checkpoint");
     }
-    if (cp.config_hash() != hash) {
-      throw Error((dir / "checkpoint.pb").string() + ": belongs to another config than " +
+    if (recorded.config_hash() != hash) {
+      throw Error(checkpoint_path.string() + ": belongs to another config than " +
                   (dir / "config.yaml").string());
     }
-    rng.set_state(cp.rng_state());
-    for (const auto& g : cp.population())
-      population.emplace_back(g.genes().begin(), g.genes().end());
-    fitness.assign(cp.fitness().begin(), cp.fitness().end());
-    first = cp.generation() + 1;
-    evaluations = cp.evaluations();
-    best = cp.best();
+    try {
+      evolver->restore(recorded);
+      rng.set_state(recorded.rng_state());
+    } catch (const Error& e) {
+      throw Error(checkpoint_path.string() + ": " + e.what());
+    }
+    fitness.assign(recorded.fitness().begin(), recorded.fitness().end());
+    if (fitness.size() != evolver->size())
+      throw Error(checkpoint_path.string() + ": fitness and population sizes differ");
+    first = recorded.generation() + 1;
+    evaluations = recorded.evaluations();
+    best = recorded.best();
     summary.best_fitness = best.fitness();
     summary.best_generation = best.generation();
     summary.generations_done = first;
     keep_rows = static_cast<long>(first);
     write_file_atomically(dir / "champions" / "best.json", champion_json(best));
-    spdlog::info("resuming {} after generation {}", dir.string(), cp.generation());
+    spdlog::info("resuming {} after generation {}", dir.string(), recorded.generation());
   } else {
-    population = algorithm.initial_population(rng);
+    evolver->initialize(rng);
   }
 
   CsvFile generations(dir / "generations.csv", kGenerationsHeader, keep_rows);
@@ -249,31 +259,18 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
   CsvFile failures(dir / "failures.csv", "generation,individual,reason",
                    options.resume ? count_rows_through(dir / "failures.csv", first) : -1);
 
-  auto save_checkpoint = [&](std::uint32_t gen, const std::vector<ga::Genes>& pop,
-                             const std::vector<double>& fit, const Rng& state) {
-    v1::RunCheckpoint cp;
-    cp.set_generation(gen);
-    for (const auto& g : pop)
-      cp.add_population()->mutable_genes()->Assign(g.begin(), g.end());
-    cp.mutable_fitness()->Assign(fit.begin(), fit.end());
-    cp.set_rng_state(state.state());
-    cp.set_evaluations(evaluations);
-    *cp.mutable_best() = best;
-    cp.set_config_hash(hash);
-    write_file_atomically(dir / "checkpoint.pb", cp.SerializeAsString());
+  auto save_checkpoint = [&] {
+    write_file_atomically(checkpoint_path, recorded.SerializeAsString());
   };
 
-  std::vector<v1::Task> tasks(population.size());
+  std::vector<v1::Task> tasks;
   const auto run_start = Clock::now();
   for (std::uint32_t gen = first; gen < total; ++gen) {
-    // Breed from the recorded state; keep it until this generation is done,
-    // so an interruption can still checkpoint it.
-    const Rng rng_before = rng;
-    std::vector<ga::Genes> bred =
-        gen == 0 ? population : algorithm.next_generation(population, fitness, rng);
+    if (gen > 0)
+      evolver->breed(fitness, rng);
 
-    tasks.resize(bred.size());
-    for (std::size_t i = 0; i < bred.size(); ++i) {
+    tasks.resize(evolver->size());
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
       v1::Task& t = tasks[i];
       t.Clear();
       const auto individual = static_cast<std::uint32_t>(i);
@@ -281,7 +278,7 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
       t.mutable_id()->set_individual(individual);
       t.mutable_id()->set_trial(0);
       t.mutable_genome()->set_id((static_cast<std::uint64_t>(gen) << 32) | individual);
-      t.mutable_genome()->mutable_genes()->Assign(bred[i].begin(), bred[i].end());
+      evolver->genome(i, *t.mutable_genome());
       t.set_seed(evaluation_seed(config.seed(), gen, individual, 0));
     }
 
@@ -291,13 +288,12 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
       results = evaluator.evaluate(tasks);
     } catch (const Interrupted&) {
       if (gen > 0)
-        save_checkpoint(gen - 1, population, fitness, rng_before);
+        save_checkpoint();  // the last generation recorded
       summary.interrupted = true;
       return summary;
     }
     const double wall = std::chrono::duration<double>(Clock::now() - gen_start).count();
     evaluations += results.size();
-    population = std::move(bred);
 
     fitness.resize(results.size());
     for (std::size_t i = 0; i < results.size(); ++i) {
@@ -311,13 +307,20 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     }
     const GenerationStats s = summarise(results);
     const v1::Result& top = results[s.best_index];
+    const GenomeSize size = evolver->genome_size(s.best_index);
+    const bool network = config.has_neat();
 
     generations.row(std::to_string(gen) + "," + std::to_string(evaluations) + "," + number(s.best) +
                     "," + number(s.mean) + "," + number(s.median) + "," + number(s.worst) + "," +
                     std::to_string(s.best_index) + "," + number(metric(top, "distance")) + "," +
                     number(metric(top, "mean_torso_height")) + "," + number(s.mean_torso_height) +
                     "," + std::to_string(s.unstable) + "," + std::to_string(s.invalid) + "," +
-                    std::to_string(s.failed));
+                    std::to_string(s.failed) + "," +
+                    (network ? std::to_string(size.connections) + "," +
+                                   std::to_string(size.hidden_nodes) + "," +
+                                   std::to_string(evolver->species())
+                             : std::string(",,")) +
+                    "," + std::to_string(s.solved));
 
     v1::ChampionRecord record;
     record.set_generation(gen);
@@ -338,10 +341,19 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
       write_file_atomically(dir / "champions" / "best.json", json);
     }
     summary.generations_done = gen + 1;
-    if ((gen + 1) % static_cast<std::uint32_t>(config.checkpoint_every()) == 0 ||
-        gen + 1 == total) {
-      save_checkpoint(gen, population, fitness, rng);
-    }
+    summary.solved = s.solved > 0;
+    const bool last = gen + 1 == total || (config.stop_when_solved() && summary.solved);
+
+    recorded.Clear();
+    recorded.set_generation(gen);
+    evolver->save(recorded);
+    recorded.mutable_fitness()->Assign(fitness.begin(), fitness.end());
+    recorded.set_rng_state(rng.state());
+    recorded.set_evaluations(evaluations);
+    *recorded.mutable_best() = best;
+    recorded.set_config_hash(hash);
+    if ((gen + 1) % static_cast<std::uint32_t>(config.checkpoint_every()) == 0 || last)
+      save_checkpoint();
 
     const double eps = wall > 0 ? static_cast<double>(results.size()) / wall : 0.0;
     const double elapsed = std::chrono::duration<double>(Clock::now() - run_start).count();
@@ -349,9 +361,16 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
                 std::to_string(evaluator.workers()) + "," + number(elapsed));
     if (options.on_generation) {
       const double per_generation = elapsed / static_cast<double>(gen + 1 - first);
-      const double remaining = per_generation * static_cast<double>(total - gen - 1);
-      options.on_generation({gen, total, s.best, s.mean, eps, evaluator.workers(), remaining});
+      const double remaining = last ? 0.0 : per_generation * static_cast<double>(total - gen - 1);
+      GenerationReport report{gen, total, s.best, s.mean, eps, evaluator.workers(), remaining};
+      report.connections = size.connections;
+      report.hidden_nodes = size.hidden_nodes;
+      report.species = evolver->species();
+      report.solved = s.solved;
+      options.on_generation(report);
     }
+    if (last)
+      break;
   }
   return summary;
 }

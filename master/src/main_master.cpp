@@ -137,8 +137,9 @@ int command_run(const RunArgs& a) {
     master::prepare_run_directory(dir, config);
   }
   setup_logging("sinew", parse_log_level(a.log_level), dir / "log.txt");
-  spdlog::info("run {}: {} generations of {} ({}), seed {}", dir.string(), config.generations(),
-               config.ga().population(), config.name(), config.seed());
+  spdlog::info("run {}: {} generations of {} ({}, {}), seed {}", dir.string(), config.generations(),
+               config.has_neat() ? config.neat().population() : config.ga().population(),
+               config.name(), config.has_neat() ? "NEAT" : "GA", config.seed());
   spdlog::info("master listening on {}", dispatcher.endpoint());
   if (opts.curve) {
     spdlog::info("CURVE on: {} allowed worker key{}", opts.curve_allowed_keys.size(),
@@ -170,13 +171,18 @@ int command_run(const RunArgs& a) {
   run_opts.out_dir = dir;
   run_opts.resume = resuming;
   if (!a.quiet) {
-    run_opts.on_generation = [](const master::GenerationReport& r) {
+    const bool network = config.has_neat();
+    run_opts.on_generation = [network](const master::GenerationReport& r) {
       const auto left = static_cast<long>(r.remaining_seconds + 0.5);
+      const std::string shape =
+          network ? fmt::format("  ({} links, {} hidden, {} species{})", r.connections,
+                                r.hidden_nodes, r.species, r.solved > 0 ? ", solved" : "")
+                  : std::string();
       spdlog::info(
-          "gen {:>{}}/{}  best {:.5g}  mean {:.5g}  {:.1f} evals/s  {} worker{}  {}:{:02}:{:02} "
-          "left",
-          r.generation + 1, std::to_string(r.generations).size(), r.generations, r.best, r.mean,
-          r.evaluations_per_second, r.workers, r.workers == 1 ? "" : "s", left / 3600,
+          "gen {:>{}}/{}  best {:.5g}{}  mean {:.5g}  {:.1f} evals/s  {} worker{}  "
+          "{}:{:02}:{:02} left",
+          r.generation + 1, std::to_string(r.generations).size(), r.generations, r.best, shape,
+          r.mean, r.evaluations_per_second, r.workers, r.workers == 1 ? "" : "s", left / 3600,
           left / 60 % 60, left % 60);
     };
   }

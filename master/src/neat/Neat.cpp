@@ -86,8 +86,9 @@ std::vector<std::uint32_t> largest_remainder(const std::vector<double>& share,
 // from. Stages are member functions, called in the order Neat::epoch lists.
 class Epoch {
  public:
-  Epoch(const Settings& s, Population& p, std::span<const double> fitness, Rng& rng)
-      : s_(s), p_(p), rng_(rng), coefficients_(coefficients(s)) {
+  Epoch(const Settings& s, Population& p, std::span<const double> fitness, Rng& rng,
+        std::vector<Parents>* lineage)
+      : s_(s), p_(p), rng_(rng), lineage_(lineage), coefficients_(coefficients(s)) {
     f_.reserve(fitness.size());
     for (double f : fitness)
       f_.push_back(usable(f));
@@ -213,10 +214,14 @@ class Epoch {
         continue;
       const bool elite = !s_.stanley_rules() || count >= kStanleyEliteMinOffspring || si == 0;
       for (bool leader = elite; count > 0; --count, leader = false) {
-        Genome baby = leader               ? p_.genomes[p_.species[si].members.front()]
+        const std::uint32_t leader_index = p_.species[si].members.front();
+        last_ = {leader_index, leader_index, true};
+        Genome baby = leader               ? p_.genomes[leader_index]
                       : s_.stanley_rules() ? stanley_baby(si)
                                            : multineat_baby(si);
         baby.id = p_.next_genome_id++;
+        if (lineage_ != nullptr)
+          lineage_->push_back(last_);
         const auto index = static_cast<std::uint32_t>(next_.size());
         next_.push_back(std::move(baby));
         speciate(next_species_, next_.back(), index, coefficients_, p_.compatibility_threshold,
@@ -291,7 +296,9 @@ class Epoch {
     bool mated = false;
     if (s.members.size() > 1 && rng_.chance(mn.crossover_rate())) {
       if (p_.species.size() > 1 && rng_.chance(s_.shared.interspecies_mating_rate())) {
-        baby = mate(mom, parent(other_species(si)), true);
+        const std::uint32_t dad = parent(other_species(si));
+        baby = mate(mom, dad, true);
+        last_ = {mom, dad, false};
         mated = true;
       } else if (k > 1) {
         std::uint32_t dad = parent(si);
@@ -299,12 +306,15 @@ class Epoch {
           dad = parent(si);
         if (dad != mom) {
           baby = mate(mom, dad, false);
+          last_ = {mom, dad, false};
           mated = true;
         }
       }
     }
-    if (!mated)
+    if (!mated) {
       baby = p_.genomes[mom];
+      last_ = {mom, mom, false};
+    }
     if (!mated || rng_.chance(mn.overall_mutation_rate()))
       mutate(baby, p_.innovations, s_, rng_);
     return baby;
@@ -320,6 +330,7 @@ class Epoch {
     const std::uint32_t mom = parent(si);
     if (s.members.size() == 1 || rng_.chance(s_.stanley.mutate_only_prob())) {
       Genome baby = p_.genomes[mom];
+      last_ = {mom, mom, false};
       mutate(baby, p_.innovations, s_, rng_);
       return baby;
     }
@@ -330,6 +341,7 @@ class Epoch {
       dad = parent(si);
     }
     Genome baby = mate(mom, dad, false);
+    last_ = {mom, dad, false};
     const bool unmutated = rng_.chance(s_.stanley.mate_only_prob());
     if (!unmutated || mom == dad ||
         compatibility_distance(p_.genomes[mom], p_.genomes[dad], coefficients_) == 0.0) {
@@ -341,6 +353,8 @@ class Epoch {
   const Settings& s_;
   Population& p_;
   Rng& rng_;
+  std::vector<Parents>* lineage_;
+  Parents last_;  // of the baby being made
   DistanceCoefficients coefficients_;
   std::vector<double> f_;              // usable fitness, per genome
   std::vector<double> share_;          // per species
@@ -388,12 +402,15 @@ Population Neat::initial_population(Rng& rng) const {
   return p;
 }
 
-void Neat::epoch(Population& population, std::span<const double> fitness, Rng& rng) const {
+void Neat::epoch(Population& population, std::span<const double> fitness, Rng& rng,
+                 std::vector<Parents>* lineage) const {
   if (fitness.size() != population.genomes.size() || fitness.empty()) {
     throw Error("NEAT epoch: " + std::to_string(fitness.size()) + " fitness values for " +
                 std::to_string(population.genomes.size()) + " genomes");
   }
-  Epoch e(settings_, population, fitness, rng);
+  if (lineage != nullptr)
+    lineage->clear();
+  Epoch e(settings_, population, fitness, rng, lineage);
   e.rank();
   e.update_species();
   e.share_fitness();

@@ -20,6 +20,11 @@ struct GenerationReport {
   double evaluations_per_second = 0.0;
   int workers = 0;
   double remaining_seconds = 0.0;  // estimate, from this run's pace so far
+  // NEAT runs: the champion's enabled links and hidden neurons, the species.
+  int connections = 0;
+  int hidden_nodes = 0;
+  int species = 0;
+  int solved = 0;  // evaluations that solved a benchmark task
 };
 
 struct RunOptions {
@@ -35,6 +40,7 @@ struct RunSummary {
   double best_fitness = 0.0;
   std::uint32_t best_generation = 0;
   bool interrupted = false;
+  bool solved = false;  // the last generation had a solver (benchmark tasks)
 };
 
 // Creates the run directory, or throws sinew::Error naming it if it cannot be
@@ -45,7 +51,7 @@ void prepare_run_directory(const std::filesystem::path& dir, const v1::Experimen
 // sinew::Error naming the directory if it holds no resumable run.
 v1::ExperimentConfig load_run_config(const std::filesystem::path& dir);
 
-// Runs a GA experiment to the end (or until the evaluator is interrupted),
+// Runs an experiment (GA or NEAT) to the end (or until the evaluator is interrupted),
 // writing into a prepared run directory:
 //   generations.csv  one row per generation, deterministic columns only
 //   timings.csv      wall time, evaluations per second, workers: not deterministic

@@ -48,6 +48,17 @@ struct Population {
 v1::NeatState to_proto(const Population& population);
 Population from_proto(const v1::NeatState& state);
 
+// Where a genome of the next generation came from: indices into the
+// generation it was bred from. A clone (mutated or not) has mom == dad; a
+// species leader carried over unchanged has `copied` set.
+struct Parents {
+  std::uint32_t mom = 0;
+  std::uint32_t dad = 0;
+  bool copied = false;
+
+  bool operator==(const Parents&) const = default;
+};
+
 // NEAT (Stanley and Miikkulainen 2002) with MultiNEAT's or Stanley's
 // parameter semantics (docs/neat.md has the algorithm, stage by stage, and
 // what each key does). The engine holds only its settings and the
@@ -75,8 +86,11 @@ class Neat {
   // positive to count: NaN, infinities and values <= 0 count as 1e-10.
   // Stages, in order: rank, update species, share fitness, allocate
   // offspring, steer the threshold, reproduce and speciate. Throws
-  // sinew::Error if fitness.size() differs from the population's.
-  void epoch(Population& population, std::span<const double> fitness, Rng& rng) const;
+  // sinew::Error if fitness.size() differs from the population's. If
+  // `lineage` is given it is filled with every new genome's parents, in
+  // individual order (it draws nothing, so the epoch is the same without).
+  void epoch(Population& population, std::span<const double> fitness, Rng& rng,
+             std::vector<Parents>* lineage = nullptr) const;
 
  private:
   Settings settings_;

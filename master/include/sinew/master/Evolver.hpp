@@ -1,0 +1,53 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "sinew/common/Random.hpp"
+#include "sinew/v1/checkpoint.pb.h"
+#include "sinew/v1/config.pb.h"
+
+namespace sinew::master {
+
+// What a generation's champion looks like, for generations.csv.
+struct GenomeSize {
+  int connections = 0;   // enabled links (0 for real-valued genomes)
+  int hidden_nodes = 0;  // hidden neurons
+};
+
+// The run's population and the algorithm that breeds it: the chapter 6 GA
+// over real-valued genomes, or NEAT (with the DMM half of a hybrid genome
+// bred beside it). Every decision draws from the Rng passed in, so a
+// generation is a pure function of (state, fitness, rng state); the state
+// saves into and restores from a RunCheckpoint exactly.
+class Evolver {
+ public:
+  virtual ~Evolver() = default;
+
+  // Generation 0.
+  virtual void initialize(Rng& rng) = 0;
+  // Replaces the current generation by the next, bred from it and its
+  // fitness (same order and size).
+  virtual void breed(std::span<const double> fitness, Rng& rng) = 0;
+
+  virtual std::size_t size() const = 0;
+  // Individual i of the current generation, as a task carries it.
+  virtual void genome(std::size_t i, v1::Genome& out) const = 0;
+  virtual GenomeSize genome_size(std::size_t i) const = 0;
+  // Species of the current generation (0 for the GA).
+  virtual int species() const = 0;
+
+  // The current generation's state into cp (population, and NEAT's
+  // species and innovations); restore() reads it back.
+  virtual void save(v1::RunCheckpoint& cp) const = 0;
+  virtual void restore(const v1::RunCheckpoint& cp) = 0;
+};
+
+// The evolver of a resolved config; `compiled` is its compiled scenario.
+// Throws ConfigError naming the key if the config and scenario do not fit.
+std::unique_ptr<Evolver> make_evolver(const v1::ExperimentConfig& config,
+                                      const v1::ScenarioConfig& compiled);
+
+}  // namespace sinew::master

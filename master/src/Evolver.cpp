@@ -1,0 +1,155 @@
+#include "sinew/master/Evolver.hpp"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/common/Scenario.hpp"
+#include "sinew/master/ga/GeneticAlgorithm.hpp"
+#include "sinew/master/neat/Neat.hpp"
+
+namespace sinew::master {
+namespace {
+
+void check_population(const v1::RunCheckpoint& cp, std::size_t expected) {
+  if (static_cast<std::size_t>(cp.population_size()) != expected) {
+    throw Error("checkpoint: " + std::to_string(cp.population_size()) + " genomes where " +
+                std::to_string(expected) + " were expected");
+  }
+}
+
+class GaEvolver final : public Evolver {
+ public:
+  GaEvolver(const v1::GaConfig& config, GeneLayout layout) : ga_(config, std::move(layout)) {}
+
+  void initialize(Rng& rng) override { population_ = ga_.initial_population(rng); }
+  void breed(std::span<const double> fitness, Rng& rng) override {
+    population_ = ga_.next_generation(population_, fitness, rng);
+  }
+  std::size_t size() const override { return population_.size(); }
+  void genome(std::size_t i, v1::Genome& out) const override {
+    out.mutable_genes()->Assign(population_[i].begin(), population_[i].end());
+  }
+  GenomeSize genome_size(std::size_t) const override { return {}; }
+  int species() const override { return 0; }
+
+  void save(v1::RunCheckpoint& cp) const override {
+    for (const auto& g : population_)
+      cp.add_population()->mutable_genes()->Assign(g.begin(), g.end());
+  }
+  void restore(const v1::RunCheckpoint& cp) override {
+    check_population(cp, static_cast<std::size_t>(ga_.config().population()));
+    population_.clear();
+    for (const auto& g : cp.population())
+      population_.emplace_back(g.genes().begin(), g.genes().end());
+  }
+
+ private:
+  ga::GeneticAlgorithm ga_;
+  std::vector<ga::Genes> population_;
+};
+
+// The DMM half of a hybrid genome evolves with the GA's operators.
+v1::GaConfig dmm_operators(const v1::ExperimentConfig& config) {
+  v1::GaConfig ga;
+  ga.set_population(config.neat().population());
+  ga.set_tournament_size(1);
+  ga.set_mutation_rate(config.dmm_evolution().mutation_rate());
+  ga.set_mutation_sigma(config.dmm_evolution().mutation_sigma());
+  ga.set_mutation_sigma_floor(config.dmm_evolution().mutation_sigma_floor());
+  return ga;
+}
+
+class NeatEvolver final : public Evolver {
+ public:
+  NeatEvolver(const v1::ExperimentConfig& config, const NetworkShape& shape, GeneLayout layout)
+      : neat_(config.neat(), static_cast<std::uint32_t>(shape.inputs),
+              static_cast<std::uint32_t>(shape.outputs)) {
+    if (!layout.genes.empty())
+      dmm_ = std::make_unique<ga::GeneticAlgorithm>(dmm_operators(config), std::move(layout));
+  }
+
+  void initialize(Rng& rng) override {
+    population_ = neat_.initial_population(rng);
+    if (dmm_)
+      genes_ = dmm_->initial_population(rng);
+  }
+
+  // NEAT breeds the networks; each baby's DMM parameters follow its NEAT
+  // parents: the crossover of the two parents' parameters if NEAT mated
+  // two, the parent's if it cloned one, then mutation, except for a leader
+  // NEAT carried over unchanged, which keeps its parameters too.
+  void breed(std::span<const double> fitness, Rng& rng) override {
+    neat_.epoch(population_, fitness, rng, dmm_ ? &lineage_ : nullptr);
+    if (!dmm_)
+      return;
+    std::vector<ga::Genes> next(lineage_.size());
+    for (std::size_t i = 0; i < lineage_.size(); ++i) {
+      const neat::Parents& p = lineage_[i];
+      if (p.copied) {
+        next[i] = genes_[p.mom];
+        continue;
+      }
+      next[i] = p.mom == p.dad ? genes_[p.mom] : dmm_->crossover(genes_[p.mom], genes_[p.dad], rng);
+      dmm_->mutate(next[i], rng);
+    }
+    genes_ = std::move(next);
+  }
+
+  std::size_t size() const override { return population_.genomes.size(); }
+  void genome(std::size_t i, v1::Genome& out) const override {
+    const neat::Genome& g = population_.genomes[i];
+    out.set_id(g.id);
+    *out.mutable_neat() = neat::to_proto(g);
+    if (dmm_)
+      out.mutable_genes()->Assign(genes_[i].begin(), genes_[i].end());
+  }
+  GenomeSize genome_size(std::size_t i) const override {
+    const neat::Genome& g = population_.genomes[i];
+    const auto enabled = std::count_if(g.links.begin(), g.links.end(),
+                                       [](const neat::LinkGene& l) { return l.enabled; });
+    return {static_cast<int>(enabled), static_cast<int>(g.hidden_count())};
+  }
+  int species() const override { return static_cast<int>(population_.species.size()); }
+
+  void save(v1::RunCheckpoint& cp) const override {
+    *cp.mutable_neat() = neat::to_proto(population_);
+    for (std::size_t i = 0; i < population_.genomes.size(); ++i) {
+      auto* g = cp.add_population();
+      g->set_id(population_.genomes[i].id);
+      if (dmm_)
+        g->mutable_genes()->Assign(genes_[i].begin(), genes_[i].end());
+    }
+  }
+  void restore(const v1::RunCheckpoint& cp) override {
+    if (!cp.has_neat())
+      throw Error("checkpoint: no NEAT state in a NEAT run's checkpoint");
+    population_ = neat::from_proto(cp.neat());
+    check_population(cp, population_.genomes.size());
+    genes_.clear();
+    if (dmm_) {
+      for (const auto& g : cp.population())
+        genes_.emplace_back(g.genes().begin(), g.genes().end());
+    }
+  }
+
+ private:
+  neat::Neat neat_;
+  std::unique_ptr<ga::GeneticAlgorithm> dmm_;  // hybrids only
+  neat::Population population_;
+  std::vector<ga::Genes> genes_;  // DMM parameters, per individual (hybrids)
+  std::vector<neat::Parents> lineage_;
+};
+
+}  // namespace
+
+std::unique_ptr<Evolver> make_evolver(const v1::ExperimentConfig& config,
+                                      const v1::ScenarioConfig& compiled) {
+  if (config.has_neat()) {
+    return std::make_unique<NeatEvolver>(config, network_shape(compiled), gene_layout(compiled));
+  }
+  return std::make_unique<GaEvolver>(config.ga(), gene_layout(compiled));
+}
+
+}  // namespace sinew::master
