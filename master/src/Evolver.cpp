@@ -6,8 +6,6 @@
 
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Scenario.hpp"
-#include "sinew/master/ga/GeneticAlgorithm.hpp"
-#include "sinew/master/neat/Neat.hpp"
 
 namespace sinew::master {
 namespace {
@@ -82,19 +80,8 @@ class NeatEvolver final : public Evolver {
   // NEAT carried over unchanged, which keeps its parameters too.
   void breed(std::span<const double> fitness, Rng& rng) override {
     neat_.epoch(population_, fitness, rng, dmm_ ? &lineage_ : nullptr);
-    if (!dmm_)
-      return;
-    std::vector<ga::Genes> next(lineage_.size());
-    for (std::size_t i = 0; i < lineage_.size(); ++i) {
-      const neat::Parents& p = lineage_[i];
-      if (p.copied) {
-        next[i] = genes_[p.mom];
-        continue;
-      }
-      next[i] = p.mom == p.dad ? genes_[p.mom] : dmm_->crossover(genes_[p.mom], genes_[p.dad], rng);
-      dmm_->mutate(next[i], rng);
-    }
-    genes_ = std::move(next);
+    if (dmm_)
+      genes_ = follow_lineage(lineage_, genes_, *dmm_, rng);
   }
 
   std::size_t size() const override { return population_.genomes.size(); }
@@ -143,6 +130,24 @@ class NeatEvolver final : public Evolver {
 };
 
 }  // namespace
+
+std::vector<ga::Genes> follow_lineage(std::span<const neat::Parents> lineage,
+                                      std::span<const ga::Genes> genes,
+                                      const ga::GeneticAlgorithm& ga, Rng& rng) {
+  std::vector<ga::Genes> next(lineage.size());
+  for (std::size_t i = 0; i < lineage.size(); ++i) {
+    const neat::Parents& p = lineage[i];
+    if (p.mom >= genes.size() || p.dad >= genes.size())
+      throw Error("follow_lineage: a parent index is out of range");
+    if (p.copied) {
+      next[i] = genes[p.mom];
+      continue;
+    }
+    next[i] = p.mom == p.dad ? genes[p.mom] : ga.crossover(genes[p.mom], genes[p.dad], rng);
+    ga.mutate(next[i], rng);
+  }
+  return next;
+}
 
 std::unique_ptr<Evolver> make_evolver(const v1::ExperimentConfig& config,
                                       const v1::ScenarioConfig& compiled) {

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include "sinew/master/Dispatcher.hpp"
 #include "sinew/master/LocalWorkers.hpp"
 #include "sinew/master/Run.hpp"
+#include "sinew/master/Study.hpp"
 
 namespace {
 
@@ -82,26 +84,14 @@ std::vector<ConfigOverride> overrides_of(const RunArgs& a) {
   return out;
 }
 
-int command_run(const RunArgs& a) {
-  setup_logging("sinew", parse_log_level(a.log_level));
-  const bool resuming = !a.resume.empty();
-  if (resuming && (!a.config.empty() || !overrides_of(a).empty() || !a.out.empty())) {
-    throw ConfigError(
-        "--resume takes the run's own config: give no CONFIG, --set, --generations, "
-        "--seed or --out with it");
-  }
-  if (!resuming && a.config.empty()) {
-    throw ConfigError("run: give a CONFIG file (or --resume RUN_DIR)");
-  }
-  const v1::ExperimentConfig config =
-      resuming ? master::load_run_config(a.resume) : load_experiment(a.config, overrides_of(a));
+// Runs one experiment into `dir` (a new run, or resumes the one there) with
+// the master, the dispatcher and local workers set up as `a` says. Returns
+// the exit code: 0 done, 130 interrupted.
+int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool resuming,
+                const RunArgs& a, master::RunSummary* summary_out = nullptr) {
   const int workers = a.workers >= 0
                           ? a.workers
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-
-  const fs::path dir = resuming        ? fs::path(a.resume)
-                       : a.out.empty() ? fs::path("runs") / (config.name() + "-" + timestamp())
-                                       : fs::path(a.out);
   install_signal_handlers();
 
   std::unique_ptr<master::LocalWorkers> local;
@@ -187,6 +177,8 @@ int command_run(const RunArgs& a) {
     };
   }
   const master::RunSummary summary = master::run_experiment(config, dispatcher, run_opts);
+  if (summary_out != nullptr)
+    *summary_out = summary;
   dispatcher.say_goodbye(summary.interrupted ? "run interrupted" : "run finished");
   if (local)
     local->stop();
@@ -209,6 +201,81 @@ int command_run(const RunArgs& a) {
             << ")\n"
             << "check the champion: sinew-eval --config " << (dir / "config.yaml").string()
             << " --champion " << (dir / "champions" / "best.json").string() << "\n";
+  return 0;
+}
+
+int command_run(const RunArgs& a) {
+  setup_logging("sinew", parse_log_level(a.log_level));
+  const bool resuming = !a.resume.empty();
+  if (resuming && (!a.config.empty() || !overrides_of(a).empty() || !a.out.empty())) {
+    throw ConfigError(
+        "--resume takes the run's own config: give no CONFIG, --set, --generations, "
+        "--seed or --out with it");
+  }
+  if (!resuming && a.config.empty()) {
+    throw ConfigError("run: give a CONFIG file (or --resume RUN_DIR)");
+  }
+  const v1::ExperimentConfig config =
+      resuming ? master::load_run_config(a.resume) : load_experiment(a.config, overrides_of(a));
+  const fs::path dir = resuming        ? fs::path(a.resume)
+                       : a.out.empty() ? fs::path("runs") / (config.name() + "-" + timestamp())
+                                       : fs::path(a.out);
+  return execute_run(config, dir, resuming, a);
+}
+
+struct StudyArgs {
+  RunArgs run;  // workers, bind, sets, generations, log level, quiet
+  int replicates = 0;
+  bool summary_only = false;
+};
+
+// Runs every treatment x replicate of a plan, one run after another, each
+// in OUT/TREATMENT/seed_N; finished runs are skipped and unfinished ones
+// resumed, so the same command continues an interrupted study. Then writes
+// the summaries.
+int command_experiment(const StudyArgs& a) {
+  setup_logging("sinew", parse_log_level(a.run.log_level));
+  master::StudyOverrides o;
+  o.replicates = a.replicates;
+  for (const auto& s : a.run.sets)
+    o.sets.push_back(parse_override(s));
+  if (a.run.generations > 0)
+    o.sets.push_back({"generations", std::to_string(a.run.generations)});
+  v1::ExperimentPlan plan;
+  auto runs = master::plan_study(a.run.config, o, {}, &plan);
+  const fs::path out = a.run.out.empty() ? fs::path("studies") / plan.name() : fs::path(a.run.out);
+  for (auto& r : runs)
+    r.dir = out / r.dir;
+  std::vector<master::RunState> states;
+  for (const auto& r : runs)
+    states.push_back(master::run_state(r));  // a wrong directory fails before any run
+  fs::create_directories(out);
+  const auto done = std::count(states.begin(), states.end(), master::RunState::kDone);
+  std::cout << "study " << out.string() << ": " << runs.size() << " runs ("
+            << plan.treatments_size() << " treatment config"
+            << (plan.treatments_size() == 1 ? "" : "s") << ", " << plan.replicates()
+            << " replicates), " << done << " done\n";
+  if (!a.summary_only) {
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const auto& r = runs[i];
+      if (states[i] == master::RunState::kDone)
+        continue;
+      const bool resuming = states[i] == master::RunState::kPartial;
+      std::cout << "[" << i + 1 << "/" << runs.size() << "] " << r.treatment << " seed "
+                << r.config.seed() << (resuming ? " (resuming)" : "") << std::endl;
+      if (!resuming && fs::exists(r.dir))
+        fs::remove_all(r.dir);  // a run that never recorded a generation starts again
+      master::RunSummary summary;
+      const int code = execute_run(r.config, r.dir, resuming, a.run, &summary);
+      if (code != 0) {
+        std::cout << "study interrupted; run the same command again to continue\n";
+        return code;
+      }
+    }
+  }
+  std::cout << master::write_study_summary(out, runs) << "\nwrote "
+            << (out / "summary.csv").string() << ", " << (out / "curves.csv").string() << " and "
+            << (out / "comparison.md").string() << "\n";
   return 0;
 }
 
@@ -264,6 +331,29 @@ int main(int argc, char** argv) {
       ->needs(curve_opt);
   curve_opt->needs("--allow-workers");
 
+  StudyArgs study;
+  auto* exp_cmd = app.add_subcommand(
+      "experiment",
+      "Run a study: every treatment of a plan file x its replicates, then summaries and "
+      "Wilcoxon tests (docs/experiments.md); run it again to continue an interrupted study");
+  exp_cmd->add_option("plan", study.run.config, "Plan file (YAML): treatments and replicates")
+      ->required();
+  exp_cmd->add_option("-r,--replicates", study.replicates, "Override the replicates per treatment");
+  exp_cmd->add_option("-g,--generations", study.run.generations,
+                      "Override the generations of every run");
+  exp_cmd->add_option("-s,--set", study.run.sets,
+                      "Override a config key of every treatment: KEY=VALUE");
+  exp_cmd->add_option("-w,--workers", study.run.workers,
+                      "Local worker processes (default: one per core; 0: external workers)");
+  exp_cmd->add_option("-b,--bind", study.run.bind, "ZeroMQ endpoint to listen on")
+      ->capture_default_str();
+  exp_cmd->add_option("-o,--out", study.run.out, "Study directory (default: studies/NAME)");
+  exp_cmd->add_option("--log-level", study.run.log_level, "debug, info, warn or error")
+      ->capture_default_str();
+  exp_cmd->add_flag("-q,--quiet", study.run.quiet, "No progress line");
+  exp_cmd->add_flag("--summary-only", study.summary_only,
+                    "Run nothing; summarise the runs already in the study directory");
+
   std::string keygen_prefix;
   auto* keygen_cmd = app.add_subcommand(
       "keygen", "Write a CURVE key pair: PREFIX.key (secret, mode 0600) and PREFIX.pub");
@@ -280,6 +370,9 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) {
       return command_run(run);
+    }
+    if (*exp_cmd) {
+      return command_experiment(study);
     }
     if (*cfg_cmd) {
       return command_config(config_file, config_sets);

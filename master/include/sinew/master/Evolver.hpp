@@ -4,8 +4,11 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "sinew/common/Random.hpp"
+#include "sinew/master/ga/GeneticAlgorithm.hpp"
+#include "sinew/master/neat/Neat.hpp"
 #include "sinew/v1/checkpoint.pb.h"
 #include "sinew/v1/config.pb.h"
 
@@ -44,6 +47,15 @@ class Evolver {
   virtual void save(v1::RunCheckpoint& cp) const = 0;
   virtual void restore(const v1::RunCheckpoint& cp) = 0;
 };
+
+// The DMM halves of a hybrid's next generation, from NEAT's lineage of it
+// (indices into `genes`, the parameters of the generation it was bred
+// from): a copied leader keeps its parent's parameters; any other baby gets
+// ga.crossover(mom's, dad's) if NEAT mated two genomes, else mom's, then
+// ga.mutate. Draws in baby order.
+std::vector<ga::Genes> follow_lineage(std::span<const neat::Parents> lineage,
+                                      std::span<const ga::Genes> genes,
+                                      const ga::GeneticAlgorithm& ga, Rng& rng);
 
 // The evolver of a resolved config; `compiled` is its compiled scenario.
 // Throws ConfigError naming the key if the config and scenario do not fit.

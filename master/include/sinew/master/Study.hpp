@@ -1,0 +1,55 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sinew/common/Config.hpp"
+#include "sinew/v1/config.pb.h"
+
+namespace sinew::master {
+
+// One run of a study: a treatment's config with one replicate's seed.
+struct StudyRun {
+  std::string treatment;
+  int replicate = 0;  // 0-based
+  v1::ExperimentConfig config;
+  std::filesystem::path dir;  // out_dir/treatment/seed_N
+};
+
+// Changes to a plan from the command line, for a quick look.
+struct StudyOverrides {
+  int replicates = 0;                // > 0 replaces the plan's
+  std::vector<ConfigOverride> sets;  // applied to every treatment, after its own
+};
+
+// Loads a plan file (v1::ExperimentPlan in YAML) and every run it names, in
+// order: treatment by treatment (sweep values inside), replicate by
+// replicate. Treatment configs are resolved relative to the plan file.
+// Throws ConfigError naming the file and key if the plan or a config is
+// wrong (unknown key, no treatments, a name used twice, ...), so a bad plan
+// fails before any run starts.
+std::vector<StudyRun> plan_study(const std::filesystem::path& plan_file,
+                                 const StudyOverrides& overrides,
+                                 const std::filesystem::path& out_dir, v1::ExperimentPlan* plan);
+
+enum class RunState { kNew, kPartial, kDone };
+// Whether a study run's directory holds nothing yet, an unfinished run (it
+// resumes from its checkpoint), or a finished one. Throws sinew::Error if
+// it holds a run of another config (a changed plan or override).
+RunState run_state(const StudyRun& run);
+
+// Reads every finished run's generations.csv and writes, into out_dir:
+//   summary.csv    one row per run: treatment, replicate, seed, best fitness,
+//                  its generation, champion connections and hidden nodes,
+//                  mean torso height, last generation's mean fitness
+//   curves.csv     per treatment and generation: mean of the replicates'
+//                  best and mean fitness, with 95% confidence half-widths
+//   comparison.md  per treatment summaries and pairwise Wilcoxon rank-sum
+//                  p-values of best fitness, connections, hidden nodes
+// Returns the comparison text.
+std::string write_study_summary(const std::filesystem::path& out_dir,
+                                const std::vector<StudyRun>& runs);
+
+}  // namespace sinew::master

@@ -1,0 +1,124 @@
+#include "sinew/master/Stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+namespace sinew::stats {
+namespace {
+
+// Two-sided 97.5% quantiles of Student's t for 1..30 degrees of freedom.
+constexpr double kT975[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                            2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                            2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+
+double t975(int df) {
+  if (df < 1)
+    return 0.0;
+  if (df <= 30)
+    return kT975[df - 1];
+  return 1.960 + 2.4 / df;  // within 0.002 of the quantile for df > 30
+}
+
+double normal_cdf(double z) {
+  return 0.5 * std::erfc(-z / std::sqrt(2.0));
+}
+
+}  // namespace
+
+Summary summarize(std::span<const double> values) {
+  Summary s;
+  s.n = static_cast<int>(values.size());
+  if (s.n == 0)
+    return s;
+  s.mean = std::accumulate(values.begin(), values.end(), 0.0) / s.n;
+  double ss = 0.0;
+  for (double v : values)
+    ss += (v - s.mean) * (v - s.mean);
+  s.sd = s.n > 1 ? std::sqrt(ss / (s.n - 1)) : 0.0;
+  s.ci95 = s.n > 1 ? t975(s.n - 1) * s.sd / std::sqrt(static_cast<double>(s.n)) : 0.0;
+  std::vector<double> sorted(values.begin(), values.end());
+  std::sort(sorted.begin(), sorted.end());
+  const auto n = sorted.size();
+  s.median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+  return s;
+}
+
+double rank_sum_p(std::span<const double> a, std::span<const double> b) {
+  const std::size_t n1 = a.size(), n2 = b.size();
+  if (n1 == 0 || n2 == 0)
+    return 1.0;
+  // Midranks of the pooled sample.
+  std::vector<std::pair<double, int>> pooled;
+  for (double v : a)
+    pooled.push_back({v, 0});
+  for (double v : b)
+    pooled.push_back({v, 1});
+  std::sort(pooled.begin(), pooled.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+  const std::size_t n = pooled.size();
+  double rank_sum_a = 0.0;
+  double tie_term = 0.0;  // sum of t^3 - t over tie groups
+  bool ties = false;
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i;
+    while (j < n && pooled[j].first == pooled[i].first)
+      ++j;
+    const double midrank = 0.5 * static_cast<double>(i + 1 + j);
+    const double t = static_cast<double>(j - i);
+    if (j - i > 1) {
+      ties = true;
+      tie_term += t * t * t - t;
+    }
+    for (std::size_t k = i; k < j; ++k) {
+      if (pooled[k].second == 0)
+        rank_sum_a += midrank;
+    }
+    i = j;
+  }
+  const double d1 = static_cast<double>(n1), d2 = static_cast<double>(n2);
+  const double w = rank_sum_a - d1 * (d1 + 1) / 2;  // U statistic of a
+  if (!ties && n1 < 50 && n2 < 50) {
+    // Exact: counts of U over all splits, by the recursion on the largest value.
+    // f[i][j][u]: arrangements of i from a and j from b with statistic u.
+    const std::size_t umax = n1 * n2;
+    std::vector<std::vector<std::vector<double>>> f(
+        n1 + 1, std::vector<std::vector<double>>(n2 + 1, std::vector<double>(umax + 1, 0.0)));
+    for (std::size_t i = 0; i <= n1; ++i) {
+      for (std::size_t j = 0; j <= n2; ++j) {
+        if (i == 0 || j == 0) {
+          f[i][j][0] = 1.0;
+          continue;
+        }
+        for (std::size_t u = 0; u <= i * j; ++u) {
+          double c = f[i][j - 1][u];  // the largest is from b: adds nothing
+          if (u >= j)
+            c += f[i - 1][j][u - j];  // the largest is from a: beats all j of b
+          f[i][j][u] = c;
+        }
+      }
+    }
+    const auto& dist = f[n1][n2];
+    const double total = std::accumulate(dist.begin(), dist.end(), 0.0);
+    const auto u = static_cast<std::size_t>(std::llround(w));
+    double p;
+    if (w > d1 * d2 / 2) {
+      p = std::accumulate(dist.begin() + static_cast<std::ptrdiff_t>(u), dist.end(), 0.0) / total;
+    } else {
+      p = std::accumulate(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(u) + 1, 0.0) /
+          total;
+    }
+    return std::min(1.0, 2.0 * p);
+  }
+  const double mean = d1 * d2 / 2;
+  const double var = d1 * d2 / 12 * ((d1 + d2 + 1) - tie_term / ((d1 + d2) * (d1 + d2 - 1)));
+  if (var <= 0)
+    return 1.0;
+  const double diff = w - mean;
+  const double correction = diff > 0 ? 0.5 : diff < 0 ? -0.5 : 0.0;
+  const double z = (diff - correction) / std::sqrt(var);
+  return std::min(1.0, 2.0 * std::min(normal_cdf(z), 1.0 - normal_cdf(z)));
+}
+
+}  // namespace sinew::stats

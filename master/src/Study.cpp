@@ -1,0 +1,323 @@
+#include "sinew/master/Study.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/master/Stats.hpp"
+#include "sinew/v1/checkpoint.pb.h"
+
+namespace sinew::master {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A CSV with a header, by column name.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+
+  int column(const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+  }
+  double number(std::size_t row, const std::string& name) const {
+    const int c = column(name);
+    if (c < 0 || static_cast<std::size_t>(c) >= rows[row].size() || rows[row][c].empty())
+      return 0.0;
+    return std::stod(rows[row][c]);
+  }
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::stringstream s(line);
+  while (std::getline(s, cell, ','))
+    out.push_back(cell);
+  if (!line.empty() && line.back() == ',')
+    out.emplace_back();
+  return out;
+}
+
+Table read_csv(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in)
+    throw Error(file.string() + ": cannot open");
+  Table t;
+  std::string line;
+  std::getline(in, line);
+  t.header = split(line);
+  while (std::getline(in, line)) {
+    if (!line.empty())
+      t.rows.push_back(split(line));
+  }
+  return t;
+}
+
+std::string fmt(double v, int digits = 4) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+std::string last_part(const std::string& key) {
+  const auto dot = key.rfind('.');
+  return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+struct RunRow {
+  std::string treatment;
+  int replicate = 0;
+  std::uint64_t seed = 0;
+  double best = 0, mean_last = 0, height = 0;
+  int best_generation = 0, connections = 0, hidden = 0;
+  std::vector<double> best_curve, mean_curve;
+};
+
+}  // namespace
+
+std::vector<StudyRun> plan_study(const fs::path& plan_file, const StudyOverrides& overrides,
+                                 const fs::path& out_dir, v1::ExperimentPlan* plan_out) {
+  std::ifstream in(plan_file);
+  if (!in)
+    throw ConfigError(plan_file.string() + ": cannot open the plan file");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(plan_file.string());
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(plan_file.string() + ": line " + std::to_string(e.mark.line + 1) + ": " +
+                      e.msg);
+  }
+  v1::ExperimentPlan plan;
+  const std::string where = plan_file.string();
+  yaml_to_message(root, plan, where);
+  materialize_defaults(plan);
+  validate_ranges(plan, where);
+  if (overrides.replicates > 0)
+    plan.set_replicates(overrides.replicates);
+  if (plan.treatments_size() == 0)
+    throw ConfigError(where + ": treatments: a plan needs at least one treatment");
+
+  struct Treatment {
+    std::string name;
+    fs::path config;
+    std::vector<ConfigOverride> sets;
+  };
+  std::vector<Treatment> treatments;
+  for (int i = 0; i < plan.treatments_size(); ++i) {
+    const auto& t = plan.treatments(i);
+    const std::string p = where + ": treatments[" + std::to_string(i) + "]";
+    if (t.name().empty() || t.name().find_first_of("/\\ ") != std::string::npos ||
+        t.name() == "." || t.name() == "..") {
+      throw ConfigError(p + ".name: give each treatment a name without '/', '\\' or spaces");
+    }
+    if (t.config().empty())
+      throw ConfigError(p + ".config: give the treatment's experiment config file");
+    Treatment out{t.name(), plan_file.parent_path() / t.config(), {}};
+    for (const auto& s : t.set())
+      out.sets.push_back(parse_override(s));
+    if (plan.has_sweep() && !plan.sweep().key().empty()) {
+      const auto& sw = plan.sweep();
+      if (sw.values_size() == 0)
+        throw ConfigError(where + ": sweep.values: give the values of " + sw.key());
+      const std::string label = sw.has_label() ? sw.label() : last_part(sw.key());
+      for (const auto& v : sw.values()) {
+        Treatment swept = out;
+        swept.name += "-" + label + v;
+        swept.sets.push_back({sw.key(), v});
+        treatments.push_back(std::move(swept));
+      }
+    } else {
+      treatments.push_back(std::move(out));
+    }
+  }
+  std::set<std::string> names;
+  for (const auto& t : treatments) {
+    if (!names.insert(t.name).second)
+      throw ConfigError(where + ": treatments: '" + t.name + "' is used twice");
+  }
+
+  std::vector<StudyRun> runs;
+  for (const auto& t : treatments) {
+    for (int r = 0; r < plan.replicates(); ++r) {
+      const std::uint64_t seed = plan.first_seed() + static_cast<std::uint64_t>(r);
+      std::vector<ConfigOverride> sets = t.sets;
+      sets.insert(sets.end(), overrides.sets.begin(), overrides.sets.end());
+      sets.push_back({"seed", std::to_string(seed)});
+      sets.push_back({"name", plan.name() + "-" + t.name});
+      StudyRun run;
+      run.treatment = t.name;
+      run.replicate = r;
+      run.config = load_experiment(t.config, sets);
+      run.dir = out_dir / t.name / ("seed_" + std::to_string(seed));
+      runs.push_back(std::move(run));
+    }
+  }
+  if (plan_out != nullptr)
+    *plan_out = plan;
+  return runs;
+}
+
+RunState run_state(const StudyRun& run) {
+  if (!fs::exists(run.dir / "config.yaml"))
+    return RunState::kNew;
+  if (read_text(run.dir / "config.yaml") != message_to_yaml(run.config)) {
+    throw Error(run.dir.string() +
+                ": holds a run of another config (the plan or an override changed); give "
+                "another --out or remove it");
+  }
+  v1::RunCheckpoint cp;
+  std::ifstream in(run.dir / "checkpoint.pb", std::ios::binary);
+  if (!in || !cp.ParseFromIstream(&in))
+    return fs::exists(run.dir / "generations.csv") ? RunState::kPartial : RunState::kNew;
+  const bool done = cp.generation() + 1 >= static_cast<std::uint32_t>(run.config.generations());
+  if (done)
+    return RunState::kDone;
+  // A run that stopped when solved is finished too.
+  if (run.config.stop_when_solved()) {
+    const Table t = read_csv(run.dir / "generations.csv");
+    if (!t.rows.empty() && t.number(t.rows.size() - 1, "solved") > 0)
+      return RunState::kDone;
+  }
+  return RunState::kPartial;
+}
+
+std::string write_study_summary(const fs::path& out_dir, const std::vector<StudyRun>& runs) {
+  std::vector<RunRow> rows;
+  std::vector<std::string> order;
+  for (const auto& run : runs) {
+    if (std::find(order.begin(), order.end(), run.treatment) == order.end())
+      order.push_back(run.treatment);
+    if (!fs::exists(run.dir / "generations.csv"))
+      continue;
+    const Table t = read_csv(run.dir / "generations.csv");
+    if (t.rows.empty())
+      continue;
+    RunRow r;
+    r.treatment = run.treatment;
+    r.replicate = run.replicate;
+    r.seed = run.config.seed();
+    std::size_t best_row = 0;
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      const double b = t.number(i, "best_fitness");
+      r.best_curve.push_back(b);
+      r.mean_curve.push_back(t.number(i, "mean_fitness"));
+      if (b > t.number(best_row, "best_fitness"))
+        best_row = i;
+    }
+    r.best = t.number(best_row, "best_fitness");
+    r.best_generation = static_cast<int>(t.number(best_row, "generation"));
+    r.connections = static_cast<int>(t.number(best_row, "best_connections"));
+    r.hidden = static_cast<int>(t.number(best_row, "best_hidden_nodes"));
+    r.height = t.number(best_row, "best_mean_torso_height");
+    r.mean_last = r.mean_curve.back();
+    rows.push_back(std::move(r));
+  }
+
+  std::string summary =
+      "treatment,replicate,seed,best_fitness,best_generation,best_connections,best_hidden_nodes,"
+      "best_mean_torso_height,last_mean_fitness,generations\n";
+  for (const auto& r : rows) {
+    summary += r.treatment + "," + std::to_string(r.replicate) + "," + std::to_string(r.seed) +
+               "," + fmt(r.best, 10) + "," + std::to_string(r.best_generation) + "," +
+               std::to_string(r.connections) + "," + std::to_string(r.hidden) + "," +
+               fmt(r.height, 10) + "," + fmt(r.mean_last, 10) + "," +
+               std::to_string(r.best_curve.size()) + "\n";
+  }
+  std::ofstream(out_dir / "summary.csv", std::ios::binary) << summary;
+
+  std::map<std::string, std::vector<const RunRow*>> by;
+  for (const auto& r : rows)
+    by[r.treatment].push_back(&r);
+
+  std::string curves =
+      "treatment,generation,replicates,best_fitness_mean,best_fitness_ci95,mean_fitness_mean,"
+      "mean_fitness_ci95\n";
+  for (const auto& name : order) {
+    const auto& members = by[name];
+    std::size_t gens = 0;
+    for (const auto* r : members)
+      gens = std::max(gens, r->best_curve.size());
+    for (std::size_t g = 0; g < gens; ++g) {
+      std::vector<double> b, m;
+      for (const auto* r : members) {
+        if (g < r->best_curve.size()) {
+          b.push_back(r->best_curve[g]);
+          m.push_back(r->mean_curve[g]);
+        }
+      }
+      const auto sb = stats::summarize(b), sm = stats::summarize(m);
+      curves += name + "," + std::to_string(g) + "," + std::to_string(sb.n) + "," +
+                fmt(sb.mean, 8) + "," + fmt(sb.ci95, 8) + "," + fmt(sm.mean, 8) + "," +
+                fmt(sm.ci95, 8) + "\n";
+    }
+  }
+  std::ofstream(out_dir / "curves.csv", std::ios::binary) << curves;
+
+  auto values = [&](const std::string& name, auto field) {
+    std::vector<double> v;
+    for (const auto* r : by[name])
+      v.push_back(field(*r));
+    return v;
+  };
+  const auto best_of = [](const RunRow& r) { return r.best; };
+  const auto links_of = [](const RunRow& r) { return static_cast<double>(r.connections); };
+  const auto hidden_of = [](const RunRow& r) { return static_cast<double>(r.hidden); };
+  const auto height_of = [](const RunRow& r) { return r.height; };
+
+  std::string md = "# Study summary\n\n";
+  md +=
+      "Best fitness of each run (the best individual of any generation), by treatment; "
+      "the champion's enabled connections, hidden nodes and mean torso height (m).\n\n";
+  md +=
+      "| treatment | runs | best fitness mean | 95% CI | median | max | connections | hidden "
+      "nodes | torso height |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& name : order) {
+    const auto b = values(name, best_of);
+    if (b.empty()) {
+      md += "| " + name + " | 0 | | | | | | | |\n";
+      continue;
+    }
+    const auto s = stats::summarize(b);
+    md += "| " + name + " | " + std::to_string(s.n) + " | " + fmt(s.mean) + " | +-" +
+          fmt(s.ci95, 3) + " | " + fmt(s.median) + " | " +
+          fmt(*std::max_element(b.begin(), b.end())) + " | " +
+          fmt(stats::summarize(values(name, links_of)).mean) + " | " +
+          fmt(stats::summarize(values(name, hidden_of)).mean) + " | " +
+          fmt(stats::summarize(values(name, height_of)).mean, 3) + " |\n";
+  }
+  if (order.size() > 1) {
+    md +=
+        "\nWilcoxon rank-sum tests (two-sided p-values; exact without ties):\n\n"
+        "| treatments | best fitness | connections | hidden nodes |\n"
+        "| --- | --- | --- | --- |\n";
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      for (std::size_t j = i + 1; j < order.size(); ++j) {
+        const auto& a = order[i];
+        const auto& b = order[j];
+        md += "| " + a + " vs " + b + " | " +
+              fmt(stats::rank_sum_p(values(a, best_of), values(b, best_of)), 3) + " | " +
+              fmt(stats::rank_sum_p(values(a, links_of), values(b, links_of)), 3) + " | " +
+              fmt(stats::rank_sum_p(values(a, hidden_of), values(b, hidden_of)), 3) + " |\n";
+      }
+    }
+  }
+  std::ofstream(out_dir / "comparison.md", std::ios::binary) << md;
+  return md;
+}
+
+}  // namespace sinew::master
