@@ -1,0 +1,310 @@
+// NEAT through `sinew run` and `sinew experiment` with real processes: every
+// shipped config runs in a short form, hybrid runs are deterministic across
+// worker counts and exact across a resume, champions re-evaluate bit for
+// bit, benchmark tasks stop when solved, and a study writes its summaries.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "support/Process.hpp"
+#include "support/TestPaths.hpp"
+
+namespace sinew::test {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+fs::path config(const std::string& relative) {
+  return source_dir() / "configs" / relative;
+}
+
+std::vector<std::string> run_args(const fs::path& cfg, const fs::path& out,
+                                  std::vector<std::string> extra) {
+  std::vector<std::string> a{sinew(), "run", cfg.string(), "--out", out.string(), "--quiet"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+// The header and the rows of a CSV file.
+std::vector<std::vector<std::string>> csv(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::stringstream s(line);
+    while (std::getline(s, cell, ','))
+      cells.push_back(cell);
+    if (!line.empty() && line.back() == ',')
+      cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+std::string column(const std::vector<std::vector<std::string>>& t, std::size_t row,
+                   const std::string& name) {
+  const auto& h = t.front();
+  const auto it = std::find(h.begin(), h.end(), name);
+  EXPECT_NE(it, h.end()) << name;
+  if (it == h.end())
+    return "";
+  return t.at(row).at(static_cast<std::size_t>(it - h.begin()));
+}
+
+void expect_champion_reproduces(const fs::path& run) {
+  const auto e = run_program({evaluator(), "--config", (run / "config.yaml").string(), "--champion",
+                              (run / "champions" / "best.json").string()});
+  EXPECT_EQ(e.exit_code, 0) << run << "\n" << e.out << e.err;
+}
+
+struct Shipped {
+  const char* file;
+  std::vector<std::string> shorten;
+};
+
+// Every experiment config under configs/, shortened: 2 generations of a
+// tiny population (and a short evaluation for robots).
+class ShippedConfig : public ::testing::TestWithParam<Shipped> {};
+
+TEST_P(ShippedConfig, RunsEndToEndInShortForm) {
+  const Shipped& c = GetParam();
+  std::string name = c.file;
+  std::replace(name.begin(), name.end(), '/', '-');
+  const fs::path out = scratch_dir("shipped-" + name) / "run";
+  std::vector<std::string> extra{"--generations", "2", "--workers", "1"};
+  extra.insert(extra.end(), c.shorten.begin(), c.shorten.end());
+  const auto r = run_program(run_args(config(c.file), out, extra));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto t = csv(out / "generations.csv");
+  ASSERT_GE(t.size(), 2u);  // benchmark tasks may stop when solved
+  EXPECT_LE(t.size(), 3u);
+  for (std::size_t row = 1; row < t.size(); ++row) {
+    EXPECT_EQ(column(t, row, "unstable"), "0") << c.file;
+    EXPECT_EQ(column(t, row, "invalid"), "0") << c.file;
+    EXPECT_EQ(column(t, row, "failed"), "0") << c.file;
+  }
+  expect_champion_reproduces(out);
+}
+
+const std::vector<std::string> kRobotShort{"--set", "scenario.duration=0.4"};
+std::vector<std::string> neat_short(int population) {
+  return {"--set", "neat.population=" + std::to_string(population), "--set",
+          "scenario.duration=0.4"};
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Configs, ShippedConfig,
+    ::testing::Values(
+        Shipped{"quickstart.yaml", {"--set", "ga.population=6", "--set", "scenario.duration=0.4"}},
+        Shipped{"chapter6/dmm_sinusoid.yaml",
+                {"--set", "ga.population=6", "--set", "scenario.duration=0.4"}},
+        Shipped{"chapter6/ann_sinusoid.yaml", neat_short(6)},
+        Shipped{"chapter7/quadruped_sc.yaml", neat_short(6)},
+        Shipped{"chapter7/quadruped_ic.yaml", neat_short(6)},
+        Shipped{"chapter7/quadruped_ann.yaml", neat_short(6)},
+        Shipped{"chapter7/hexapod_sc.yaml", neat_short(6)},
+        Shipped{"chapter7/hexapod_ic.yaml", neat_short(6)},
+        Shipped{"chapter7/hexapod_ann.yaml", neat_short(6)},
+        Shipped{"chapter8/worm_sc.yaml", neat_short(6)},
+        Shipped{"chapter8/worm_ic.yaml", neat_short(6)},
+        Shipped{"chapter8/worm_ann.yaml", neat_short(6)},
+        Shipped{"benchmarks/xor_stanley.yaml", {"--set", "neat.population=20"}},
+        Shipped{"benchmarks/xor_multineat_example.yaml", {"--set", "neat.population=20"}},
+        Shipped{"benchmarks/xor_table71.yaml", {"--set", "neat.population=20"}},
+        Shipped{"benchmarks/double_pole.yaml",
+                {"--set", "neat.population=20", "--set", "scenario.task.max_steps=2000"}},
+        Shipped{"benchmarks/double_pole_no_velocities.yaml",
+                {"--set", "neat.population=20", "--set", "scenario.task.max_steps=2000"}},
+        Shipped{"benchmarks/single_pole.yaml",
+                {"--set", "neat.population=20", "--set", "scenario.task.max_steps=2000"}}),
+    [](const ::testing::TestParamInfo<Shipped>& info) {
+      std::string n = info.param.file;
+      n = n.substr(0, n.find(".yaml"));
+      for (char& ch : n) {
+        if (!std::isalnum(static_cast<unsigned char>(ch)))
+          ch = '_';
+      }
+      return n;
+    });
+
+// Every shipped config is in the list above (a new one must be added).
+TEST(ShippedConfigs, AllAreCovered) {
+  int configs = 0;
+  for (const auto& e : fs::recursive_directory_iterator(source_dir() / "configs")) {
+    if (e.path().extension() != ".yaml")
+      continue;
+    const std::string text = read_file(e.path());
+    if (text.find("treatments:") != std::string::npos)
+      continue;  // a plan, covered by StudyPlans
+    ++configs;
+  }
+  EXPECT_EQ(configs, 18);
+}
+
+std::vector<std::string> hybrid_run(const fs::path& out, int workers) {
+  return run_args(
+      config("chapter7/hexapod_sc.yaml"), out,
+      {"--generations", "4", "--workers", std::to_string(workers), "--set", "neat.population=12",
+       "--set", "scenario.duration=0.5", "--set", "checkpoint_every=1"});
+}
+
+TEST(NeatRun, HybridOutputsDoNotDependOnTheWorkerCount) {
+  const fs::path dir = scratch_dir("neat-hybrid-workers");
+  const auto one = run_program(hybrid_run(dir / "one", 1));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto two = run_program(hybrid_run(dir / "two", 2));
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(expect_same_outputs(dir / "one", dir / "two"), 2 + 4 + 1);  // + best.json
+  const auto t = csv(dir / "one" / "generations.csv");
+  ASSERT_EQ(t.size(), 5u);
+  // Evolution did something: the champion moved and NEAT reports its size.
+  EXPECT_GT(std::stod(column(t, 4, "best_fitness")), 0.0);
+  EXPECT_GT(std::stoi(column(t, 4, "best_connections")), 0);
+  EXPECT_GE(std::stoi(column(t, 4, "species")), 1);
+  EXPECT_GT(std::stod(column(t, 4, "best_mean_torso_height")), 0.0);
+  expect_champion_reproduces(dir / "one");
+}
+
+TEST(NeatRun, ResumeAfterAnInterruptionIsExact) {
+  const fs::path dir = scratch_dir("neat-resume");
+  auto longer = [](const fs::path& out) {
+    auto a = hybrid_run(out, 1);
+    a[static_cast<std::size_t>(std::find(a.begin(), a.end(), "--generations") - a.begin()) + 1] =
+        "10";
+    return a;
+  };
+  const auto whole = run_program(longer(dir / "whole"));
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  // Interrupt a second run after its second generation, then resume it.
+  Background master(longer(dir / "cut"), dir / "cut.log");
+  for (int i = 0; i < 1200 && csv_rows(dir / "cut" / "generations.csv") < 2; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  master.signal(SIGINT);
+  ASSERT_EQ(master.wait(std::chrono::seconds(60)), 130) << read_file(dir / "cut.log");
+  ASSERT_LT(csv_rows(dir / "cut" / "generations.csv"), 10);
+  const auto resumed = run_program(
+      {sinew(), "run", "--resume", (dir / "cut").string(), "--workers", "1", "--quiet"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(expect_same_outputs(dir / "whole", dir / "cut"), 2 + 10 + 1);
+}
+
+TEST(NeatRun, BenchmarkTaskStopsWhenSolved) {
+  const fs::path out = scratch_dir("neat-xor") / "run";
+  const auto r = run_program(
+      run_args(config("benchmarks/xor_stanley.yaml"), out, {"--workers", "1", "--seed", "3"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto t = csv(out / "generations.csv");
+  ASSERT_GE(t.size(), 2u);
+  ASSERT_LT(t.size(), 102u) << "XOR was not solved within 100 generations";
+  EXPECT_NE(column(t, t.size() - 1, "solved"), "0");
+  for (std::size_t row = 1; row + 1 < t.size(); ++row)
+    EXPECT_EQ(column(t, row, "solved"), "0");
+  expect_champion_reproduces(out);
+}
+
+TEST(NeatRun, ConfigErrorsNameTheKey) {
+  const fs::path dir = scratch_dir("neat-errors");
+  const auto both = run_program(
+      {sinew(), "config", config("chapter7/hexapod_sc.yaml").string(), "--set", "ga.population=5"});
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_THAT(both.err, HasSubstr("ga"));
+  std::ofstream(dir / "bad.yaml") << "neat: {population: 10}\n";
+  const auto dmm_neat = run_program({sinew(), "config", (dir / "bad.yaml").string()});
+  EXPECT_EQ(dmm_neat.exit_code, 2);
+  EXPECT_THAT(dmm_neat.err, HasSubstr("neat"));
+}
+
+struct Plan {
+  const char* file;
+  std::vector<std::string> shorten;
+  int runs;
+};
+
+class StudyPlans : public ::testing::TestWithParam<Plan> {};
+
+TEST_P(StudyPlans, RunOnceEachAndSummarise) {
+  const Plan& p = GetParam();
+  std::string name = p.file;
+  std::replace(name.begin(), name.end(), '/', '-');
+  const fs::path out = scratch_dir("plan-" + name) / "study";
+  std::vector<std::string> a{sinew(),
+                             "experiment",
+                             config(p.file).string(),
+                             "--out",
+                             out.string(),
+                             "--replicates",
+                             "1",
+                             "--generations",
+                             "1",
+                             "--workers",
+                             "1",
+                             "--quiet"};
+  a.insert(a.end(), p.shorten.begin(), p.shorten.end());
+  const auto r = run_program(a, std::chrono::seconds(600));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = csv(out / "summary.csv");
+  EXPECT_EQ(static_cast<int>(summary.size()) - 1, p.runs);
+  EXPECT_TRUE(fs::exists(out / "curves.csv"));
+  EXPECT_THAT(read_file(out / "comparison.md"), HasSubstr("| treatment |"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Configs, StudyPlans,
+    ::testing::Values(Plan{"chapter6/experiment.yaml", {"--set", "scenario.duration=0.2"}, 2},
+                      Plan{"chapter7/quadruped.yaml", neat_short(4), 3},
+                      Plan{"chapter7/hexapod.yaml", neat_short(4), 3},
+                      Plan{"chapter8/worm.yaml", neat_short(4), 36},
+                      Plan{"studies/hexapod_reduced.yaml", neat_short(4), 3}),
+    [](const ::testing::TestParamInfo<Plan>& info) {
+      std::string n = info.param.file;
+      n = n.substr(0, n.find(".yaml"));
+      for (char& ch : n) {
+        if (!std::isalnum(static_cast<unsigned char>(ch)))
+          ch = '_';
+      }
+      return n;
+    });
+
+TEST(Study, ContinuesWhereItStoppedAndSkipsFinishedRuns) {
+  const fs::path out = scratch_dir("study-continue") / "study";
+  const std::vector<std::string> a{sinew(),
+                                   "experiment",
+                                   config("chapter7/hexapod.yaml").string(),
+                                   "--out",
+                                   out.string(),
+                                   "-r",
+                                   "2",
+                                   "-g",
+                                   "2",
+                                   "-w",
+                                   "1",
+                                   "--quiet",
+                                   "--set",
+                                   "neat.population=4",
+                                   "--set",
+                                   "scenario.duration=0.2"};
+  ASSERT_EQ(run_program(a).exit_code, 0);
+  const std::string before = read_file(out / "summary.csv");
+  const auto again = run_program(a);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_THAT(again.out, HasSubstr("6 done"));
+  EXPECT_EQ(read_file(out / "summary.csv"), before);
+  // A changed override does not mix runs of two configs in one study.
+  auto changed = a;
+  changed.back() = "scenario.duration=0.3";
+  const auto refused = run_program(changed);
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_THAT(refused.err, HasSubstr("another config"));
+}
+
+}  // namespace
+}  // namespace sinew::test
