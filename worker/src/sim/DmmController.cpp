@@ -13,8 +13,8 @@ double command_to_target(double command, double lo, double hi) {
   return lo + (c + 1.0) * 0.5 * (hi - lo);
 }
 
-bool DmmController::load(const CompiledScenario& model, const v1::Genome& genome,
-                         std::string& error) {
+bool MuscleGroups::load(const CompiledScenario& model, const v1::Genome& genome,
+                        std::string& error) {
   model_ = &model;
   const auto& c = model.control;
   const std::span<const double> genes(genome.genes().data(),
@@ -47,10 +47,22 @@ bool DmmController::load(const CompiledScenario& model, const v1::Genome& genome
   return true;
 }
 
-void DmmController::targets(double t, double* out) const {
-  const auto& c = model_->control;
-  const double x = std::sin(2.0 * std::numbers::pi * c.signal_frequency * t);
-  const auto n = static_cast<std::size_t>(c.nodes_per_group);
+AxisCommand MuscleGroups::command(int group, const double* x, std::size_t node_stride) const {
+  const auto n = static_cast<std::size_t>(model_->control.nodes_per_group);
+  const std::size_t first = static_cast<std::size_t>(group) * n;
+  // muscle_group_command(), with the node directions precomputed: the same
+  // operations in the same order, so the same bits.
+  AxisCommand cmd;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = muscle_activation(nodes_[first + i], x[i * node_stride]);
+    cmd.axis1 += a * directions_[first + i][0];
+    cmd.axis2 += a * directions_[first + i][1];
+  }
+  return cmd;
+}
+
+void MuscleGroups::targets(const double* x, std::size_t group_stride, std::size_t node_stride,
+                           double* out) const {
   for (const JointModel& j : model_->joints) {
     double* target = out + j.first_axis;
     if (j.muscle_group < 0) {
@@ -58,17 +70,22 @@ void DmmController::targets(double t, double* out) const {
         target[a] = command_to_target(0.0, j.lo[a], j.hi[a]);
       continue;
     }
-    // muscle_group_command(), with the node directions precomputed: the
-    // same operations in the same order, so the same bits.
-    AxisCommand cmd;
-    for (std::size_t i = j.muscle_group * n; i < (j.muscle_group + 1) * n; ++i) {
-      const double a = muscle_activation(nodes_[i], x);
-      cmd.axis1 += a * directions_[i][0];
-      cmd.axis2 += a * directions_[i][1];
-    }
+    const AxisCommand cmd = command(
+        j.muscle_group, x + static_cast<std::size_t>(j.muscle_group) * group_stride, node_stride);
     target[0] = command_to_target(cmd.axis1, j.lo[0], j.hi[0]);
     target[1] = command_to_target(cmd.axis2, j.lo[1], j.hi[1]);
   }
+}
+
+bool DmmController::load(const CompiledScenario& model, const v1::Genome& genome,
+                         std::string& error) {
+  model_ = &model;
+  return groups_.load(model, genome, error);
+}
+
+void DmmController::targets(double t, double* out) const {
+  const double x = std::sin(2.0 * std::numbers::pi * model_->control.signal_frequency * t);
+  groups_.targets(&x, 0, 0, out);
 }
 
 void fixed_targets(const CompiledScenario& model, double* out) {

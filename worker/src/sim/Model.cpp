@@ -104,10 +104,65 @@ BodyModel compile_body(const v1::Body& b, const std::string& path) {
   return m;
 }
 
+neat::Network::Options network_options(const v1::NeatNetworkConfig& config,
+                                       const std::string& path) {
+  check_finite(config.bias(), path + ".bias");
+  return {config.mode(), config.bias()};
+}
+
+std::shared_ptr<const CompiledScenario> compile_task(const v1::ScenarioConfig& scenario) {
+  if (scenario.robot().kind_case() != v1::RobotConfig::KIND_NOT_SET)
+    fail("robot", "a benchmark task (scenario.task) has no robot");
+  if (scenario.controller().kind_case() != v1::ControllerConfig::KIND_NOT_SET)
+    fail("controller", "a benchmark task (scenario.task) has no controller");
+  auto out = std::make_shared<CompiledScenario>();
+  out->is_task = true;
+  TaskModel& t = out->task;
+  t.kind = scenario.task().kind();
+  if (scenario.task().max_steps() < 1)
+    fail("task.max_steps", "must be at least 1");
+  t.max_steps = static_cast<std::uint32_t>(scenario.task().max_steps());
+  t.options = network_options(scenario.task().network(), "task.network");
+  t.shape = network_shape(scenario);
+  return out;
+}
+
+// The controller half of the model: DMM or network, with their counts.
+void compile_controller(const v1::ScenarioConfig& scenario, CompiledScenario& out) {
+  ControlModel& c = out.control;
+  const auto& controller = scenario.controller();
+  if (controller.has_dmm()) {
+    c.kind = ControllerKind::kDmm;
+    c.signal_frequency = controller.dmm().signal_frequency();
+    check_finite(c.signal_frequency, "controller.dmm.signal_frequency");
+    c.nodes_per_group = controller.dmm().nodes_per_group();
+    if (c.nodes_per_group < 1)
+      fail("controller.dmm.nodes_per_group", "must be at least 1");
+  } else if (controller.has_network()) {
+    const auto& net = controller.network();
+    c.kind = ControllerKind::kNetwork;
+    c.signal_frequency = net.signal_frequency();
+    check_finite(c.signal_frequency, "controller.network.signal_frequency");
+    c.nodes_per_group = net.dmm().nodes_per_group();
+    if (c.nodes_per_group < 1)
+      fail("controller.network.dmm.nodes_per_group", "must be at least 1");
+    NetworkModel& n = out.network;
+    n.mapping = net.mapping();
+    n.options = network_options(net.network(), "controller.network.network");
+    n.shape = network_shape(scenario);
+  } else {
+    fail("controller", "needs a controller: dmm or network");
+  }
+  // Counts the genes and, for dmm, sc and ic, checks there is a 2-DOF joint.
+  c.genes = static_cast<int>(gene_layout(scenario).genes.size());
+}
+
 }  // namespace
 
 std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenario) {
   init_physics();
+  if (scenario.has_task())
+    return compile_task(scenario);
   if (!scenario.robot().has_description()) {
     fail("robot", "needs an explicit description (run compile_scenario on the master)");
   }
@@ -206,22 +261,22 @@ std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenar
   c.steps_per_control = static_cast<int>(std::clamp(per_control, 1.0, 1e9));
   c.control_period = c.steps_per_control * c.timestep;
 
-  if (!scenario.controller().has_dmm()) {
-    fail("controller", "the simulation only knows the DMM controller so far");
-  }
-  const auto& dmm = scenario.controller().dmm();
-  c.signal_frequency = dmm.signal_frequency();
-  check_finite(c.signal_frequency, "controller.dmm.signal_frequency");
-  c.nodes_per_group = dmm.nodes_per_group();
-  if (c.nodes_per_group < 1)
-    fail("controller.dmm.nodes_per_group", "must be at least 1");
   c.muscle_groups = groups;
-  c.genes = static_cast<int>(gene_layout(scenario).genes.size());
+  compile_controller(scenario, *out);
   return out;
 }
 
 ModelInfo describe(const CompiledScenario& s) {
   ModelInfo info;
+  if (s.is_task) {
+    info.network_inputs = s.task.shape.inputs;
+    info.network_outputs = s.task.shape.outputs;
+    return info;
+  }
+  if (s.control.kind == ControllerKind::kNetwork) {
+    info.network_inputs = s.network.shape.inputs;
+    info.network_outputs = s.network.shape.outputs;
+  }
   info.bodies = static_cast<int>(s.bodies.size());
   info.joints = static_cast<int>(s.joints.size());
   info.motor_axes = s.motor_axes;

@@ -5,9 +5,12 @@
 // World.hpp builds the mutable half from it for each evaluation.
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "sinew/common/Scenario.hpp"
+#include "sinew/common/neat/Network.hpp"
 #include "sinew/worker/Simulation.hpp"
 
 namespace sinew::worker {
@@ -56,15 +59,35 @@ struct PhysicsModel {
   double blowup_distance = 1000;  // m
 };
 
+// Which controller drives the joints (scenario.controller.kind).
+enum class ControllerKind { kDmm, kNetwork };
+
 struct ControlModel {
+  ControllerKind kind = ControllerKind::kDmm;
   double timestep = 0.005;        // s
   int steps = 0;                  // physics steps per evaluation
   int steps_per_control = 1;      // physics steps between controller updates
   double control_period = 0.02;   // s: steps_per_control * timestep
-  double signal_frequency = 1.0;  // Hz, of the DMM's driving sinusoid
-  int nodes_per_group = 4;
+  double signal_frequency = 1.0;  // Hz, of the sinusoid (DMM drive or network input)
+  int nodes_per_group = 4;        // DMM nodes per muscle group (dmm, sc, ic)
   int muscle_groups = 0;
-  int genes = 0;
+  int genes = 0;  // real-valued genes: the DMM's, or a hybrid's DMM half; 0 for ann
+};
+
+// A network controller (scenario.controller.network): the network's shape,
+// how its outputs reach the joints, and what it reads (docs/controllers.md).
+struct NetworkModel {
+  v1::NetworkControllerConfig::Mapping mapping = v1::NetworkControllerConfig::ANN;
+  neat::Network::Options options;  // activation mode and bias value
+  NetworkShape shape;              // inputs (bias not counted) and outputs
+};
+
+// A benchmark task instead of a robot (scenario.task): no world at all.
+struct TaskModel {
+  v1::BenchmarkTaskConfig::Kind kind = v1::BenchmarkTaskConfig::XOR;
+  std::uint32_t max_steps = 100000;  // pole tasks: actions for success
+  neat::Network::Options options;
+  NetworkShape shape;
 };
 
 // Fixed world settings that the config does not expose (docs/physics.md).
@@ -82,6 +105,8 @@ inline constexpr int kMaxContactsLimit = 64;  // schema maximum of max_contacts
 
 class CompiledScenario {
  public:
+  bool is_task = false;  // a benchmark task: only `task` is set
+  TaskModel task;
   std::vector<BodyModel> bodies;   // creation order = description order
   std::vector<JointModel> joints;  // creation order = controller order
   int torso = 0;                   // body index
@@ -90,6 +115,7 @@ class CompiledScenario {
   bool self_collision = true;  // robot-robot contacts; ground contacts always
   PhysicsModel physics;
   ControlModel control;
+  NetworkModel network;  // control.kind == kNetwork only
 };
 
 }  // namespace sinew::worker

@@ -12,6 +12,8 @@
 
 #include "sim/DmmController.hpp"
 #include "sim/Model.hpp"
+#include "sim/NetworkController.hpp"
+#include "sim/Tasks.hpp"
 #include "sim/World.hpp"
 #include "sinew/common/Random.hpp"
 
@@ -61,15 +63,22 @@ void reserve_trace(EvaluationTrace& t, const CompiledScenario& model) {
   t.touch.reserve(steps * static_cast<std::size_t>(model.touch_sensors));
   t.joint_error.reserve(steps);
   t.contacts.reserve(steps);
+  if (model.control.kind == ControllerKind::kNetwork) {
+    t.network_inputs = model.network.shape.inputs;
+    t.inputs.reserve(steps * static_cast<std::size_t>(t.network_inputs));
+  }
 }
 
 v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uint64_t seed,
                const EvaluationOptions& options) {
   v1::Result result;
-  DmmController controller;
+  // One of the two drives the joints, unless physics_only.
+  const bool network = model.control.kind == ControllerKind::kNetwork;
+  DmmController dmm;
+  NetworkController net;
   if (!options.physics_only) {
     std::string error;
-    if (!controller.load(model, genome, error)) {
+    if (!(network ? net.load(model, genome, error) : dmm.load(model, genome, error))) {
       result.set_outcome(v1::OUTCOME_INVALID_GENOME);
       result.set_fitness(0.0);
       result.set_error(error);
@@ -114,6 +123,14 @@ v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uin
         trace->touch.insert(trace->touch.end(), touch, touch + model.touch_sensors);
         trace->joint_error.push_back(world.joint_error());
         trace->contacts.push_back(world.contacts());
+        if (trace->network_inputs > 0) {
+          if (options.physics_only) {
+            trace->inputs.insert(trace->inputs.end(),
+                                 static_cast<std::size_t>(trace->network_inputs), 0.0);
+          } else {
+            trace->inputs.insert(trace->inputs.end(), net.inputs().begin(), net.inputs().end());
+          }
+        }
       }
     }
     if (k == c.steps)
@@ -123,8 +140,10 @@ v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uin
     if (k % c.steps_per_control == 0) {    // control
       if (options.physics_only) {
         fixed_targets(model, buf.targets.data());
+      } else if (network) {
+        net.update(k * c.timestep, buf.angles.data(), world.touch(), buf.targets.data());
       } else {
-        controller.targets(k * c.timestep, buf.targets.data());
+        dmm.targets(k * c.timestep, buf.targets.data());
       }
     }
     world.actuate(buf.targets.data(), buf.angles.data());  // actuate
@@ -189,6 +208,8 @@ void init_physics() {
 v1::Result evaluate(const CompiledScenario& scenario, const v1::Genome& genome, std::uint64_t seed,
                     const EvaluationOptions& options) {
   try {
+    if (scenario.is_task)
+      return run_task(scenario, genome, seed);
     init_physics();
     return run(scenario, genome, seed, options);
   } catch (const std::exception& e) {

@@ -22,12 +22,15 @@ void init_physics();
 class CompiledScenario;
 
 // Compiles a scenario whose robot is an explicit description (the master
-// sends it so; see common/Scenario.hpp compile_scenario). Throws
+// sends it so; see common/Scenario.hpp compile_scenario), driven by the DMM
+// controller or a network controller (ann, sc, ic; docs/controllers.md), or
+// a benchmark task (scenario.task: no robot, no world). Throws
 // sinew::ConfigError naming the problem if the scenario cannot be simulated
 // (missing description, unknown body, zero or parallel joint axes, limits
-// outside (-pi + 0.05, pi - 0.05), no DMM controller, ...): the aim is that
-// nothing compile() accepts makes ODE abort later. A joint's lo/hi are the
-// servo's range; ODE's hard stops sit 0.05 rad beyond (docs/physics.md).
+// outside (-pi + 0.05, pi - 0.05), no controller, no 2-DOF joint for a
+// muscle group, ...): the aim is that nothing compile() accepts makes ODE
+// abort later. A joint's lo/hi are the servo's range; ODE's hard stops sit
+// 0.05 rad beyond (docs/physics.md).
 std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenario);
 
 // Sizes of a compiled scenario, for tools and tests.
@@ -37,9 +40,13 @@ struct ModelInfo {
   int motor_axes = 0;     // 2 per universal joint, 1 per hinge
   int touch_sensors = 0;  // bodies with touch_sensor set, in body order
   int muscle_groups = 0;  // one per universal joint, in joint order
-  int genes = 0;          // the genome length evaluate() expects
-  int steps = 0;          // physics steps in a full evaluation
+  int genes = 0;          // real-valued genes evaluate() expects (genome.genes)
+  int steps = 0;          // physics steps in a full evaluation (0 for a task)
   int steps_per_control = 0;
+  // Network controllers and tasks: the NEAT genome's sensor inputs (the
+  // bias neuron not counted) and outputs (common/Scenario.hpp network_shape).
+  int network_inputs = 0;
+  int network_outputs = 0;
 };
 ModelInfo describe(const CompiledScenario& scenario);
 
@@ -58,6 +65,10 @@ struct EvaluationTrace {
   // its two bodies (0 for a perfectly solved constraint).
   std::vector<double> joint_error;
   std::vector<int> contacts;  // contact points created for each step
+  // Network controllers: the input vector of the controller update that set
+  // this step's targets, steps x network_inputs (docs/controllers.md).
+  int network_inputs = 0;
+  std::vector<double> inputs;
 };
 
 struct EvaluationOptions {
@@ -72,12 +83,15 @@ struct EvaluationOptions {
 // Evaluates one genome: fitness = f(genome, scenario, seed). Every random
 // source, ODE's global one included, is seeded from `seed`, and the world is
 // built fresh in a fixed order, so the result is bit-identical however many
-// other evaluations ran before in this process. Never throws: a genome that
+// other evaluations ran before in this process. The DMM controller reads
+// genome.genes; network controllers genome.neat (and, for sc and ic, the
+// DMM half in genome.genes); tasks genome.neat. Never throws: a genome that
 // does not fit gives OUTCOME_INVALID_GENOME, a blow-up OUTCOME_UNSTABLE (with
 // fitness 0), anything else unexpected OUTCOME_INTERNAL_ERROR; `error` says
-// why. Metrics: distance, mean_torso_height, final_torso_x/y/z,
-// simulated_time (docs/physics.md defines them). Not thread-safe (ODE's
-// global RNG): one evaluation at a time per process.
+// why. Metrics of robots: distance, mean_torso_height, final_torso_x/y/z,
+// simulated_time (docs/physics.md defines them); of tasks: solved (0 or 1)
+// and the task's own (docs/controllers.md). Tasks ignore `options`. Not
+// thread-safe (ODE's global RNG): one evaluation at a time per process.
 v1::Result evaluate(const CompiledScenario& scenario, const v1::Genome& genome, std::uint64_t seed,
                     const EvaluationOptions& options = {});
 

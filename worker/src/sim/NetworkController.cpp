@@ -1,0 +1,142 @@
+#include "sim/NetworkController.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <exception>
+#include <numbers>
+
+namespace sinew::worker {
+namespace {
+
+std::string lower(std::string s) {
+  for (char& ch : s)
+    ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return s;
+}
+
+// "21 inputs (1 sinusoid, 4 touch, 16 joint angles)" for a robot's shape.
+std::string describe_inputs(const NetworkShape& shape) {
+  std::string s = std::to_string(shape.inputs) + " inputs";
+  if (shape.sinusoid_inputs + shape.touch_inputs + shape.angle_inputs == shape.inputs &&
+      shape.inputs > 0 && (shape.touch_inputs > 0 || shape.angle_inputs > 0)) {
+    s += " (" + std::to_string(shape.sinusoid_inputs) + " sinusoid, " +
+         std::to_string(shape.touch_inputs) + " touch, " + std::to_string(shape.angle_inputs) +
+         " joint angles)";
+  }
+  return s;
+}
+
+}  // namespace
+
+double output_to_command(neat::Activation activation, double y) {
+  switch (activation) {
+    case v1::NeatNeuronGene::SIGMOID_STEEPENED:
+    case v1::NeatNeuronGene::SIGMOID:
+    case v1::NeatNeuronGene::GAUSSIAN:
+    case v1::NeatNeuronGene::STEP:
+      return 2.0 * y - 1.0;
+    default:
+      return std::clamp(y, -1.0, 1.0);
+  }
+}
+
+bool decode_network(const v1::Genome& genome, const NetworkShape& shape, const std::string& what,
+                    neat::Genome& out, std::string& error) {
+  if (!genome.has_neat()) {
+    error = "the genome has no NEAT network (genome.neat), which " + what + " needs";
+    return false;
+  }
+  try {
+    out = neat::from_proto(genome.neat());
+  } catch (const std::exception& e) {
+    error = "the NEAT genome is not valid: " + std::string(e.what());
+    return false;
+  }
+  if (out.inputs != static_cast<std::uint32_t>(shape.inputs) ||
+      out.outputs != static_cast<std::uint32_t>(shape.outputs)) {
+    error = "the NEAT genome has " + std::to_string(out.inputs) + " inputs and " +
+            std::to_string(out.outputs) + " outputs; " + what + " needs " + describe_inputs(shape) +
+            " and " + std::to_string(shape.outputs) + " outputs (the bias not counted)";
+    return false;
+  }
+  return true;
+}
+
+bool NetworkController::load(const CompiledScenario& model, const v1::Genome& genome,
+                             std::string& error) {
+  model_ = &model;
+  const NetworkModel& net = model.network;
+  const std::string what =
+      "the " + lower(v1::NetworkControllerConfig::Mapping_Name(net.mapping)) + " controller";
+  neat::Genome decoded;
+  if (!decode_network(genome, net.shape, what, decoded, error))
+    return false;
+  if (net.mapping == v1::NetworkControllerConfig::ANN) {
+    if (genome.genes_size() != 0) {
+      error = "the genome has " + std::to_string(genome.genes_size()) + " real-valued genes; " +
+              what + " takes none (only genome.neat)";
+      return false;
+    }
+  } else if (!groups_.load(model, genome, error)) {
+    return false;
+  }
+  network_ = neat::Network(decoded, net.options);
+  inputs_.assign(static_cast<std::size_t>(net.shape.inputs), 0.0);
+  commands_.assign(static_cast<std::size_t>(net.shape.outputs), 0.0);
+  kinds_.clear();
+  for (std::uint32_t o = 0; o < decoded.outputs; ++o)
+    kinds_.push_back(decoded.neurons[decoded.first_output_id() + o].activation);
+  return true;
+}
+
+void NetworkController::update(double t, const double* angles, const std::uint8_t* touch,
+                               double* out) {
+  sense(t, angles, touch);
+  think();
+  act(out);
+}
+
+void NetworkController::sense(double t, const double* angles, const std::uint8_t* touch) {
+  const NetworkShape& shape = model_->network.shape;
+  double* in = inputs_.data();
+  if (shape.sinusoid_inputs > 0)
+    *in++ = std::sin(2.0 * std::numbers::pi * model_->control.signal_frequency * t);
+  for (int i = 0; i < shape.touch_inputs; ++i)
+    *in++ = touch[i] != 0 ? 1.0 : 0.0;
+  if (shape.angle_inputs > 0) {
+    for (const JointModel& j : model_->joints) {
+      for (int a = 0; a < j.axes; ++a) {
+        const double angle = angles[j.first_axis + a];
+        *in++ = 2.0 * (angle - j.lo[a]) / (j.hi[a] - j.lo[a]) - 1.0;
+      }
+    }
+  }
+}
+
+void NetworkController::think() {
+  network_.activate(inputs_.data());
+  const auto y = network_.outputs();
+  for (std::size_t o = 0; o < commands_.size(); ++o)
+    commands_[o] = output_to_command(kinds_[o], y[o]);
+}
+
+void NetworkController::act(double* out) const {
+  const double* c = commands_.data();
+  switch (model_->network.mapping) {
+    case v1::NetworkControllerConfig::ANN:
+      for (const JointModel& j : model_->joints) {
+        for (int a = 0; a < j.axes; ++a)
+          out[j.first_axis + a] = command_to_target(c[j.first_axis + a], j.lo[a], j.hi[a]);
+      }
+      break;
+    case v1::NetworkControllerConfig::SC:
+      groups_.targets(c, 1, 0, out);
+      break;
+    case v1::NetworkControllerConfig::IC:
+      groups_.targets(c, static_cast<std::size_t>(model_->control.nodes_per_group), 1, out);
+      break;
+  }
+}
+
+}  // namespace sinew::worker

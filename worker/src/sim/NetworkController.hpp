@@ -1,0 +1,62 @@
+#pragma once
+
+// The network controllers of chapters 6-8: a NEAT network reads the robot's
+// sensors and drives the joints directly (ann: one output per motor axis)
+// or through the DMM's muscle groups (sc: one output per group, the input of
+// all its nodes; ic: one output per node). docs/controllers.md.
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "sim/DmmController.hpp"
+#include "sim/Model.hpp"
+#include "sinew/common/neat/Network.hpp"
+
+namespace sinew::worker {
+
+// Which command an output value y gives: 2y - 1 for a transfer function
+// whose range is (0, 1) (sigmoid_steepened, sigmoid, gaussian, step), so the
+// range's middle commands the middle of the joint; else clamp(y, -1, 1).
+double output_to_command(neat::Activation activation, double y);
+
+// Decodes genome.neat for a network of `shape` (bias not counted in its
+// inputs): false with a one-line `error` naming the problem if it is
+// missing, invalid (neat::validate) or of another shape. `what` names the
+// consumer in the message ("the sc controller", "the xor task").
+bool decode_network(const v1::Genome& genome, const NetworkShape& shape, const std::string& what,
+                    neat::Genome& out, std::string& error);
+
+class NetworkController {
+ public:
+  // Decodes genome.neat (validated by neat::from_proto) and, for sc and ic,
+  // the DMM genes; builds the network and sizes every buffer. Returns false
+  // with a one-line `error` if the genome has no network, an invalid one,
+  // one whose inputs or outputs differ from the scenario's network shape,
+  // or DMM genes that do not fit.
+  bool load(const CompiledScenario& model, const v1::Genome& genome, std::string& error);
+
+  // One controller update at time t (s): sense, one network activation,
+  // then servo targets (rad, one per motor axis) into `out`. `angles` are
+  // the joint angles (rad, one per motor axis), `touch` one flag per touch
+  // sensor. Allocates nothing.
+  void update(double t, const double* angles, const std::uint8_t* touch, double* out);
+
+  // The input vector of the last update (network_shape order).
+  std::span<const double> inputs() const { return inputs_; }
+
+ private:
+  void sense(double t, const double* angles, const std::uint8_t* touch);
+  void think();
+  void act(double* out) const;
+
+  const CompiledScenario* model_ = nullptr;
+  neat::Network network_;
+  MuscleGroups groups_;                  // sc and ic
+  std::vector<double> inputs_;           // network_shape(...).inputs
+  std::vector<double> commands_;         // one per output, in [-1, 1]
+  std::vector<neat::Activation> kinds_;  // each output neuron's transfer function
+};
+
+}  // namespace sinew::worker
