@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "sinew/common/Error.hpp"
+#include "sinew/common/neat/Genome.hpp"
 #include "sinew/worker/Simulation.hpp"
 #include "support/TestPaths.hpp"
 #include "worker/Fixtures.hpp"
@@ -151,12 +152,50 @@ TEST_F(EvalCli, BadInputExitsWithUsageNamingTheFile) {
   EXPECT_THAT(o.out, HasSubstr("outcome OUTCOME_INVALID_GENOME"));
 }
 
+// A NEAT champion (genome.neat beside the hybrid's DMM genes) and a
+// benchmark task replay exactly as evaluate() scores them.
+TEST_F(EvalCli, ReplaysNeatChampionsAndTasks) {
+  const char* const kSc =
+      "name: cli\nscenario: {duration: 1, controller: {network: {mapping: sc}}}\n";
+  write("sc.yaml", kSc);
+  const auto scenario = test::scenario_from_yaml(kSc);
+  v1::Genome g = test::random_genome(scenario, 3);
+  *g.mutable_neat() = neat::to_proto(test::random_network(21, 8, 5, 20, 4.0, 3));
+  write("sc_champion.json", champion_json(g, 77));
+  const v1::Result expected = evaluate(*compile(scenario), g, 77);
+  ASSERT_EQ(expected.outcome(), v1::OUTCOME_OK) << expected.error();
+  Output o = run("--config sc.yaml --champion sc_champion.json");
+  ASSERT_EQ(o.code, 0) << o.err;
+  char line[64];
+  std::snprintf(line, sizeof line, "fitness %.17g\n", expected.fitness());
+  EXPECT_THAT(o.out, StartsWith(std::string(line) + "outcome OUTCOME_OK\n"));
+
+  write("pole.yaml", "name: cli\nscenario: {task: {kind: single_pole, max_steps: 1000}}\n");
+  const auto pole =
+      test::scenario_from_yaml("scenario: {task: {kind: single_pole, max_steps: 1000}}");
+  v1::Genome net;
+  *net.mutable_neat() = neat::to_proto(test::random_network(4, 2, 1, 2, 3.0, 9));
+  write("pole_champion.json", champion_json(net, 5));
+  const v1::Result task = evaluate(*compile(pole), net, 5);
+  o = run("--config pole.yaml --champion pole_champion.json");
+  ASSERT_EQ(o.code, 0) << o.err;
+  std::snprintf(line, sizeof line, "fitness %.17g\n", task.fitness());
+  EXPECT_THAT(o.out, StartsWith(line));
+  EXPECT_THAT(o.out, HasSubstr("\nsolved "));
+
+  o = run("--config pole.yaml --champion pole_champion.json --physics-only");
+  EXPECT_EQ(o.code, kExitUsage);
+  EXPECT_THAT(o.err, HasSubstr("benchmark task"));
+}
+
 TEST_F(EvalCli, HelpSaysWhatItDoes) {
   const Output o = run("--help");
   EXPECT_EQ(o.code, 0);
   EXPECT_THAT(o.out, HasSubstr("--champion"));
   EXPECT_THAT(o.out, HasSubstr("--genome"));
   EXPECT_THAT(o.out, HasSubstr("--seed"));
+  EXPECT_THAT(o.out, HasSubstr("genome.neat"));
+  EXPECT_THAT(o.out, HasSubstr("benchmark task"));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <limits>
 #include <map>
 #include <memory>
 #include <thread>
@@ -19,6 +20,15 @@ namespace sinew::worker {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// What fault_injection.crash_worker compares with crash_gene_above: the
+// first link's weight of a NEAT genome, else the first gene (-inf if none).
+double crash_value(const v1::Genome& genome) {
+  if (genome.has_neat())
+    return genome.neat().links_size() > 0 ? genome.neat().links(0).weight()
+                                          : -std::numeric_limits<double>::infinity();
+  return genome.genes_size() > 0 ? genome.genes(0) : -std::numeric_limits<double>::infinity();
+}
 
 std::string host_name() {
   char buf[256] = {};
@@ -207,10 +217,8 @@ class Session {
         throw Error("unknown scenario " + std::to_string(task.scenario_hash()));
       }
       const auto& faults = scenario->faults;
-      if (faults.crash_worker() && task.genome().genes_size() > 0 &&
-          task.genome().genes(0) > faults.crash_gene_above()) {
+      if (faults.crash_worker() && crash_value(task.genome()) > faults.crash_gene_above())
         std::abort();  // fault injection: a genome that kills its worker every time
-      }
       *result = evaluate(*scenario->compiled, task.genome(), task.seed());
     } catch (const std::exception& e) {
       result->Clear();

@@ -1,5 +1,6 @@
 // sinew-eval: evaluates one genome outside a run, exactly as a worker would,
-// to replay a champion or check a config. Prints the result on stdout.
+// to replay a champion or check a config: a robot under the DMM or a network
+// controller, or a benchmark task. Prints the result on stdout.
 
 #include <google/protobuf/util/json_util.h>
 
@@ -63,6 +64,8 @@ void write_trace(const fs::path& path, const sinew::worker::EvaluationTrace& t) 
     out << ",target_" << i;
   for (int i = 0; i < t.motor_axes; ++i)
     out << ",angle_" << i;
+  for (int i = 0; i < t.network_inputs; ++i)
+    out << ",input_" << i;
   out << '\n';
   char num[32];
   auto put = [&](double v) {
@@ -71,6 +74,7 @@ void write_trace(const fs::path& path, const sinew::worker::EvaluationTrace& t) 
   };
   const auto axes = static_cast<std::size_t>(t.motor_axes);
   const auto touches = static_cast<std::size_t>(t.touch_sensors);
+  const auto inputs = static_cast<std::size_t>(t.network_inputs);
   for (std::size_t k = 0; k < t.time.size(); ++k) {
     std::snprintf(num, sizeof num, "%.17g", t.time[k]);
     out << num;
@@ -85,6 +89,8 @@ void write_trace(const fs::path& path, const sinew::worker::EvaluationTrace& t) 
       put(t.target[k * axes + i]);
     for (std::size_t i = 0; i < axes; ++i)
       put(t.angle[k * axes + i]);
+    for (std::size_t i = 0; i < inputs; ++i)
+      put(t.inputs[k * inputs + i]);
     out << '\n';
   }
   if (!out.flush())
@@ -96,7 +102,9 @@ void write_trace(const fs::path& path, const sinew::worker::EvaluationTrace& t) 
 int main(int argc, char** argv) {
   CLI::App app{
       "Evaluates one genome in the scenario of an experiment config, as a worker would, and\n"
-      "prints fitness, outcome and each metric, one per line at full precision.\n"
+      "prints fitness, outcome and each metric, one per line at full precision. The scenario\n"
+      "is a robot driven by the DMM (genome.genes) or a NEAT network (genome.neat; sc and ic\n"
+      "hybrids also genome.genes), or a benchmark task (genome.neat; metrics include solved).\n"
       "Example: sinew-eval --config RUN/config.yaml --champion RUN/champions/gen_00003.json"};
   std::string config_file;
   std::string champion_file;
@@ -111,15 +119,19 @@ int main(int argc, char** argv) {
   auto* champion = app.add_option("--champion", champion_file,
                                   "a ChampionRecord JSON (champions/gen_NNNNN.json); its genome "
                                   "and evaluation seed are used");
-  auto* genome = app.add_option("--genome", genome_file, "a bare Genome JSON ({\"genes\": [...]})");
+  auto* genome =
+      app.add_option("--genome", genome_file,
+                     "a bare Genome JSON ({\"genes\": [...]}, {\"neat\": {...}} or both)");
   champion->excludes(genome);
   app.add_option("--seed", seed,
                  "evaluation seed (default: the champion's seed, or 0 with --genome)");
   app.add_option("--set", overrides, "override a config key, e.g. --set scenario.duration=10");
   app.add_flag("--json", json, "print the Result message as JSON instead of lines");
   app.add_flag("--physics-only", physics_only,
-               "hold every joint at 0 rad instead of running the controller");
-  app.add_option("--trace", trace_file, "write the step-by-step trajectory to this CSV file");
+               "hold every joint at 0 rad instead of running the controller (robots only)");
+  app.add_option("--trace", trace_file,
+                 "write the step-by-step trajectory to this CSV file (robots only; network "
+                 "controllers add their inputs)");
   try {
     app.parse(argc, argv);
     if (champion->count() == 0 && genome->count() == 0) {
@@ -156,6 +168,10 @@ int main(int argc, char** argv) {
     if (seed)
       eval_seed = *seed;
 
+    if (config.scenario().has_task() && (physics_only || !trace_file.empty())) {
+      throw sinew::ConfigError(
+          "--physics-only and --trace need a robot; this config is a benchmark task");
+    }
     sinew::worker::init_physics();
     const auto compiled = sinew::worker::compile(sinew::compile_scenario(config.scenario()));
     sinew::worker::EvaluationTrace trace;
