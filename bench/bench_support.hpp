@@ -1,7 +1,8 @@
 #pragma once
 
 // Shared by the benchmark and the survey: the chapter 6 scenario and
-// reproducible random genomes for it.
+// reproducible random genomes for it, and evolved-size NEAT genomes for the
+// network controllers.
 
 #include <cstdint>
 #include <string>
@@ -21,5 +22,18 @@ v1::ScenarioConfig chapter6_scenario(const std::vector<std::string>& overrides =
 // (theta), unless random_theta.
 v1::Genome random_genome(const v1::ScenarioConfig& compiled, std::uint64_t seed,
                          bool random_theta = false);
+
+// A compiled scenario from an experiment config's text, with `overrides`.
+v1::ScenarioConfig scenario_from_yaml(const std::string& yaml,
+                                      const std::vector<std::string>& overrides = {});
+
+// A genome for a network controller of the size evolution reaches (chapter 7
+// champions: about 1,000 links): the seed genome of the scenario's network
+// shape with weights uniform in +-weight, `hidden` neurons each splitting a
+// random link, then random links (recurrent ones too) up to `links` in all;
+// plus DMM genes as random_genome draws them (sc, ic). Valid per
+// neat::validate (throws sinew::Error otherwise).
+v1::Genome random_network_genome(const v1::ScenarioConfig& compiled, int hidden, int links,
+                                 double weight, std::uint64_t seed);
 
 }  // namespace sinew::bench

@@ -1,5 +1,8 @@
 // sinew_bench_eval: evaluations per second of the chapter 6 quadruped, full
-// DMM evaluation against physics alone (docs/performance.md).
+// DMM evaluation against physics alone, and of the chapter 7 hexapod and the
+// 12-joint chapter 8 worm under the SC hybrid with every sensor and
+// evolved-size networks (about 1,000 links, 100 hidden neurons), full
+// evaluation against physics alone (docs/performance.md).
 //
 //   sinew_bench_eval [--set KEY=VALUE ...] [Google Benchmark flags]
 //
@@ -8,7 +11,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -72,6 +77,108 @@ void run(benchmark::State& state, bool physics_only, bool slack = false) {
       benchmark::Counter::kIsRate);
 }
 
+// The network controllers: chapter 7's hexapod (10 s, friction 3,
+// configs/chapter7/hexapod_sc.yaml) and chapter 8's worm at 12 joints
+// (configs/chapter8/worm_sc.yaml), SC hybrids.
+constexpr int kNetworkGenomes = 8;
+constexpr int kHidden = 100;
+constexpr int kLinks = 1000;
+
+const char* const kHexapodSc = R"(
+scenario:
+  duration: 10
+  physics: {friction: 3.0}
+  robot: {hexapod: {hip_limit_deg: 90, knee_limit_deg: 90}}
+  controller:
+    network:
+      mapping: sc
+      sensors: {sinusoid: true, touch: true, joint_angles: true}
+)";
+const char* const kWorm12Sc = R"(
+scenario:
+  duration: 10
+  robot: {worm: {joints: 12, limit_deg: 90}}
+  controller:
+    network:
+      mapping: sc
+      sensors: {sinusoid: false, touch: true, joint_angles: true}
+)";
+
+struct NetworkFixture {
+  explicit NetworkFixture(const char* yaml)
+      : scenario(sinew::bench::scenario_from_yaml(yaml, overrides())),
+        compiled((sinew::worker::init_physics(), sinew::worker::compile(scenario))) {
+    for (int i = 0; i < kNetworkGenomes; ++i) {
+      genomes.push_back(sinew::bench::random_network_genome(scenario, kHidden, kLinks, 3.0,
+                                                            static_cast<std::uint64_t>(2000 + i)));
+    }
+    // Every alpha 0: the network and the sensors run, but every group
+    // commands 0, so the robot rests as in physics_only (ControllerAtRest).
+    slack = genomes;
+    for (auto& genome : slack) {
+      for (int k = 2; k < genome.genes_size(); k += 4)
+        genome.set_genes(k, 0.0);
+    }
+  }
+  sinew::v1::ScenarioConfig scenario;
+  std::shared_ptr<const sinew::worker::CompiledScenario> compiled;
+  std::vector<sinew::v1::Genome> genomes;
+  std::vector<sinew::v1::Genome> slack;
+};
+
+const NetworkFixture& hexapod() {
+  static const NetworkFixture f(kHexapodSc);
+  return f;
+}
+const NetworkFixture& worm12() {
+  static const NetworkFixture f(kWorm12Sc);
+  return f;
+}
+
+void run_network(benchmark::State& state, const NetworkFixture& f, bool physics_only,
+                 bool slack = false) {
+  const auto& genomes = slack ? f.slack : f.genomes;
+  sinew::worker::EvaluationOptions options;
+  options.physics_only = physics_only;
+  std::size_t i = 0;
+  double fitness = 0.0;
+  int unstable = 0;
+  for (auto _ : state) {
+    const auto r = sinew::worker::evaluate(*f.compiled, genomes[i % kNetworkGenomes], i, options);
+    fitness += r.fitness();
+    unstable += r.outcome() != sinew::v1::OUTCOME_OK;
+    ++i;
+  }
+  benchmark::DoNotOptimize(fitness);
+  if (unstable > 0)
+    state.SkipWithError("an evaluation did not end OK");
+  const auto info = sinew::worker::describe(*f.compiled);
+  state.counters["evals_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * info.steps, benchmark::Counter::kIsRate);
+  state.counters["links"] = static_cast<double>(f.genomes[0].neat().links_size());
+}
+
+void BM_HexapodScFull(benchmark::State& state) {
+  run_network(state, hexapod(), false);
+}
+void BM_HexapodScPhysicsOnly(benchmark::State& state) {
+  run_network(state, hexapod(), true);
+}
+void BM_HexapodScAtRest(benchmark::State& state) {
+  run_network(state, hexapod(), false, true);
+}
+void BM_Worm12ScFull(benchmark::State& state) {
+  run_network(state, worm12(), false);
+}
+void BM_Worm12ScPhysicsOnly(benchmark::State& state) {
+  run_network(state, worm12(), true);
+}
+void BM_Worm12ScAtRest(benchmark::State& state) {
+  run_network(state, worm12(), false, true);
+}
+
 void BM_FullEvaluation(benchmark::State& state) {
   run(state, false);
 }
@@ -87,6 +194,12 @@ void BM_ControllerAtRest(benchmark::State& state) {
 BENCHMARK(BM_FullEvaluation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_PhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ControllerAtRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_HexapodScFull)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_HexapodScPhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_HexapodScAtRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Worm12ScFull)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Worm12ScPhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Worm12ScAtRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 int main(int argc, char** argv) {
   // Take our --set options out before Google Benchmark sees the rest.
