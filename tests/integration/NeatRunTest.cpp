@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -101,53 +102,58 @@ std::vector<std::string> neat_short(int population) {
           "scenario.duration=0.4"};
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Configs, ShippedConfig,
-    ::testing::Values(
-        Shipped{"quickstart.yaml", {"--set", "ga.population=6", "--set", "scenario.duration=0.4"}},
-        Shipped{"chapter6/dmm_sinusoid.yaml",
-                {"--set", "ga.population=6", "--set", "scenario.duration=0.4"}},
-        Shipped{"chapter6/ann_sinusoid.yaml", neat_short(6)},
-        Shipped{"chapter7/quadruped_sc.yaml", neat_short(6)},
-        Shipped{"chapter7/quadruped_ic.yaml", neat_short(6)},
-        Shipped{"chapter7/quadruped_ann.yaml", neat_short(6)},
-        Shipped{"chapter7/hexapod_sc.yaml", neat_short(6)},
-        Shipped{"chapter7/hexapod_ic.yaml", neat_short(6)},
-        Shipped{"chapter7/hexapod_ann.yaml", neat_short(6)},
-        Shipped{"chapter8/worm_sc.yaml", neat_short(6)},
-        Shipped{"chapter8/worm_ic.yaml", neat_short(6)},
-        Shipped{"chapter8/worm_ann.yaml", neat_short(6)},
-        Shipped{"benchmarks/xor_stanley.yaml", {"--set", "neat.population=20"}},
-        Shipped{"benchmarks/xor_multineat_example.yaml", {"--set", "neat.population=20"}},
-        Shipped{"benchmarks/xor_table71.yaml", {"--set", "neat.population=20"}},
-        Shipped{"benchmarks/double_pole.yaml",
-                {"--set", "neat.population=20", "--set", "scenario.task.max_steps=2000"}},
-        Shipped{"benchmarks/double_pole_no_velocities.yaml",
-                {"--set", "neat.population=20", "--set", "scenario.task.max_steps=2000"}},
-        Shipped{"benchmarks/single_pole.yaml",
-                {"--set", "neat.population=20", "--set", "scenario.task.max_steps=2000"}}),
-    [](const ::testing::TestParamInfo<Shipped>& info) {
-      std::string n = info.param.file;
-      n = n.substr(0, n.find(".yaml"));
-      for (char& ch : n) {
-        if (!std::isalnum(static_cast<unsigned char>(ch)))
-          ch = '_';
-      }
-      return n;
-    });
+const std::vector<Shipped>& shipped() {
+  static const std::vector<Shipped> configs{
+      Shipped{"quickstart.yaml", {"--set", "ga.population=6", "--set", "scenario.duration=0.4"}},
+      Shipped{"chapter6/dmm_sinusoid.yaml",
+              {"--set", "ga.population=6", "--set", "scenario.duration=0.4"}},
+      Shipped{"chapter6/ann_sinusoid.yaml", neat_short(6)},
+      Shipped{"chapter7/quadruped_sc.yaml", neat_short(6)},
+      Shipped{"chapter7/quadruped_ic.yaml", neat_short(6)},
+      Shipped{"chapter7/quadruped_ann.yaml", neat_short(6)},
+      Shipped{"chapter7/hexapod_sc.yaml", neat_short(6)},
+      Shipped{"chapter7/hexapod_ic.yaml", neat_short(6)},
+      Shipped{"chapter7/hexapod_ann.yaml", neat_short(6)},
+      Shipped{"chapter8/worm_sc.yaml", neat_short(6)},
+      Shipped{"chapter8/worm_ic.yaml", neat_short(6)},
+      Shipped{"chapter8/worm_ann.yaml", neat_short(6)},
+      Shipped{"benchmarks/xor_stanley.yaml", {"--set", "neat.population=20"}},
+      Shipped{"benchmarks/xor_multineat_example.yaml", {"--set", "neat.population=20"}},
+      Shipped{"benchmarks/xor_table71.yaml", {"--set", "neat.population=20"}},
+      Shipped{"benchmarks/double_pole.yaml",
+              {"--set", "neat.population=20", "--set", "scenario.task.max_steps=2000"}},
+      Shipped{"benchmarks/double_pole_no_velocities.yaml",
+              {"--set", "neat.population=20", "--set", "scenario.task.max_steps=2000"}},
+      Shipped{"benchmarks/single_pole.yaml",
+              {"--set", "neat.population=20", "--set", "scenario.task.max_steps=2000"}}};
+  return configs;
+}
+
+INSTANTIATE_TEST_SUITE_P(Configs, ShippedConfig, ::testing::ValuesIn(shipped()),
+                         [](const ::testing::TestParamInfo<Shipped>& param) {
+                           std::string n = param.param.file;
+                           n = n.substr(0, n.find(".yaml"));
+                           for (char& ch : n) {
+                             if (!std::isalnum(static_cast<unsigned char>(ch)))
+                               ch = '_';
+                           }
+                           return n;
+                         });
 
 // Every shipped config is in the list above (a new one must be added).
 TEST(ShippedConfigs, AllAreCovered) {
-  int configs = 0;
+  std::set<std::string> listed;
+  for (const auto& c : shipped())
+    listed.insert(c.file);
   for (const auto& e : fs::recursive_directory_iterator(source_dir() / "configs")) {
     if (e.path().extension() != ".yaml")
       continue;
     const std::string text = read_file(e.path());
-    if (text.find("treatments:") != std::string::npos)
+    if (text.starts_with("treatments:") || text.find("\ntreatments:") != std::string::npos)
       continue;  // a plan, covered by StudyPlans
-    ++configs;
+    const std::string relative = fs::relative(e.path(), source_dir() / "configs").string();
+    EXPECT_TRUE(listed.contains(relative)) << relative << " is not run by ShippedConfig";
   }
-  EXPECT_EQ(configs, 18);
 }
 
 std::vector<std::string> hybrid_run(const fs::path& out, int workers) {
@@ -264,8 +270,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Plan{"chapter7/hexapod.yaml", neat_short(4), 3},
                       Plan{"chapter8/worm.yaml", neat_short(4), 36},
                       Plan{"studies/hexapod_reduced.yaml", neat_short(4), 3}),
-    [](const ::testing::TestParamInfo<Plan>& info) {
-      std::string n = info.param.file;
+    [](const ::testing::TestParamInfo<Plan>& param) {
+      std::string n = param.param.file;
       n = n.substr(0, n.find(".yaml"));
       for (char& ch : n) {
         if (!std::isalnum(static_cast<unsigned char>(ch)))
