@@ -8,6 +8,7 @@
 #include <signal.h>
 
 #include <fstream>
+#include <functional>
 #include <random>
 #include <thread>
 
@@ -41,6 +42,16 @@ std::vector<std::string> run_args(const fs::path& out, int workers, int generati
                                 out.string(),
                                 "--quiet"};
   a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+// The same, for a NEAT hybrid run (the chapter 7 hexapod, SC).
+std::vector<std::string> neat_run_args(const fs::path& out, int workers) {
+  // Its evaluations take long enough (~0.1 s) that the kills below often
+  // hit the same task again: give every task room for that.
+  auto a = run_args(out, workers, 6, {"--set", "dispatch.max_attempts=100"});
+  a[2] = (source_dir() / "configs" / "chapter7" / "hexapod_sc.yaml").string();
+  a[6] = "neat.population=24";
   return a;
 }
 
@@ -94,12 +105,14 @@ int column_sum(const fs::path& csv, const std::string& column) {
   return sum;
 }
 
-TEST(Faults, WorkersKilledAtRandomMomentsChangeNothing) {
-  const fs::path dir = scratch_dir("sigkill-workers");
-  const auto reference = run_program(run_args(dir / "reference", 2));
+void kill_workers_at_random(
+    const std::string& name,
+    const std::function<std::vector<std::string>(const fs::path&, int)>& args) {
+  const fs::path dir = scratch_dir(name);
+  const auto reference = run_program(args(dir / "reference", 2));
   ASSERT_EQ(reference.exit_code, 0) << reference.err;
 
-  Background master(run_args(dir / "killed", 2), dir / "master.log");
+  Background master(args(dir / "killed", 2), dir / "master.log");
   std::mt19937 rng(12345);
   int kills = 0;
   int code = -1;
@@ -115,6 +128,15 @@ TEST(Faults, WorkersKilledAtRandomMomentsChangeNothing) {
   expect_same_outputs(dir / "reference", dir / "killed");
   EXPECT_THAT(read_file(dir / "killed" / "log.txt"), HasSubstr("starting it again"));
   std::cout << "[ faults ] " << kills << " workers killed, outputs identical\n";
+}
+
+TEST(Faults, WorkersKilledAtRandomMomentsChangeNothing) {
+  kill_workers_at_random("sigkill-workers",
+                         [](const fs::path& out, int w) { return run_args(out, w); });
+}
+
+TEST(Faults, WorkersKilledDuringANeatHybridRunChangeNothing) {
+  kill_workers_at_random("sigkill-neat", neat_run_args);
 }
 
 TEST(Faults, FrozenWorkerIsNotWaitedFor) {
