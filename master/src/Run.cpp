@@ -142,7 +142,7 @@ const char* kGenerationsHeader =
     "best_individual,best_distance,best_mean_torso_height,mean_torso_height,unstable,invalid,"
     "failed,best_connections,best_hidden_nodes,species,solved";
 const char* kTimingsHeader =
-    "generation,wall_seconds,evaluations_per_second,workers,elapsed_seconds";
+    "generation,wall_seconds,evaluations_per_second,workers,elapsed_seconds,master_seconds";
 
 struct GenerationStats {
   double best = 0, mean = 0, median = 0, worst = 0;
@@ -266,6 +266,7 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
   std::vector<v1::Task> tasks;
   const auto run_start = Clock::now();
   for (std::uint32_t gen = first; gen < total; ++gen) {
+    const auto breed_start = Clock::now();
     if (gen > 0)
       evolver->breed(fitness, rng);
 
@@ -283,6 +284,7 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     }
 
     const auto gen_start = Clock::now();
+    double master_seconds = std::chrono::duration<double>(gen_start - breed_start).count();
     std::vector<v1::Result> results;
     try {
       results = evaluator.evaluate(tasks);
@@ -292,7 +294,8 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
       summary.interrupted = true;
       return summary;
     }
-    const double wall = std::chrono::duration<double>(Clock::now() - gen_start).count();
+    const auto record_start = Clock::now();
+    const double wall = std::chrono::duration<double>(record_start - gen_start).count();
     evaluations += results.size();
 
     fitness.resize(results.size());
@@ -355,10 +358,14 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     if ((gen + 1) % static_cast<std::uint32_t>(config.checkpoint_every()) == 0 || last)
       save_checkpoint();
 
+    // Breeding, and recording (CSV rows, champions, the checkpoint): the
+    // master's own share of the generation.
+    master_seconds += std::chrono::duration<double>(Clock::now() - record_start).count();
     const double eps = wall > 0 ? static_cast<double>(results.size()) / wall : 0.0;
     const double elapsed = std::chrono::duration<double>(Clock::now() - run_start).count();
     timings.row(std::to_string(gen) + "," + number(wall) + "," + number(eps) + "," +
-                std::to_string(evaluator.workers()) + "," + number(elapsed));
+                std::to_string(evaluator.workers()) + "," + number(elapsed) + "," +
+                number(master_seconds));
     if (options.on_generation) {
       const double per_generation = elapsed / static_cast<double>(gen + 1 - first);
       const double remaining = last ? 0.0 : per_generation * static_cast<double>(total - gen - 1);

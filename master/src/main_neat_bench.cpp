@@ -4,7 +4,7 @@
 //   sinew-neat-bench [STUDY ...] [--seeds N] [--jobs J] [--generations G]
 //                    [--population P] [--first-seed S] [--list]
 //
-// With no STUDY it runs the tables: xor-multineat, xor-table71,
+// With no STUDY it runs the tables: xor-multineat, xor-multineat-step03, xor-table71,
 // xor-stanley (100 seeds each) and dpv (20 seeds).
 
 #include <google/protobuf/text_format.h>
@@ -138,6 +138,13 @@ std::vector<Study> all_studies() {
   std::vector<Study> s;
   s.push_back({"xor-multineat", "XOR, MultiNEAT's XOR example parameters", Task::kXor,
                multineat_xor_example(), ff, 100, 100});
+  // The same example under MultiNEAT's 2012-2015 default threshold step
+  // (CompatTresholdModifier 0.3; 0.1 since), which the example leaves unset.
+  v1::NeatConfig step03 = multineat_xor_example();
+  step03.set_compatibility_modifier(0.3);
+  s.push_back({"xor-multineat-step03",
+               "XOR, MultiNEAT's XOR example parameters, threshold step 0.3 (MultiNEAT 2012-2015)",
+               Task::kXor, step03, ff, 100, 100});
   s.push_back({"xor-table71", "XOR, the dissertation's table 7.1 parameters", Task::kXor,
                dissertation_table71(), ff, 100, 100});
   s.push_back({"xor-stanley", "XOR, NEAT 1.2.1 parameters (Stanley vocabulary)", Task::kXor,
@@ -415,7 +422,7 @@ int main(int argc, char** argv) {
   bool list = false;
   std::vector<std::string> sets;
   app.add_option("study", names,
-                 "studies to run (default: xor-multineat xor-table71 "
+                 "studies to run (default: xor-multineat xor-multineat-step03 xor-table71 "
                  "xor-stanley dpv)");
   app.add_option("--seeds", seeds, "runs per study (default: the study's)");
   app.add_option("--generations", generations, "generations before a run counts as failed");
@@ -436,7 +443,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (names.empty())
-    names = {"xor-multineat", "xor-table71", "xor-stanley", "dpv"};
+    names = {"xor-multineat", "xor-multineat-step03", "xor-table71", "xor-stanley", "dpv"};
   try {
     for (const std::string& name : names) {
       const auto it = std::find_if(studies.begin(), studies.end(),
