@@ -162,7 +162,11 @@ std::vector<StudyRun> plan_study(const fs::path& plan_file, const StudyOverrides
       StudyRun run;
       run.treatment = t.name;
       run.replicate = r;
-      run.config = load_experiment(t.config, sets);
+      try {
+        run.config = load_experiment(t.config, sets);
+      } catch (const ConfigError& e) {
+        throw ConfigError(where + ": treatment " + t.name + ": " + e.what());
+      }
       run.dir = out_dir / t.name / ("seed_" + std::to_string(seed));
       runs.push_back(std::move(run));
     }
