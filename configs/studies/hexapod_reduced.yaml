@@ -6,6 +6,6 @@
 name: hexapod-reduced
 replicates: 5
 treatments:
-  - {name: sc, config: ../chapter7/hexapod_sc.yaml, set: [generations=60, neat.population=40]}
-  - {name: ic, config: ../chapter7/hexapod_ic.yaml, set: [generations=60, neat.population=40]}
-  - {name: ann, config: ../chapter7/hexapod_ann.yaml, set: [generations=60, neat.population=40]}
+  - {name: sc, config: ../chapter7/hexapod_sc.yaml, set: [generations=100, neat.population=40]}
+  - {name: ic, config: ../chapter7/hexapod_ic.yaml, set: [generations=100, neat.population=40]}
+  - {name: ann, config: ../chapter7/hexapod_ann.yaml, set: [generations=100, neat.population=40]}
