@@ -4,7 +4,7 @@
 #   population 100, 12,000 generations, 20 replicates (as treatment 1)
 #   NEAT: overall mutation 33%, weight mutation 90%, add neuron 10%, add link 80%
 #   fitness: distance from the start after 5 s
-# Both treatments together: sinew experiment configs/chapter6/experiment.yaml
+# Both treatments together: sinew experiment configs/chapter6/study.plan.yaml
 name: ch6-ann-sinusoid
 seed: 1
 generations: 12000

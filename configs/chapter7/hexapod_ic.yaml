@@ -4,7 +4,7 @@
 #   neuron (32 in all); NEAT with table 7.1's parameters (Sinew's defaults)
 #   population 120, 2000 generations, 20 replicates
 #   fitness: distance travelled by the torso in 10 s on a high-friction surface
-# All three treatments: sinew experiment configs/chapter7/hexapod.yaml
+# All three treatments: sinew experiment configs/chapter7/hexapod.plan.yaml
 name: ch7-hexapod-ic
 seed: 1
 generations: 2000

@@ -6,7 +6,7 @@
 #   population 120, 1000 generations, 20 replicates per joint count
 #   fitness: distance travelled in 10 s (the chapter gives no time; ours)
 # Joint count: --set scenario.robot.worm.joints=N (6 here).
-# Every joint count and treatment: sinew experiment configs/chapter8/worm.yaml
+# Every joint count and treatment: sinew experiment configs/chapter8/worm.plan.yaml
 name: ch8-worm-ann
 seed: 1
 generations: 1000

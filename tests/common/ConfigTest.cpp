@@ -141,6 +141,8 @@ TEST(Config, EveryShippedConfigLoads) {
        std::filesystem::recursive_directory_iterator(test::source_dir() / "configs")) {
     if (entry.path().extension() != ".yaml")
       continue;
+    if (entry.path().string().ends_with(".plan.yaml"))
+      continue;  // a study plan (tests/master/StudyTest.cpp loads those)
     EXPECT_NO_THROW(load_experiment(entry.path())) << entry.path();
     ++count;
   }

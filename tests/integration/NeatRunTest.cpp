@@ -140,18 +140,37 @@ INSTANTIATE_TEST_SUITE_P(Configs, ShippedConfig, ::testing::ValuesIn(shipped()),
                            return n;
                          });
 
+struct Plan {
+  const char* file;
+  std::vector<std::string> shorten;
+  int runs;
+};
+
+const std::vector<Plan>& study_plans() {
+  static const std::vector<Plan> plans{
+      Plan{"chapter6/study.plan.yaml", {"--set", "scenario.duration=0.2"}, 2},
+      Plan{"chapter7/quadruped.plan.yaml", neat_short(4), 3},
+      Plan{"chapter7/hexapod.plan.yaml", neat_short(4), 3},
+      Plan{"chapter8/worm.plan.yaml", neat_short(4), 36},
+      Plan{"studies/hexapod_reduced.plan.yaml", neat_short(4), 3}};
+  return plans;
+}
+
 // Every shipped config is in the list above (a new one must be added).
 TEST(ShippedConfigs, AllAreCovered) {
-  std::set<std::string> listed;
+  std::set<std::string> listed, plans;
   for (const auto& c : shipped())
     listed.insert(c.file);
+  for (const auto& p : study_plans())
+    plans.insert(p.file);
   for (const auto& e : fs::recursive_directory_iterator(source_dir() / "configs")) {
     if (e.path().extension() != ".yaml")
       continue;
-    const std::string text = read_file(e.path());
-    if (text.starts_with("treatments:") || text.find("\ntreatments:") != std::string::npos)
-      continue;  // a plan, covered by StudyPlans
     const std::string relative = fs::relative(e.path(), source_dir() / "configs").string();
+    if (relative.ends_with(".plan.yaml")) {
+      EXPECT_TRUE(plans.contains(relative)) << relative << " is not run by StudyPlans";
+      continue;
+    }
     EXPECT_TRUE(listed.contains(relative)) << relative << " is not run by ShippedConfig";
   }
 }
@@ -229,12 +248,6 @@ TEST(NeatRun, ConfigErrorsNameTheKey) {
   EXPECT_THAT(dmm_neat.err, HasSubstr("neat"));
 }
 
-struct Plan {
-  const char* file;
-  std::vector<std::string> shorten;
-  int runs;
-};
-
 class StudyPlans : public ::testing::TestWithParam<Plan> {};
 
 TEST_P(StudyPlans, RunOnceEachAndSummarise) {
@@ -263,28 +276,22 @@ TEST_P(StudyPlans, RunOnceEachAndSummarise) {
   EXPECT_THAT(read_file(out / "comparison.md"), HasSubstr("| treatment |"));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Configs, StudyPlans,
-    ::testing::Values(Plan{"chapter6/experiment.yaml", {"--set", "scenario.duration=0.2"}, 2},
-                      Plan{"chapter7/quadruped.yaml", neat_short(4), 3},
-                      Plan{"chapter7/hexapod.yaml", neat_short(4), 3},
-                      Plan{"chapter8/worm.yaml", neat_short(4), 36},
-                      Plan{"studies/hexapod_reduced.yaml", neat_short(4), 3}),
-    [](const ::testing::TestParamInfo<Plan>& param) {
-      std::string n = param.param.file;
-      n = n.substr(0, n.find(".yaml"));
-      for (char& ch : n) {
-        if (!std::isalnum(static_cast<unsigned char>(ch)))
-          ch = '_';
-      }
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(Configs, StudyPlans, ::testing::ValuesIn(study_plans()),
+                         [](const ::testing::TestParamInfo<Plan>& param) {
+                           std::string n = param.param.file;
+                           n = n.substr(0, n.find(".yaml"));
+                           for (char& ch : n) {
+                             if (!std::isalnum(static_cast<unsigned char>(ch)))
+                               ch = '_';
+                           }
+                           return n;
+                         });
 
 TEST(Study, ContinuesWhereItStoppedAndSkipsFinishedRuns) {
   const fs::path out = scratch_dir("study-continue") / "study";
   const std::vector<std::string> a{sinew(),
                                    "experiment",
-                                   config("chapter7/hexapod.yaml").string(),
+                                   config("chapter7/hexapod.plan.yaml").string(),
                                    "--out",
                                    out.string(),
                                    "-r",

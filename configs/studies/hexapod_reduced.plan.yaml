@@ -2,7 +2,7 @@
 # (docs/study-hexapod.md has its results): SC, IC and ANN-only, 5
 # replicates each, a smaller population and fewer generations than the
 # dissertation's 120 x 2000 x 20.
-#   sinew experiment configs/studies/hexapod_reduced.yaml
+#   sinew experiment configs/studies/hexapod_reduced.plan.yaml
 name: hexapod-reduced
 replicates: 5
 treatments:

@@ -1,6 +1,6 @@
 # Chapter 7, quadruped: SC and IC hybrids vs ANN-only, 20 replicates each.
-#   sinew experiment configs/chapter7/quadruped.yaml
-#   sinew experiment configs/chapter7/quadruped.yaml -r 3 -g 50   # a quick look
+#   sinew experiment configs/chapter7/quadruped.plan.yaml
+#   sinew experiment configs/chapter7/quadruped.plan.yaml -r 3 -g 50   # a quick look
 name: chapter7-quadruped
 replicates: 20
 treatments:

@@ -1,7 +1,7 @@
 # Chapter 8: SC, IC and ANN-only worms of 1 to 12 joints, 20 replicates
 # each: 36 treatments, 720 runs.
-#   sinew experiment configs/chapter8/worm.yaml
-#   sinew experiment configs/chapter8/worm.yaml -r 2 -g 20   # a quick look
+#   sinew experiment configs/chapter8/worm.plan.yaml
+#   sinew experiment configs/chapter8/worm.plan.yaml -r 2 -g 20   # a quick look
 name: chapter8-worm
 replicates: 20
 treatments:
