@@ -6,7 +6,8 @@
 // BM_Epoch/P: one epoch (rank, share, allocate, reproduce, speciate) of a
 // population of P genomes of about 1,000 links (22 inputs, 16 outputs, as
 // the comparison with MultiNEAT), the dissertation's table 7.1
-// parameters, random fitness. BM_Activate: one activation of such a network.
+// parameters, random fitness. BM_Activate: one activation of such a network
+// (BM_Activate*Sse2: without AVX2).
 
 #include <benchmark/benchmark.h>
 
@@ -107,7 +108,8 @@ void BM_Epoch(benchmark::State& state) {
 }
 BENCHMARK(BM_Epoch)->Arg(150)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void activate(benchmark::State& state, Network::Mode mode) {
+void activate(benchmark::State& state, Network::Mode mode,
+              Network::Simd simd = Network::best_simd()) {
   v1::NeatConfig config;
   config.mutable_multineat();
   config.set_recurrent_prob(0.25);
@@ -117,6 +119,11 @@ void activate(benchmark::State& state, Network::Mode mode) {
   InnovationHistory history(seed);
   const Genome g = grown_genome(history, settings, rng, static_cast<std::size_t>(state.range(0)));
   Network net(g, {mode, 1.0});
+  net.set_simd(simd);
+  if (net.simd() != simd) {
+    state.SkipWithError("this CPU cannot run that instruction set");
+    return;
+  }
   std::vector<std::vector<double>> inputs(64, std::vector<double>(kInputs));
   for (auto& in : inputs) {
     for (double& x : in)
@@ -138,9 +145,20 @@ void BM_ActivateFeedForward(benchmark::State& state) {
   activate(state, v1::NeatNetworkConfig::FEED_FORWARD);
 }
 // The argument is the hidden neuron count: each costs a transfer function
-// (an exp) per activation, so it matters as much as the links.
+// (an exp) per activation, so it matters as much as the links. These use
+// the widest instruction set the CPU has (AVX2 where it has it).
 BENCHMARK(BM_ActivateSynchronous)->Arg(50)->Arg(120)->Arg(300);
 BENCHMARK(BM_ActivateFeedForward)->Arg(50)->Arg(120)->Arg(300);
+
+// The same with the SSE2 kernels, as on a CPU without AVX2 (same bits).
+void BM_ActivateSynchronousSse2(benchmark::State& state) {
+  activate(state, v1::NeatNetworkConfig::SYNCHRONOUS, Network::Simd::kSse2);
+}
+void BM_ActivateFeedForwardSse2(benchmark::State& state) {
+  activate(state, v1::NeatNetworkConfig::FEED_FORWARD, Network::Simd::kSse2);
+}
+BENCHMARK(BM_ActivateSynchronousSse2)->Arg(300);
+BENCHMARK(BM_ActivateFeedForwardSse2)->Arg(300);
 
 // Decoding a genome into a network: once per evaluation on a worker.
 void BM_Decode(benchmark::State& state) {

@@ -4,6 +4,7 @@ add_library(sinew_common STATIC
     src/Log.cpp
     src/neat/Genome.cpp
     src/neat/Network.cpp
+    src/neat/NetworkAvx2.cpp
     src/Protocol.cpp
     src/Random.cpp
     src/Scenario.cpp

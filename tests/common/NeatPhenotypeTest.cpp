@@ -62,8 +62,9 @@ TEST(NeatTransfer, OwnExpIsWithinTwoUlpOfLibm) {
   EXPECT_TRUE(std::isnan(exp(NAN)));
 }
 
-// The network computes steepened sigmoids two at a time (SSE2); each must
-// equal transfer() bit for bit, in range and out of it.
+// The network computes steepened sigmoids two (SSE2) or four (AVX2) at a
+// time; each must equal transfer() bit for bit, in range and out of it, on
+// every path.
 TEST(NeatTransfer, BatchedSigmoidsEqualTheScalarOnes) {
   Genome g = seed_genome(1, 9, kSigmoid);
   const double w[9] = {0.0, 1e-3, -0.7, 3.3, -12.0, 150.0, -150.0, 0.31, 144.5};
@@ -72,11 +73,14 @@ TEST(NeatTransfer, BatchedSigmoidsEqualTheScalarOnes) {
     g.links[2 * o + 1].weight = 0.125;  // bias -> output o
   }
   for (const auto& options : {kFeedForward, kSynchronous}) {
-    Network net(g, options);
-    for (double x : {-3.0, -1.0, 0.0, 0.5, 2.0, 1e3}) {
-      net.activate(&x);
-      for (std::size_t o = 0; o < 9; ++o)
-        EXPECT_EQ(net.outputs()[o], transfer(kSigmoid, w[o] * x + 0.125)) << o << " " << x;
+    for (const auto simd : {Network::Simd::kScalar, Network::Simd::kSse2, Network::Simd::kAvx2}) {
+      Network net(g, options);
+      net.set_simd(simd);  // falls back to the best there is
+      for (double x : {-3.0, -1.0, 0.0, 0.5, 2.0, 1e3}) {
+        net.activate(&x);
+        for (std::size_t o = 0; o < 9; ++o)
+          EXPECT_EQ(net.outputs()[o], transfer(kSigmoid, w[o] * x + 0.125)) << o << " " << x;
+      }
     }
   }
 }

@@ -15,10 +15,8 @@
 #include "sinew/common/Error.hpp"
 
 namespace sinew::neat {
-namespace {
 
-// 2^(j/64), j = 0 .. 63, correctly rounded.
-constexpr double kExp2Table[64] = {
+const double detail::kExp2Table[64] = {
     0x1.0000000000000p+0, 0x1.02c9a3e778061p+0, 0x1.059b0d3158574p+0, 0x1.0874518759bc8p+0,
     0x1.0b5586cf9890fp+0, 0x1.0e3ec32d3d1a2p+0, 0x1.11301d0125b51p+0, 0x1.1429aaea92de0p+0,
     0x1.172b83c7d517bp+0, 0x1.1a35beb6fcb75p+0, 0x1.1d4873168b9aap+0, 0x1.2063b88628cd6p+0,
@@ -36,6 +34,10 @@ constexpr double kExp2Table[64] = {
     0x1.d5818dcfba487p+0, 0x1.da9e603db3285p+0, 0x1.dfc97337b9b5fp+0, 0x1.e502ee78b3ff6p+0,
     0x1.ea4afa2a490dap+0, 0x1.efa1bee615a27p+0, 0x1.f50765b6e4540p+0, 0x1.fa7c1819e90d8p+0,
 };
+
+namespace {
+
+using detail::kExp2Table;
 
 // x = (k / 64) ln 2 + r, |r| <= ln 2 / 128; e^x = 2^(k >> 6) 2^((k & 63) / 64) e^r.
 constexpr double kInvLn2N = 0x1.71547652b82fep+6;  // 64 / ln 2
@@ -64,15 +66,27 @@ constexpr double kSteep = 4.9;
   return (kExp2Table[ki & 63] * p) * std::bit_cast<double>(exponent);
 }
 
+// Every NaN a neuron takes is this one, whichever path computed it: of two
+// NaN operands x86 returns the first, and which is first in a commutative
+// operation is the compiler's choice. Only scalar code can make a NaN (the
+// vector lanes take arguments in exp's range only), so it is done there.
+[[gnu::always_inline]] inline double canonical(double y) {
+  return y != y ? std::numeric_limits<double>::quiet_NaN() : y;
+}
+
+[[gnu::always_inline]] inline double sigmoid_value(double sum) {
+  return canonical(1.0 / (1.0 + exp_inline(-kSteep * sum)));
+}
+
 // current[order[p]] = 1 / (1 + e^(-4.9 sums[p])) for p in [begin, end).
 // Two at a time with SSE2 where both are in range: lane by lane the same
 // IEEE operations as exp_inline (the exponent by a logical shift of
 // k + 1023 x 64, equal to (k >> 6) + 1023 for every k in range), so the
 // same bits; a pair with an argument out of range goes the scalar way.
-void sigmoid_steepened(const double* sums, const std::uint32_t* order, double* current,
-                       std::uint32_t begin, std::uint32_t end) {
-  std::uint32_t p = begin;
 #if defined(__SSE2__)
+void sigmoid_steepened_sse2(const double* sums, const std::uint32_t* order, double* current,
+                            std::uint32_t begin, std::uint32_t end) {
+  std::uint32_t p = begin;
   const __m128d steep = _mm_set1_pd(-kSteep);
   const __m128d inv = _mm_set1_pd(kInvLn2N);
   const __m128d hi = _mm_set1_pd(kLn2HiN);
@@ -89,8 +103,8 @@ void sigmoid_steepened(const double* sums, const std::uint32_t* order, double* c
   for (; p + 2 <= end; p += 2) {
     const __m128d x = _mm_mul_pd(_mm_loadu_pd(sums + p), steep);
     if (_mm_movemask_pd(_mm_and_pd(_mm_cmple_pd(x, top), _mm_cmpge_pd(x, bottom))) != 3) {
-      current[order[p]] = 1.0 / (1.0 + exp_inline(-kSteep * sums[p]));
-      current[order[p + 1]] = 1.0 / (1.0 + exp_inline(-kSteep * sums[p + 1]));
+      current[order[p]] = sigmoid_value(sums[p]);
+      current[order[p + 1]] = sigmoid_value(sums[p + 1]);
       continue;
     }
     const __m128d shifted = _mm_add_pd(_mm_mul_pd(x, inv), shift);
@@ -111,10 +125,66 @@ void sigmoid_steepened(const double* sums, const std::uint32_t* order, double* c
     _mm_storel_pd(current + order[p], y);
     _mm_storeh_pd(current + order[p + 1], y);
   }
-#endif
   for (; p < end; ++p)
-    current[order[p]] = 1.0 / (1.0 + exp_inline(-kSteep * sums[p]));
+    current[order[p]] = sigmoid_value(sums[p]);
 }
+#endif
+
+void sigmoid_steepened_scalar(const double* sums, const std::uint32_t* order, double* current,
+                              std::uint32_t begin, std::uint32_t end) {
+  for (std::uint32_t p = begin; p < end; ++p)
+    current[order[p]] = sigmoid_value(sums[p]);
+}
+
+// Network::Kernels::sums, one row at a time.
+void sums_scalar(const double* values, const std::uint32_t* source, const double* weight,
+                 const std::uint32_t* steps, std::uint32_t begin, std::uint32_t end, double* sums) {
+  for (std::uint32_t q = begin; q < end; ++q) {
+    for (std::uint32_t r = 0; r < 4; ++r) {
+      double s[4] = {0.0, 0.0, 0.0, 0.0};
+      for (std::uint32_t t = steps[q]; t < steps[q + 1]; ++t)
+        s[(t - steps[q]) & 3] += weight[4 * t + r] * values[source[4 * t + r]];
+      sums[4 * q + r] = (s[0] + s[1]) + (s[2] + s[3]);
+    }
+  }
+}
+
+#if defined(__SSE2__)
+// Network::Kernels::sums, rows 0 and 1 of a quad in one register, rows 2
+// and 3 in another: lane by lane the same operations as sums_scalar.
+void sums_sse2(const double* values, const std::uint32_t* source, const double* weight,
+               const std::uint32_t* steps, std::uint32_t begin, std::uint32_t end, double* sums) {
+  for (std::uint32_t q = begin; q < end; ++q) {
+    __m128d a[4] = {_mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd()};
+    __m128d b[4] = {_mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd(), _mm_setzero_pd()};
+    const auto step = [&](std::uint32_t t, int j) {
+      const std::uint32_t* src = source + 4 * t;
+      const double* w = weight + 4 * t;
+      const __m128d v01 = _mm_loadh_pd(_mm_load_sd(values + src[0]), values + src[1]);
+      const __m128d v23 = _mm_loadh_pd(_mm_load_sd(values + src[2]), values + src[3]);
+      a[j] = _mm_add_pd(a[j], _mm_mul_pd(_mm_loadu_pd(w), v01));
+      b[j] = _mm_add_pd(b[j], _mm_mul_pd(_mm_loadu_pd(w + 2), v23));
+    };
+    std::uint32_t t = steps[q];
+    const std::uint32_t last = steps[q + 1];
+    for (; t + 4 <= last; t += 4) {
+      step(t, 0);
+      step(t + 1, 1);
+      step(t + 2, 2);
+      step(t + 3, 3);
+    }
+    for (int j = 0; t < last; ++t, ++j)
+      step(t, j);
+    _mm_storeu_pd(sums + 4 * q, _mm_add_pd(_mm_add_pd(a[0], a[1]), _mm_add_pd(a[2], a[3])));
+    _mm_storeu_pd(sums + 4 * q + 2, _mm_add_pd(_mm_add_pd(b[0], b[1]), _mm_add_pd(b[2], b[3])));
+  }
+}
+#endif
+
+constexpr Network::Kernels kScalarKernels{sums_scalar, sigmoid_steepened_scalar};
+#if defined(__SSE2__)
+constexpr Network::Kernels kSse2Kernels{sums_sse2, sigmoid_steepened_sse2};
+#endif
 
 }  // namespace
 
@@ -146,6 +216,10 @@ double transfer(Activation activation, double x) {
       return std::fabs(x);
   }
   return x;
+}
+
+double detail::neuron_value(Activation activation, double sum) {
+  return canonical(transfer(activation, sum));
 }
 
 namespace {
@@ -254,27 +328,7 @@ Network::Network(const Genome& g, Options options) : options_(options) {
     for (std::size_t i = fixed; i < neurons_; ++i)
       order_.push_back(static_cast<std::uint32_t>(i));
   }
-  // Within a level neurons are independent: sort them by transfer function
-  // too, so each level is a run of sums, then one tight loop per function.
-  std::stable_sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return level[a] != level[b] ? level[a] < level[b]
-                                : g.neurons[a].activation < g.neurons[b].activation;
-  });
-  for (std::size_t p = 0; p < order_.size(); ++p) {
-    const std::uint32_t v = order_[p];
-    const bool new_level = p == 0 || level[v] != level[order_[p - 1]];
-    if (new_level)
-      level_begin_.push_back(static_cast<std::uint32_t>(groups_.size()));
-    if (new_level || g.neurons[v].activation != groups_.back().function)
-      groups_.push_back({static_cast<std::uint32_t>(p), 0, g.neurons[v].activation});
-    groups_.back().end = static_cast<std::uint32_t>(p + 1);
-  }
-  level_begin_.push_back(static_cast<std::uint32_t>(groups_.size()));
-
-  // Rows in evaluation order; links within a row in innovation order, the
-  // row padded to a multiple of 4 with weight-0 links from the zero slot
-  // (adding +0 changes no sum: the partial sums start at +0 and so are
-  // never -0), so the inner loop has no remainder branches.
+  // Incoming enabled links per neuron.
   std::vector<std::uint32_t> count(neurons_, 0);
   links_ = 0;
   for (std::size_t k = 0; k < g.links.size(); ++k) {
@@ -283,26 +337,119 @@ Network::Network(const Genome& g, Options options) : options_(options) {
       ++links_;
     }
   }
-  row_begin_.assign(order_.size() + 1, 0);
-  std::vector<std::uint32_t> cursor(neurons_, 0);
-  for (std::size_t p = 0; p < order_.size(); ++p) {
-    row_begin_[p + 1] = row_begin_[p] + (count[order_[p]] + 3) / 4 * 4;
-    cursor[order_[p]] = row_begin_[p];
+  // Within a level neurons are independent: sort them by transfer function,
+  // so each level is a run of sums, then one tight loop per function, and
+  // by link count, so the four rows of a quad have about as many links.
+  std::stable_sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
+    if (level[a] != level[b])
+      return level[a] < level[b];
+    if (g.neurons[a].activation != g.neurons[b].activation)
+      return g.neurons[a].activation < g.neurons[b].activation;
+    return count[a] < count[b];
+  });
+  // Rows level by level, each level padded to a multiple of 4 rows.
+  std::vector<std::uint32_t> sorted;
+  sorted.swap(order_);
+  std::vector<std::uint32_t> row_of(neurons_, 0);
+  std::vector<std::uint32_t> row_links;  // per row; padding rows 0
+  for (std::size_t p = 0; p < sorted.size();) {
+    Level lv;
+    lv.group_begin = static_cast<std::uint32_t>(groups_.size());
+    lv.quad_begin = static_cast<std::uint32_t>(order_.size() / 4);
+    const std::uint32_t this_level = level[sorted[p]];
+    for (; p < sorted.size() && level[sorted[p]] == this_level; ++p) {
+      const std::uint32_t v = sorted[p];
+      const auto row = static_cast<std::uint32_t>(order_.size());
+      if (groups_.size() == lv.group_begin || g.neurons[v].activation != groups_.back().function)
+        groups_.push_back({row, row, g.neurons[v].activation});
+      groups_.back().end = row + 1;
+      row_of[v] = row;
+      order_.push_back(v);
+      row_links.push_back(count[v]);
+    }
+    while (order_.size() % 4 != 0) {
+      order_.push_back(0);  // in no group: never written
+      row_links.push_back(0);
+    }
+    lv.group_end = static_cast<std::uint32_t>(groups_.size());
+    lv.quad_end = static_cast<std::uint32_t>(order_.size() / 4);
+    levels_.push_back(lv);
   }
-  const auto zero_slot = static_cast<std::uint32_t>(2 * neurons_);
-  source_.assign(row_begin_.back(), zero_slot);
-  weight_.assign(row_begin_.back(), 0.0);
+
+  // Quad q takes as many steps as its longest row; link t of row r of the
+  // quad (in innovation order) is slot 4 (steps_[q] + t) + r. The other
+  // slots are weight-0 links from the zero slot.
+  const std::size_t quads = order_.size() / 4;
+  steps_.assign(quads + 1, 0);
+  for (std::size_t q = 0; q < quads; ++q) {
+    const std::uint32_t longest = std::max(std::max(row_links[4 * q], row_links[4 * q + 1]),
+                                           std::max(row_links[4 * q + 2], row_links[4 * q + 3]));
+    steps_[q + 1] = steps_[q] + longest;
+  }
+  const auto n = static_cast<std::uint32_t>(neurons_);
+  source_.assign(4 * std::size_t{steps_.back()}, n);  // the zero slot
+  weight_.assign(source_.size(), 0.0);
+  std::vector<std::uint32_t> filled(neurons_, 0);
   for (std::size_t k = 0; k < g.links.size(); ++k) {
     if (!g.links[k].enabled)
       continue;
     const std::uint32_t a = from_pos[k];
-    const std::uint32_t b = to_pos[k];
-    const std::uint32_t slot = cursor[b]++;
-    source_[slot] = current[k] ? a : static_cast<std::uint32_t>(neurons_) + a;
+    const std::uint32_t row = row_of[to_pos[k]];
+    const std::size_t slot = 4 * (std::size_t{steps_[row / 4]} + filled[to_pos[k]]++) + row % 4;
+    // Synchronous: every link reads the previous buffer, which is what the
+    // kernels get, so a; feed-forward: current a, previous n + 1 + a.
+    const bool previous = options_.mode == v1::NeatNetworkConfig::FEED_FORWARD && !current[k];
+    source_[slot] = previous ? n + 1 + a : a;
     weight_[slot] = g.links[k].weight;
   }
   sums_.assign(order_.size(), 0.0);
-  values_.assign(2 * neurons_ + 1, 0.0);
+  values_.assign(2 * neurons_ + 2, 0.0);
+  current_ = 0;
+}
+
+Network::Simd Network::best_simd() {
+#if defined(__x86_64__) || defined(__i386__)
+  static const Simd best = [] {
+    __builtin_cpu_init();
+    if (detail::avx2_kernels() != nullptr && __builtin_cpu_supports("avx2"))
+      return Simd::kAvx2;
+#if defined(__SSE2__)
+    return Simd::kSse2;
+#else
+    return Simd::kScalar;
+#endif
+  }();
+  return best;
+#else
+  return Simd::kScalar;
+#endif
+}
+
+const Network::Kernels& Network::kernels_for(Simd simd) {
+  switch (simd) {
+    case Simd::kAvx2:
+      if (best_simd() == Simd::kAvx2)
+        return *detail::avx2_kernels();
+      [[fallthrough]];
+    case Simd::kSse2:
+#if defined(__SSE2__)
+      return kSse2Kernels;
+#endif
+    case Simd::kScalar:
+      break;
+  }
+  return kScalarKernels;
+}
+
+void Network::set_simd(Simd simd) {
+  simd_ = simd;
+  if (simd == Simd::kAvx2 && best_simd() != Simd::kAvx2)
+    simd_ = best_simd();
+#if !defined(__SSE2__)
+  if (simd_ == Simd::kSse2)
+    simd_ = Simd::kScalar;
+#endif
+  kernels_ = &kernels_for(simd_);
 }
 
 void Network::reset() {
@@ -310,40 +457,39 @@ void Network::reset() {
 }
 
 void Network::activate(const double* inputs) {
-  double* const current = values_.data();
-  double* const previous = current + neurons_;
-  if (inputs_ > 0)
-    std::memcpy(current, inputs, inputs_ * sizeof(double));
-  current[inputs_] = options_.bias;
-  std::memcpy(previous, current, neurons_ * sizeof(double));
-  const double* const values = current;
-  const std::uint32_t* const source = source_.data();
-  const double* const weight = weight_.data();
+  double* const base = values_.data();
+  double* read = base;  // the values links read: current and previous (feed-forward)
+  double* write = base;
+  if (options_.mode == v1::NeatNetworkConfig::FEED_FORWARD) {
+    if (inputs_ > 0)
+      std::memcpy(base, inputs, inputs_ * sizeof(double));
+    base[inputs_] = options_.bias;
+    std::memcpy(base + neurons_ + 1, base, neurons_ * sizeof(double));
+  } else {
+    // The last activation's values are this one's previous values; every
+    // computed neuron is written again, into the other buffer.
+    read = base + current_;
+    current_ = neurons_ + 1 - current_;
+    write = base + current_;
+    for (double* buffer : {read, write}) {
+      if (inputs_ > 0)
+        std::memcpy(buffer, inputs, inputs_ * sizeof(double));
+      buffer[inputs_] = options_.bias;
+    }
+  }
+  const Kernels& kernels = *kernels_;
   const std::uint32_t* const order = order_.data();
   double* const sums = sums_.data();
-  for (std::size_t l = 0; l + 1 < level_begin_.size(); ++l) {
-    const Group* const first = groups_.data() + level_begin_[l];
-    const Group* const last = groups_.data() + level_begin_[l + 1];
-    for (std::uint32_t p = first->begin; p < (last - 1)->end; ++p) {
-      const std::uint32_t end = row_begin_[p + 1];
-      double s0 = 0.0;
-      double s1 = 0.0;
-      double s2 = 0.0;
-      double s3 = 0.0;
-      for (std::uint32_t k = row_begin_[p]; k < end; k += 4) {
-        s0 += weight[k] * values[source[k]];
-        s1 += weight[k + 1] * values[source[k + 1]];
-        s2 += weight[k + 2] * values[source[k + 2]];
-        s3 += weight[k + 3] * values[source[k + 3]];
-      }
-      sums[p] = (s0 + s1) + (s2 + s3);
-    }
-    for (const Group* group = first; group != last; ++group) {
-      if (group->function == v1::NeatNeuronGene::SIGMOID_STEEPENED) {
-        sigmoid_steepened(sums, order, current, group->begin, group->end);
+  for (const Level& lv : levels_) {
+    kernels.sums(read, source_.data(), weight_.data(), steps_.data(), lv.quad_begin, lv.quad_end,
+                 sums);
+    for (std::uint32_t i = lv.group_begin; i < lv.group_end; ++i) {
+      const Group& group = groups_[i];
+      if (group.function == v1::NeatNeuronGene::SIGMOID_STEEPENED) {
+        kernels.sigmoid_steepened(sums, order, write, group.begin, group.end);
       } else {
-        for (std::uint32_t p = group->begin; p < group->end; ++p)
-          current[order[p]] = transfer(group->function, sums[p]);
+        for (std::uint32_t p = group.begin; p < group.end; ++p)
+          write[order[p]] = detail::neuron_value(group.function, sums[p]);
       }
     }
   }

@@ -16,6 +16,11 @@ namespace sinew::neat {
 // subnormal), NaN for NaN.
 double exp(double x);
 
+namespace detail {
+// 2^(j/64), j = 0 .. 63, correctly rounded: neat::exp's table.
+extern const double kExp2Table[64];
+}  // namespace detail
+
 // f(x) of one neuron (v1::NeatNeuronGene::Activation documents each); the
 // sigmoids and the Gaussian use neat::exp, tanh and sine libm's.
 double transfer(Activation activation, double x);
@@ -46,10 +51,20 @@ double transfer(Activation activation, double x);
 // Sums over a row use four partial sums (links k, k+4, ... in each), added
 // as (s0 + s1) + (s2 + s3): the same bits on every machine.
 //
+// The rows of a level are laid out four at a time, interleaved, so that
+// SIMD lanes are rows: the SSE2 path runs two rows per register, the AVX2
+// path (chosen at run time when the CPU has AVX2) four. Every path does
+// the same IEEE operations per neuron in the same order, so the values do
+// not depend on the path or the CPU (tested).
+//
 // A network is a value; copy it to run several at once. Not thread-safe.
 class Network {
  public:
   using Mode = v1::NeatNetworkConfig::Mode;
+  // The instruction set an activation uses; every one gives the same bits.
+  enum class Simd : std::uint8_t { kScalar, kSse2, kAvx2 };
+  // The widest this build and CPU run (AVX2 only if the CPU reports it).
+  static Simd best_simd();
   struct Options {
     Mode mode = v1::NeatNetworkConfig::SYNCHRONOUS;
     double bias = 1.0;  // the bias neuron's value
@@ -65,6 +80,10 @@ class Network {
   std::size_t neuron_count() const { return neurons_; }
   std::size_t link_count() const { return links_; }  // enabled links
   Mode mode() const { return options_.mode; }
+  // best_simd() unless set_simd() chose another; for tests and benchmarks.
+  Simd simd() const { return simd_; }
+  // Uses `simd`, or best_simd() if this CPU cannot run it.
+  void set_simd(Simd simd);
 
   // Every neuron's value (current and previous) back to 0, the state a new
   // network starts in.
@@ -75,9 +94,25 @@ class Network {
   void activate(std::span<const double> inputs) { activate(inputs.data()); }
 
   // The outputs of the last activation (0 before the first).
-  std::span<const double> outputs() const { return {values_.data() + inputs_ + 1, outputs_}; }
+  std::span<const double> outputs() const {
+    return {values_.data() + current_ + inputs_ + 1, outputs_};
+  }
   // Every neuron's current value, in the genome's neuron order.
-  std::span<const double> values() const { return {values_.data(), neurons_}; }
+  std::span<const double> values() const { return {values_.data() + current_, neurons_}; }
+
+  // The kernels each instruction set provides (NetworkAvx2.cpp has the
+  // AVX2 ones); internal.
+  struct Kernels {
+    // sums[4q + r] for quads q in [begin, end): row r of quad q sums
+    // weight[4s + r] * values[source[4s + r]] over its steps s in
+    // [steps[q], steps[q + 1]), step s - steps[q] into partial sum
+    // (s - steps[q]) mod 4.
+    void (*sums)(const double* values, const std::uint32_t* source, const double* weight,
+                 const std::uint32_t* steps, std::uint32_t begin, std::uint32_t end, double* sums);
+    // out[order[p]] = 1 / (1 + e^(-4.9 sums[p])) for p in [begin, end).
+    void (*sigmoid_steepened)(const double* sums, const std::uint32_t* order, double* out,
+                              std::uint32_t begin, std::uint32_t end);
+  };
 
  private:
   Options options_;
@@ -90,16 +125,48 @@ class Network {
     std::uint32_t end = 0;
     Activation function = v1::NeatNeuronGene::SIGMOID_STEEPENED;
   };
+  struct Level {
+    std::uint32_t group_begin = 0;  // groups_ [group_begin, group_end)
+    std::uint32_t group_end = 0;
+    std::uint32_t quad_begin = 0;  // rows [4 quad_begin, 4 quad_end)
+    std::uint32_t quad_end = 0;
+  };
 
-  std::vector<std::uint32_t> order_;        // computed neurons, evaluation order
-  std::vector<Group> groups_;               // order_ cut into runs
-  std::vector<std::uint32_t> level_begin_;  // levels as offsets into groups_, plus the end
-  std::vector<double> sums_;                // per row: the weighted sum of this activation
-  std::size_t links_ = 0;                   // enabled links
-  std::vector<std::uint32_t> row_begin_;    // order_.size() + 1 offsets, multiples of 4
-  std::vector<std::uint32_t> source_;       // slot in values_: i current, neurons_ + i previous
-  std::vector<double> weight_;              // per slot; padding 0 from the zero slot
-  std::vector<double> values_;  // current values, previous ones, then one 0 (2 neurons_ + 1)
+  // Rows: each level's computed neurons, by transfer function, then by
+  // link count, padded to a multiple of 4 rows (padding rows have no links
+  // and belong to no group). Quad q is rows 4q .. 4q+3; its links are the
+  // steps steps_[q] .. steps_[q+1], one link of each row per step (4 slots
+  // of source_ and weight_), as many steps as its longest row, shorter rows
+  // padded with weight-0 links from a zero slot (adding +0 changes no sum:
+  // the partial sums start at +0 and so are never -0).
+  std::vector<std::uint32_t> order_;   // per row: its neuron
+  std::vector<Group> groups_;          // rows cut into runs of one function
+  std::vector<Level> levels_;          // in evaluation order
+  std::vector<std::uint32_t> steps_;   // quads + 1 offsets
+  std::vector<std::uint32_t> source_;  // per slot: index into the values read, see values_
+  std::vector<double> weight_;         // per slot
+  std::vector<double> sums_;           // per row: the weighted sum of this activation
+  std::size_t links_ = 0;              // enabled links
+  // Two buffers of neurons_ values, each followed by a 0 (2 neurons_ + 2).
+  // Synchronous: the buffers take turns as previous and current (sources
+  // i, the zero slot neurons_, relative to the previous buffer), so nothing
+  // is copied. Feed-forward: the first buffer is current, the second
+  // previous (sources i current, neurons_ + 1 + i previous, neurons_ zero).
+  std::vector<double> values_;
+  std::size_t current_ = 0;  // offset of the current buffer: 0 or neurons_ + 1
+  static const Kernels& kernels_for(Simd simd);
+  Simd simd_ = best_simd();
+  const Kernels* kernels_ = &kernels_for(simd_);
 };
+
+namespace detail {
+// transfer(activation, sum) as a neuron takes it: a NaN is always the
+// positive quiet NaN, so that no value depends on the path or the CPU.
+double neuron_value(Activation activation, double sum);
+// The AVX2 kernels (NetworkAvx2.cpp, compiled for AVX2 by target
+// attributes), or null where this build has none. Call them only when the
+// CPU has AVX2.
+const Network::Kernels* avx2_kernels();
+}  // namespace detail
 
 }  // namespace sinew::neat

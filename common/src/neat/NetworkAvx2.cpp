@@ -1,0 +1,176 @@
+// The AVX2 kernels of Network (Network::Kernels), four rows or four
+// sigmoids per register. Only these functions are compiled for AVX2 (by
+// target attributes, not by flags for the whole file, so nothing else here
+// or in the headers can leak AVX2 code into the baseline binary); Network
+// calls them only when __builtin_cpu_supports("avx2"). No FMA: each lane
+// does exactly the IEEE operations of the scalar and SSE2 kernels in
+// Network.cpp, in the same order, so all three give the same bits.
+
+#include <cstdint>
+
+#include "sinew/common/neat/Network.hpp"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define SINEW_NETWORK_AVX2 1
+#endif
+
+namespace sinew::neat {
+
+#if defined(SINEW_NETWORK_AVX2)
+namespace {
+
+#define SINEW_AVX2 __attribute__((target("avx2")))
+
+// values[index[0 .. 3]], by four loads rather than vgatherdpd: as fast in
+// synchronous mode and no slower in feed-forward mode, which reads values
+// the previous level has just stored (measured; a gather may not take
+// them from the store buffer as plain loads do).
+SINEW_AVX2 [[gnu::always_inline]] inline __m256d gather(const double* values,
+                                                        const std::uint32_t* index) {
+  const __m128d lo = _mm_loadh_pd(_mm_load_sd(values + index[0]), values + index[1]);
+  const __m128d hi = _mm_loadh_pd(_mm_load_sd(values + index[2]), values + index[3]);
+  return _mm256_insertf128_pd(_mm256_castpd128_pd256(lo), hi, 1);
+}
+
+// acc + weight[4t .. 4t+3] * values[source[4t .. 4t+3]], lane by lane.
+SINEW_AVX2 [[gnu::always_inline]] inline __m256d step(__m256d acc, const double* values,
+                                                      const std::uint32_t* source,
+                                                      const double* weight, std::uint32_t t) {
+  return _mm256_add_pd(
+      acc, _mm256_mul_pd(_mm256_loadu_pd(weight + 4 * t), gather(values, source + 4 * t)));
+}
+
+// The four sums of a quad whose steps are [t, last): lane r of
+// accumulator j is partial sum j of row r.
+SINEW_AVX2 [[gnu::always_inline]] inline __m256d quad_sums(const double* values,
+                                                           const std::uint32_t* source,
+                                                           const double* weight, std::uint32_t t,
+                                                           std::uint32_t last) {
+  __m256d acc0 = _mm256_setzero_pd();
+  __m256d acc1 = _mm256_setzero_pd();
+  __m256d acc2 = _mm256_setzero_pd();
+  __m256d acc3 = _mm256_setzero_pd();
+  for (; t + 4 <= last; t += 4) {
+    acc0 = step(acc0, values, source, weight, t);
+    acc1 = step(acc1, values, source, weight, t + 1);
+    acc2 = step(acc2, values, source, weight, t + 2);
+    acc3 = step(acc3, values, source, weight, t + 3);
+  }
+  if (t < last) {
+    acc0 = step(acc0, values, source, weight, t);
+    if (t + 1 < last) {
+      acc1 = step(acc1, values, source, weight, t + 1);
+      if (t + 2 < last)
+        acc2 = step(acc2, values, source, weight, t + 2);
+    }
+  }
+  return _mm256_add_pd(_mm256_add_pd(acc0, acc1), _mm256_add_pd(acc2, acc3));
+}
+
+// Network::Kernels::sums.
+SINEW_AVX2 void sums_avx2(const double* values, const std::uint32_t* source, const double* weight,
+                          const std::uint32_t* steps, std::uint32_t begin, std::uint32_t end,
+                          double* sums) {
+  for (std::uint32_t q = begin; q < end; ++q)
+    _mm256_storeu_pd(sums + 4 * q, quad_sums(values, source, weight, steps[q], steps[q + 1]));
+}
+
+// The constants of neat::exp (Network.cpp).
+constexpr double kInvLn2N = 0x1.71547652b82fep+6;
+constexpr double kLn2HiN = 0x1.62e42fee00000p-7;
+constexpr double kLn2LoN = 0x1.a39ef35793c76p-39;
+constexpr double kShift = 0x1.8p52;
+constexpr double kExpMax = 709.0;
+constexpr double kExpMin = -708.0;
+constexpr double kSteep = 4.9;
+
+// y = 1 / (1 + e^(-4.9 s)) lane by lane, by the operations of Network.cpp's
+// SSE2 kernel; returns the mask of the lanes whose argument is in exp's
+// range (y is right only for those).
+SINEW_AVX2 [[gnu::always_inline]] inline int sigmoid4(__m256d s, __m256d& y) {
+  const __m256d one = _mm256_set1_pd(1.0);
+  const __m256d x = _mm256_mul_pd(s, _mm256_set1_pd(-kSteep));
+  const __m256d in_range = _mm256_and_pd(_mm256_cmp_pd(x, _mm256_set1_pd(kExpMax), _CMP_LE_OQ),
+                                         _mm256_cmp_pd(x, _mm256_set1_pd(kExpMin), _CMP_GE_OQ));
+  const __m256d shift = _mm256_set1_pd(kShift);
+  const __m256d shifted = _mm256_add_pd(_mm256_mul_pd(x, _mm256_set1_pd(kInvLn2N)), shift);
+  const __m256d k = _mm256_sub_pd(shifted, shift);
+  const __m256i ki = _mm256_sub_epi64(_mm256_castpd_si256(shifted), _mm256_castpd_si256(shift));
+  const __m256d r = _mm256_sub_pd(_mm256_sub_pd(x, _mm256_mul_pd(k, _mm256_set1_pd(kLn2HiN))),
+                                  _mm256_mul_pd(k, _mm256_set1_pd(kLn2LoN)));
+  __m256d poly =
+      _mm256_add_pd(_mm256_set1_pd(1.0 / 24.0), _mm256_mul_pd(r, _mm256_set1_pd(1.0 / 120.0)));
+  poly = _mm256_add_pd(_mm256_set1_pd(1.0 / 6.0), _mm256_mul_pd(r, poly));
+  poly = _mm256_add_pd(_mm256_set1_pd(0.5), _mm256_mul_pd(r, poly));
+  poly = _mm256_add_pd(one, _mm256_mul_pd(r, poly));
+  poly = _mm256_add_pd(one, _mm256_mul_pd(r, poly));
+  const __m256d table = _mm256_mask_i64gather_pd(_mm256_setzero_pd(), detail::kExp2Table,
+                                                 _mm256_and_si256(ki, _mm256_set1_epi64x(63)),
+                                                 _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
+  const __m256i exponent = _mm256_slli_epi64(
+      _mm256_srli_epi64(_mm256_add_epi64(ki, _mm256_set1_epi64x(1023 * 64)), 6), 52);
+  const __m256d e = _mm256_mul_pd(_mm256_mul_pd(table, poly), _mm256_castsi256_pd(exponent));
+  y = _mm256_div_pd(one, _mm256_add_pd(one, e));
+  return _mm256_movemask_pd(in_range);
+}
+
+// out[order[0 .. n)] = y[0 .. n), n in 1 .. 4.
+SINEW_AVX2 [[gnu::always_inline]] inline void scatter(__m256d y, const std::uint32_t* order,
+                                                      std::uint32_t n, double* out) {
+  const __m128d y01 = _mm256_castpd256_pd128(y);
+  _mm_storel_pd(out + order[0], y01);
+  if (n > 1)
+    _mm_storeh_pd(out + order[1], y01);
+  if (n > 2) {
+    const __m128d y23 = _mm256_extractf128_pd(y, 1);
+    _mm_storel_pd(out + order[2], y23);
+    if (n > 3)
+      _mm_storeh_pd(out + order[3], y23);
+  }
+}
+
+// out[order[p .. p + n)] from sums s[0 .. n) of rows p ..: by the vector
+// lanes if all n are in exp's range, else by detail::neuron_value(), whose
+// bits the lanes match in range.
+SINEW_AVX2 [[gnu::always_inline]] inline void sigmoids(__m256d s, const double* sums,
+                                                       const std::uint32_t* order, std::uint32_t p,
+                                                       std::uint32_t n, double* out) {
+  const int lanes = (1 << n) - 1;
+  __m256d y;
+  if ((sigmoid4(s, y) & lanes) == lanes) {
+    scatter(y, order + p, n, out);
+  } else {
+    for (std::uint32_t i = p; i < p + n; ++i)
+      out[order[i]] = detail::neuron_value(v1::NeatNeuronGene::SIGMOID_STEEPENED, sums[i]);
+  }
+}
+
+// Network::Kernels::sigmoid_steepened, four at a time (a last one to three
+// too: the rows of a level are padded to a multiple of four, so sums[p + 3]
+// exists).
+SINEW_AVX2 void sigmoid_steepened_avx2(const double* sums, const std::uint32_t* order, double* out,
+                                       std::uint32_t begin, std::uint32_t end) {
+  for (std::uint32_t p = begin; p < end; p += 4)
+    sigmoids(_mm256_loadu_pd(sums + p), sums, order, p, end - p < 4 ? end - p : 4, out);
+}
+
+#undef SINEW_AVX2
+
+constexpr Network::Kernels kAvx2Kernels{sums_avx2, sigmoid_steepened_avx2};
+
+}  // namespace
+
+const Network::Kernels* detail::avx2_kernels() {
+  return &kAvx2Kernels;
+}
+
+#else
+
+const Network::Kernels* detail::avx2_kernels() {
+  return nullptr;
+}
+
+#endif
+
+}  // namespace sinew::neat
