@@ -206,7 +206,9 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
   for (const auto& run : runs) {
     if (std::find(order.begin(), order.end(), run.treatment) == order.end())
       order.push_back(run.treatment);
-    if (!fs::exists(run.dir / "generations.csv"))
+    // Finished runs only: a run still going (or stopped) would bias the
+    // comparison towards fewer generations.
+    if (!fs::exists(run.dir / "generations.csv") || run_state(run) != RunState::kDone)
       continue;
     const Table t = read_csv(run.dir / "generations.csv");
     if (t.rows.empty())
@@ -285,7 +287,8 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
 
   std::string md = "# Study summary\n\n";
   md +=
-      "Best fitness of each run (the best individual of any generation), by treatment; "
+      "Finished runs only. Best fitness of each run (the best individual of any generation), by "
+      "treatment; "
       "the champion's enabled connections, hidden nodes and mean torso height (m).\n\n";
   md +=
       "| treatment | runs | best fitness mean | 95% CI | median | max | connections | hidden "
@@ -313,6 +316,8 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
       for (std::size_t j = i + 1; j < order.size(); ++j) {
         const auto& a = order[i];
         const auto& b = order[j];
+        if (by[a].empty() || by[b].empty())
+          continue;
         md += "| " + a + " vs " + b + " | " +
               fmt(stats::rank_sum_p(values(a, best_of), values(b, best_of)), 3) + " | " +
               fmt(stats::rank_sum_p(values(a, links_of), values(b, links_of)), 3) + " | " +

@@ -40,7 +40,8 @@ enum class RunState { kNew, kPartial, kDone };
 // it holds a run of another config (a changed plan or override).
 RunState run_state(const StudyRun& run);
 
-// Reads every finished run's generations.csv and writes, into out_dir:
+// Reads every finished run's generations.csv (runs not finished are left
+// out) and writes, into out_dir:
 //   summary.csv    one row per run: treatment, replicate, seed, best fitness,
 //                  its generation, champion connections and hidden nodes,
 //                  mean torso height, last generation's mean fitness
