@@ -319,5 +319,29 @@ TEST(Study, ContinuesWhereItStoppedAndSkipsFinishedRuns) {
   EXPECT_THAT(refused.err, HasSubstr("another config"));
 }
 
+// External workers serve a whole study: each run binds the same endpoint
+// again and the workers, told goodbye, join the next one.
+TEST(Study, ExternalWorkersStayForEveryRun) {
+  const fs::path dir = scratch_dir("study-external");
+  const std::string endpoint = loopback_endpoint(__LINE__);
+  Background w({worker(), "--connect", endpoint, "--id", "study-ext"}, dir / "worker.log");
+  const auto r = run_program(
+      {sinew(), "experiment", config("chapter7/hexapod.plan.yaml").string(), "--out",
+       (dir / "study").string(), "-r", "2", "-g", "2", "--set", "neat.population=6", "--set",
+       "scenario.duration=0.3", "--workers", "0", "--bind", endpoint, "--quiet"},
+      std::chrono::seconds(120));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(csv(dir / "study" / "summary.csv").size(), 1u + 6);
+  w.signal(SIGTERM);
+  EXPECT_EQ(w.wait(std::chrono::seconds(10)), 0);
+  const std::string log = read_file(dir / "worker.log");
+  std::size_t welcomes = 0;
+  for (auto at = log.find("welcomed by"); at != std::string::npos;
+       at = log.find("welcomed by", at + 1)) {
+    ++welcomes;
+  }
+  EXPECT_EQ(welcomes, 6u) << log;
+}
+
 }  // namespace
 }  // namespace sinew::test
