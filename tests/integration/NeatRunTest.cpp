@@ -67,6 +67,19 @@ void expect_champion_reproduces(const fs::path& run) {
   EXPECT_EQ(e.exit_code, 0) << run << "\n" << e.out << e.err;
 }
 
+// A test name from a parameter's config file: "chapter7/hexapod_sc.yaml"
+// becomes chapter7_hexapod_sc.
+template <typename Param>
+std::string name_of_file(const ::testing::TestParamInfo<Param>& param) {
+  std::string n = param.param.file;
+  n = n.substr(0, n.find(".yaml"));
+  for (char& ch : n) {
+    if (!std::isalnum(static_cast<unsigned char>(ch)))
+      ch = '_';
+  }
+  return n;
+}
+
 struct Shipped {
   const char* file;
   std::vector<std::string> shorten;
@@ -130,15 +143,7 @@ const std::vector<Shipped>& shipped() {
 }
 
 INSTANTIATE_TEST_SUITE_P(Configs, ShippedConfig, ::testing::ValuesIn(shipped()),
-                         [](const ::testing::TestParamInfo<Shipped>& param) {
-                           std::string n = param.param.file;
-                           n = n.substr(0, n.find(".yaml"));
-                           for (char& ch : n) {
-                             if (!std::isalnum(static_cast<unsigned char>(ch)))
-                               ch = '_';
-                           }
-                           return n;
-                         });
+                         name_of_file<Shipped>);
 
 struct Plan {
   const char* file;
@@ -277,15 +282,7 @@ TEST_P(StudyPlans, RunOnceEachAndSummarise) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Configs, StudyPlans, ::testing::ValuesIn(study_plans()),
-                         [](const ::testing::TestParamInfo<Plan>& param) {
-                           std::string n = param.param.file;
-                           n = n.substr(0, n.find(".yaml"));
-                           for (char& ch : n) {
-                             if (!std::isalnum(static_cast<unsigned char>(ch)))
-                               ch = '_';
-                           }
-                           return n;
-                         });
+                         name_of_file<Plan>);
 
 TEST(Study, ContinuesWhereItStoppedAndSkipsFinishedRuns) {
   const fs::path out = scratch_dir("study-continue") / "study";

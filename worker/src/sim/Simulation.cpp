@@ -20,12 +20,6 @@
 namespace sinew::worker {
 namespace {
 
-void add_metric(v1::Result& r, const char* name, double value) {
-  auto* m = r.add_metrics();
-  m->set_name(name);
-  m->set_value(value);
-}
-
 std::string describe_blowup(const CompiledScenario& model, const Blowup& b, double t) {
   const std::string body = "body '" + model.bodies[static_cast<std::size_t>(b.body)].name + "'";
   const std::string when = " at t = " + std::to_string(t) + " s";
@@ -219,6 +213,12 @@ v1::Result evaluate(const CompiledScenario& scenario, const v1::Genome& genome, 
     result.set_error(std::string("evaluation failed: ") + e.what());
     return result;
   }
+}
+
+void add_metric(v1::Result& result, const char* name, double value) {
+  auto* m = result.add_metrics();
+  m->set_name(name);
+  m->set_value(value);
 }
 
 double metric(const v1::Result& result, const std::string& name) {

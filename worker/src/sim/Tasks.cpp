@@ -11,12 +11,6 @@
 namespace sinew::worker {
 namespace {
 
-void add_metric(v1::Result& r, const char* name, double value) {
-  auto* m = r.add_metrics();
-  m->set_name(name);
-  m->set_value(value);
-}
-
 constexpr std::uint32_t kGeneralizationToSolve = 200;  // of 625 starts (NEAT's criterion)
 
 }  // namespace
