@@ -19,6 +19,7 @@
 #include "sinew/common/Random.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
+#include "sinew/common/Trials.hpp"
 #include "sinew/master/Evolver.hpp"
 #include "sinew/v1/checkpoint.pb.h"
 
@@ -207,6 +208,7 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
   const std::unique_ptr<Evolver> evolver = make_evolver(config, scenario);
   const std::uint64_t hash = config_hash(config);
   const auto total = static_cast<std::uint32_t>(config.generations());
+  const auto trials = static_cast<std::uint32_t>(config.trials());
 
   // The state after a generation is recorded: what a checkpoint holds. It
   // is kept in memory every generation and written every checkpoint_every,
@@ -270,24 +272,31 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     if (gen > 0)
       evolver->breed(fitness, rng);
 
-    tasks.resize(evolver->size());
-    for (std::size_t i = 0; i < tasks.size(); ++i) {
-      v1::Task& t = tasks[i];
-      t.Clear();
+    // Individual i's trial k is task i x trials + k.
+    tasks.resize(evolver->size() * trials);
+    for (std::size_t i = 0; i < evolver->size(); ++i) {
       const auto individual = static_cast<std::uint32_t>(i);
-      t.mutable_id()->set_generation(gen);
-      t.mutable_id()->set_individual(individual);
-      t.mutable_id()->set_trial(0);
-      t.mutable_genome()->set_id((static_cast<std::uint64_t>(gen) << 32) | individual);
-      evolver->genome(i, *t.mutable_genome());
-      t.set_seed(evaluation_seed(config.seed(), gen, individual, 0));
+      for (std::uint32_t k = 0; k < trials; ++k) {
+        v1::Task& t = tasks[i * trials + k];
+        t.Clear();
+        t.mutable_id()->set_generation(gen);
+        t.mutable_id()->set_individual(individual);
+        t.mutable_id()->set_trial(k);
+        if (k > 0) {
+          *t.mutable_genome() = tasks[i * trials].genome();
+        } else {
+          t.mutable_genome()->set_id((static_cast<std::uint64_t>(gen) << 32) | individual);
+          evolver->genome(i, *t.mutable_genome());
+        }
+        t.set_seed(evaluation_seed(config.seed(), gen, individual, k));
+      }
     }
 
     const auto gen_start = Clock::now();
     double master_seconds = std::chrono::duration<double>(gen_start - breed_start).count();
-    std::vector<v1::Result> results;
+    std::vector<v1::Result> trial_results;
     try {
-      results = evaluator.evaluate(tasks);
+      trial_results = evaluator.evaluate(tasks);
     } catch (const Interrupted&) {
       if (gen > 0)
         save_checkpoint();  // the last generation recorded
@@ -296,18 +305,26 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     }
     const auto record_start = Clock::now();
     const double wall = std::chrono::duration<double>(record_start - gen_start).count();
-    evaluations += results.size();
-
-    fitness.resize(results.size());
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      fitness[i] = results[i].fitness();
-      if (results[i].outcome() == v1::OUTCOME_FAILED) {
-        std::string reason = results[i].error();
+    evaluations += trial_results.size();
+    for (std::size_t j = 0; j < trial_results.size(); ++j) {
+      if (trial_results[j].outcome() == v1::OUTCOME_FAILED) {
+        std::string reason = trial_results[j].error();
+        if (trials > 1)
+          reason = "trial " + std::to_string(j % trials) + ": " + reason;
         std::replace(reason.begin(), reason.end(), ',', ';');
         std::replace(reason.begin(), reason.end(), '\n', ' ');
-        failures.row(std::to_string(gen) + "," + std::to_string(i) + "," + reason);
+        failures.row(std::to_string(gen) + "," + std::to_string(j / trials) + "," + reason);
       }
     }
+    std::vector<v1::Result> results(evolver->size());
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      results[i] =
+          combine_trials(std::span<const v1::Result>(trial_results).subspan(i * trials, trials));
+    }
+
+    fitness.resize(results.size());
+    for (std::size_t i = 0; i < results.size(); ++i)
+      fitness[i] = results[i].fitness();
     const GenerationStats s = summarise(results);
     const v1::Result& top = results[s.best_index];
     const GenomeSize size = evolver->genome_size(s.best_index);
@@ -328,11 +345,11 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     v1::ChampionRecord record;
     record.set_generation(gen);
     record.set_individual(static_cast<std::uint32_t>(s.best_index));
-    record.set_seed(tasks[s.best_index].seed());
+    record.set_seed(tasks[s.best_index * trials].seed());  // trial 0's
     record.set_fitness(top.fitness());
     record.set_outcome(top.outcome());
     *record.mutable_metrics() = top.metrics();
-    *record.mutable_genome() = tasks[s.best_index].genome();
+    *record.mutable_genome() = tasks[s.best_index * trials].genome();
     char name[32];
     std::snprintf(name, sizeof name, "gen_%05u.json", gen);
     const std::string json = champion_json(record);
@@ -361,7 +378,7 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     // Breeding, and recording (CSV rows, champions, the checkpoint): the
     // master's own share of the generation.
     master_seconds += std::chrono::duration<double>(Clock::now() - record_start).count();
-    const double eps = wall > 0 ? static_cast<double>(results.size()) / wall : 0.0;
+    const double eps = wall > 0 ? static_cast<double>(trial_results.size()) / wall : 0.0;
     const double elapsed = std::chrono::duration<double>(Clock::now() - run_start).count();
     timings.row(std::to_string(gen) + "," + number(wall) + "," + number(eps) + "," +
                 std::to_string(evaluator.workers()) + "," + number(elapsed) + "," +

@@ -4,6 +4,7 @@
 // bit, benchmark tasks stop when solved, and a study writes its summaries.
 
 #include <gmock/gmock.h>
+#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -13,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "sinew/v1/wire.pb.h"
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"
 
@@ -61,10 +63,19 @@ std::string column(const std::vector<std::vector<std::string>>& t, std::size_t r
   return t.at(row).at(static_cast<std::size_t>(it - h.begin()));
 }
 
+// sinew-eval replays the run's best champion to its recorded fitness, bit
+// for bit.
 void expect_champion_reproduces(const fs::path& run) {
-  const auto e = run_program({evaluator(), "--config", (run / "config.yaml").string(), "--champion",
-                              (run / "champions" / "best.json").string()});
-  EXPECT_EQ(e.exit_code, 0) << run << "\n" << e.out << e.err;
+  const fs::path best = run / "champions" / "best.json";
+  const auto e = run_program(
+      {evaluator(), "--config", (run / "config.yaml").string(), "--champion", best.string()});
+  ASSERT_EQ(e.exit_code, 0) << run << "\n" << e.out << e.err;
+  v1::ChampionRecord record;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(read_file(best), &record).ok()) << best;
+  const auto pos = e.out.find("fitness ");
+  ASSERT_NE(pos, std::string::npos) << e.out;
+  const std::string value = e.out.substr(pos + 8, e.out.find('\n', pos) - pos - 8);
+  EXPECT_EQ(std::stod(value), record.fitness()) << run << "\n" << e.out;
 }
 
 // A test name from a parameter's config file: "chapter7/hexapod_sc.yaml"
@@ -225,6 +236,38 @@ TEST(NeatRun, ResumeAfterAnInterruptionIsExact) {
       {sinew(), "run", "--resume", (dir / "cut").string(), "--workers", "1", "--quiet"});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(expect_same_outputs(dir / "whole", dir / "cut"), 2 + 10 + 1);
+}
+
+// Several trials per genome: each under its own seed, averaged; the run is
+// still independent of the worker count, and sinew-eval replays the mean.
+TEST(NeatRun, TrialsAreAveragedAndReplayed) {
+  const fs::path dir = scratch_dir("neat-trials");
+  auto args = [&](const fs::path& out, int workers) {
+    return run_args(config("chapter7/hexapod_ic.yaml"), out,
+                    {"--generations", "3", "--workers", std::to_string(workers), "--set",
+                     "neat.population=8", "--set", "scenario.duration=0.5", "--set", "trials=3"});
+  };
+  const auto one = run_program(args(dir / "one", 1));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto two = run_program(args(dir / "two", 2));
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  expect_same_outputs(dir / "one", dir / "two");
+  const auto t = csv(dir / "one" / "generations.csv");
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_EQ(column(t, 3, "evaluations"), std::to_string(3 * 8 * 3));
+  expect_champion_reproduces(dir / "one");
+  // One trial's seed alone gives that trial, not the mean.
+  const fs::path best = dir / "one" / "champions" / "best.json";
+  v1::ChampionRecord record;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(read_file(best), &record).ok());
+  const auto single =
+      run_program({evaluator(), "--config", (dir / "one" / "config.yaml").string(), "--champion",
+                   best.string(), "--seed", std::to_string(record.seed())});
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  const auto pos = single.out.find("fitness ");
+  ASSERT_NE(pos, std::string::npos);
+  EXPECT_NE(std::stod(single.out.substr(pos + 8, single.out.find('\n', pos) - pos - 8)),
+            record.fitness());
 }
 
 TEST(NeatRun, BenchmarkTaskStopsWhenSolved) {

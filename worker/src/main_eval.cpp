@@ -17,6 +17,8 @@
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Scenario.hpp"
+#include "sinew/common/Seeds.hpp"
+#include "sinew/common/Trials.hpp"
 #include "sinew/worker/Simulation.hpp"
 
 namespace {
@@ -124,7 +126,8 @@ int main(int argc, char** argv) {
                      "a bare Genome JSON ({\"genes\": [...]}, {\"neat\": {...}} or both)");
   champion->excludes(genome);
   app.add_option("--seed", seed,
-                 "evaluation seed (default: the champion's seed, or 0 with --genome)");
+                 "evaluation seed (default: the champion's seed, or 0 with --genome; a champion of "
+                 "a run with several trials replays them all and prints their mean)");
   app.add_option("--set", overrides, "override a config key, e.g. --set scenario.duration=10");
   app.add_flag("--json", json, "print the Result message as JSON instead of lines");
   app.add_flag("--physics-only", physics_only,
@@ -179,7 +182,27 @@ int main(int argc, char** argv) {
     options.physics_only = physics_only;
     if (!trace_file.empty())
       options.trace = &trace;
-    const auto result = sinew::worker::evaluate(*compiled, g, eval_seed, options);
+    // A run with several trials per genome recorded their mean: replay every
+    // trial of the champion (its seeds follow from the run seed and its
+    // place in the run), unless a seed is given.
+    sinew::v1::Result result;
+    if (!champion_file.empty() && !seed && config.trials() > 1) {
+      if (options.trace != nullptr)
+        throw sinew::ConfigError("--trace replays one trial: give it a --seed");
+      sinew::v1::ChampionRecord record;
+      parse_json(champion_file, record);
+      std::vector<sinew::v1::Result> trials;
+      for (int k = 0; k < config.trials(); ++k) {
+        trials.push_back(sinew::worker::evaluate(
+            *compiled, g,
+            sinew::evaluation_seed(config.seed(), record.generation(), record.individual(),
+                                   static_cast<std::uint32_t>(k)),
+            options));
+      }
+      result = sinew::combine_trials(trials);
+    } else {
+      result = sinew::worker::evaluate(*compiled, g, eval_seed, options);
+    }
     if (!trace_file.empty())
       write_trace(trace_file, trace);
 
