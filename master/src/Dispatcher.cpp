@@ -361,7 +361,10 @@ void Dispatcher::on_result(const std::string& identity, Session& session,
     return;
   }
   Batch& b = *batch_;
-  const auto index = static_cast<std::size_t>(result.id().individual());
+  const std::size_t index = b.stride > 0
+                                ? static_cast<std::size_t>(result.id().individual()) * b.stride +
+                                      static_cast<std::size_t>(result.id().trial())
+                                : static_cast<std::size_t>(result.id().individual());
   // Tasks of a batch are indexed by position; the id must match that task.
   std::size_t found = b.tasks.size();
   if (index < b.tasks.size() && same_task(b.tasks[index].id(), result.id())) {
@@ -393,7 +396,12 @@ void Dispatcher::on_result(const std::string& identity, Session& session,
   }
   const bool outcome_known =
       v1::Outcome_IsValid(result.outcome()) && result.outcome() != v1::OUTCOME_FAILED;
-  if (!outcome_known || !std::isfinite(result.fitness()) || result.metrics_size() > 256) {
+  // An evaluation that ran (OK or unstable) always reports its metrics; a
+  // result without them did not come from an evaluation.
+  const bool evaluated =
+      result.outcome() == v1::OUTCOME_OK || result.outcome() == v1::OUTCOME_UNSTABLE;
+  if (!outcome_known || !std::isfinite(result.fitness()) || result.metrics_size() > 256 ||
+      (evaluated && result.metrics_size() == 0)) {
     ++stats_.results_invalid;
     log_peer_problem(identity, "invalid result for individual " + std::to_string(found));
     requeue(found, "invalid result");
@@ -610,6 +618,18 @@ std::vector<v1::Result> Dispatcher::evaluate(std::span<const v1::Task> tasks) {
   b.unproven_losses.assign(tasks.size(), 0);
   for (std::size_t i = 0; i < tasks.size(); ++i)
     b.queue.push_back(i);
+  // The run lays out trial k of individual i at i x trials + k: find the
+  // layout once, so a result finds its task without a search.
+  if (!tasks.empty()) {
+    std::size_t stride = 1;
+    while (stride < tasks.size() && tasks[stride].id().individual() == tasks[0].id().individual())
+      ++stride;
+    bool regular = tasks.size() % stride == 0;
+    for (std::size_t i = 0; regular && i < tasks.size(); ++i) {
+      regular = tasks[i].id().individual() == i / stride && tasks[i].id().trial() == i % stride;
+    }
+    b.stride = regular ? stride : 0;
+  }
   for (auto& [id, s] : sessions_)
     s.outstanding.clear();
 

@@ -160,6 +160,9 @@ v1::Result ok(const v1::Task& t, double fitness) {
   *r.mutable_id() = t.id();
   r.set_outcome(v1::OUTCOME_OK);
   r.set_fitness(fitness);
+  auto* m = r.add_metrics();  // an evaluation always reports its metrics
+  m->set_name("distance");
+  m->set_value(fitness);
   return r;
 }
 
@@ -229,6 +232,10 @@ TEST(Dispatcher, BadResultsAreDroppedAndTheRunGoesOn) {
   FakeWorker liar(d.endpoint(), [&calls](const v1::Task& t) -> std::optional<v1::Result> {
     ++calls;
     v1::Result r = ok(t, std::nan(""));  // non-finite fitness
+    if (calls % 3 == 1) {
+      r = ok(t, 1e9);  // a plausible fitness, but no metrics: no evaluation made it
+      r.clear_metrics();
+    }
     if (calls % 2 == 0)
       r.mutable_id()->set_generation(77);  // a task never issued
     return r;

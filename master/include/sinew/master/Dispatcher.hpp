@@ -115,6 +115,9 @@ class Dispatcher final : public BatchEvaluator {
     std::vector<std::uint32_t> unproven_losses;     // times lost by workers on probation
     std::deque<std::size_t> queue;                  // task indices waiting for a worker
     std::size_t done = 0;
+    // Tasks per individual (trials), when every individual's trials sit
+    // together in order: task individual x stride + trial. 0 otherwise.
+    std::size_t stride = 0;
   };
 
   void poll_once(std::chrono::milliseconds timeout);
