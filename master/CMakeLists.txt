@@ -16,3 +16,5 @@ target_link_libraries(sinew PRIVATE sinew_master CLI11::CLI11)
 # C++ without ODE, so linking them here keeps the master free of physics.
 add_executable(sinew-neat-bench src/main_neat_bench.cpp)
 target_link_libraries(sinew-neat-bench PRIVATE sinew_master sinew_tasks CLI11::CLI11)
+target_compile_definitions(sinew-neat-bench PRIVATE
+    SINEW_BENCHMARK_CONFIGS="${PROJECT_SOURCE_DIR}/configs/benchmarks")

@@ -15,14 +15,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Random.hpp"
+#include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
 #include "sinew/common/neat/Network.hpp"
 #include "sinew/master/neat/Neat.hpp"
@@ -34,153 +37,87 @@ namespace {
 using namespace sinew;
 using Clock = std::chrono::steady_clock;
 
-enum class Task { kXor, kSinglePole, kDoublePole, kDoublePoleNoVelocities };
+using Kind = v1::BenchmarkTaskConfig::Kind;
 
+// A study runs the benchmark config `task_file` (configs/benchmarks/) over
+// many seeds, with the NEAT parameters of `neat_file` (the same file if
+// empty) and `overlay` (NeatConfig text format) merged over them.
+struct StudySpec {
+  std::string name;
+  std::string description;
+  std::string task_file;
+  std::string neat_file;
+  std::string overlay;
+  std::uint32_t seeds = 100;
+};
+
+// A study resolved from its files.
 struct Study {
   std::string name;
   std::string description;
-  Task task = Task::kXor;
+  Kind task = v1::BenchmarkTaskConfig::XOR;
+  std::uint32_t max_steps = 100000;  // pole tasks: actions for success
+  std::uint32_t inputs = 0;
+  std::uint32_t outputs = 0;
   v1::NeatConfig config;
   neat::Network::Options network;
   std::uint32_t seeds = 100;
   std::uint32_t generations = 100;  // a run not solved within this many is a failure
 };
 
-// --- Parameter sets ----------------------------------------------------------
-
-// MultiNEAT's own XOR example (examples/TestNEAT_xor.py); every other key
-// at MultiNEAT's default, which Sinew's defaults follow.
-v1::NeatConfig multineat_xor_example() {
-  v1::NeatConfig c;
-  c.set_population(150);
-  c.set_compatibility_threshold(2.0);
-  c.set_min_species(5);
-  c.set_max_species(10);
-  c.set_recurrent_prob(0.0);
-  c.set_max_weight(8.0);
-  auto* m = c.mutable_multineat();
-  m->set_weight_diff_coeff(4.0);
-  m->set_young_age_threshold(15);
-  m->set_species_stagnation(15);
-  m->set_old_age_threshold(35);
-  m->set_overall_mutation_rate(0.8);
-  m->set_mutate_weights_prob(0.9);
-  m->set_weight_mutation_max_power(2.5);
-  m->set_weight_replacement_max_power(5.0);
-  m->set_mutate_weights_severe_prob(0.5);
-  m->set_weight_mutation_rate(0.25);
-  m->set_add_neuron_prob(0.03);
-  m->set_add_link_prob(0.05);
-  m->set_remove_link_prob(0.0);
-  m->set_crossover_rate(0.75);
-  m->set_multipoint_crossover_rate(0.4);
-  m->set_survival_rate(0.2);
-  return c;
+// The parameter sets (docs/neat.md, "Benchmarks"), each in its config:
+// MultiNEAT's own XOR example (examples/TestNEAT_xor.py); the dissertation's
+// table 7.1 (Sinew's defaults) at population 150; NEAT 1.2.1's
+// pole2_markov.ne / test.ne in Stanley's vocabulary (Stanley and
+// Miikkulainen 2002 used it for XOR and the double pole); its p2nv.ne for
+// the double pole without velocities, population 1000.
+std::vector<StudySpec> all_studies() {
+  return {
+      {"xor-multineat", "XOR, MultiNEAT's XOR example parameters", "xor_multineat_example.yaml", "",
+       "", 100},
+      // The example leaves the threshold step at MultiNEAT's default:
+      // 0.3 in 2012-2015 (CompatTresholdModifier), 0.1 since.
+      {"xor-multineat-step03",
+       "XOR, MultiNEAT's XOR example parameters, threshold step 0.3 (MultiNEAT 2012-2015)",
+       "xor_multineat_example.yaml", "", "compatibility_modifier: 0.3", 100},
+      {"xor-table71", "XOR, the dissertation's table 7.1 parameters", "xor_table71.yaml", "", "",
+       100},
+      {"xor-stanley", "XOR, NEAT 1.2.1 parameters (Stanley vocabulary)", "xor_stanley.yaml", "", "",
+       100},
+      {"dpv", "double pole with velocities, NEAT 1.2.1 parameters", "double_pole.yaml", "", "", 20},
+      {"dpv-multineat", "double pole with velocities, MultiNEAT XOR-example parameters",
+       "double_pole.yaml", "xor_multineat_example.yaml", "", 20},
+      {"dpnv", "double pole without velocities, NEAT 1.2.1 p2nv parameters",
+       "double_pole_no_velocities.yaml", "", "", 10},
+      {"pole1", "single pole, NEAT 1.2.1 parameters, random starts", "single_pole.yaml", "", "",
+       20},
+  };
 }
 
-// The dissertation's table 7.1, which are Sinew's defaults, at population 150.
-v1::NeatConfig dissertation_table71() {
-  v1::NeatConfig c;
-  c.set_population(150);
-  c.mutable_multineat();
-  return c;
+v1::NeatConfig merged(v1::NeatConfig config, const std::string& text) {
+  if (!text.empty() && !google::protobuf::TextFormat::MergeFromString(text, &config))
+    throw ConfigError("'" + text + "' is not a NeatConfig in text format");
+  return config;
 }
 
-// NEAT 1.2.1's pole2_markov.ne / test.ne parameters (Stanley and
-// Miikkulainen 2002 used these for XOR and the double pole), in Stanley's
-// vocabulary: fixed threshold 3.0, weights clamped at 8.
-v1::NeatConfig stanley_1_2_1() {
-  v1::NeatConfig c;
-  c.set_population(150);
-  c.set_compatibility_threshold(3.0);
-  c.set_dynamic_compatibility(false);
-  c.set_max_weight(8.0);
-  c.set_recurrent_prob(0.0);
-  c.set_interspecies_mating_rate(0.001);
-  c.set_link_tries(20);
-  auto* s = c.mutable_stanley();
-  s->set_c1(1.0);
-  s->set_c2(1.0);
-  s->set_c3(0.4);
-  s->set_age_significance(1.0);
-  s->set_survival_threshold(0.2);
-  s->set_mutate_only_prob(0.25);
-  s->set_mutate_link_weights_prob(0.9);
-  s->set_mutate_add_node_prob(0.03);
-  s->set_mutate_add_link_prob(0.05);
-  s->set_mate_multipoint_prob(0.6);
-  s->set_mate_only_prob(0.2);
-  s->set_dropoff_age(15);
-  s->set_weight_mut_power(2.5);
-  return c;
-}
-
-// NEAT 1.2.1's p2nv.ne (double pole without velocities), population 1000.
-v1::NeatConfig stanley_p2nv() {
-  v1::NeatConfig c = stanley_1_2_1();
-  c.set_population(1000);
-  c.set_compatibility_threshold(4.0);
-  c.set_recurrent_prob(0.05);
-  auto* s = c.mutable_stanley();
-  s->set_c3(3.0);
-  s->set_survival_threshold(0.4);
-  s->set_mutate_link_weights_prob(0.8);
-  s->set_mutate_add_node_prob(0.01);
-  s->set_mutate_add_link_prob(0.3);
-  s->set_weight_mut_power(1.8);
-  return c;
-}
-
-std::vector<Study> all_studies() {
-  const neat::Network::Options ff{v1::NeatNetworkConfig::FEED_FORWARD, 1.0};
-  neat::Network::Options ff_half = ff;
-  ff_half.bias = 0.5;
-  std::vector<Study> s;
-  s.push_back({"xor-multineat", "XOR, MultiNEAT's XOR example parameters", Task::kXor,
-               multineat_xor_example(), ff, 100, 100});
-  // The same example under MultiNEAT's 2012-2015 default threshold step
-  // (CompatTresholdModifier 0.3; 0.1 since), which the example leaves unset.
-  v1::NeatConfig step03 = multineat_xor_example();
-  step03.set_compatibility_modifier(0.3);
-  s.push_back({"xor-multineat-step03",
-               "XOR, MultiNEAT's XOR example parameters, threshold step 0.3 (MultiNEAT 2012-2015)",
-               Task::kXor, step03, ff, 100, 100});
-  s.push_back({"xor-table71", "XOR, the dissertation's table 7.1 parameters", Task::kXor,
-               dissertation_table71(), ff, 100, 100});
-  s.push_back({"xor-stanley", "XOR, NEAT 1.2.1 parameters (Stanley vocabulary)", Task::kXor,
-               stanley_1_2_1(), ff, 100, 100});
-  Study dpv{"dpv",
-            "double pole with velocities, NEAT 1.2.1 parameters",
-            Task::kDoublePole,
-            stanley_1_2_1(),
-            ff_half,
-            20,
-            200};
-  s.push_back(dpv);
-  Study dpv_m{"dpv-multineat",
-              "double pole with velocities, MultiNEAT XOR-example parameters",
-              Task::kDoublePole,
-              multineat_xor_example(),
-              ff_half,
-              20,
-              200};
-  s.push_back(dpv_m);
-  Study dpnv{"dpnv",
-             "double pole without velocities, NEAT 1.2.1 p2nv parameters",
-             Task::kDoublePoleNoVelocities,
-             stanley_p2nv(),
-             ff_half,
-             10,
-             200};
-  s.push_back(dpnv);
-  Study pole1{"pole1",
-              "single pole, NEAT 1.2.1 parameters, random starts",
-              Task::kSinglePole,
-              stanley_1_2_1(),
-              ff,
-              20,
-              100};
-  s.push_back(pole1);
+Study resolve(const StudySpec& spec, const std::filesystem::path& dir) {
+  const v1::ExperimentConfig task = load_experiment(dir / spec.task_file);
+  const v1::ExperimentConfig params =
+      spec.neat_file.empty() ? task : load_experiment(dir / spec.neat_file);
+  if (!task.scenario().has_task())
+    throw ConfigError((dir / spec.task_file).string() + ": not a benchmark task config");
+  Study s;
+  s.name = spec.name;
+  s.description = spec.description;
+  s.task = task.scenario().task().kind();
+  s.max_steps = static_cast<std::uint32_t>(task.scenario().task().max_steps());
+  const NetworkShape shape = network_shape(task.scenario());
+  s.inputs = static_cast<std::uint32_t>(shape.inputs);
+  s.outputs = static_cast<std::uint32_t>(shape.outputs);
+  s.config = merged(params.neat(), spec.overlay);
+  s.network = {task.scenario().task().network().mode(), task.scenario().task().network().bias()};
+  s.seeds = spec.seeds;
+  s.generations = static_cast<std::uint32_t>(task.generations());
   return s;
 }
 
@@ -197,32 +134,11 @@ struct RunResult {
   std::size_t species = 0;           // at the end
 };
 
-struct Inputs {
-  std::uint32_t inputs;
-  std::uint32_t outputs;
-};
-
-Inputs shape(Task task) {
-  switch (task) {
-    case Task::kXor:
-      return {2, 1};
-    case Task::kSinglePole:
-      return {4, 2};
-    case Task::kDoublePole:
-      return {6, 1};
-    case Task::kDoublePoleNoVelocities:
-      return {3, 1};
-  }
-  return {0, 0};
-}
-
-constexpr std::uint32_t kBalanceSteps = 100000;
-
 bool g_trace = false;  // --trace: one line per generation
 
 RunResult run_one(const Study& study, std::uint64_t seed) {
-  const Inputs io = shape(study.task);
-  const neat::Neat engine(study.config, io.inputs, io.outputs);
+  const neat::Neat engine(study.config, study.inputs, study.outputs);
+  const std::uint32_t max_steps = study.max_steps;
   Rng rng(evolution_seed(seed));
   neat::Population population = engine.initial_population(rng);
   RunResult result;
@@ -234,36 +150,36 @@ RunResult run_one(const Study& study, std::uint64_t seed) {
     for (std::size_t i = 0; i < n; ++i) {
       neat::Network net(population.genomes[i], study.network);
       switch (study.task) {
-        case Task::kXor: {
+        case v1::BenchmarkTaskConfig::XOR: {
           const auto r = tasks::evaluate_xor(net, 1);
           fitness[i] = r.fitness;
           if (r.solved && solver < 0)
             solver = static_cast<std::ptrdiff_t>(i);
           break;
         }
-        case Task::kSinglePole: {
+        case v1::BenchmarkTaskConfig::SINGLE_POLE: {
           Rng start(evaluation_seed(seed, gen, static_cast<std::uint32_t>(i), 0));
           const auto steps =
-              tasks::balance_single_pole(net, tasks::random_single_pole(start), kBalanceSteps);
+              tasks::balance_single_pole(net, tasks::random_single_pole(start), max_steps);
           fitness[i] = static_cast<double>(steps);
-          if (steps == kBalanceSteps && solver < 0)
+          if (steps == max_steps && solver < 0)
             solver = static_cast<std::ptrdiff_t>(i);
           break;
         }
-        case Task::kDoublePole: {
+        case v1::BenchmarkTaskConfig::DOUBLE_POLE: {
           const auto steps =
-              tasks::balance_double_pole(net, tasks::DoublePole::standard_start(), kBalanceSteps);
+              tasks::balance_double_pole(net, tasks::DoublePole::standard_start(), max_steps);
           fitness[i] = static_cast<double>(steps);
-          if (steps == kBalanceSteps && solver < 0)
+          if (steps == max_steps && solver < 0)
             solver = static_cast<std::ptrdiff_t>(i);
           break;
         }
-        case Task::kDoublePoleNoVelocities:
+        case v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES:
           fitness[i] = tasks::gruau_fitness(net);
           break;
       }
     }
-    if (study.task == Task::kDoublePoleNoVelocities) {
+    if (study.task == v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES) {
       // The generation's champion must balance 100,000 steps, then survive
       // at least 200 of the 625 generalisation starts.
       const auto best = static_cast<std::size_t>(std::max_element(fitness.begin(), fitness.end()) -
@@ -271,8 +187,8 @@ RunResult run_one(const Study& study, std::uint64_t seed) {
       neat::Network net(population.genomes[best], study.network);
       net.reset();
       const auto run = tasks::balance_double_pole_no_velocities(
-          net, tasks::DoublePole::standard_start(), kBalanceSteps);
-      if (run.steps == kBalanceSteps) {
+          net, tasks::DoublePole::standard_start(), max_steps);
+      if (run.steps == max_steps) {
         const std::uint32_t score = tasks::generalization_score(net);
         result.generalization = std::max(result.generalization, score);
         if (score >= 200)
@@ -397,7 +313,7 @@ void run_study(const Study& study, std::uint64_t first_seed, unsigned jobs) {
   std::printf("| %zu/%u | %u | %.0f (%.0f) | %.0f | %.0f | %.0f | %.1f | %.2f (%.2f) | %.2f |\n",
               evals.size(), study.seeds, failures, e.mean, e.sd, e.median, e.min, e.max, g.mean,
               h.mean, h.sd, l.mean);
-  if (study.task == Task::kDoublePoleNoVelocities && !generalization.empty()) {
+  if (study.task == v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES && !generalization.empty()) {
     std::printf("generalisation of the solvers (of 625): mean %.1f\n",
                 summarize(generalization).mean);
   }
@@ -434,12 +350,19 @@ int main(int argc, char** argv) {
                  "NeatConfig fields in protobuf text format, merged into every study's, e.g. "
                  "--set 'multineat { survival_rate: 0.3 }'");
   app.add_flag("--trace", g_trace, "print one line per generation of every run");
+  std::string configs = SINEW_BENCHMARK_CONFIGS;
+  app.add_option("--configs", configs,
+                 "the benchmark configs the studies run (their task, network, generations and "
+                 "NEAT parameters)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
-  const std::vector<Study> studies = all_studies();
+  const std::vector<StudySpec> studies = all_studies();
   if (list) {
-    for (const Study& s : studies)
-      std::printf("%-14s %s (%u seeds)\n", s.name.c_str(), s.description.c_str(), s.seeds);
+    for (const StudySpec& s : studies) {
+      std::printf("%-20s %s (%u seeds; %s)\n", s.name.c_str(), s.description.c_str(), s.seeds,
+                  s.task_file.c_str());
+    }
     return 0;
   }
   if (names.empty())
@@ -447,20 +370,18 @@ int main(int argc, char** argv) {
   try {
     for (const std::string& name : names) {
       const auto it = std::find_if(studies.begin(), studies.end(),
-                                   [&](const Study& s) { return s.name == name; });
+                                   [&](const StudySpec& s) { return s.name == name; });
       if (it == studies.end())
         throw ConfigError("unknown study '" + name + "' (see --list)");
-      Study s = *it;
+      Study s = resolve(*it, configs);
       if (seeds > 0)
         s.seeds = seeds;
       if (generations > 0)
         s.generations = generations;
       if (population > 0)
         s.config.set_population(population);
-      for (const std::string& text : sets) {
-        if (!google::protobuf::TextFormat::MergeFromString(text, &s.config))
-          throw ConfigError("--set '" + text + "' is not a NeatConfig in text format");
-      }
+      for (const std::string& text : sets)
+        s.config = merged(s.config, text);
       run_study(s, first_seed, jobs);
     }
   } catch (const ConfigError& e) {
