@@ -8,7 +8,7 @@ add_library(sinew_common STATIC
     src/Protocol.cpp
     src/Random.cpp
     src/Scenario.cpp
-    src/Trials.cpp
+    src/Results.cpp
     src/robots/Hexapod.cpp
     src/robots/Legged.cpp
     src/robots/Quadruped.cpp

@@ -77,7 +77,11 @@ std::uint64_t scenario_hash(const ScenarioConfig& scenario) {
     coded.SetSerializationDeterministic(true);
     scenario.SerializeToCodedStream(&coded);
   }
-  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a
+  return fnv1a(bytes);
+}
+
+std::uint64_t fnv1a(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
   for (unsigned char c : bytes) {
     h ^= c;
     h *= 0x100000001b3ULL;

@@ -17,9 +17,9 @@
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Random.hpp"
+#include "sinew/common/Results.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
-#include "sinew/common/Trials.hpp"
 #include "sinew/master/Evolver.hpp"
 #include "sinew/v1/checkpoint.pb.h"
 
@@ -32,14 +32,6 @@ std::string number(double v) {
   char buf[64];
   auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, ptr);
-}
-
-double metric(const v1::Result& r, const std::string& name) {
-  for (const auto& m : r.metrics()) {
-    if (m.name() == name)
-      return m.value();
-  }
-  return 0.0;
 }
 
 // Writes `text` to `path` atomically: a temporary file, written, synced to
@@ -129,13 +121,7 @@ long count_rows_through(const fs::path& path, std::uint32_t generation) {
 }
 
 std::uint64_t config_hash(const v1::ExperimentConfig& config) {
-  const std::string text = message_to_yaml(config);
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
+  return fnv1a(message_to_yaml(config));
 }
 
 const char* kGenerationsHeader =
@@ -161,13 +147,13 @@ GenerationStats summarise(const std::vector<v1::Result>& results) {
   for (std::size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
     f.push_back(r.fitness());
-    height_sum += metric(r, "mean_torso_height");
+    height_sum += metric(r, "mean_torso_height", 0.0);
     if (r.fitness() > results[s.best_index].fitness())
       s.best_index = i;
     s.unstable += r.outcome() == v1::OUTCOME_UNSTABLE;
     s.failed += r.outcome() == v1::OUTCOME_FAILED;
     s.invalid += r.outcome() == v1::OUTCOME_INVALID_GENOME;
-    s.solved += metric(r, "solved") == 1.0;
+    s.solved += metric(r, "solved", 0.0) == 1.0;
   }
   s.best = results[s.best_index].fitness();
   s.mean = std::accumulate(f.begin(), f.end(), 0.0) / static_cast<double>(f.size());
@@ -332,10 +318,10 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
 
     generations.row(std::to_string(gen) + "," + std::to_string(evaluations) + "," + number(s.best) +
                     "," + number(s.mean) + "," + number(s.median) + "," + number(s.worst) + "," +
-                    std::to_string(s.best_index) + "," + number(metric(top, "distance")) + "," +
-                    number(metric(top, "mean_torso_height")) + "," + number(s.mean_torso_height) +
-                    "," + std::to_string(s.unstable) + "," + std::to_string(s.invalid) + "," +
-                    std::to_string(s.failed) + "," +
+                    std::to_string(s.best_index) + "," + number(metric(top, "distance", 0.0)) +
+                    "," + number(metric(top, "mean_torso_height", 0.0)) + "," +
+                    number(s.mean_torso_height) + "," + std::to_string(s.unstable) + "," +
+                    std::to_string(s.invalid) + "," + std::to_string(s.failed) + "," +
                     (network ? std::to_string(size.connections) + "," +
                                    std::to_string(size.hidden_nodes) + "," +
                                    std::to_string(evolver->species())

@@ -16,9 +16,9 @@
 
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
+#include "sinew/common/Results.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
-#include "sinew/common/Trials.hpp"
 #include "sinew/worker/Simulation.hpp"
 
 namespace {

@@ -215,18 +215,4 @@ v1::Result evaluate(const CompiledScenario& scenario, const v1::Genome& genome, 
   }
 }
 
-void add_metric(v1::Result& result, const char* name, double value) {
-  auto* m = result.add_metrics();
-  m->set_name(name);
-  m->set_value(value);
-}
-
-double metric(const v1::Result& result, const std::string& name) {
-  for (const auto& m : result.metrics()) {
-    if (m.name() == name)
-      return m.value();
-  }
-  return std::numeric_limits<double>::quiet_NaN();
-}
-
 }  // namespace sinew::worker

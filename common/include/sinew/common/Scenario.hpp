@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sinew/v1/config.pb.h"
@@ -18,6 +19,9 @@ void check_scenario(const ScenarioConfig& scenario, const std::string& where);
 // an explicit description (generators run here, on the master), so workers
 // need nothing but the task to evaluate it.
 ScenarioConfig compile_scenario(const ScenarioConfig& scenario);
+
+// FNV-1a, 64 bits: a stable hash of bytes (the same on every machine).
+std::uint64_t fnv1a(std::string_view bytes);
 
 // A stable 64-bit hash of a scenario's deterministic serialisation; the
 // master sends a scenario once per worker and then only its hash.

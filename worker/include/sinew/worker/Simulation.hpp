@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sinew/common/Results.hpp"
 #include "sinew/v1/wire.pb.h"
 
 namespace sinew::worker {
@@ -100,10 +101,9 @@ v1::Result evaluate(const CompiledScenario& scenario, const v1::Genome& genome, 
 // impossible; tests check that it stays 0.
 long physics_warnings();
 
-// Appends the metric (name, value) to `result`.
-void add_metric(v1::Result& result, const char* name, double value);
-
-// The value of the named metric in `result`, or NaN if it has none.
-double metric(const v1::Result& result, const std::string& name);
+// Reading and writing a result's metrics: sinew::metric and
+// sinew::add_metric (common/Results.hpp).
+using sinew::add_metric;
+using sinew::metric;
 
 }  // namespace sinew::worker
