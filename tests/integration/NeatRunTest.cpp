@@ -4,7 +4,6 @@
 // bit, benchmark tasks stop when solved, and a study writes its summaries.
 
 #include <gmock/gmock.h>
-#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -15,6 +14,7 @@
 #include <thread>
 
 #include "sinew/v1/wire.pb.h"
+#include "support/Champions.hpp"
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"
 
@@ -70,12 +70,7 @@ void expect_champion_reproduces(const fs::path& run) {
   const auto e = run_program(
       {evaluator(), "--config", (run / "config.yaml").string(), "--champion", best.string()});
   ASSERT_EQ(e.exit_code, 0) << run << "\n" << e.out << e.err;
-  v1::ChampionRecord record;
-  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(read_file(best), &record).ok()) << best;
-  const auto pos = e.out.find("fitness ");
-  ASSERT_NE(pos, std::string::npos) << e.out;
-  const std::string value = e.out.substr(pos + 8, e.out.find('\n', pos) - pos - 8);
-  EXPECT_EQ(std::stod(value), record.fitness()) << run << "\n" << e.out;
+  EXPECT_EQ(printed_fitness(e.out), read_champion(best).fitness()) << run << "\n" << e.out;
 }
 
 // A test name from a parameter's config file: "chapter7/hexapod_sc.yaml"
@@ -258,16 +253,12 @@ TEST(NeatRun, TrialsAreAveragedAndReplayed) {
   expect_champion_reproduces(dir / "one");
   // One trial's seed alone gives that trial, not the mean.
   const fs::path best = dir / "one" / "champions" / "best.json";
-  v1::ChampionRecord record;
-  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(read_file(best), &record).ok());
+  const v1::ChampionRecord record = read_champion(best);
   const auto single =
       run_program({evaluator(), "--config", (dir / "one" / "config.yaml").string(), "--champion",
                    best.string(), "--seed", std::to_string(record.seed())});
   ASSERT_EQ(single.exit_code, 0) << single.err;
-  const auto pos = single.out.find("fitness ");
-  ASSERT_NE(pos, std::string::npos);
-  EXPECT_NE(std::stod(single.out.substr(pos + 8, single.out.find('\n', pos) - pos - 8)),
-            record.fitness());
+  EXPECT_NE(printed_fitness(single.out), record.fitness());
 }
 
 TEST(NeatRun, BenchmarkTaskStopsWhenSolved) {

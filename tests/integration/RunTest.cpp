@@ -2,7 +2,6 @@
 // processes and sinew-eval, as a user starts them.
 
 #include <gmock/gmock.h>
-#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -11,6 +10,7 @@
 #include <thread>
 
 #include "sinew/v1/wire.pb.h"
+#include "support/Champions.hpp"
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"
 
@@ -37,12 +37,6 @@ std::vector<std::string> short_run(const fs::path& out, int workers) {
           "--quiet"};
 }
 
-v1::ChampionRecord champion(const fs::path& file) {
-  v1::ChampionRecord record;
-  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(read_file(file), &record).ok()) << file;
-  return record;
-}
-
 TEST(Run, TwoWorkersGiveByteIdenticalOutputsToOneWorker) {
   const fs::path dir = scratch_dir("two-vs-one");
   const auto one = run_program(short_run(dir / "one", 1));
@@ -54,7 +48,7 @@ TEST(Run, TwoWorkersGiveByteIdenticalOutputsToOneWorker) {
   EXPECT_TRUE(fs::exists(dir / "one" / "champions" / "gen_00002.json"));
   EXPECT_EQ(expect_same_outputs(dir / "one", dir / "two"), 2 + 4);  // 3 generations + best
   // The run did real work: somebody walked.
-  EXPECT_GT(champion(dir / "one" / "champions" / "best.json").fitness(), 0.0);
+  EXPECT_GT(read_champion(dir / "one" / "champions" / "best.json").fitness(), 0.0);
   EXPECT_THAT(one.out, HasSubstr("results: " + (dir / "one").string()));
   // Timing-dependent facts live apart from the compared outputs.
   EXPECT_EQ(csv_rows(dir / "two" / "timings.csv"), 3);
@@ -99,15 +93,11 @@ TEST(Run, ChampionReEvaluatesToItsRecordedFitness) {
   const fs::path dir = scratch_dir("champion");
   ASSERT_EQ(run_program(short_run(dir / "run", 2)).exit_code, 0);
   const fs::path best = dir / "run" / "champions" / "best.json";
-  const auto record = champion(best);
+  const auto record = read_champion(best);
   const auto eval = run_program({evaluator(), "--config", (dir / "run" / "config.yaml").string(),
                                  "--champion", best.string()});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
-  // "fitness <value>" with the value printed to round-trip precision.
-  const auto pos = eval.out.find("fitness ");
-  ASSERT_NE(pos, std::string::npos) << eval.out;
-  const std::string value = eval.out.substr(pos + 8, eval.out.find('\n', pos) - pos - 8);
-  EXPECT_EQ(std::stod(value), record.fitness()) << eval.out;
+  EXPECT_EQ(printed_fitness(eval.out), record.fitness()) << eval.out;
 }
 
 TEST(Run, ConfigErrorsExitWithCode2AndWriteNothing) {
