@@ -312,6 +312,10 @@ TEST(Dispatcher, ResultsForTasksNotSentToThatWorkerAreRefused) {
   FakeWorker good(d.endpoint(), echo(10ms));
   d.serve_for(50ms);
   const auto results = d.evaluate(tasks);
+  // The spoofer learns of a task when it reads it: a task sent just before
+  // the batch ended may still sit in its socket. Let it read them, so
+  // given() is every task the dispatcher sent it.
+  std::this_thread::sleep_for(200ms);
   // A forgery is only ever accepted from a worker that was sent the task
   // (it raced its own true answer); a task sent to the other worker never.
   const auto given = spoofer.given();
