@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -242,6 +243,107 @@ TEST(NeatEngine, DynamicThresholdSteersTheSpeciesCount) {
     neat.epoch(p, evaluate(p), rng);
   EXPECT_GT(p.compatibility_threshold, 1.0);
   EXPECT_LT(p.species.size(), 30u);
+}
+
+TEST(NeatEngine, NormalizedDistanceKeepsStructuralVariantsTogether) {
+  // Distance by structure only, threshold 0.5: one new gene (1) founds a
+  // species unless normalize_genome_size divides it by the link count (>= 3).
+  v1::NeatConfig c = multineat_config();
+  c.set_compatibility_threshold(0.5);
+  c.set_dynamic_compatibility(false);
+  c.set_recurrent_prob(0.0);
+  auto& m = *c.mutable_multineat();
+  m.set_weight_diff_coeff(0.0);
+  m.set_add_neuron_prob(0.3);
+  m.set_add_link_prob(0.3);
+  m.set_remove_link_prob(0.0);
+  m.set_mutate_weights_prob(0.4);
+  std::size_t species[2] = {0, 0};
+  for (const bool normalize : {false, true}) {
+    c.mutable_multineat()->set_normalize_genome_size(normalize);
+    const Neat neat(c, 2, 1);
+    Rng rng(8);
+    Population p = neat.initial_population(rng);
+    EXPECT_EQ(p.species.size(), 1u);  // one topology, weights ignored
+    for (int gen = 0; gen < 6; ++gen)
+      neat.epoch(p, evaluate(p), rng);
+    expect_invariants(neat, p);
+    species[normalize ? 1 : 0] = p.species.size();
+  }
+  EXPECT_GT(species[0], 10u);
+  EXPECT_LT(species[1] * 3, species[0]);
+}
+
+// NEAT 1.2.1's delta coding: after dropoff_age + 5 epochs without a better
+// champion, only the best two species breed, half the population each, and
+// every baby is its species' champion: one unchanged, the rest with their
+// weights mutated or (20%) one link added.
+TEST(NeatEngine, StagnantStanleyPopulationBreedsFromTwoChampions) {
+  v1::NeatConfig c = stanley_config();
+  c.mutable_stanley()->set_mutate_add_link_prob(0.5);
+  c.mutable_stanley()->set_mutate_add_node_prob(0.3);
+  const Neat neat(c, 2, 1);
+  Rng rng(12);
+  Population p = neat.initial_population(rng);
+  const std::vector<double> flat(p.genomes.size(), 1.0);  // never improves after the first
+  for (int gen = 0; gen < 4; ++gen)
+    neat.epoch(p, flat, rng);  // grow a few species
+  ASSERT_GE(p.species.size(), 3u);
+  bool seen = false;
+  for (int gen = 0; gen < 12 && !seen; ++gen) {
+    // Equal fitness: species rank by id and members by index, so the two
+    // champions are the first members of the two lowest species ids.
+    std::vector<const Species*> order;
+    for (const Species& s : p.species)
+      order.push_back(&s);
+    std::sort(order.begin(), order.end(),
+              [](const Species* a, const Species* b) { return a->id < b->id; });
+    const auto first = [&](const Species* s) {
+      return p.genomes[*std::min_element(s->members.begin(), s->members.end())];
+    };
+    const Genome champions[2] = {first(order[0]), first(order[1])};
+    const std::uint32_t stagnant = p.gens_no_improvement;
+    neat.epoch(p, flat, rng);
+    expect_invariants(neat, p);
+    if (p.gens_no_improvement >= stagnant)
+      continue;  // not this epoch: the counter is reset when delta coding runs
+    seen = true;
+    EXPECT_EQ(stagnant + 1, static_cast<std::uint32_t>(c.stanley().dropoff_age()) + 5);
+    int exact[2] = {0, 0};
+    int weights[2] = {0, 0};
+    int linked[2] = {0, 0};
+    for (const Genome& g : p.genomes) {
+      int from = -1;
+      for (int k = 0; k < 2 && from < 0; ++k) {
+        const Genome& champ = champions[k];
+        if (g.neurons.size() != champ.neurons.size())
+          continue;
+        std::set<std::uint32_t> mine, theirs;
+        for (const LinkGene& l : g.links)
+          mine.insert(l.innovation);
+        for (const LinkGene& l : champ.links)
+          theirs.insert(l.innovation);
+        if (g.same_genes(champ)) {
+          ++exact[k];
+          from = k;
+        } else if (mine == theirs) {
+          ++weights[k];
+          from = k;
+        } else if (mine.size() == theirs.size() + 1 &&
+                   std::includes(mine.begin(), mine.end(), theirs.begin(), theirs.end())) {
+          ++linked[k];
+          from = k;
+        }
+      }
+      EXPECT_GE(from, 0) << "genome " << g.id << " is no champion's baby";
+    }
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_GE(exact[k], 1) << "champion " << k;  // more if an add-link found no open pair
+      EXPECT_EQ(exact[k] + weights[k] + linked[k], 30) << "champion " << k;  // half of 60
+      EXPECT_GT(weights[k], linked[k]) << "champion " << k;                  // 80% / 20%
+    }
+  }
+  EXPECT_TRUE(seen) << "delta coding never ran";
 }
 
 TEST(NeatEngine, StateRejectsBrokenMembership) {

@@ -413,6 +413,14 @@ TEST(NeatDistance, CountsExcessDisjointAndWeights) {
   EXPECT_TRUE(compatible(a, b, c, expected));
   EXPECT_FALSE(compatible(a, b, c, expected - 1e-9));
   EXPECT_EQ(compatibility_distance(a, a, c), 0.0);
+
+  // MultiNEAT's NormalizeGenomeSize: E and D over the larger genome's 5 links.
+  const DistanceCoefficients n{2.0, 3.0, 0.5, true};
+  const double normalized = 2.0 * 1 / 5.0 + 3.0 * 2 / 5.0 + 0.5 * mean_dw;
+  EXPECT_DOUBLE_EQ(compatibility_distance(a, b, n), normalized);
+  EXPECT_DOUBLE_EQ(compatibility_distance(b, a, n), normalized);
+  EXPECT_TRUE(compatible(a, b, n, normalized));
+  EXPECT_FALSE(compatible(a, b, n, normalized - 1e-9));
 }
 
 TEST(NeatDistance, CompatibleAgreesWithTheDistance) {
@@ -422,12 +430,14 @@ TEST(NeatDistance, CompatibleAgreesWithTheDistance) {
   std::vector<Genome> genomes;
   for (int i = 0; i < 20; ++i)
     genomes.push_back(random_genome(4, 2, 30, h, s, rng));
-  const DistanceCoefficients c{1.0, 1.0, 0.5};
-  for (const Genome& a : genomes) {
-    for (const Genome& b : genomes) {
-      const double d = compatibility_distance(a, b, c);
-      for (double t : {0.5, 2.0, 5.0, 10.0})
-        EXPECT_EQ(compatible(a, b, c, t), d <= t);
+  for (const bool normalize : {false, true}) {
+    const DistanceCoefficients c{1.0, 1.0, 0.5, normalize};
+    for (const Genome& a : genomes) {
+      for (const Genome& b : genomes) {
+        const double d = compatibility_distance(a, b, c);
+        for (double t : {0.1, 0.5, 2.0, 5.0, 10.0})
+          EXPECT_EQ(compatible(a, b, c, t), d <= t) << "normalize " << normalize;
+      }
     }
   }
 }

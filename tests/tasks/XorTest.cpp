@@ -39,6 +39,26 @@ TEST(Xor, HandBuiltNetworkSolvesIt) {
   EXPECT_TRUE(evaluate_xor(sync, 2).solved);
 }
 
+TEST(Xor, SolveFitnessReplacesTheOutputRule) {
+  Network net(hand_built_xor(10.0), kFeedForward);
+  const XorResult r = evaluate_xor(net);
+  ASSERT_TRUE(r.solved);
+  EXPECT_TRUE(evaluate_xor(net, 1, r.fitness - 1e-9).solved);
+  EXPECT_FALSE(evaluate_xor(net, 1, r.fitness).solved);  // must exceed it
+  // Outputs on the wrong side never pass, whatever the outputs rule says:
+  // weights of 1 leave the fitness far below 15.
+  Network weak(hand_built_xor(1.0), kFeedForward);
+  EXPECT_FALSE(evaluate_xor(weak, 1, 15.0).solved);
+}
+
+TEST(Xor, ActivationsFollowTheModeUnlessGiven) {
+  EXPECT_EQ(xor_activations(0, v1::NeatNetworkConfig::FEED_FORWARD, 7), 1);
+  EXPECT_EQ(xor_activations(0, v1::NeatNetworkConfig::SYNCHRONOUS, 0), 1);
+  EXPECT_EQ(xor_activations(0, v1::NeatNetworkConfig::SYNCHRONOUS, 3), 4);
+  EXPECT_EQ(xor_activations(2, v1::NeatNetworkConfig::SYNCHRONOUS, 3), 2);
+  EXPECT_EQ(xor_activations(5, v1::NeatNetworkConfig::FEED_FORWARD, 3), 5);
+}
+
 TEST(Xor, UndecidedOutputsAreNotASolution) {
   // Every weight 0: every output 0.5, counted as 1, so (0,0) is wrong.
   Network net(neat::seed_genome(2, 1, v1::NeatNeuronGene::SIGMOID_STEEPENED), kFeedForward);

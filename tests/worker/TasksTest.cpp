@@ -69,6 +69,27 @@ TEST(Tasks, XorSolverScoresNearSixteenInEitherMode) {
   }
 }
 
+TEST(Tasks, XorActivationsAndSolveFitnessComeFromTheConfig) {
+  // The solver is two links deep: one synchronous activation leaves its
+  // hidden neurons at 0, so the output is sig(-5) for every pattern.
+  const auto one = compile(task("kind: xor, network: {mode: synchronous}, activations: 1"));
+  const v1::Result shallow = evaluate(*one, with_network(xor_solver()), 1);
+  ASSERT_EQ(shallow.outcome(), v1::OUTCOME_OK) << shallow.error();
+  EXPECT_EQ(metric(shallow, "solved"), 0.0);
+  EXPECT_LT(shallow.fitness(), 4.1);
+  const auto two = compile(task("kind: xor, network: {mode: synchronous}, activations: 2"));
+  EXPECT_EQ(metric(evaluate(*two, with_network(xor_solver()), 1), "solved"), 1.0);
+
+  // solve_fitness replaces the right-side-of-0.5 rule: the solver's
+  // fitness is above 15.99 but never above 16.
+  const auto above15 = compile(task("kind: xor, solve_fitness: 15"));
+  EXPECT_EQ(metric(evaluate(*above15, with_network(xor_solver()), 1), "solved"), 1.0);
+  const auto above16 = compile(task("kind: xor, solve_fitness: 16"));
+  const v1::Result strict = evaluate(*above16, with_network(xor_solver()), 1);
+  EXPECT_GT(strict.fitness(), 15.99);
+  EXPECT_EQ(metric(strict, "solved"), 0.0);
+}
+
 TEST(Tasks, XorZeroNetworkIsUnsolved) {
   // Every weight 0: the output is 0.5 for each pattern, error 2, fitness 4;
   // 0.5 counts as 1, so the (0, 0) and (1, 1) patterns are wrong.

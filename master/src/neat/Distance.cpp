@@ -7,6 +7,15 @@
 namespace sinew::neat {
 namespace {
 
+// The coefficients with `normalize` folded into the per-gene terms (x 1.0
+// without it, so the arithmetic is unchanged).
+DistanceCoefficients effective(const Genome& a, const Genome& b, const DistanceCoefficients& c) {
+  if (!c.normalize)
+    return c;
+  const double n = static_cast<double>(std::max<std::size_t>({a.links.size(), b.links.size(), 1}));
+  return {c.excess / n, c.disjoint / n, c.weight, false};
+}
+
 // The distance, or +inf as soon as the unmatched genes alone put it above
 // `bound` (never, with bound = +inf). The merge runs from the highest
 // innovation down: genomes of one lineage differ mostly in their newest
@@ -65,10 +74,12 @@ double distance_bounded(const Genome& a, const Genome& b, const DistanceCoeffici
 }  // namespace
 
 double compatibility_distance(const Genome& a, const Genome& b, const DistanceCoefficients& c) {
-  return distance_bounded(a, b, c, std::numeric_limits<double>::infinity());
+  return distance_bounded(a, b, effective(a, b, c), std::numeric_limits<double>::infinity());
 }
 
-bool compatible(const Genome& a, const Genome& b, const DistanceCoefficients& c, double threshold) {
+bool compatible(const Genome& a, const Genome& b, const DistanceCoefficients& given,
+                double threshold) {
+  const DistanceCoefficients c = effective(a, b, given);
   // Cheap lower bounds on the unmatched genes first: the size difference,
   // and the genes beyond the other genome's last innovation (excess).
   const double per_unmatched = std::min(c.excess, c.disjoint);

@@ -20,13 +20,15 @@ constexpr double kStanleyDropoffPenalty = 0.01;
 constexpr std::uint32_t kStanleyYoungAge = 10;
 constexpr std::uint32_t kStanleyEliteMinOffspring = 6;  // champion kept if offspring > 5
 constexpr double kStanleyDisableRate = 0.75;
+constexpr double kStanleySuperChampWeightsProb = 0.8;  // else a super-champion baby adds a link
 
 double usable(double f) {
   return std::isfinite(f) && f > 0.0 ? f : kFloorFitness;
 }
 
 DistanceCoefficients coefficients(const Settings& s) {
-  return {s.excess_coeff, s.disjoint_coeff, s.weight_coeff};
+  return {s.excess_coeff, s.disjoint_coeff, s.weight_coeff,
+          !s.stanley_rules() && s.multineat.normalize_genome_size()};
 }
 
 // Genome `index` joins the first species whose representative is within
@@ -153,10 +155,13 @@ class Epoch {
 
   void allocate_offspring() {
     const auto total = static_cast<std::uint32_t>(s_.shared.population());
+    delta_coding_ = false;
     if (s_.stanley_rules() &&
         p_.gens_no_improvement >= static_cast<std::uint32_t>(s_.stanley.dropoff_age()) + 5) {
-      // NEAT 1.2.1: a population stagnant for dropoff_age + 5 generations
-      // breeds only its best two species, half each.
+      // NEAT 1.2.1's delta coding: a population stagnant for dropoff_age + 5
+      // generations breeds only its best two species, half each, every baby
+      // from the species' champion (reproduce()).
+      delta_coding_ = true;
       counts_.assign(p_.species.size(), 0);
       p_.gens_no_improvement = 0;
       if (p_.species.size() >= 2) {
@@ -212,11 +217,14 @@ class Epoch {
       std::uint32_t count = counts_[si];
       if (count == 0)
         continue;
-      const bool elite = !s_.stanley_rules() || count >= kStanleyEliteMinOffspring || si == 0;
+      const bool super_champion = delta_coding_ && si < 2;
+      const bool elite =
+          !s_.stanley_rules() || count >= kStanleyEliteMinOffspring || si == 0 || super_champion;
       for (bool leader = elite; count > 0; --count, leader = false) {
         const std::uint32_t leader_index = p_.species[si].members.front();
         last_ = {leader_index, leader_index, true};
         Genome baby = leader               ? p_.genomes[leader_index]
+                      : super_champion     ? super_champion_baby(si)
                       : s_.stanley_rules() ? stanley_baby(si)
                                            : multineat_baby(si);
         baby.id = p_.next_genome_id++;
@@ -350,6 +358,22 @@ class Epoch {
     return baby;
   }
 
+  // NEAT 1.2.1's super-champion offspring, under delta coding: a copy of
+  // the species' champion with its weights mutated, or with 20% (if links
+  // may be added) a link added; the champion itself is the species' first
+  // baby.
+  Genome super_champion_baby(std::size_t si) {
+    const std::uint32_t champion = p_.species[si].members.front();
+    Genome baby = p_.genomes[champion];
+    last_ = {champion, champion, false};
+    if (rng_.chance(kStanleySuperChampWeightsProb) || s_.stanley.mutate_add_link_prob() == 0.0) {
+      mutate_weights_stanley(baby, s_, rng_);
+    } else {
+      add_link(baby, p_.innovations, s_, rng_);
+    }
+    return baby;
+  }
+
   const Settings& s_;
   Population& p_;
   Rng& rng_;
@@ -359,6 +383,7 @@ class Epoch {
   std::vector<double> f_;              // usable fitness, per genome
   std::vector<double> share_;          // per species
   std::vector<std::uint32_t> counts_;  // offspring per species
+  bool delta_coding_ = false;          // Stanley: only the best two species breed, from champions
   std::vector<std::size_t> parents_;   // parent count per species
   std::vector<Genome> next_;           // the next generation
   std::vector<Species> next_species_;

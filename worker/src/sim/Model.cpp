@@ -122,6 +122,8 @@ std::shared_ptr<const CompiledScenario> compile_task(const v1::ScenarioConfig& s
   if (scenario.task().max_steps() < 1)
     fail("task.max_steps", "must be at least 1");
   t.max_steps = static_cast<std::uint32_t>(scenario.task().max_steps());
+  t.activations = scenario.task().activations();
+  t.solve_fitness = scenario.task().solve_fitness();
   t.options = network_options(scenario.task().network(), "task.network");
   t.shape = network_shape(scenario);
   return out;

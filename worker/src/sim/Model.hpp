@@ -86,6 +86,8 @@ struct NetworkModel {
 struct TaskModel {
   v1::BenchmarkTaskConfig::Kind kind = v1::BenchmarkTaskConfig::XOR;
   std::uint32_t max_steps = 100000;  // pole tasks: actions for success
+  int activations = 0;               // xor: per pattern (0: tasks::xor_activations decides)
+  double solve_fitness = 0.0;        // xor: solved above this fitness (0: the outputs decide)
   neat::Network::Options options;
   NetworkShape shape;
 };

@@ -34,13 +34,9 @@ v1::Result run_task(const CompiledScenario& model, const v1::Genome& genome, std
   result.set_outcome(v1::OUTCOME_OK);
   switch (task.kind) {
     case v1::BenchmarkTaskConfig::XOR: {
-      // Feed-forward: one activation carries the inputs to the output. A
-      // synchronous network moves a signal one link per activation; with
-      // hidden + 1 activations every acyclic path has arrived.
-      const int activations = task.options.mode == v1::NeatNetworkConfig::FEED_FORWARD
-                                  ? 1
-                                  : static_cast<int>(decoded.hidden_count()) + 1;
-      const tasks::XorResult r = tasks::evaluate_xor(net, activations);
+      const int activations =
+          tasks::xor_activations(task.activations, task.options.mode, decoded.hidden_count());
+      const tasks::XorResult r = tasks::evaluate_xor(net, activations, task.solve_fitness);
       result.set_fitness(r.fitness);
       add_metric(result, "solved", r.solved ? 1.0 : 0.0);
       add_metric(result, "error", r.error);

@@ -6,7 +6,7 @@
 
 namespace sinew::tasks {
 
-XorResult evaluate_xor(neat::Network& network, int activations) {
+XorResult evaluate_xor(neat::Network& network, int activations, double solve_fitness) {
   if (network.input_count() != 2 || network.output_count() != 1) {
     throw Error("XOR needs a network with 2 inputs and 1 output, not " +
                 std::to_string(network.input_count()) + " and " +
@@ -27,7 +27,15 @@ XorResult evaluate_xor(neat::Network& network, int activations) {
       r.solved = false;
   }
   r.fitness = (4.0 - r.error) * (4.0 - r.error);
+  if (solve_fitness > 0.0)
+    r.solved = r.fitness > solve_fitness;
   return r;
+}
+
+int xor_activations(int configured, v1::NeatNetworkConfig::Mode mode, std::size_t hidden) {
+  if (configured > 0)
+    return configured;
+  return mode == v1::NeatNetworkConfig::FEED_FORWARD ? 1 : static_cast<int>(hidden) + 1;
 }
 
 }  // namespace sinew::tasks

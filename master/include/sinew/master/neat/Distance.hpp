@@ -5,15 +5,17 @@
 namespace sinew::neat {
 
 struct DistanceCoefficients {
-  double excess = 1.0;    // per excess gene (c1)
-  double disjoint = 1.0;  // per disjoint gene (c2)
-  double weight = 0.5;    // per unit of mean |weight difference| of matching genes (c3)
+  double excess = 1.0;     // per excess gene (c1)
+  double disjoint = 1.0;   // per disjoint gene (c2)
+  double weight = 0.5;     // per unit of mean |weight difference| of matching genes (c3)
+  bool normalize = false;  // E and D divided by the larger genome's link count
 };
 
-// NEAT's compatibility distance, not normalised by genome size (as in
-// MultiNEAT's default and in NEAT 1.2.1):
-//   excess x E + disjoint x D + weight x mean |w_a - w_b| over matching genes
-// (0 if none match). A link gene of one genome beyond the other's highest
+// NEAT's compatibility distance:
+//   excess x E / N + disjoint x D / N + weight x mean |w_a - w_b| over matching genes
+// (0 if none match), where N is 1, or with `normalize` the larger genome's
+// link count (at least 1), as MultiNEAT's NormalizeGenomeSize; NEAT 1.2.1
+// never normalises. A link gene of one genome beyond the other's highest
 // innovation is excess; any other unmatched one is disjoint. One merge of
 // the innovation-sorted link lists, from the highest innovation down (the
 // order the weight differences are summed in).
