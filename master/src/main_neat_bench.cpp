@@ -4,8 +4,10 @@
 //   sinew-neat-bench [STUDY ...] [--seeds N] [--jobs J] [--generations G]
 //                    [--population P] [--first-seed S] [--list]
 //
-// With no STUDY it runs the tables: xor-multineat, xor-multineat-step03, xor-table71,
-// xor-stanley (100 seeds each) and dpv (20 seeds).
+// With no STUDY it runs the tables (kDefaultStudies): XOR under
+// MultiNEAT's example (2024, scored both ways; an earlier version, with both
+// threshold steps), table 7.1 and Stanley's parameters (100 seeds each), and
+// dpv (20 seeds).
 
 #include <google/protobuf/text_format.h>
 
@@ -41,7 +43,8 @@ using Kind = v1::BenchmarkTaskConfig::Kind;
 
 // A study runs the benchmark config `task_file` (configs/benchmarks/) over
 // many seeds, with the NEAT parameters of `neat_file` (the same file if
-// empty) and `overlay` (NeatConfig text format) merged over them.
+// empty) and `overlay` (NeatConfig text format) merged over them, and
+// `task_overlay` (BenchmarkTaskConfig text format) over its task.
 struct StudySpec {
   std::string name;
   std::string description;
@@ -49,6 +52,7 @@ struct StudySpec {
   std::string neat_file;
   std::string overlay;
   std::uint32_t seeds = 100;
+  std::string task_overlay;
 };
 
 // A study resolved from its files.
@@ -57,6 +61,8 @@ struct Study {
   std::string description;
   Kind task = v1::BenchmarkTaskConfig::XOR;
   std::uint32_t max_steps = 100000;  // pole tasks: actions for success
+  int activations = 0;               // xor: per pattern (0: tasks::xor_activations decides)
+  double solve_fitness = 0.0;        // xor: solved above this fitness (0: the outputs decide)
   std::uint32_t inputs = 0;
   std::uint32_t outputs = 0;
   v1::NeatConfig config;
@@ -66,38 +72,62 @@ struct Study {
 };
 
 // The parameter sets (docs/neat.md, "Benchmarks"), each in its config:
-// MultiNEAT's own XOR example (examples/TestNEAT_xor.py); the dissertation's
-// table 7.1 (Sinew's defaults) at population 150; NEAT 1.2.1's
-// pole2_markov.ne / test.ne in Stanley's vocabulary (Stanley and
-// Miikkulainen 2002 used it for XOR and the double pole); its p2nv.ne for
-// the double pole without velocities, population 1000.
+// MultiNEAT's own XOR example (examples/TestNEAT_xor.py) as of 2024 and an
+// earlier version of it; the dissertation's table 7.1 (Sinew's defaults)
+// at population 150; NEAT 1.2.1's pole2_markov.ne / test.ne in Stanley's
+// vocabulary (Stanley and Miikkulainen 2002 used it for XOR and the double
+// pole); its p2nv.ne for the double pole without velocities, population
+// 1000.
+const std::vector<std::string> kDefaultStudies = {"xor-multineat",
+                                                  "xor-multineat-scored",
+                                                  "xor-multineat-earlier",
+                                                  "xor-multineat-earlier-step03",
+                                                  "xor-table71",
+                                                  "xor-stanley",
+                                                  "dpv"};
+
 std::vector<StudySpec> all_studies() {
   return {
-      {"xor-multineat", "XOR, MultiNEAT's XOR example parameters", "xor_multineat_example.yaml", "",
-       "", 100},
-      // The example leaves the threshold step at MultiNEAT's default:
-      // 0.3 in 2012-2015 (CompatTresholdModifier), 0.1 since.
-      {"xor-multineat-step03",
-       "XOR, MultiNEAT's XOR example parameters, threshold step 0.3 (MultiNEAT 2012-2015)",
-       "xor_multineat_example.yaml", "", "compatibility_modifier: 0.3", 100},
+      {"xor-multineat", "XOR, MultiNEAT's XOR example parameters (2024)",
+       "xor_multineat_example.yaml", "", "", 100, ""},
+      // As the example scores and stops: two synchronous activations per
+      // pattern, solved when the fitness exceeds 15.
+      {"xor-multineat-scored",
+       "XOR, MultiNEAT's XOR example parameters (2024), scored as the example: two "
+       "synchronous activations, solved above fitness 15",
+       "xor_multineat_example.yaml", "", "", 100,
+       "network { mode: SYNCHRONOUS } activations: 2 solve_fitness: 15"},
+      {"xor-multineat-earlier", "XOR, an earlier MultiNEAT XOR example's parameters",
+       "xor_multineat_example_earlier.yaml", "", "", 100, ""},
+      // The earlier example leaves the threshold step at MultiNEAT's
+      // default: 0.3 in 2012-2015 (CompatTresholdModifier), 0.1 since.
+      {"xor-multineat-earlier-step03",
+       "XOR, an earlier MultiNEAT XOR example's parameters, threshold step 0.3 (MultiNEAT "
+       "2012-2015)",
+       "xor_multineat_example_earlier.yaml", "", "compatibility_modifier: 0.3", 100, ""},
       {"xor-table71", "XOR, the dissertation's table 7.1 parameters", "xor_table71.yaml", "", "",
-       100},
+       100, ""},
       {"xor-stanley", "XOR, NEAT 1.2.1 parameters (Stanley vocabulary)", "xor_stanley.yaml", "", "",
-       100},
-      {"dpv", "double pole with velocities, NEAT 1.2.1 parameters", "double_pole.yaml", "", "", 20},
-      {"dpv-multineat", "double pole with velocities, MultiNEAT XOR-example parameters",
-       "double_pole.yaml", "xor_multineat_example.yaml", "", 20},
+       100, ""},
+      {"dpv", "double pole with velocities, NEAT 1.2.1 parameters", "double_pole.yaml", "", "", 20,
+       ""},
+      {"dpv-multineat",
+       "double pole with velocities, the earlier MultiNEAT XOR example's parameters",
+       "double_pole.yaml", "xor_multineat_example_earlier.yaml", "", 20, ""},
       {"dpnv", "double pole without velocities, NEAT 1.2.1 p2nv parameters",
-       "double_pole_no_velocities.yaml", "", "", 10},
-      {"pole1", "single pole, NEAT 1.2.1 parameters, random starts", "single_pole.yaml", "", "",
-       20},
+       "double_pole_no_velocities.yaml", "", "", 10, ""},
+      {"pole1", "single pole, NEAT 1.2.1 parameters, random starts", "single_pole.yaml", "", "", 20,
+       ""},
   };
 }
 
-v1::NeatConfig merged(v1::NeatConfig config, const std::string& text) {
-  if (!text.empty() && !google::protobuf::TextFormat::MergeFromString(text, &config))
-    throw ConfigError("'" + text + "' is not a NeatConfig in text format");
-  return config;
+template <class Message>
+Message merged(Message message, const std::string& text) {
+  if (!text.empty() && !google::protobuf::TextFormat::MergeFromString(text, &message)) {
+    throw ConfigError("'" + text + "' is not a " + message.GetDescriptor()->name() +
+                      " in text format");
+  }
+  return message;
 }
 
 Study resolve(const StudySpec& spec, const std::filesystem::path& dir) {
@@ -109,13 +139,18 @@ Study resolve(const StudySpec& spec, const std::filesystem::path& dir) {
   Study s;
   s.name = spec.name;
   s.description = spec.description;
-  s.task = task.scenario().task().kind();
-  s.max_steps = static_cast<std::uint32_t>(task.scenario().task().max_steps());
-  const NetworkShape shape = network_shape(task.scenario());
+  const v1::BenchmarkTaskConfig t = merged(task.scenario().task(), spec.task_overlay);
+  s.task = t.kind();
+  s.max_steps = static_cast<std::uint32_t>(t.max_steps());
+  s.activations = t.activations();
+  s.solve_fitness = t.solve_fitness();
+  v1::ScenarioConfig scenario = task.scenario();
+  *scenario.mutable_task() = t;
+  const NetworkShape shape = network_shape(scenario);
   s.inputs = static_cast<std::uint32_t>(shape.inputs);
   s.outputs = static_cast<std::uint32_t>(shape.outputs);
   s.config = merged(params.neat(), spec.overlay);
-  s.network = {task.scenario().task().network().mode(), task.scenario().task().network().bias()};
+  s.network = {t.network().mode(), t.network().bias()};
   s.seeds = spec.seeds;
   s.generations = static_cast<std::uint32_t>(task.generations());
   return s;
@@ -151,7 +186,9 @@ RunResult run_one(const Study& study, std::uint64_t seed) {
       neat::Network net(population.genomes[i], study.network);
       switch (study.task) {
         case v1::BenchmarkTaskConfig::XOR: {
-          const auto r = tasks::evaluate_xor(net, 1);
+          const int activations = tasks::xor_activations(study.activations, study.network.mode,
+                                                         population.genomes[i].hidden_count());
+          const auto r = tasks::evaluate_xor(net, activations, study.solve_fitness);
           fitness[i] = r.fitness;
           if (r.solved && solver < 0)
             solver = static_cast<std::ptrdiff_t>(i);
@@ -337,9 +374,10 @@ int main(int argc, char** argv) {
   unsigned jobs = 1;
   bool list = false;
   std::vector<std::string> sets;
-  app.add_option("study", names,
-                 "studies to run (default: xor-multineat xor-multineat-step03 xor-table71 "
-                 "xor-stanley dpv)");
+  std::string defaults;
+  for (const std::string& name : kDefaultStudies)
+    defaults += (defaults.empty() ? "" : " ") + name;
+  app.add_option("study", names, "studies to run (default: " + defaults + ")");
   app.add_option("--seeds", seeds, "runs per study (default: the study's)");
   app.add_option("--generations", generations, "generations before a run counts as failed");
   app.add_option("--population", population, "population size (default: the study's)");
@@ -360,13 +398,13 @@ int main(int argc, char** argv) {
   const std::vector<StudySpec> studies = all_studies();
   if (list) {
     for (const StudySpec& s : studies) {
-      std::printf("%-20s %s (%u seeds; %s)\n", s.name.c_str(), s.description.c_str(), s.seeds,
+      std::printf("%-30s %s (%u seeds; %s)\n", s.name.c_str(), s.description.c_str(), s.seeds,
                   s.task_file.c_str());
     }
     return 0;
   }
   if (names.empty())
-    names = {"xor-multineat", "xor-multineat-step03", "xor-table71", "xor-stanley", "dpv"};
+    names = kDefaultStudies;
   try {
     for (const std::string& name : names) {
       const auto it = std::find_if(studies.begin(), studies.end(),

@@ -138,6 +138,7 @@ const std::vector<Shipped>& shipped() {
       Shipped{"chapter8/worm_ann.yaml", neat_short(6)},
       Shipped{"benchmarks/xor_stanley.yaml", {"--set", "neat.population=20"}},
       Shipped{"benchmarks/xor_multineat_example.yaml", {"--set", "neat.population=20"}},
+      Shipped{"benchmarks/xor_multineat_example_earlier.yaml", {"--set", "neat.population=20"}},
       Shipped{"benchmarks/xor_table71.yaml", {"--set", "neat.population=20"}},
       Shipped{"benchmarks/double_pole.yaml",
               {"--set", "neat.population=20", "--set", "scenario.task.max_steps=2000"}},
@@ -263,8 +264,8 @@ TEST(NeatRun, TrialsAreAveragedAndReplayed) {
 
 TEST(NeatRun, BenchmarkTaskStopsWhenSolved) {
   const fs::path out = scratch_dir("neat-xor") / "run";
-  const auto r = run_program(
-      run_args(config("benchmarks/xor_stanley.yaml"), out, {"--workers", "1", "--seed", "3"}));
+  const auto r = run_program(run_args(config("benchmarks/xor_multineat_example.yaml"), out,
+                                      {"--workers", "1", "--seed", "3"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto t = csv(out / "generations.csv");
   ASSERT_GE(t.size(), 2u);
