@@ -346,6 +346,77 @@ TEST(NeatEngine, StagnantStanleyPopulationBreedsFromTwoChampions) {
   EXPECT_TRUE(seen) << "delta coding never ran";
 }
 
+// NEAT 1.2.1's obliteration, every obliterate_interval epochs: the worst
+// species at least 20 epochs old is marked for good (x 0.01, as a stagnant
+// one); if no other is that old, the best species is.
+TEST(NeatEngine, ObliterationMarksTheWorstOldSpecies) {
+  v1::NeatConfig c = stanley_config();
+  c.mutable_stanley()->set_dropoff_age(1000);  // keep stagnation out of it
+  c.mutable_stanley()->set_obliterate_interval(10);
+  const Neat neat(c, 2, 1);
+  Rng rng(31);
+  Population p = neat.initial_population(rng);
+  for (int gen = 0; gen < 9; ++gen) {
+    neat.epoch(p, evaluate(p), rng);
+    for (const Species& s : p.species)
+      EXPECT_FALSE(s.obliterated) << "epoch " << gen + 1;
+  }
+  ASSERT_GE(p.species.size(), 3u);
+  // Rank the species as the epoch will (leader fitness, then the lower id).
+  const std::vector<double> f = evaluate(p);
+  const auto ranked = [&](const Population& q) {
+    std::vector<std::pair<double, std::uint32_t>> r;
+    for (const Species& s : q.species) {
+      double best = 0.0;
+      for (std::uint32_t m : s.members)
+        best = std::max(best, f[m]);
+      r.push_back({-best, s.id});
+    }
+    std::sort(r.begin(), r.end());
+    return r;
+  };
+
+  // Epoch 10, no species 20 epochs old: the best one is marked, survives
+  // (the champion's species always breeds), and the mark is checkpointed.
+  Population young = p;
+  Rng young_rng = rng;
+  for (Species& s : young.species)
+    s.age = 3;
+  const std::uint32_t best_id = ranked(young).front().second;
+  neat.epoch(young, f, young_rng);
+  int marked = 0;
+  for (const Species& s : young.species) {
+    EXPECT_EQ(s.obliterated, s.id == best_id) << "species " << s.id;
+    marked += s.obliterated ? 1 : 0;
+  }
+  EXPECT_EQ(marked, 1);
+  const Population restored = from_proto(to_proto(young));
+  for (std::size_t i = 0; i < young.species.size(); ++i)
+    EXPECT_EQ(restored.species[i].obliterated, young.species[i].obliterated);
+
+  // Epoch 10 with the worst species old: that one is marked, and its
+  // fitness x 0.01 ends it (or it survives marked); no other is marked.
+  Population old = p;
+  Rng old_rng = rng;
+  const std::uint32_t worst_id = ranked(old).back().second;
+  for (Species& s : old.species)
+    s.age = s.id == worst_id ? 25 : 3;
+  neat.epoch(old, f, old_rng);
+  for (const Species& s : old.species)
+    EXPECT_EQ(s.obliterated, s.id == worst_id) << "species " << s.id;
+
+  // Interval 0: never.
+  c.mutable_stanley()->set_obliterate_interval(0);
+  const Neat never(c, 2, 1);
+  Population off = p;
+  Rng off_rng = rng;
+  for (Species& s : off.species)
+    s.age = 3;
+  never.epoch(off, f, off_rng);
+  for (const Species& s : off.species)
+    EXPECT_FALSE(s.obliterated);
+}
+
 TEST(NeatEngine, StateRejectsBrokenMembership) {
   const Neat neat(multineat_config(), 2, 1);
   Rng rng(1);

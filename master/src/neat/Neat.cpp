@@ -18,6 +18,7 @@ constexpr double kFloorFitness = 1e-10;
 constexpr double kMultineatStagnationPenalty = 1e-7;
 constexpr double kStanleyDropoffPenalty = 0.01;
 constexpr std::uint32_t kStanleyYoungAge = 10;
+constexpr std::uint32_t kStanleyObliterateAge = 20;     // the youngest species obliteration picks
 constexpr std::uint32_t kStanleyEliteMinOffspring = 6;  // champion kept if offspring > 5
 constexpr double kStanleyDisableRate = 0.75;
 constexpr double kStanleySuperChampWeightsProb = 0.8;  // else a super-champion baby adds a link
@@ -140,6 +141,19 @@ class Epoch {
     p_.best_species_id = best;
   }
 
+  // NEAT 1.2.1, every obliterate_interval epochs: the worst species at
+  // least 20 epochs old (the best if none is) is marked, and from then on
+  // shares as a stagnant one does. Species are ranked best first.
+  void obliterate() {
+    const auto interval = static_cast<std::uint32_t>(s_.stanley.obliterate_interval());
+    if (!s_.stanley_rules() || interval == 0 || (p_.generation + 1) % interval != 0)
+      return;
+    std::size_t i = p_.species.size() - 1;
+    while (i > 0 && p_.species[i].age < kStanleyObliterateAge)
+      --i;
+    p_.species[i].obliterated = true;
+  }
+
   // Explicit fitness sharing: each species' share is its members' mean
   // fitness times the vocabulary's age and stagnation multipliers.
   void share_fitness() {
@@ -251,8 +265,10 @@ class Epoch {
     if (s_.stanley_rules()) {
       if (s.age <= kStanleyYoungAge)
         m *= s_.stanley.age_significance();
-      if (s.gens_no_improvement + 1 >= static_cast<std::uint32_t>(s_.stanley.dropoff_age()))
+      if (s.gens_no_improvement + 1 >= static_cast<std::uint32_t>(s_.stanley.dropoff_age()) ||
+          s.obliterated) {
         m *= kStanleyDropoffPenalty;
+      }
       return m;
     }
     const auto& mn = s_.multineat;
@@ -438,6 +454,7 @@ void Neat::epoch(Population& population, std::span<const double> fitness, Rng& r
   Epoch e(settings_, population, fitness, rng, lineage);
   e.rank();
   e.update_species();
+  e.obliterate();
   e.share_fitness();
   e.allocate_offspring();
   e.steer_threshold();
@@ -456,6 +473,8 @@ v1::NeatState to_proto(const Population& p) {
     out->set_age(s.age);
     out->set_gens_no_improvement(s.gens_no_improvement);
     out->set_best_fitness(s.best_fitness);
+    if (s.obliterated)
+      out->set_obliterated(true);
     *out->mutable_representative() = to_proto(s.representative);
     out->mutable_members()->Add(s.members.begin(), s.members.end());
   }
@@ -482,6 +501,7 @@ Population from_proto(const v1::NeatState& m) {
     out.age = s.age();
     out.gens_no_improvement = s.gens_no_improvement();
     out.best_fitness = s.best_fitness();
+    out.obliterated = s.obliterated();
     out.representative = from_proto(s.representative());
     out.members.assign(s.members().begin(), s.members().end());
     if (out.members.empty())

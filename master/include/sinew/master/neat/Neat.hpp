@@ -19,6 +19,7 @@ struct Species {
   double best_fitness = 0.0;              // the best a member ever had
   Genome representative;                  // first member; babies meet the leader instead
   std::vector<std::uint32_t> members;     // indices into Population::genomes
+  bool obliterated = false;               // Stanley: fitness x 0.01 for good (obliterate_interval)
 
   bool operator==(const Species&) const = default;
 };
