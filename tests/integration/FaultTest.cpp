@@ -45,11 +45,15 @@ std::vector<std::string> run_args(const fs::path& out, int workers, int generati
   return a;
 }
 
+// Random kills are not poison genomes: a task whose worker dies
+// max_attempts times is scored failed (tested on its own below), and on a
+// slow or loaded machine the kills below can hit one task three times.
+// Give every task room for that.
+const std::vector<std::string> kRoomForKills = {"--set", "dispatch.max_attempts=100"};
+
 // The same, for a NEAT hybrid run (the chapter 7 hexapod, SC).
 std::vector<std::string> neat_run_args(const fs::path& out, int workers) {
-  // Its evaluations take long enough (~0.1 s) that the kills below often
-  // hit the same task again: give every task room for that.
-  auto a = run_args(out, workers, 6, {"--set", "dispatch.max_attempts=100"});
+  auto a = run_args(out, workers, 6, kRoomForKills);
   a[2] = (source_dir() / "configs" / "chapter7" / "hexapod_sc.yaml").string();
   a[6] = "neat.population=24";
   return a;
@@ -131,8 +135,9 @@ void kill_workers_at_random(
 }
 
 TEST(Faults, WorkersKilledAtRandomMomentsChangeNothing) {
-  kill_workers_at_random("sigkill-workers",
-                         [](const fs::path& out, int w) { return run_args(out, w); });
+  kill_workers_at_random("sigkill-workers", [](const fs::path& out, int w) {
+    return run_args(out, w, 6, kRoomForKills);
+  });
 }
 
 TEST(Faults, WorkersKilledDuringANeatHybridRunChangeNothing) {
