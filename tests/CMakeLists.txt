@@ -30,4 +30,7 @@ if(SINEW_BUILD_INTEGRATION_TESTS)
       add_dependencies(${t} sinew sinew-worker sinew-eval)
     endif()
   endforeach()
+  if(TARGET test_integration)
+    add_dependencies(test_integration sinew-neat-bench)  # NeatBenchTest runs it
+  endif()
 endif()

@@ -9,6 +9,7 @@
 // threshold steps), table 7.1 and Stanley's parameters (100 seeds each), and
 // dpv (20 seeds).
 
+#include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
 #include <CLI/CLI.hpp>
@@ -121,12 +122,31 @@ std::vector<StudySpec> all_studies() {
   };
 }
 
+// Keeps the parser's first complaint for our one-line error (protobuf
+// would otherwise log it on a line of its own).
+class FirstError : public google::protobuf::io::ErrorCollector {
+ public:
+  void AddError(int line, google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    if (text.empty())
+      text = std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+  }
+  std::string text;
+};
+
 template <class Message>
 Message merged(Message message, const std::string& text) {
-  if (!text.empty() && !google::protobuf::TextFormat::MergeFromString(text, &message)) {
+  if (text.empty())
+    return message;
+  google::protobuf::TextFormat::Parser parser;
+  FirstError error;
+  parser.RecordErrorsTo(&error);
+  Message overlay;
+  if (!parser.ParseFromString(text, &overlay)) {
     throw ConfigError("'" + text + "' is not a " + message.GetDescriptor()->name() +
-                      " in text format");
+                      " in text format (" + error.text + ")");
   }
+  message.MergeFrom(overlay);
   return message;
 }
 

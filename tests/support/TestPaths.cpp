@@ -31,6 +31,9 @@ std::string worker() {
 std::string evaluator() {
   return (binary_dir() / "worker" / "sinew-eval").string();
 }
+std::string neat_bench() {
+  return (binary_dir() / "master" / "sinew-neat-bench").string();
+}
 std::string quickstart() {
   return (source_dir() / "configs" / "quickstart.yaml").string();
 }

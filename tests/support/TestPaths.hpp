@@ -17,6 +17,7 @@ std::filesystem::path scratch_dir(const std::string& name);
 std::string sinew();
 std::string worker();
 std::string evaluator();
+std::string neat_bench();
 std::string quickstart();
 
 // A loopback endpoint on a port that differs per test process and `salt`,

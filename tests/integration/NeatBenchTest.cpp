@@ -1,0 +1,130 @@
+// sinew-neat-bench end to end: the issue's XOR and double-pole targets from
+// fresh runs (the counts are seeded, so deterministic: the thresholds are
+// the targets docs/neat.md states, not tuned to today's numbers), and its
+// command line.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/Process.hpp"
+#include "support/TestPaths.hpp"
+
+namespace sinew::test {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Row {
+  int solved = -1;
+  int runs = -1;
+  int failures = -1;
+  double mean = -1.0;  // evaluations of the solved runs
+};
+
+// The table row printed under the line "NAME: description".
+Row row_of(const std::string& out, const std::string& name) {
+  std::istringstream in(out);
+  std::string line;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line.rfind(name + ": ", 0) == 0) {
+      inside = true;
+    } else if (inside && line.size() > 2 && line[0] == '|' && std::isdigit(line[2])) {
+      Row r;
+      std::istringstream cells(line);
+      std::string cell;
+      std::vector<std::string> c;
+      while (std::getline(cells, cell, '|'))
+        c.push_back(cell);
+      // c[0] is empty (before the first '|'): solved/runs, failures, mean (sd), ...
+      if (c.size() < 4 || std::sscanf(c[1].c_str(), " %d/%d", &r.solved, &r.runs) != 2)
+        return {};
+      r.failures = std::stoi(c[2]);
+      r.mean = std::stod(c[3]);
+      return r;
+    }
+  }
+  return {};
+}
+
+TEST(NeatBench, XorAndDoublePoleMeetTheIssuesTargets) {
+  const auto r = run_program({neat_bench(), "xor-multineat", "xor-stanley", "dpv", "--jobs", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  // XOR, population 150, 100 seeds: at most 2 failures, at most 2 x 4,755
+  // evaluations, under MultiNEAT's own example parameters.
+  const Row multineat = row_of(r.out, "xor-multineat");
+  ASSERT_EQ(multineat.runs, 100) << r.out;
+  EXPECT_LE(multineat.failures, 2) << r.out;
+  EXPECT_EQ(multineat.solved + multineat.failures, 100);
+  EXPECT_LE(multineat.mean, 2 * 4755.0) << r.out;
+
+  // Stanley's vocabulary: within the published 2x too. Its failures are
+  // 2.5% over 400 seeds (docs/neat.md), so this is a looser floor.
+  const Row stanley = row_of(r.out, "xor-stanley");
+  ASSERT_EQ(stanley.runs, 100) << r.out;
+  EXPECT_GE(stanley.solved, 95) << r.out;
+  EXPECT_LE(stanley.mean, 2 * 4755.0) << r.out;
+
+  // Double pole with velocities, 20 seeds: all solved, at most 3 x 3,600.
+  const Row dpv = row_of(r.out, "dpv");
+  ASSERT_EQ(dpv.runs, 20) << r.out;
+  EXPECT_EQ(dpv.solved, 20) << r.out;
+  EXPECT_LE(dpv.mean, 3 * 3600.0) << r.out;
+}
+
+TEST(NeatBench, SameSeedsSameTable) {
+  const std::vector<std::string> args = {neat_bench(), "xor-multineat", "--seeds",
+                                         "10",         "--first-seed",  "7"};
+  auto one = args;
+  one.insert(one.end(), {"--jobs", "1"});
+  auto two = args;
+  two.insert(two.end(), {"--jobs", "2"});
+  const auto a = run_program(one);
+  const auto b = run_program(two);
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const Row ra = row_of(a.out, "xor-multineat");
+  const Row rb = row_of(b.out, "xor-multineat");
+  ASSERT_EQ(ra.runs, 10) << a.out;
+  EXPECT_EQ(ra.solved, rb.solved);
+  EXPECT_EQ(ra.mean, rb.mean);
+}
+
+TEST(NeatBench, BadArgumentsAreOneLineErrors) {
+  const auto unknown = run_program({neat_bench(), "no-such-study"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_EQ(unknown.err, "sinew-neat-bench: unknown study 'no-such-study' (see --list)\n");
+
+  const auto set = run_program({neat_bench(), "xor-multineat", "--set", "bogus: 1"});
+  EXPECT_EQ(set.exit_code, 2);
+  EXPECT_THAT(set.err, HasSubstr("'bogus: 1' is not a NeatConfig in text format"));
+  EXPECT_THAT(set.err, HasSubstr("bogus"));
+  EXPECT_EQ(std::count(set.err.begin(), set.err.end(), '\n'), 1) << set.err;
+
+  const auto configs = run_program({neat_bench(), "xor-multineat", "--configs", "/nonexistent"});
+  EXPECT_NE(configs.exit_code, 0);
+  EXPECT_THAT(configs.err, HasSubstr("/nonexistent"));
+}
+
+TEST(NeatBench, ListNamesEveryStudyWithItsConfig) {
+  const auto r = run_program({neat_bench(), "--list"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* study : {"xor-multineat ", "xor-multineat-scored ", "xor-multineat-earlier ",
+                            "xor-multineat-earlier-step03 ", "xor-table71 ", "xor-stanley ", "dpv ",
+                            "dpnv ", "pole1 ", "dpv-multineat "}) {
+    EXPECT_THAT(r.out, HasSubstr(study));
+  }
+  EXPECT_THAT(r.out, HasSubstr("xor_multineat_example.yaml"));
+  EXPECT_THAT(r.out, HasSubstr("xor_multineat_example_earlier.yaml"));
+}
+
+}  // namespace
+}  // namespace sinew::test
