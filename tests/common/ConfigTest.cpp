@@ -87,6 +87,11 @@ TEST(Config, CrossFieldRulesAreChecked) {
               HasSubstr("scenario.control_period: must be at least scenario.timestep"));
   EXPECT_THAT(error_of("scenario:\n  controller:\n    dmm:\n      mu_min: 1\n      mu_max: 0\n"),
               HasSubstr("scenario.controller.dmm.mu_min: 1 must be below"));
+  EXPECT_THAT(error_of("scenario:\n  task: {kind: double_pole, activations: 2}\n"),
+              HasSubstr("scenario.task.activations: only the xor task uses it"));
+  EXPECT_THAT(error_of("scenario:\n  task: {kind: single_pole, solve_fitness: 15}\n"),
+              HasSubstr("scenario.task.solve_fitness: only the xor task uses it"));
+  EXPECT_EQ(error_of("scenario:\n  task: {kind: xor, activations: 2, solve_fitness: 15}\n"), "");
 }
 
 TEST(Config, OneofMembersExcludeEachOther) {

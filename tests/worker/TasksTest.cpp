@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "sinew/common/Error.hpp"
 #include "sinew/common/Random.hpp"
 #include "sinew/common/neat/Genome.hpp"
 #include "sinew/common/neat/Network.hpp"
@@ -88,6 +89,15 @@ TEST(Tasks, XorActivationsAndSolveFitnessComeFromTheConfig) {
   const v1::Result strict = evaluate(*above16, with_network(xor_solver()), 1);
   EXPECT_GT(strict.fitness(), 15.99);
   EXPECT_EQ(metric(strict, "solved"), 0.0);
+}
+
+TEST(Tasks, XorOnlyKeysOnAnotherTaskAreConfigErrors) {
+  EXPECT_THAT([] { compile(task("kind: double_pole, activations: 2")); },
+              ::testing::ThrowsMessage<ConfigError>(
+                  HasSubstr("scenario.task.activations: only the xor task uses it")));
+  EXPECT_THAT([] { compile(task("kind: single_pole, solve_fitness: 15")); },
+              ::testing::ThrowsMessage<ConfigError>(
+                  HasSubstr("scenario.task.solve_fitness: only the xor task uses it")));
 }
 
 TEST(Tasks, XorZeroNetworkIsUnsolved) {

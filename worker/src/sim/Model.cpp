@@ -124,6 +124,12 @@ std::shared_ptr<const CompiledScenario> compile_task(const v1::ScenarioConfig& s
   t.max_steps = static_cast<std::uint32_t>(scenario.task().max_steps());
   t.activations = scenario.task().activations();
   t.solve_fitness = scenario.task().solve_fitness();
+  if (t.kind != v1::BenchmarkTaskConfig::XOR) {
+    if (t.activations != 0)
+      fail("task.activations", "only the xor task uses it");
+    if (t.solve_fitness != 0.0)
+      fail("task.solve_fitness", "only the xor task uses it");
+  }
   t.options = network_options(scenario.task().network(), "task.network");
   t.shape = network_shape(scenario);
   return out;
