@@ -302,6 +302,15 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
         failures.row(std::to_string(gen) + "," + std::to_string(j / trials) + "," + reason);
       }
     }
+    // Nothing to select from: a scenario every worker refuses (or workers
+    // that all fail) would otherwise run on to the end on zero fitness.
+    if (std::all_of(trial_results.begin(), trial_results.end(),
+                    [](const v1::Result& r) { return r.outcome() == v1::OUTCOME_FAILED; })) {
+      throw Error("generation " + std::to_string(gen) +
+                  ": every evaluation failed, so the run stops; the last reason: " +
+                  trial_results.back().error() + " (all in " + (dir / "failures.csv").string() +
+                  ")");
+    }
     std::vector<v1::Result> results(evolver->size());
     for (std::size_t i = 0; i < results.size(); ++i) {
       results[i] =

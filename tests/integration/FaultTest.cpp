@@ -190,6 +190,20 @@ TEST(Faults, GenomeThatCrashesItsWorkerIsScoredFailedAndTheRunGoesOn) {
   std::cout << "[ faults ] " << failed << " evaluations scored failed after crashing workers\n";
 }
 
+TEST(Faults, ARunWhoseEvaluationsAllFailStopsWithAnError) {
+  const fs::path dir = scratch_dir("all-fail");
+  // Every genome kills its worker: each task gives up after 3 attempts.
+  const auto r = run_program(
+      run_args(dir / "run", 2, 3,
+               {"--set", "ga.population=6", "--set", "scenario.fault_injection.crash_worker=true",
+                "--set", "scenario.fault_injection.crash_gene_above=-2"}));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("sinew: generation 0: every evaluation failed, so the run stops"));
+  EXPECT_THAT(r.err, HasSubstr("failures.csv"));
+  EXPECT_EQ(csv_rows(dir / "run" / "failures.csv"), 6);
+  EXPECT_EQ(csv_rows(dir / "run" / "generations.csv"), 0);  // nothing was selected from it
+}
+
 TEST(Faults, OneWorkerCommandRunsSeveralProcessesAndRestartsCrashedOnes) {
   const fs::path dir = scratch_dir("processes");
   const std::vector<std::string> crash = {"--set", "scenario.fault_injection.crash_worker=true",
