@@ -410,7 +410,7 @@ void Dispatcher::on_result(const std::string& identity, Session& session,
   if (result.outcome() == v1::OUTCOME_INTERNAL_ERROR) {
     log_peer_problem(identity, "worker " + session.worker_id + " failed individual " +
                                    std::to_string(found) + ": " + sanitized(result.error(), 200));
-    requeue(found, "worker error");
+    requeue(found, "worker error: " + sanitized(result.error(), 200));
     return;
   }
   for (const auto& m : result.metrics()) {
@@ -431,7 +431,7 @@ void Dispatcher::on_result(const std::string& identity, Session& session,
   ++stats_.results_accepted;
 }
 
-void Dispatcher::requeue(std::size_t index, const char* why, bool charge) {
+void Dispatcher::requeue(std::size_t index, const std::string& why, bool charge) {
   Batch& b = *batch_;
   if (b.results[index]) {
     return;

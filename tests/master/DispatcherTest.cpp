@@ -270,6 +270,8 @@ TEST(Dispatcher, TaskThatAlwaysFailsIsScoredFailedAfterMaxAttempts) {
   EXPECT_EQ(results[2].outcome(), v1::OUTCOME_FAILED);
   EXPECT_EQ(results[2].fitness(), 0.0);
   EXPECT_NE(results[2].error().find("3 attempts"), std::string::npos) << results[2].error();
+  EXPECT_NE(results[2].error().find("last: worker error: crashed"), std::string::npos)
+      << results[2].error();  // the worker's own reason, for failures.csv
   EXPECT_EQ(results[3].outcome(), v1::OUTCOME_OK);
   EXPECT_EQ(d.stats().tasks_failed, 1u);
 }

@@ -131,7 +131,7 @@ class Dispatcher final : public BatchEvaluator {
   void expire(const std::string& identity, Session& session, const char* why);
   // Puts a task back in the queue; `charge` counts the lost attempt, and a
   // task out of attempts is scored failed instead.
-  void requeue(std::size_t index, const char* why, bool charge = true);
+  void requeue(std::size_t index, const std::string& why, bool charge = true);
   bool send(const std::string& identity, const v1::Envelope& envelope);
   void send_reject(const std::string& identity, const std::string& reason, bool retry = false);
   bool reject_budget();       // at most 200 rejects a second
