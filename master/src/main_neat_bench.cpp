@@ -33,14 +33,12 @@
 #include "sinew/common/neat/Network.hpp"
 #include "sinew/master/neat/Neat.hpp"
 #include "sinew/worker/tasks/PoleBalancing.hpp"
-#include "sinew/worker/tasks/Xor.hpp"
+#include "sinew/worker/tasks/Task.hpp"
 
 namespace {
 
 using namespace sinew;
 using Clock = std::chrono::steady_clock;
-
-using Kind = v1::BenchmarkTaskConfig::Kind;
 
 // A study runs the benchmark config `task_file` (configs/benchmarks/) over
 // many seeds, with the NEAT parameters of `neat_file` (the same file if
@@ -60,10 +58,7 @@ struct StudySpec {
 struct Study {
   std::string name;
   std::string description;
-  Kind task = v1::BenchmarkTaskConfig::XOR;
-  std::uint32_t max_steps = 100000;  // pole tasks: actions for success
-  int activations = 0;               // xor: per pattern (0: tasks::xor_activations decides)
-  double solve_fitness = 0.0;        // xor: solved above this fitness (0: the outputs decide)
+  tasks::TaskRules rules;
   std::uint32_t inputs = 0;
   std::uint32_t outputs = 0;
   v1::NeatConfig config;
@@ -160,10 +155,7 @@ Study resolve(const StudySpec& spec, const std::filesystem::path& dir) {
   s.name = spec.name;
   s.description = spec.description;
   const v1::BenchmarkTaskConfig t = merged(task.scenario().task(), spec.task_overlay);
-  s.task = t.kind();
-  s.max_steps = static_cast<std::uint32_t>(t.max_steps());
-  s.activations = t.activations();
-  s.solve_fitness = t.solve_fitness();
+  s.rules = tasks::task_rules(t);
   v1::ScenarioConfig scenario = task.scenario();
   *scenario.mutable_task() = t;
   const NetworkShape shape = network_shape(scenario);
@@ -193,7 +185,6 @@ bool g_trace = false;  // --trace: one line per generation
 
 RunResult run_one(const Study& study, std::uint64_t seed) {
   const neat::Neat engine(study.config, study.inputs, study.outputs);
-  const std::uint32_t max_steps = study.max_steps;
   Rng rng(evolution_seed(seed));
   neat::Population population = engine.initial_population(rng);
   RunResult result;
@@ -202,55 +193,31 @@ RunResult run_one(const Study& study, std::uint64_t seed) {
     const std::size_t n = population.genomes.size();
     fitness.assign(n, 0.0);
     std::ptrdiff_t solver = -1;
+    const bool dpnv = study.rules.kind == v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES;
     for (std::size_t i = 0; i < n; ++i) {
       neat::Network net(population.genomes[i], study.network);
-      switch (study.task) {
-        case v1::BenchmarkTaskConfig::XOR: {
-          const int activations = tasks::xor_activations(study.activations, study.network.mode,
-                                                         population.genomes[i].hidden_count());
-          const auto r = tasks::evaluate_xor(net, activations, study.solve_fitness);
-          fitness[i] = r.fitness;
-          if (r.solved && solver < 0)
-            solver = static_cast<std::ptrdiff_t>(i);
-          break;
-        }
-        case v1::BenchmarkTaskConfig::SINGLE_POLE: {
-          Rng start(evaluation_seed(seed, gen, static_cast<std::uint32_t>(i), 0));
-          const auto steps =
-              tasks::balance_single_pole(net, tasks::random_single_pole(start), max_steps);
-          fitness[i] = static_cast<double>(steps);
-          if (steps == max_steps && solver < 0)
-            solver = static_cast<std::ptrdiff_t>(i);
-          break;
-        }
-        case v1::BenchmarkTaskConfig::DOUBLE_POLE: {
-          const auto steps =
-              tasks::balance_double_pole(net, tasks::DoublePole::standard_start(), max_steps);
-          fitness[i] = static_cast<double>(steps);
-          if (steps == max_steps && solver < 0)
-            solver = static_cast<std::ptrdiff_t>(i);
-          break;
-        }
-        case v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES:
-          fitness[i] = tasks::gruau_fitness(net);
-          break;
+      if (dpnv) {  // Gruau's fitness only; the champion is tested below
+        fitness[i] = tasks::gruau_fitness(net);
+        continue;
       }
+      const tasks::TaskScore s =
+          tasks::score_task(study.rules, net, population.genomes[i].hidden_count(),
+                            evaluation_seed(seed, gen, static_cast<std::uint32_t>(i), 0));
+      fitness[i] = s.fitness;
+      if (s.solved && solver < 0)
+        solver = static_cast<std::ptrdiff_t>(i);
     }
-    if (study.task == v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES) {
-      // The generation's champion must balance 100,000 steps, then survive
-      // at least 200 of the 625 generalisation starts.
+    if (dpnv) {
+      // As NEAT 1.2.1: only the generation's champion is tested for the
+      // 100,000 steps and the generalisation starts.
       const auto best = static_cast<std::size_t>(std::max_element(fitness.begin(), fitness.end()) -
                                                  fitness.begin());
       neat::Network net(population.genomes[best], study.network);
-      net.reset();
-      const auto run = tasks::balance_double_pole_no_velocities(
-          net, tasks::DoublePole::standard_start(), max_steps);
-      if (run.steps == max_steps) {
-        const std::uint32_t score = tasks::generalization_score(net);
-        result.generalization = std::max(result.generalization, score);
-        if (score >= 200)
-          solver = static_cast<std::ptrdiff_t>(best);
-      }
+      const tasks::TaskScore s =
+          tasks::score_task(study.rules, net, population.genomes[best].hidden_count(), 0);
+      result.generalization = std::max(result.generalization, s.generalization);
+      if (s.solved)
+        solver = static_cast<std::ptrdiff_t>(best);
     }
     result.generations = gen + 1;
     result.evaluations += n;
@@ -370,7 +337,8 @@ void run_study(const Study& study, std::uint64_t first_seed, unsigned jobs) {
   std::printf("| %zu/%u | %u | %.0f (%.0f) | %.0f | %.0f | %.0f | %.1f | %.2f (%.2f) | %.2f |\n",
               evals.size(), study.seeds, failures, e.mean, e.sd, e.median, e.min, e.max, g.mean,
               h.mean, h.sd, l.mean);
-  if (study.task == v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES && !generalization.empty()) {
+  if (study.rules.kind == v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES &&
+      !generalization.empty()) {
     std::printf("generalisation of the solvers (of 625): mean %.1f\n",
                 summarize(generalization).mean);
   }

@@ -118,16 +118,13 @@ std::shared_ptr<const CompiledScenario> compile_task(const v1::ScenarioConfig& s
   auto out = std::make_shared<CompiledScenario>();
   out->is_task = true;
   TaskModel& t = out->task;
-  t.kind = scenario.task().kind();
   if (scenario.task().max_steps() < 1)
     fail("task.max_steps", "must be at least 1");
-  t.max_steps = static_cast<std::uint32_t>(scenario.task().max_steps());
-  t.activations = scenario.task().activations();
-  t.solve_fitness = scenario.task().solve_fitness();
-  if (t.kind != v1::BenchmarkTaskConfig::XOR) {
-    if (t.activations != 0)
+  t.rules = tasks::task_rules(scenario.task());
+  if (t.rules.kind != v1::BenchmarkTaskConfig::XOR) {
+    if (t.rules.activations != 0)
       fail("task.activations", "only the xor task uses it");
-    if (t.solve_fitness != 0.0)
+    if (t.rules.solve_fitness != 0.0)
       fail("task.solve_fitness", "only the xor task uses it");
   }
   t.options = network_options(scenario.task().network(), "task.network");

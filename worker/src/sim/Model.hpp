@@ -12,6 +12,7 @@
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/neat/Network.hpp"
 #include "sinew/worker/Simulation.hpp"
+#include "sinew/worker/tasks/Task.hpp"
 
 namespace sinew::worker {
 
@@ -84,10 +85,7 @@ struct NetworkModel {
 
 // A benchmark task instead of a robot (scenario.task): no world at all.
 struct TaskModel {
-  v1::BenchmarkTaskConfig::Kind kind = v1::BenchmarkTaskConfig::XOR;
-  std::uint32_t max_steps = 100000;  // pole tasks: actions for success
-  int activations = 0;               // xor: per pattern (0: tasks::xor_activations decides)
-  double solve_fitness = 0.0;        // xor: solved above this fitness (0: the outputs decide)
+  tasks::TaskRules rules;
   neat::Network::Options options;
   NetworkShape shape;
 };

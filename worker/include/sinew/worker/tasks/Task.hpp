@@ -1,0 +1,47 @@
+#pragma once
+
+// One evaluation of a benchmark task (scenario.task), shared by the worker
+// (worker/src/sim/Tasks.cpp) and sinew-neat-bench, so the two score and
+// count "solved" the same way.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "sinew/common/neat/Network.hpp"
+#include "sinew/v1/config.pb.h"
+
+namespace sinew::tasks {
+
+// NEAT's criterion for the double pole without velocities: a network that
+// balances max_steps from the standard start must then survive this many of
+// the 625 generalisation starts.
+inline constexpr std::uint32_t kGeneralizationToSolve = 200;
+
+// What of scenario.task the evaluation reads.
+struct TaskRules {
+  v1::BenchmarkTaskConfig::Kind kind = v1::BenchmarkTaskConfig::XOR;
+  std::uint32_t max_steps = 100000;  // pole tasks: actions for success
+  int activations = 0;               // xor: per pattern (0: xor_activations decides)
+  double solve_fitness = 0.0;        // xor: solved above this fitness (0: the outputs decide)
+};
+
+TaskRules task_rules(const v1::BenchmarkTaskConfig& task);
+
+struct TaskScore {
+  double fitness = 0.0;
+  bool solved = false;
+  double error = 0.0;                // xor: sum of |target - output|
+  std::uint32_t steps = 0;           // pole tasks: actions balanced
+  std::uint32_t generalization = 0;  // double pole without velocities: starts survived
+};
+
+// Scores `network` (fresh from its genome, `hidden` hidden neurons) on the
+// task; `seed` draws the single pole's random start (the other tasks are
+// deterministic). The double pole without velocities: Gruau's fitness, and
+// solved if the network also balances max_steps from the standard start and
+// then survives kGeneralizationToSolve of the 625 starts (tried only when
+// the first holds).
+TaskScore score_task(const TaskRules& rules, neat::Network& network, std::size_t hidden,
+                     std::uint64_t seed);
+
+}  // namespace sinew::tasks
