@@ -532,14 +532,27 @@ void resolve_experiment(ExperimentConfig& config, const std::string& where) {
   check_rules(config, where);
 }
 
-ExperimentConfig parse_experiment(const std::string& yaml_text, const std::string& where,
-                                  const std::vector<ConfigOverride>& overrides) {
-  YAML::Node root;
+namespace {
+
+YAML::Node parse_yaml(const std::string& text, const std::string& where) {
   try {
-    root = YAML::Load(yaml_text);
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(where + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+}
+
+std::string read_file_text(const std::filesystem::path& file, const std::string& kind) {
+  std::ifstream in(file);
+  if (!in)
+    throw ConfigError(file.string() + ": cannot open the " + kind + " file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+ExperimentConfig experiment_from_yaml(YAML::Node root, const std::string& where,
+                                      const std::vector<ConfigOverride>& overrides) {
   if (!root || root.IsNull())
     root = YAML::Node(YAML::NodeType::Map);
   for (const auto& o : overrides) {
@@ -555,14 +568,20 @@ ExperimentConfig parse_experiment(const std::string& yaml_text, const std::strin
   return config;
 }
 
+}  // namespace
+
+YAML::Node load_yaml_file(const std::filesystem::path& file, const std::string& kind) {
+  return parse_yaml(read_file_text(file, kind), file.string());
+}
+
+ExperimentConfig parse_experiment(const std::string& yaml_text, const std::string& where,
+                                  const std::vector<ConfigOverride>& overrides) {
+  return experiment_from_yaml(parse_yaml(yaml_text, where), where, overrides);
+}
+
 ExperimentConfig load_experiment(const std::filesystem::path& file,
                                  const std::vector<ConfigOverride>& overrides) {
-  std::ifstream in(file);
-  if (!in)
-    throw ConfigError(file.string() + ": cannot open the config file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_experiment(text.str(), file.string(), overrides);
+  return experiment_from_yaml(load_yaml_file(file, "config"), file.string(), overrides);
 }
 
 namespace {

@@ -92,16 +92,7 @@ struct RunRow {
 
 std::vector<StudyRun> plan_study(const fs::path& plan_file, const StudyOverrides& overrides,
                                  const fs::path& out_dir, v1::ExperimentPlan* plan_out) {
-  std::ifstream in(plan_file);
-  if (!in)
-    throw ConfigError(plan_file.string() + ": cannot open the plan file");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(plan_file.string());
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(plan_file.string() + ": line " + std::to_string(e.mark.line + 1) + ": " +
-                      e.msg);
-  }
+  const YAML::Node root = load_yaml_file(plan_file, "plan");
   v1::ExperimentPlan plan;
   const std::string where = plan_file.string();
   yaml_to_message(root, plan, where);

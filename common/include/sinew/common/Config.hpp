@@ -27,6 +27,10 @@ using v1::ExperimentConfig;
 void yaml_to_message(const YAML::Node& node, google::protobuf::Message& msg,
                      const std::string& where);
 
+// The YAML document in `file`. ConfigError "FILE: cannot open the KIND file"
+// (KIND: config, plan, ...) or "FILE: line N: what" on a syntax error.
+YAML::Node load_yaml_file(const std::filesystem::path& file, const std::string& kind);
+
 // Checks every set numeric field against its (range_min)/(range_max) options.
 void validate_ranges(const google::protobuf::Message& msg, const std::string& where);
 
