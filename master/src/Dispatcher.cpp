@@ -464,23 +464,24 @@ void Dispatcher::expire(const std::string& identity, Session& session, const cha
   session.state = SessionState::kExpired;
   ++stats_.workers_expired;
   if (batch_) {
-    // A worker evaluates its tasks in the order sent: only the oldest was
-    // running when it died, so only that one is charged an attempt (a genome
-    // that kills its worker still runs out of attempts; a worker killed from
-    // outside costs nothing).
+    // Only a worker that died holding one task tells which task it was
+    // running. One holding several may have been running any of them (it
+    // has slots, or its last result died with it), so none is charged;
+    // each goes out alone from now on, where a genome that kills its
+    // worker is charged every time and runs out of attempts, and the
+    // tasks that happened to share a worker with it are never charged.
     Batch& b = *batch_;
-    std::optional<std::size_t> running;
+    std::vector<std::size_t> held;
     for (std::size_t index : session.outstanding) {
-      if (b.assigned_to[index] == identity &&
-          (!running || b.sent_at[index] < b.sent_at[*running])) {
-        running = index;
+      if (b.assigned_to[index] == identity) {
+        held.push_back(index);
       }
     }
-    for (std::size_t index : session.outstanding) {
-      if (b.assigned_to[index] != identity) {
-        continue;
+    for (std::size_t index : held) {
+      if (held.size() > 1) {
+        b.suspect[index] = 1;
       }
-      requeue(index, why, running && index == *running && charges(session, index, why));
+      requeue(index, why, held.size() == 1 && charges(session, index, why));
     }
   }
   session.outstanding.clear();
@@ -499,6 +500,11 @@ bool Dispatcher::charges(const Session& session, std::size_t index, const char* 
   // An unproven worker's first loss of a task is forgiven: it may be a
   // stranger, not a genome that kills workers.
   return batch_->unproven_losses[index]++ > 0;
+}
+
+bool Dispatcher::holds_suspect(const Session& session) const {
+  return std::any_of(session.outstanding.begin(), session.outstanding.end(),
+                     [this](std::size_t index) { return batch_->suspect[index] != 0; });
 }
 
 bool Dispatcher::any_proven() const {
@@ -573,14 +579,18 @@ void Dispatcher::assign_work() {
       // A task already lost once by an unproven worker waits for a proven
       // one, so strangers that take work and vanish cannot sink a task
       // (unless no proven worker is left to take it).
-      auto pick = b.queue.begin();
-      if (s.results_ok == 0 && any_proven()) {
-        while (pick != b.queue.end() && b.unproven_losses[*pick] > 0) {
-          ++pick;
-        }
-        if (pick == b.queue.end()) {
-          break;
-        }
+      // A suspect task goes only to a worker holding nothing else, and
+      // that worker is sent nothing more until it answers.
+      if (holds_suspect(s)) {
+        break;
+      }
+      const bool wary = s.results_ok == 0 && any_proven();
+      auto pick = std::find_if(b.queue.begin(), b.queue.end(), [&](std::size_t index) {
+        return !(wary && b.unproven_losses[index] > 0) &&
+               !(b.suspect[index] && !s.outstanding.empty());
+      });
+      if (pick == b.queue.end()) {
+        break;
       }
       const std::size_t index = *pick;
       v1::Envelope env;
@@ -616,6 +626,7 @@ std::vector<v1::Result> Dispatcher::evaluate(std::span<const v1::Task> tasks) {
   b.sent_at.assign(tasks.size(), Clock::time_point{});
   b.holders.assign(tasks.size(), {});
   b.unproven_losses.assign(tasks.size(), 0);
+  b.suspect.assign(tasks.size(), 0);
   for (std::size_t i = 0; i < tasks.size(); ++i)
     b.queue.push_back(i);
   // The run lays out trial k of individual i at i x trials + k: find the

@@ -276,6 +276,104 @@ TEST(Dispatcher, TaskThatAlwaysFailsIsScoredFailedAfterMaxAttempts) {
   EXPECT_EQ(d.stats().tasks_failed, 1u);
 }
 
+// A worker process that dies the moment it is handed `poison`, before the
+// results it has not yet sent leave, and is started again (a new socket, a
+// new session), as `sinew run` restarts its local workers. It answers only
+// once it holds as many tasks as its credit allows (or none came for a
+// while), so the poison always arrives with an older task in hand.
+class DyingWorkers {
+ public:
+  DyingWorkers(const std::string& endpoint, std::uint32_t poison)
+      : thread_([=, this] { run(endpoint, poison); }) {}
+  ~DyingWorkers() {
+    stop_ = true;
+    thread_.join();
+  }
+  int deaths() const { return deaths_; }
+  int deaths_holding_more() const { return deaths_holding_more_; }
+
+ private:
+  static void send(zmq::socket_t& s, const v1::Envelope& env) {
+    const std::string body = encode_envelope(env);
+    std::array<zmq::const_buffer, 2> frames = {
+        zmq::buffer(kProtocolHeader.data(), kProtocolHeader.size()), zmq::buffer(body)};
+    (void)zmq::send_multipart(s, frames);
+  }
+
+  void run(const std::string& endpoint, std::uint32_t poison) {
+    zmq::context_t ctx(1);
+    while (!stop_) {
+      zmq::socket_t s(ctx, zmq::socket_type::dealer);
+      s.set(zmq::sockopt::linger, 0);
+      s.connect(endpoint);
+      v1::Envelope hello;
+      hello.mutable_hello()->set_protocol_version(kProtocolVersion);
+      hello.mutable_hello()->set_worker_id("dying");
+      hello.mutable_hello()->set_slots(1);
+      send(s, hello);
+      std::deque<v1::Task> inbox;
+      std::size_t credit = 1;  // 1 on probation, 1 slot + prefetch 1 after
+      auto last_task = std::chrono::steady_clock::now();
+      bool dead = false;
+      while (!stop_ && !dead) {
+        std::vector<zmq::message_t> frames;
+        while (zmq::recv_multipart(s, std::back_inserter(frames), zmq::recv_flags::dontwait)) {
+          v1::Envelope env;
+          if (decode_envelope(frames[0].to_string_view(), frames[1].to_string_view(), 1 << 22,
+                              env) == DecodeStatus::kOk &&
+              env.has_task()) {
+            inbox.push_back(env.task());
+            last_task = std::chrono::steady_clock::now();
+          }
+          frames.clear();
+        }
+        for (const auto& t : inbox) {
+          if (t.id().individual() == poison) {
+            ++deaths_;
+            deaths_holding_more_ += inbox.size() > 1;
+            dead = true;  // the socket closes unsent, like a process that aborted
+          }
+        }
+        const bool idle = std::chrono::steady_clock::now() - last_task > 30ms;
+        if (!dead && !inbox.empty() && (inbox.size() >= credit || idle)) {
+          v1::Envelope env;
+          *env.mutable_result() = ok(inbox.front(), 1.0);
+          inbox.pop_front();
+          send(s, env);
+          credit = 2;
+        }
+        std::this_thread::sleep_for(2ms);
+      }
+    }
+  }
+
+  std::atomic<bool> stop_{false};
+  std::atomic<int> deaths_{0};
+  std::atomic<int> deaths_holding_more_{0};
+  std::thread thread_;
+};
+
+TEST(Dispatcher, AWorkerDyingWithSeveralTasksChargesOnlyTheOneThatKillsIt) {
+  DispatcherOptions o = options();
+  o.config.set_max_attempts(1);  // one charge fails a task: any misplaced blame shows
+  Dispatcher d(o, scenario());
+  DyingWorkers workers(d.endpoint(), 5);
+  const auto tasks = make_tasks(10);
+  const auto results = d.evaluate(tasks);
+  for (std::uint32_t i = 0; i < 10; ++i) {
+    if (i == 5) {
+      EXPECT_EQ(results[i].outcome(), v1::OUTCOME_FAILED);
+      EXPECT_NE(results[i].error().find("gave up after 1 attempts"), std::string::npos)
+          << results[i].error();
+    } else {
+      EXPECT_EQ(results[i].outcome(), v1::OUTCOME_OK) << "individual " << i << " was blamed";
+    }
+  }
+  EXPECT_EQ(d.stats().tasks_failed, 1u);
+  // The scenario this guards: the poison came while an older task was held.
+  EXPECT_GE(workers.deaths_holding_more(), 1);
+}
+
 TEST(Dispatcher, GarbageFromAStrangerDoesNotStopService) {
   Dispatcher d(options(), scenario());
   zmq::context_t ctx(1);

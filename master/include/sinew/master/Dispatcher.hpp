@@ -114,6 +114,9 @@ class Dispatcher final : public BatchEvaluator {
     std::vector<std::vector<std::string>> holders;  // every session sent each task
     std::vector<std::uint32_t> unproven_losses;     // times lost by workers on probation
     std::deque<std::size_t> queue;                  // task indices waiting for a worker
+    // Lost with other tasks by a worker that died: which of them killed it
+    // is unknown, so from then on it goes out alone (see expire()).
+    std::vector<char> suspect;
     std::size_t done = 0;
     // Tasks per individual (trials), when every individual's trials sit
     // together in order: task individual x stride + trial. 0 otherwise.
@@ -140,6 +143,7 @@ class Dispatcher final : public BatchEvaluator {
   std::size_t credit(const Session& session) const;
   // Whether losing `index` with this session counts as a failed attempt.
   bool charges(const Session& session, std::size_t index, const char* why);
+  bool holds_suspect(const Session& session) const;  // holds a task marked suspect
   bool any_proven() const;
 
   DispatcherOptions options_;
