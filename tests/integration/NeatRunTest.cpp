@@ -91,6 +91,11 @@ struct Shipped {
   std::vector<std::string> shorten;
 };
 
+// GetParam() in test output: the config's file, not the struct's bytes.
+void PrintTo(const Shipped& s, std::ostream* os) {
+  *os << s.file;
+}
+
 // Every experiment config under configs/, shortened: 2 generations of a
 // tiny population (and a short evaluation for robots).
 class ShippedConfig : public ::testing::TestWithParam<Shipped> {};
@@ -157,6 +162,10 @@ struct Plan {
   std::vector<std::string> shorten;
   int runs;
 };
+
+void PrintTo(const Plan& p, std::ostream* os) {
+  *os << p.file;
+}
 
 const std::vector<Plan>& study_plans() {
   static const std::vector<Plan> plans{
