@@ -79,6 +79,10 @@ class ZapHandler {
 
 namespace {
 
+// The reason a session ends when its worker stops cleanly: no task it held
+// is to blame.
+constexpr const char* kSaidGoodbye = "said goodbye";
+
 std::string printable(const std::string& identity) {
   static const char* hex = "0123456789abcdef";
   std::string out;
@@ -300,7 +304,7 @@ void Dispatcher::handle_message(const std::string& identity, std::string_view he
         spdlog::info("worker {} said goodbye: {}", session.worker_id,
                      sanitized(env.goodbye().reason(), 200));
       }
-      expire(identity, session, "said goodbye");
+      expire(identity, session, kSaidGoodbye);
       sessions_.erase(identity);
       break;
     default:
@@ -477,8 +481,9 @@ void Dispatcher::expire(const std::string& identity, Session& session, const cha
         held.push_back(index);
       }
     }
+    const bool clean = std::string_view(why) == kSaidGoodbye;
     for (std::size_t index : held) {
-      if (held.size() > 1) {
+      if (held.size() > 1 && !clean) {
         b.suspect[index] = 1;
       }
       requeue(index, why, held.size() == 1 && charges(session, index, why));
@@ -491,7 +496,7 @@ void Dispatcher::expire(const std::string& identity, Session& session, const cha
 }
 
 bool Dispatcher::charges(const Session& session, std::size_t index, const char* why) {
-  if (std::string_view(why) == "said goodbye") {
+  if (std::string_view(why) == kSaidGoodbye) {
     return false;  // a clean stop is not the task's fault
   }
   if (session.results_ok > 0) {
