@@ -46,6 +46,28 @@ DispatcherOptions options(int heartbeat_ms = 50, int liveness = 4) {
   return o;
 }
 
+// What a worker's DEALER sends: the protocol header, then the envelope.
+void send(zmq::socket_t& s, const v1::Envelope& env) {
+  const std::string body = encode_envelope(env);
+  std::array<zmq::const_buffer, 2> frames = {
+      zmq::buffer(kProtocolHeader.data(), kProtocolHeader.size()), zmq::buffer(body)};
+  (void)zmq::send_multipart(s, frames);
+}
+
+// A fresh DEALER socket (a new session) that has said hello with one slot.
+zmq::socket_t join(zmq::context_t& ctx, const std::string& endpoint, const std::string& id,
+                   std::uint32_t version = kProtocolVersion) {
+  zmq::socket_t s(ctx, zmq::socket_type::dealer);
+  s.set(zmq::sockopt::linger, 0);
+  s.connect(endpoint);
+  v1::Envelope hello;
+  hello.mutable_hello()->set_protocol_version(version);
+  hello.mutable_hello()->set_worker_id(id);
+  hello.mutable_hello()->set_slots(1);
+  send(s, hello);
+  return s;
+}
+
 // A scripted worker on a thread: says hello, then answers each task with
 // what `answer` returns (nullopt: stay silent, as a frozen worker would).
 class FakeWorker {
@@ -76,24 +98,10 @@ class FakeWorker {
   }
 
  private:
-  void send(zmq::socket_t& s, const v1::Envelope& env) {
-    const std::string body = encode_envelope(env);
-    std::array<zmq::const_buffer, 2> frames = {
-        zmq::buffer(kProtocolHeader.data(), kProtocolHeader.size()), zmq::buffer(body)};
-    (void)zmq::send_multipart(s, frames);
-  }
-
   void run(const std::string& endpoint, const Answer& answer, std::uint32_t version,
            bool heartbeats, const Forge& forge) {
     zmq::context_t ctx(1);
-    zmq::socket_t s(ctx, zmq::socket_type::dealer);
-    s.set(zmq::sockopt::linger, 0);
-    s.connect(endpoint);
-    v1::Envelope hello;
-    hello.mutable_hello()->set_protocol_version(version);
-    hello.mutable_hello()->set_worker_id("fake");
-    hello.mutable_hello()->set_slots(1);
-    send(s, hello);
+    zmq::socket_t s = join(ctx, endpoint, "fake", version);
     auto last_beat = std::chrono::steady_clock::now();
     std::deque<v1::Task> inbox;
     std::set<std::uint32_t> mine;
@@ -293,24 +301,10 @@ class DyingWorkers {
   int deaths_holding_more() const { return deaths_holding_more_; }
 
  private:
-  static void send(zmq::socket_t& s, const v1::Envelope& env) {
-    const std::string body = encode_envelope(env);
-    std::array<zmq::const_buffer, 2> frames = {
-        zmq::buffer(kProtocolHeader.data(), kProtocolHeader.size()), zmq::buffer(body)};
-    (void)zmq::send_multipart(s, frames);
-  }
-
   void run(const std::string& endpoint, std::uint32_t poison) {
     zmq::context_t ctx(1);
     while (!stop_) {
-      zmq::socket_t s(ctx, zmq::socket_type::dealer);
-      s.set(zmq::sockopt::linger, 0);
-      s.connect(endpoint);
-      v1::Envelope hello;
-      hello.mutable_hello()->set_protocol_version(kProtocolVersion);
-      hello.mutable_hello()->set_worker_id("dying");
-      hello.mutable_hello()->set_slots(1);
-      send(s, hello);
+      zmq::socket_t s = join(ctx, endpoint, "dying");
       std::deque<v1::Task> inbox;
       std::size_t credit = 1;  // 1 on probation, 1 slot + prefetch 1 after
       auto last_task = std::chrono::steady_clock::now();
