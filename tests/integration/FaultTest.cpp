@@ -190,6 +190,29 @@ TEST(Faults, GenomeThatCrashesItsWorkerIsScoredFailedAndTheRunGoesOn) {
   std::cout << "[ faults ] " << failed << " evaluations scored failed after crashing workers\n";
 }
 
+TEST(Faults, GenomeThatHangsItsWorkerIsScoredFailedAndTheRunGoesOn) {
+  const fs::path dir = scratch_dir("hang-genome");
+  // Two genomes of the first generation never finish their evaluation. The
+  // hung worker ends itself past the master's liveness window (0.5 s here)
+  // and `sinew run` starts another: one local worker is enough to finish.
+  const std::vector<std::string> hang = {"--set", "scenario.fault_injection.hang_worker=true",
+                                         "--set", "scenario.fault_injection.crash_gene_above=0.85"};
+  const auto one = run_program(run_args(dir / "one", 1, 1, hang), std::chrono::seconds(120));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const int failed = column_sum(dir / "one" / "generations.csv", "failed");
+  EXPECT_EQ(failed, 2);
+  EXPECT_EQ(csv_rows(dir / "one" / "failures.csv"), failed);
+  EXPECT_THAT(read_file(dir / "one" / "failures.csv"),
+              HasSubstr("gave up after 3 attempts; last: silent past its liveness"));
+  EXPECT_THAT(read_file(dir / "one" / "workers" / "local-0.log"),
+              HasSubstr("longer than the master waits for a silent worker (600 ms); this "
+                        "process stops"));
+  EXPECT_THAT(read_file(dir / "one" / "log.txt"), HasSubstr("local worker 0 exited (status 3)"));
+  const auto two = run_program(run_args(dir / "two", 2, 1, hang), std::chrono::seconds(120));
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  expect_same_outputs(dir / "one", dir / "two");
+}
+
 TEST(Faults, ARunWhoseEvaluationsAllFailStopsWithAnError) {
   const fs::path dir = scratch_dir("all-fail");
   // Every genome kills its worker: each task gives up after 3 attempts.

@@ -1,12 +1,19 @@
 #include "sinew/worker/WorkerLoop.hpp"
 
+#include <pthread.h>
 #include <spdlog/spdlog.h>
+#include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <thread>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
@@ -60,12 +67,99 @@ class ScenarioCache {
   std::map<std::uint64_t, CachedScenario> entries_;
 };
 
+// CPU time used so far by the thread behind `clock` (pthread_getcpuclockid).
+std::chrono::nanoseconds cpu_time(clockid_t clock) {
+  timespec t{};
+  ::clock_gettime(clock, &t);
+  return std::chrono::seconds(t.tv_sec) + std::chrono::nanoseconds(t.tv_nsec);
+}
+
+// Ends this process when one evaluation has used more CPU time than the
+// master's liveness window. Its wall time is longer still, so by then the
+// master has written the session off (a worker is silent while it
+// evaluates) and would drop the result, and a simulation that never ends
+// would hold the process, and its core, for good. `sinew run` and
+// `sinew-worker --processes` start a fresh process; the master charges the
+// task an attempt, as it does a genome that crashes its worker. CPU time,
+// not wall time: a loaded machine, or a worker stopped (SIGSTOP) and
+// continued, does not make a sound evaluation look hung.
+class Watchdog {
+ public:
+  // Watches evaluations run by the thread that constructs it.
+  Watchdog() {
+    if (::pthread_getcpuclockid(::pthread_self(), &clock_) != 0) {
+      throw Error("cannot read this thread's CPU clock");
+    }
+    thread_ = std::thread([this] { watch(); });
+  }
+  ~Watchdog() {
+    {
+      std::lock_guard lock(mu_);
+      done_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  Watchdog(const Watchdog&) = delete;
+  Watchdog& operator=(const Watchdog&) = delete;
+
+  void begin(const v1::TaskId& id, std::chrono::milliseconds limit) {
+    const auto now = cpu_time(clock_);
+    {
+      std::lock_guard lock(mu_);
+      id_ = id;
+      limit_ = limit;
+      started_ = now;
+    }
+    wake_.notify_all();
+  }
+  void end() {
+    std::lock_guard lock(mu_);
+    started_.reset();
+  }
+
+ private:
+  void watch() {
+    std::unique_lock lock(mu_);
+    while (!done_) {
+      if (!started_) {
+        wake_.wait(lock);
+        continue;
+      }
+      const auto used = cpu_time(clock_) - *started_;
+      if (used <= limit_) {
+        // A CPU clock cannot be waited on: look again when the rest could be used.
+        wake_.wait_for(
+            lock, std::max<std::chrono::nanoseconds>(limit_ - used, std::chrono::milliseconds(10)));
+        continue;
+      }
+      spdlog::error(
+          "the evaluation of generation {} individual {} trial {} used {} ms of CPU time, longer "
+          "than the master waits for a silent worker ({} ms); this process stops so that a "
+          "fresh one takes its place",
+          id_.generation(), id_.individual(), id_.trial(),
+          std::chrono::duration_cast<std::chrono::milliseconds>(used).count(), limit_.count());
+      spdlog::default_logger()->flush();
+      std::_Exit(kExitEvaluationHung);
+    }
+  }
+
+  clockid_t clock_{};
+  std::mutex mu_;
+  std::condition_variable wake_;
+  bool done_ = false;
+  std::optional<std::chrono::nanoseconds> started_;  // CPU time at the evaluation's start
+  std::chrono::milliseconds limit_{};
+  v1::TaskId id_;
+  std::thread thread_;
+};
+
 enum class SessionEnd { kStopped, kReconnect, kRejected };
 
 class Session {
  public:
-  Session(zmq::context_t& ctx, const WorkerOptions& opts, ScenarioCache& cache)
-      : opts_(opts), cache_(cache), socket_(ctx, zmq::socket_type::dealer) {
+  Session(zmq::context_t& ctx, const WorkerOptions& opts, ScenarioCache& cache, Watchdog& watchdog)
+      : opts_(opts), cache_(cache), watchdog_(watchdog), socket_(ctx, zmq::socket_type::dealer) {
     socket_.set(zmq::sockopt::linger, 0);
     socket_.set(zmq::sockopt::maxmsgsize, static_cast<std::int64_t>(opts.max_message_bytes) + 1024);
     if (!opts.curve_server_key.empty()) {
@@ -202,6 +296,10 @@ class Session {
 
   void on_task(const v1::Task& task) {
     const auto start = Clock::now();
+    // The master hears nothing from this worker until the result: past its
+    // liveness window (plus one interval for the messages in flight) it has
+    // given the task to another.
+    watchdog_.begin(task.id(), interval_ * liveness_ + interval_);
     v1::Envelope env;
     v1::Result* result = env.mutable_result();
     try {
@@ -217,8 +315,16 @@ class Session {
         throw Error("unknown scenario " + std::to_string(task.scenario_hash()));
       }
       const auto& faults = scenario->faults;
-      if (faults.crash_worker() && crash_value(task.genome()) > faults.crash_gene_above())
-        std::abort();  // fault injection: a genome that kills its worker every time
+      if ((faults.crash_worker() || faults.hang_worker()) &&
+          crash_value(task.genome()) > faults.crash_gene_above()) {
+        if (faults.crash_worker())
+          std::abort();  // fault injection: a genome that kills its worker every time
+        // one whose simulation never ends: it burns CPU time, as a hung solver would
+        volatile std::uint64_t spin = 0;
+        while (faults.hang_worker()) {
+          spin = spin + 1;
+        }
+      }
       *result = evaluate(*scenario->compiled, task.genome(), task.seed());
     } catch (const std::exception& e) {
       result->Clear();
@@ -226,6 +332,7 @@ class Session {
       result->set_fitness(0.0);
       result->set_error(e.what());
     }
+    watchdog_.end();
     *result->mutable_id() = task.id();
     result->set_wall_seconds(std::chrono::duration<double>(Clock::now() - start).count());
     send(env);
@@ -233,6 +340,7 @@ class Session {
 
   const WorkerOptions& opts_;
   ScenarioCache& cache_;
+  Watchdog& watchdog_;
   zmq::socket_t socket_;
   std::string header_;
   std::chrono::milliseconds interval_;
@@ -259,13 +367,14 @@ int run_worker(const WorkerOptions& options) {
   init_physics();
   zmq::context_t ctx(1);
   ScenarioCache cache;
+  Watchdog watchdog;
   auto backoff = options.backoff_initial;
   spdlog::info("worker {} connecting to {}", options.id, options.endpoint);
   while (options.stop == nullptr || !options.stop->load()) {
     SessionEnd end;
     bool was_welcomed = false;
     {
-      Session session(ctx, options, cache);
+      Session session(ctx, options, cache, watchdog);
       end = session.run();
       was_welcomed = session.welcomed();
     }

@@ -39,7 +39,8 @@ int run_one(const sinew::worker::WorkerOptions& opts) {
 
 // --processes N: N evaluation processes under one supervisor, so a machine
 // needs one command. A child that crashes (a genome that kills it, an OOM
-// kill) is started again; one that the master rejected for good is not.
+// kill) or ends itself on a hung evaluation (status 3) is started again; one
+// that the master rejected for good is not.
 // SIGINT/SIGTERM reach the children, which finish their evaluation and stop.
 int supervise(sinew::worker::WorkerOptions opts, int processes) {
   std::vector<pid_t> pids(static_cast<std::size_t>(processes), 0);
@@ -131,7 +132,7 @@ int main(int argc, char** argv) {
                  "Send another protocol header (for testing the master's checks)")
       ->group("");
   app.add_option("-p,--processes", processes,
-                 "Evaluation processes to run, restarted if they crash (e.g. one per core)")
+                 "Evaluation processes to run, restarted if they crash or hang (e.g. one per core)")
       ->capture_default_str()
       ->check(CLI::Range(1, 4096));
   auto* curve_opt =

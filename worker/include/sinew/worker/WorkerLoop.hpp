@@ -27,6 +27,10 @@ struct WorkerOptions {
   std::uint32_t protocol_version = 0;
 };
 
+// The exit status of a worker process whose evaluation ran past the master's
+// liveness window (a simulation that hangs): its supervisor starts another.
+inline constexpr int kExitEvaluationHung = 3;
+
 // The worker's life (docs/protocol.md): connect, hello, then evaluate tasks
 // and return results, one at a time, sending heartbeats while idle. A master
 // silent past its liveness, or gone, means a fresh socket and hello again
