@@ -254,5 +254,27 @@ TEST(Faults, OneWorkerCommandRunsSeveralProcessesAndRestartsCrashedOnes) {
   EXPECT_EQ(supervisor.wait(10s), 0) << read_file(dir / "supervisor.log");
 }
 
+TEST(Faults, OneSupervisedProcessIsStartedAgainAfterACrash) {
+  // `sinew-worker --processes 1`, as each docker-compose worker runs: a
+  // genome that crashes the one evaluation process does not end the worker.
+  const fs::path dir = scratch_dir("one-process");
+  const std::vector<std::string> crash = {"--set", "scenario.fault_injection.crash_worker=true",
+                                          "--set",
+                                          "scenario.fault_injection.crash_gene_above=0.85"};
+  const std::string endpoint = loopback_endpoint(__LINE__);
+  auto args = run_args(dir / "run", 0, 1, crash);
+  args.insert(args.end(), {"--bind", endpoint});
+  Background master(args, dir / "master.log");
+  Background supervisor({worker(), "--connect", endpoint, "--processes", "1", "--id", "box"},
+                        dir / "supervisor.log");
+  ASSERT_EQ(master.wait(120s), 0) << read_file(dir / "master.log");
+  EXPECT_EQ(csv_rows(dir / "run" / "failures.csv"), 2);
+  const std::string log = read_file(dir / "supervisor.log");
+  EXPECT_THAT(log, HasSubstr("supervising 1 evaluation process\n"));
+  EXPECT_THAT(log, HasSubstr("evaluation process 0 killed by signal 6; starting it again"));
+  supervisor.signal(SIGTERM);
+  EXPECT_EQ(supervisor.wait(10s), 0) << log;
+}
+
 }  // namespace
 }  // namespace sinew::test

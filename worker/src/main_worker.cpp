@@ -60,7 +60,7 @@ int supervise(sinew::worker::WorkerOptions opts, int processes) {
   for (std::size_t k = 0; k < pids.size(); ++k) {
     start(k);
   }
-  spdlog::info("supervising {} evaluation processes", processes);
+  spdlog::info("supervising {} evaluation process{}", processes, processes == 1 ? "" : "es");
   int rejected = 0;
   while (true) {
     int status = 0;
@@ -132,7 +132,9 @@ int main(int argc, char** argv) {
                  "Send another protocol header (for testing the master's checks)")
       ->group("");
   app.add_option("-p,--processes", processes,
-                 "Evaluation processes to run, restarted if they crash or hang (e.g. one per core)")
+                 "Evaluation processes to run under a supervisor that starts again any that "
+                 "crash or hang (e.g. one per core; 1 for a supervised single process). Without "
+                 "it, this process evaluates and a crash ends it")
       ->capture_default_str()
       ->check(CLI::Range(1, 4096));
   auto* curve_opt =
@@ -187,5 +189,7 @@ int main(int argc, char** argv) {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
-  return processes > 1 ? supervise(opts, processes) : run_one(opts);
+  // --processes, even 1, means a supervisor that starts crashed processes
+  // again; without it this process evaluates, and a crash ends it.
+  return app.count("--processes") > 0 ? supervise(opts, processes) : run_one(opts);
 }
