@@ -51,10 +51,13 @@ services:
       - master
     # With host networking every replica has the host's name and, inside its
     # container, pid 1, so the default id (HOST:PID) would be the same for all:
-    # give each a random suffix for the master's log.
+    # give each a random suffix for the master's log. `--processes 1` puts the
+    # evaluation process under a supervisor that starts it again after a crash
+    # or a hang: a container that exited would stop every container
+    # (--abort-on-container-exit), run and all.
     command:
       - sh
       - -c
       - >-
-        exec sinew-worker --connect tcp://${SINEW_MASTER:-127.0.0.1:5555}
+        exec sinew-worker --connect tcp://${SINEW_MASTER:-127.0.0.1:5555} --processes 1
         --id "$$(hostname)-docker-$$(od -An -N3 -tx1 /dev/urandom | tr -d ' ')"

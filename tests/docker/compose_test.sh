@@ -12,7 +12,9 @@
 #      with config.yaml, generations.csv (3 generations of 20) and champions;
 #   3. sinew-eval in a container reproduces the champion's recorded fitness;
 #   4. the same run with 1 worker container gives a byte-identical
-#      generations.csv (determinism across worker counts, in containers).
+#      generations.csv (determinism across worker counts, in containers);
+#   5. genomes that crash their worker are scored failed and the run goes on
+#      (a worker container that exited would stop them all).
 #
 # Environment: SINEW_TEST_PORT (default 15555), SINEW_TEST_UID (default 1000:
 # the master runs as a non-root user, as scripts/docker-up.sh does for you).
@@ -40,15 +42,16 @@ trap 'rm -rf "$tmp"' EXIT
 uid="${SINEW_TEST_UID:-1000}"
 port="${SINEW_TEST_PORT:-15555}"
 
-# One run: N workers, into its own runs folder owned by $uid.
+# One run: N workers, into its own runs folder owned by $uid, with the
+# `sinew run` arguments in $run_args.
+run_args=(--generations 3 --set ga.population=20)
 run() {
   local name="$1" workers="$2"
   mkdir -p "$tmp/$name"
   chown "$uid:$uid" "$tmp/$name"
   SINEW_RUNS_DIR="$tmp/$name" SINEW_UID="$uid" SINEW_GID="$uid" \
     SINEW_PORT="$port" SINEW_MASTER="127.0.0.1:$port" SINEW_COMPOSE_PROJECT="sinew-test" \
-    "${@:3}" scripts/docker-up.sh "$workers" -- --generations 3 --set ga.population=20 \
-    >"$tmp/$name.log" 2>&1
+    "${@:3}" scripts/docker-up.sh "$workers" -- "${run_args[@]}" >"$tmp/$name.log" 2>&1
 }
 
 t0=$(date +%s)
@@ -85,6 +88,18 @@ echo "run with 1 worker: exit $rc, $(($(date +%s) - t0))s"
 check "1-worker run exits 0" test "$rc" -eq 0
 one="$(find "$tmp/one" -mindepth 1 -maxdepth 1 -type d | head -n 1)"
 check "generations.csv is the same with 1 and 2 workers" cmp -s "$dir/generations.csv" "${one:-/nonexistent}/generations.csv"
+
+t0=$(date +%s)
+rc=0
+run_args=(--generations 1 --set ga.population=24 --set scenario.fault_injection.crash_worker=true
+  --set scenario.fault_injection.crash_gene_above=0.85)
+run crash 2 env SINEW_NO_BUILD=1 || rc=$?
+echo "run whose genomes crash their workers: exit $rc, $(($(date +%s) - t0))s"
+[ "$rc" -eq 0 ] || tail -n 40 "$tmp/crash.log"
+check "genomes that crash their workers do not stop the run" test "$rc" -eq 0
+crash="$(find "$tmp/crash" -mindepth 1 -maxdepth 1 -type d | head -n 1)"
+check "failures.csv lists the 2 genomes that crash their workers" \
+  test "$(grep -c 'gave up after 3 attempts' "${crash:-/nonexistent}/failures.csv" 2>/dev/null)" = 2
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
