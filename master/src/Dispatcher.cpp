@@ -428,6 +428,7 @@ void Dispatcher::on_result(const std::string& identity, Session& session,
   const double turnaround = std::chrono::duration<double>(Clock::now() - b.sent_at[found]).count();
   ++turnarounds_;
   mean_turnaround_s_ += (turnaround - mean_turnaround_s_) / static_cast<double>(turnarounds_);
+  warn_if_near_liveness(session, result.wall_seconds());
   b.results[found] = result;
   b.assigned_to[found].clear();
   ++session.results_ok;
@@ -505,6 +506,23 @@ bool Dispatcher::charges(const Session& session, std::size_t index, const char* 
   // An unproven worker's first loss of a task is forgiven: it may be a
   // stranger, not a genome that kills workers.
   return batch_->unproven_losses[index]++ > 0;
+}
+
+void Dispatcher::warn_if_near_liveness(const Session& session, double wall_seconds) {
+  // A worker is silent while it evaluates, so an evaluation longer than the
+  // liveness window loses its worker's session and is retried, and fails
+  // for good after max_attempts. Say so once, while there is still margin.
+  const double window_s = options_.config.heartbeat_interval_ms() * 1e-3 *
+                          static_cast<double>(options_.config.liveness());
+  if (warned_near_liveness_ || !(wall_seconds > 0.5 * window_s)) {
+    return;
+  }
+  warned_near_liveness_ = true;
+  spdlog::warn(
+      "an evaluation took {:.2f} s on worker {}, over half of the {:.2f} s a worker may stay "
+      "silent (dispatch.liveness x dispatch.heartbeat_interval_ms); longer ones lose their worker "
+      "and are retried: raise either key",
+      wall_seconds, session.worker_id, window_s);
 }
 
 bool Dispatcher::holds_suspect(const Session& session) const {

@@ -1,9 +1,13 @@
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <functional>
 #include <set>
+#include <sstream>
 #include <thread>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
@@ -366,6 +370,53 @@ TEST(Dispatcher, AWorkerDyingWithSeveralTasksChargesOnlyTheOneThatKillsIt) {
   EXPECT_EQ(d.stats().tasks_failed, 1u);
   // The scenario this guards: the poison came while an older task was held.
   EXPECT_GE(workers.deaths_holding_more(), 1);
+}
+
+// The default logger's lines while it lives.
+class CapturedLog {
+ public:
+  CapturedLog() : sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(out_)) {
+    spdlog::default_logger()->sinks().push_back(sink_);
+  }
+  ~CapturedLog() {
+    auto& sinks = spdlog::default_logger()->sinks();
+    sinks.erase(std::remove(sinks.begin(), sinks.end(), sink_), sinks.end());
+  }
+  std::string text() const { return out_.str(); }
+
+ private:
+  std::ostringstream out_;
+  std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
+};
+
+FakeWorker::Answer taking(double wall_seconds) {
+  return [wall_seconds](const v1::Task& t) -> std::optional<v1::Result> {
+    v1::Result r = ok(t, 1.0);
+    r.set_wall_seconds(wall_seconds);
+    return r;
+  };
+}
+
+TEST(Dispatcher, EvaluationsNearTheLivenessWindowAreWarnedOfOnce) {
+  Dispatcher d(options(50, 4), scenario());  // a worker may stay silent 0.2 s
+  const auto tasks = make_tasks(6);
+  {
+    CapturedLog log;
+    FakeWorker quick(d.endpoint(), taking(0.09));
+    d.evaluate(tasks);
+    EXPECT_EQ(log.text().find("over half of"), std::string::npos) << log.text();
+  }
+  CapturedLog log;
+  FakeWorker slow(d.endpoint(), taking(0.15));
+  d.evaluate(tasks);
+  d.evaluate(tasks);
+  const std::string text = log.text();
+  EXPECT_NE(text.find("an evaluation took 0.15 s on worker fake, over half of the 0.20 s a "
+                      "worker may stay silent (dispatch.liveness x "
+                      "dispatch.heartbeat_interval_ms)"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("over half of"), text.rfind("over half of")) << "warned more than once";
 }
 
 TEST(Dispatcher, GarbageFromAStrangerDoesNotStopService) {

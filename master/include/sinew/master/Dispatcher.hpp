@@ -144,6 +144,8 @@ class Dispatcher final : public BatchEvaluator {
   // Whether losing `index` with this session counts as a failed attempt.
   bool charges(const Session& session, std::size_t index, const char* why);
   bool holds_suspect(const Session& session) const;  // holds a task marked suspect
+  // Logs once when an evaluation took over half the liveness window.
+  void warn_if_near_liveness(const Session& session, double wall_seconds);
   bool any_proven() const;
 
   DispatcherOptions options_;
@@ -164,6 +166,7 @@ class Dispatcher final : public BatchEvaluator {
   int rejects_in_window_ = 0;
   double mean_turnaround_s_ = 0.0;  // running mean of send-to-result time
   std::uint64_t turnarounds_ = 0;
+  bool warned_near_liveness_ = false;
 };
 
 }  // namespace sinew::master
