@@ -59,16 +59,20 @@ void send(zmq::socket_t& s, const v1::Envelope& env) {
 }
 
 // A fresh DEALER socket (a new session) that has said hello with one slot.
-zmq::socket_t join(zmq::context_t& ctx, const std::string& endpoint, const std::string& id,
-                   std::uint32_t version = kProtocolVersion) {
-  zmq::socket_t s(ctx, zmq::socket_type::dealer);
-  s.set(zmq::sockopt::linger, 0);
-  s.connect(endpoint);
+void say_hello(zmq::socket_t& s, const std::string& id, std::uint32_t version = kProtocolVersion) {
   v1::Envelope hello;
   hello.mutable_hello()->set_protocol_version(version);
   hello.mutable_hello()->set_worker_id(id);
   hello.mutable_hello()->set_slots(1);
   send(s, hello);
+}
+
+zmq::socket_t join(zmq::context_t& ctx, const std::string& endpoint, const std::string& id,
+                   std::uint32_t version = kProtocolVersion) {
+  zmq::socket_t s(ctx, zmq::socket_type::dealer);
+  s.set(zmq::sockopt::linger, 0);
+  s.connect(endpoint);
+  say_hello(s, id, version);
   return s;
 }
 
@@ -124,9 +128,14 @@ class FakeWorker {
             ++tasks_seen_;
             max_in_flight_ = std::max(max_in_flight_.load(), static_cast<int>(inbox.size()));
           } else if (env.has_reject()) {
+            if (env.reject().retry()) {
+              // Its session expired (a starved thread on a loaded machine
+              // misses its heartbeats): a real worker says hello again.
+              say_hello(s, "fake", version);
+            }
             std::lock_guard lock(mu_);
             if (!reject_)
-              reject_ = env.reject();  // a real worker stops at the first
+              reject_ = env.reject();  // a real worker stops at the first for good
           }
         }
         frames.clear();
