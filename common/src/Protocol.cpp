@@ -40,4 +40,43 @@ const char* to_string(DecodeStatus status) {
   return "unknown";
 }
 
+std::string endpoint_problem(std::string_view endpoint, bool bind) {
+  const std::string expected =
+      bind ? "expected tcp://ADDRESS:PORT (e.g. tcp://0.0.0.0:5555, or tcp://127.0.0.1:* for a "
+             "free port) or ipc://PATH"
+           : "expected tcp://HOST:PORT (e.g. tcp://10.0.0.5:5555) or ipc://PATH";
+  constexpr std::string_view tcp = "tcp://";
+  constexpr std::string_view ipc = "ipc://";
+  if (endpoint.starts_with(ipc)) {
+    return endpoint.size() > ipc.size() ? "" : "no path after ipc://; " + expected;
+  }
+  if (!endpoint.starts_with(tcp)) {
+    return "not a ZeroMQ endpoint; " + expected;
+  }
+  const std::string_view rest = endpoint.substr(tcp.size());
+  const auto colon = rest.rfind(':');
+  if (colon == std::string_view::npos) {
+    return "no port; " + expected;
+  }
+  const std::string_view host = rest.substr(0, colon);
+  const std::string_view port = rest.substr(colon + 1);
+  if (host.empty()) {
+    return "no host; " + expected;
+  }
+  if (host == "*" && !bind) {
+    return "* is a host to bind, not to connect to; " + expected;
+  }
+  if (port == "*") {
+    return bind ? "" : "* is a port to bind, not to connect to; " + expected;
+  }
+  const int lowest = bind ? 0 : 1;  // binding port 0, as *, takes a free one
+  if (port.empty() || port.size() > 5 ||
+      port.find_first_not_of("0123456789") != std::string_view::npos ||
+      std::stoi(std::string(port)) < lowest || std::stoi(std::string(port)) > 65535) {
+    return "port '" + std::string(port) + "' is not a number from " + std::to_string(lowest) +
+           " to 65535; " + expected;
+  }
+  return "";
+}
+
 }  // namespace sinew

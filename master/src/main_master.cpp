@@ -18,6 +18,7 @@
 #include "sinew/common/Curve.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Log.hpp"
+#include "sinew/common/Protocol.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/master/Dispatcher.hpp"
 #include "sinew/master/LocalWorkers.hpp"
@@ -302,10 +303,13 @@ int main(int argc, char** argv) {
   run_cmd->add_option("-w,--workers", run.workers,
                       "Local worker processes to start (default: one per core; 0: wait for "
                       "external workers to connect)");
+  const CLI::Validator bind_endpoint(
+      [](std::string& endpoint) { return sinew::endpoint_problem(endpoint, true); }, "ENDPOINT");
   run_cmd
       ->add_option("-b,--bind", run.bind,
                    "ZeroMQ endpoint to listen on; '*' as port picks a free one")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(bind_endpoint);
   run_cmd->add_option("-o,--out", run.out, "Run directory (default: runs/NAME-TIMESTAMP)");
   run_cmd->add_option("-g,--generations", run.generations, "Override the number of generations");
   run_cmd->add_option("--seed", run.seed, "Override the run seed");
@@ -346,7 +350,8 @@ int main(int argc, char** argv) {
   exp_cmd->add_option("-w,--workers", study.run.workers,
                       "Local worker processes (default: one per core; 0: external workers)");
   exp_cmd->add_option("-b,--bind", study.run.bind, "ZeroMQ endpoint to listen on")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(bind_endpoint);
   exp_cmd->add_option("-o,--out", study.run.out, "Study directory (default: studies/NAME)");
   exp_cmd->add_option("--log-level", study.run.log_level, "debug, info, warn or error")
       ->capture_default_str();

@@ -1,3 +1,4 @@
+#include <gmock/gmock.h>
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
@@ -134,6 +135,34 @@ TEST(Protocol, ScenarioHashIsStableAndSensitive) {
   EXPECT_EQ(scenario_hash(a), scenario_hash(b));
   b.set_duration(a.duration() + 1e-9);
   EXPECT_NE(scenario_hash(a), scenario_hash(b));
+}
+
+}  // namespace
+}  // namespace sinew
+
+namespace sinew {
+namespace {
+
+TEST(Protocol, EndpointsAreCheckedBeforeZeroMqSeesThem) {
+  for (const char* good :
+       {"tcp://10.0.0.5:5555", "tcp://localhost:1", "tcp://[::1]:65535", "ipc:///tmp/sinew.sock"}) {
+    EXPECT_EQ(endpoint_problem(good, false), "") << good;
+    EXPECT_EQ(endpoint_problem(good, true), "") << good;
+  }
+  for (const char* bind_only : {"tcp://*:5555", "tcp://127.0.0.1:*", "tcp://0.0.0.0:0"}) {
+    EXPECT_EQ(endpoint_problem(bind_only, true), "") << bind_only;
+    EXPECT_NE(endpoint_problem(bind_only, false), "") << bind_only;
+  }
+  EXPECT_EQ(endpoint_problem("nonsense", false),
+            "not a ZeroMQ endpoint; expected tcp://HOST:PORT (e.g. tcp://10.0.0.5:5555) or "
+            "ipc://PATH");
+  EXPECT_THAT(endpoint_problem("tcp://10.0.0.5", false), testing::StartsWith("no port;"));
+  EXPECT_THAT(endpoint_problem("tcp://:5555", true), testing::StartsWith("no host;"));
+  EXPECT_THAT(endpoint_problem("tcp://h:99999", false),
+              testing::StartsWith("port '99999' is not a number from 1 to 65535;"));
+  EXPECT_THAT(endpoint_problem("tcp://h:55a", true),
+              testing::StartsWith("port '55a' is not a number from 0 to 65535;"));
+  EXPECT_THAT(endpoint_problem("ipc://", false), testing::StartsWith("no path after ipc://;"));
 }
 
 }  // namespace

@@ -120,6 +120,19 @@ TEST(Run, ConfigErrorsExitWithCode2AndWriteNothing) {
   EXPECT_FALSE(fs::exists(dir / "run"));
 }
 
+TEST(Run, EndpointsThatCannotWorkAreUsageErrors) {
+  const fs::path dir = scratch_dir("bad-endpoint");
+  const auto bind = run_program(
+      {sinew(), "run", quickstart(), "--bind", "127.0.0.1:5555", "--out", (dir / "run").string()});
+  EXPECT_EQ(bind.exit_code, 2);
+  EXPECT_THAT(bind.err, HasSubstr("--bind: not a ZeroMQ endpoint; expected tcp://ADDRESS:PORT"));
+  EXPECT_FALSE(fs::exists(dir / "run"));
+  // A worker told a port that cannot exist says so, rather than retrying for ever.
+  const auto connect = run_program({worker(), "--connect", "tcp://127.0.0.1:99999"});
+  EXPECT_EQ(connect.exit_code, 2);
+  EXPECT_THAT(connect.err, HasSubstr("--connect: port '99999' is not a number from 1 to 65535"));
+}
+
 TEST(Run, AnExistingRunIsNeverOverwritten) {
   const fs::path dir = scratch_dir("no-overwrite");
   ASSERT_EQ(run_program(short_run(dir / "run", 1)).exit_code, 0);

@@ -19,6 +19,7 @@
 #include "sinew/common/Curve.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Log.hpp"
+#include "sinew/common/Protocol.hpp"
 #include "sinew/worker/WorkerLoop.hpp"
 
 namespace {
@@ -117,7 +118,10 @@ int main(int argc, char** argv) {
   std::string curve_key_file;
   std::string master_key_file;
   app.add_option("-c,--connect", opts.endpoint, "The master's endpoint, e.g. tcp://10.0.0.5:5555")
-      ->required();
+      ->required()
+      ->check(CLI::Validator(
+          [](std::string& endpoint) { return sinew::endpoint_problem(endpoint, false); },
+          "ENDPOINT"));
   app.add_option("--id", opts.id, "Name shown in the master's log (default: HOST:PID)");
   app.add_option("--log-file", log_file, "Also log to this file");
   app.add_option("--log-level", log_level, "debug, info, warn or error")->capture_default_str();

@@ -30,4 +30,10 @@ DecodeStatus decode_envelope(std::string_view header, std::string_view body, std
 
 const char* to_string(DecodeStatus status);
 
+// What is wrong with a ZeroMQ endpoint given on a command line, or "" if it
+// looks usable: tcp://HOST:PORT (HOST a name, an address, [IPv6] or, to
+// bind, * or an interface; PORT 1-65535, or * or 0 to bind a free one) or
+// ipc://PATH. Whether the host resolves is left to ZeroMQ.
+std::string endpoint_problem(std::string_view endpoint, bool bind);
+
 }  // namespace sinew
