@@ -11,7 +11,9 @@ function(sinew_test name dir)
     target_compile_definitions(${name} PRIVATE
         SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         SINEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    # The longest test takes about 30 s on a loaded machine: one that hangs
+    # fails after 240 s rather than holding CI for long.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
   endif()
 endfunction()
 
