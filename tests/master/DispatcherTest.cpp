@@ -322,15 +322,19 @@ class DyingWorkers {
       std::size_t credit = 1;  // 1 on probation, 1 slot + prefetch 1 after
       auto last_task = std::chrono::steady_clock::now();
       bool dead = false;
-      while (!stop_ && !dead) {
+      bool restart = false;
+      auto last_beat = std::chrono::steady_clock::now();
+      while (!stop_ && !dead && !restart) {
         std::vector<zmq::message_t> frames;
         while (zmq::recv_multipart(s, std::back_inserter(frames), zmq::recv_flags::dontwait)) {
           v1::Envelope env;
           if (decode_envelope(frames[0].to_string_view(), frames[1].to_string_view(), 1 << 22,
-                              env) == DecodeStatus::kOk &&
-              env.has_task()) {
-            inbox.push_back(env.task());
-            last_task = std::chrono::steady_clock::now();
+                              env) == DecodeStatus::kOk) {
+            if (env.has_task()) {
+              inbox.push_back(env.task());
+              last_task = std::chrono::steady_clock::now();
+            }
+            restart = restart || env.has_reject();  // its session expired: start afresh
           }
           frames.clear();
         }
@@ -349,6 +353,12 @@ class DyingWorkers {
           send(s, env);
           credit = 2;
         }
+        if (std::chrono::steady_clock::now() - last_beat > 20ms) {
+          v1::Envelope beat;
+          beat.mutable_heartbeat();
+          send(s, beat);
+          last_beat = std::chrono::steady_clock::now();
+        }
         std::this_thread::sleep_for(2ms);
       }
     }
@@ -361,7 +371,9 @@ class DyingWorkers {
 };
 
 TEST(Dispatcher, AWorkerDyingWithSeveralTasksChargesOnlyTheOneThatKillsIt) {
-  DispatcherOptions o = options();
+  // A death shows at once (the master's next send fails); the long liveness
+  // window keeps a starved test thread from being taken for a dead worker.
+  DispatcherOptions o = options(50, 20);
   o.config.set_max_attempts(1);  // one charge fails a task: any misplaced blame shows
   Dispatcher d(o, scenario());
   DyingWorkers workers(d.endpoint(), 5);
