@@ -220,12 +220,16 @@ TEST(Dispatcher, CreditBoundsTasksInFlightAndScenarioIsSentOnce) {
 }
 
 TEST(Dispatcher, SilentWorkersTasksGoToAnotherWorker) {
-  Dispatcher d(options(50, 3), scenario());
-  std::atomic<bool> freeze{true};
-  // Takes tasks, never answers, sends no heartbeats: dead after 150 ms.
+  Dispatcher d(options(50, 10), scenario());
+  // Takes tasks, never answers, sends no heartbeats: dead 500 ms after its
+  // hello, time enough (even for a slow sanitizer build on a loaded machine)
+  // for the batch to start and hand it work first.
   FakeWorker frozen(
       d.endpoint(), [](const v1::Task&) { return std::nullopt; }, kProtocolVersion, false);
-  d.serve_for(100ms);  // let the frozen one join first and grab work
+  for (int i = 0; i < 500 && d.workers() == 0; ++i) {
+    d.serve_for(5ms);  // until the frozen one has joined
+  }
+  ASSERT_EQ(d.workers(), 1);
   FakeWorker good(d.endpoint(), echo(1ms));
   const auto tasks = make_tasks(10);
   const auto results = d.evaluate(tasks);
