@@ -243,7 +243,9 @@ TEST(Dispatcher, SilentWorkersTasksGoToAnotherWorker) {
 TEST(Dispatcher, WrongProtocolVersionIsRejectedForGood) {
   Dispatcher d(options(), scenario());
   FakeWorker old(d.endpoint(), echo(), 99);
-  d.serve_for(200ms);
+  for (int i = 0; i < 500 && !old.reject(); ++i) {
+    d.serve_for(10ms);  // until the reject has reached it (at most 5 s)
+  }
   const auto reject = old.reject();
   ASSERT_TRUE(reject.has_value());
   EXPECT_FALSE(reject->retry());
