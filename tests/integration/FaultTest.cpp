@@ -1,5 +1,5 @@
 // Fault injection with real processes on loopback: workers killed at random
-// moments, frozen mid-task, and a genome that crashes its worker every time.
+// moments, frozen mid-task, and genomes that crash or hang their worker every time.
 // A run's outputs must not change, and no evaluation may be lost.
 
 #include <dirent.h>
@@ -9,6 +9,7 @@
 
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <random>
 #include <thread>
 
@@ -57,6 +58,20 @@ std::vector<std::string> neat_run_args(const fs::path& out, int workers) {
   a[2] = (source_dir() / "configs" / "chapter7" / "hexapod_sc.yaml").string();
   a[6] = "neat.population=24";
   return a;
+}
+
+// A master that waits for external workers on loopback, and one
+// `sinew-worker --processes N` serving it; their logs go in `dir`.
+std::pair<std::unique_ptr<Background>, std::unique_ptr<Background>> master_and_supervisor(
+    const fs::path& dir, std::vector<std::string> master_args, int processes) {
+  const std::string endpoint = loopback_endpoint(7 + processes);
+  master_args.insert(master_args.end(), {"--bind", endpoint});
+  auto master = std::make_unique<Background>(master_args, dir / "master.log");
+  auto supervisor = std::make_unique<Background>(
+      std::vector<std::string>{worker(), "--connect", endpoint, "--processes",
+                               std::to_string(processes), "--id", "box"},
+      dir / "supervisor.log");
+  return {std::move(master), std::move(supervisor)};
 }
 
 std::vector<pid_t> children_of(pid_t parent) {
@@ -234,24 +249,20 @@ TEST(Faults, OneWorkerCommandRunsSeveralProcessesAndRestartsCrashedOnes) {
   const auto reference = run_program(run_args(dir / "reference", 1, 3, crash));
   ASSERT_EQ(reference.exit_code, 0) << reference.err;
 
-  const std::string endpoint = loopback_endpoint(7);
   auto args = run_args(dir / "supervised", 0, 3, crash);
-  args.insert(args.end(), {"--bind", endpoint});
-  Background master(args, dir / "master.log");
-  Background supervisor({worker(), "--connect", endpoint, "--processes", "2", "--id", "box"},
-                        dir / "supervisor.log");
-  ASSERT_EQ(master.wait(120s), 0) << read_file(dir / "master.log");
+  auto [master, supervisor] = master_and_supervisor(dir, args, 2);
+  ASSERT_EQ(master->wait(120s), 0) << read_file(dir / "master.log");
   expect_same_outputs(dir / "reference", dir / "supervised");
   EXPECT_THAT(read_file(dir / "supervisor.log"), HasSubstr("starting it again"));
   EXPECT_THAT(read_file(dir / "supervised" / "log.txt"), HasSubstr("worker box/1 joined"));
   // Both evaluation processes are up again (a restart takes 0.1 s).
   const auto until = std::chrono::steady_clock::now() + 5s;
-  while (children_of(supervisor.pid()).size() != 2 && std::chrono::steady_clock::now() < until) {
+  while (children_of(supervisor->pid()).size() != 2 && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(10ms);
   }
-  EXPECT_EQ(children_of(supervisor.pid()).size(), 2u);
-  supervisor.signal(SIGTERM);
-  EXPECT_EQ(supervisor.wait(10s), 0) << read_file(dir / "supervisor.log");
+  EXPECT_EQ(children_of(supervisor->pid()).size(), 2u);
+  supervisor->signal(SIGTERM);
+  EXPECT_EQ(supervisor->wait(10s), 0) << read_file(dir / "supervisor.log");
 }
 
 TEST(Faults, OneSupervisedProcessIsStartedAgainAfterACrash) {
@@ -261,19 +272,14 @@ TEST(Faults, OneSupervisedProcessIsStartedAgainAfterACrash) {
   const std::vector<std::string> crash = {"--set", "scenario.fault_injection.crash_worker=true",
                                           "--set",
                                           "scenario.fault_injection.crash_gene_above=0.85"};
-  const std::string endpoint = loopback_endpoint(__LINE__);
-  auto args = run_args(dir / "run", 0, 1, crash);
-  args.insert(args.end(), {"--bind", endpoint});
-  Background master(args, dir / "master.log");
-  Background supervisor({worker(), "--connect", endpoint, "--processes", "1", "--id", "box"},
-                        dir / "supervisor.log");
-  ASSERT_EQ(master.wait(120s), 0) << read_file(dir / "master.log");
+  auto [master, supervisor] = master_and_supervisor(dir, run_args(dir / "run", 0, 1, crash), 1);
+  ASSERT_EQ(master->wait(120s), 0) << read_file(dir / "master.log");
   EXPECT_EQ(csv_rows(dir / "run" / "failures.csv"), 2);
   const std::string log = read_file(dir / "supervisor.log");
   EXPECT_THAT(log, HasSubstr("supervising 1 evaluation process\n"));
   EXPECT_THAT(log, HasSubstr("evaluation process 0 killed by signal 6; starting it again"));
-  supervisor.signal(SIGTERM);
-  EXPECT_EQ(supervisor.wait(10s), 0) << log;
+  supervisor->signal(SIGTERM);
+  EXPECT_EQ(supervisor->wait(10s), 0) << log;
 }
 
 }  // namespace

@@ -58,6 +58,16 @@ void send(zmq::socket_t& s, const v1::Envelope& env) {
   (void)zmq::send_multipart(s, frames);
 }
 
+// A heartbeat when the last is over 20 ms old (the tests' windows are 200 ms and up).
+void beat_every_20ms(zmq::socket_t& s, std::chrono::steady_clock::time_point& last) {
+  if (std::chrono::steady_clock::now() - last > 20ms) {
+    v1::Envelope beat;
+    beat.mutable_heartbeat();
+    send(s, beat);
+    last = std::chrono::steady_clock::now();
+  }
+}
+
 // A fresh DEALER socket (a new session) that has said hello with one slot.
 void say_hello(zmq::socket_t& s, const std::string& id, std::uint32_t version = kProtocolVersion) {
   v1::Envelope hello;
@@ -156,11 +166,8 @@ class FakeWorker {
           send(s, env);
         }
       }
-      if (heartbeats && std::chrono::steady_clock::now() - last_beat > 20ms) {
-        v1::Envelope beat;
-        beat.mutable_heartbeat();
-        send(s, beat);
-        last_beat = std::chrono::steady_clock::now();
+      if (heartbeats) {
+        beat_every_20ms(s, last_beat);
       }
       std::this_thread::sleep_for(2ms);
     }
@@ -359,12 +366,7 @@ class DyingWorkers {
           send(s, env);
           credit = 2;
         }
-        if (std::chrono::steady_clock::now() - last_beat > 20ms) {
-          v1::Envelope beat;
-          beat.mutable_heartbeat();
-          send(s, beat);
-          last_beat = std::chrono::steady_clock::now();
-        }
+        beat_every_20ms(s, last_beat);
         std::this_thread::sleep_for(2ms);
       }
     }
