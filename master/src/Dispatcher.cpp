@@ -547,6 +547,9 @@ void Dispatcher::check_liveness() {
     Session& s = it->second;
     if (s.state == SessionState::kReady && now - s.last_seen > window) {
       expire(it->first, s, "silent past its liveness");
+      if (options_.on_silent_worker) {
+        options_.on_silent_worker(s.host, s.pid);
+      }
     }
     if (s.state == SessionState::kExpired) {
       it = sessions_.erase(it);  // memory stays bounded as workers come and go

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <thread>
@@ -97,6 +98,18 @@ void LocalWorkers::reap() {
       pids_[i] = spawn(static_cast<int>(i));
     }
   }
+}
+
+void LocalWorkers::kill_silent(pid_t pid) {
+  const auto it = std::find(pids_.begin(), pids_.end(), pid);
+  if (pid <= 0 || it == pids_.end()) {
+    return;
+  }
+  spdlog::warn(
+      "local worker {} (pid {}) is silent past its liveness; killing it so that a fresh "
+      "one takes its place",
+      it - pids_.begin(), pid);
+  ::kill(pid, SIGKILL);
 }
 
 void LocalWorkers::stop() {

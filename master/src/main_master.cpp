@@ -88,6 +88,12 @@ std::vector<ConfigOverride> overrides_of(const RunArgs& a) {
 // Runs one experiment into `dir` (a new run, or resumes the one there) with
 // the master, the dispatcher and local workers set up as `a` says. Returns
 // the exit code: 0 done, 130 interrupted.
+std::string this_host() {
+  char name[256] = {};
+  ::gethostname(name, sizeof name - 1);
+  return name;
+}
+
 int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool resuming,
                 const RunArgs& a, master::RunSummary* summary_out = nullptr) {
   const int workers = a.workers >= 0
@@ -117,6 +123,11 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
   opts.on_tick = [&local] {
     if (local)
       local->reap();
+  };
+  opts.on_silent_worker = [&local, host = this_host()](const std::string& worker_host,
+                                                       std::uint32_t pid) {
+    if (local && worker_host == host)
+      local->kill_silent(static_cast<pid_t>(pid));
   };
   // Bind before writing anything, so a bad address leaves no empty run.
   master::Dispatcher dispatcher(opts, compile_scenario(config.scenario()));

@@ -186,6 +186,28 @@ TEST(Faults, FrozenWorkerIsNotWaitedFor) {
   EXPECT_EQ(b.wait(10s), 0);
 }
 
+TEST(Faults, StoppedLocalWorkerIsReplaced) {
+  const fs::path dir = scratch_dir("stopped-local");
+  const auto reference = run_program(run_args(dir / "reference", 1));
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+  // The run's one local worker stops (SIGSTOP) in the middle of the run: it
+  // uses no CPU time, so its own watchdog cannot end it. The master, finding
+  // it silent past its liveness, kills it, and a fresh one finishes the run.
+  Background master(run_args(dir / "run", 1), dir / "master.log");
+  while (!fs::exists(dir / "run" / "generations.csv") ||
+         read_file(dir / "run" / "generations.csv").find("\n1,") == std::string::npos) {
+    std::this_thread::sleep_for(5ms);
+  }
+  const auto local = children_of(master.pid());
+  ASSERT_EQ(local.size(), 1u);
+  ::kill(local[0], SIGSTOP);
+  ASSERT_EQ(master.wait(60s), 0) << read_file(dir / "master.log");
+  expect_same_outputs(dir / "reference", dir / "run");
+  EXPECT_THAT(
+      read_file(dir / "run" / "log.txt"),
+      HasSubstr("(pid " + std::to_string(local[0]) + ") is silent past its liveness; killing it"));
+}
+
 TEST(Faults, GenomeThatCrashesItsWorkerIsScoredFailedAndTheRunGoesOn) {
   const fs::path dir = scratch_dir("crash-genome");
   // First genes are uniform in [-1, 1]: about one in ten genomes kills its worker.
@@ -207,25 +229,31 @@ TEST(Faults, GenomeThatCrashesItsWorkerIsScoredFailedAndTheRunGoesOn) {
 
 TEST(Faults, GenomeThatHangsItsWorkerIsScoredFailedAndTheRunGoesOn) {
   const fs::path dir = scratch_dir("hang-genome");
-  // Two genomes of the first generation never finish their evaluation. The
-  // hung worker ends itself past the master's liveness window (0.5 s here)
-  // and `sinew run` starts another: one local worker is enough to finish.
+  // Two genomes of the first generation never finish their evaluation.
   const std::vector<std::string> hang = {"--set", "scenario.fault_injection.hang_worker=true",
                                          "--set", "scenario.fault_injection.crash_gene_above=0.85"};
-  const auto one = run_program(run_args(dir / "one", 1, 1, hang), std::chrono::seconds(120));
-  ASSERT_EQ(one.exit_code, 0) << one.err;
-  const int failed = column_sum(dir / "one" / "generations.csv", "failed");
+  // `sinew run`'s one local worker: the master, finding it silent past its
+  // liveness window (0.5 s here), kills it and starts another.
+  const auto local = run_program(run_args(dir / "local", 1, 1, hang), std::chrono::seconds(120));
+  ASSERT_EQ(local.exit_code, 0) << local.err;
+  const int failed = column_sum(dir / "local" / "generations.csv", "failed");
   EXPECT_EQ(failed, 2);
-  EXPECT_EQ(csv_rows(dir / "one" / "failures.csv"), failed);
-  EXPECT_THAT(read_file(dir / "one" / "failures.csv"),
+  EXPECT_EQ(csv_rows(dir / "local" / "failures.csv"), failed);
+  EXPECT_THAT(read_file(dir / "local" / "failures.csv"),
               HasSubstr("gave up after 3 attempts; last: silent past its liveness"));
-  EXPECT_THAT(read_file(dir / "one" / "workers" / "local-0.log"),
-              HasSubstr("longer than the master waits for a silent worker (600 ms); this "
-                        "process stops"));
-  EXPECT_THAT(read_file(dir / "one" / "log.txt"), HasSubstr("local worker 0 exited (status 3)"));
-  const auto two = run_program(run_args(dir / "two", 2, 1, hang), std::chrono::seconds(120));
-  ASSERT_EQ(two.exit_code, 0) << two.err;
-  expect_same_outputs(dir / "one", dir / "two");
+  EXPECT_THAT(read_file(dir / "local" / "log.txt"),
+              HasSubstr("is silent past its liveness; killing it"));
+  // A worker elsewhere, which the master cannot kill: its own watchdog ends
+  // the hung process and its supervisor starts another.
+  auto [master, supervisor] = master_and_supervisor(dir, run_args(dir / "external", 0, 1, hang), 1);
+  ASSERT_EQ(master->wait(120s), 0) << read_file(dir / "master.log");
+  expect_same_outputs(dir / "local", dir / "external");
+  const std::string log = read_file(dir / "supervisor.log");
+  EXPECT_THAT(log, HasSubstr("longer than the master waits for a silent worker (600 ms); this "
+                             "process stops"));
+  EXPECT_THAT(log, HasSubstr("evaluation process 0 exited with status 3; starting it again"));
+  supervisor->signal(SIGTERM);
+  EXPECT_EQ(supervisor->wait(10s), 0) << log;
 }
 
 TEST(Faults, ARunWhoseEvaluationsAllFailStopsWithAnError) {

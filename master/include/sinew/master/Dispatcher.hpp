@@ -30,6 +30,9 @@ struct DispatcherOptions {
   std::string run_id;
   const std::atomic<bool>* stop = nullptr;  // set by a signal handler; checked every poll
   std::function<void()> on_tick;            // called every poll (e.g. to restart local workers)
+  // Called with the host and pid a worker gave in its hello when its session
+  // expires for silence (e.g. to kill a local worker that is stopped).
+  std::function<void(const std::string& host, std::uint32_t pid)> on_silent_worker;
   // CURVE: encrypt, and admit only workers whose public key is allowed. The
   // authentication handler fails closed: any key not in the list is refused.
   bool curve = false;

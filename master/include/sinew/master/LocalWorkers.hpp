@@ -10,8 +10,9 @@ namespace sinew::master {
 
 // Worker processes on this machine, started by `sinew run` so that one
 // command runs an experiment. Each is the real sinew-worker binary talking to
-// the master over loopback, exactly as a remote one would. A worker that dies
-// is started again (reap()); all are stopped with SIGTERM on destruction.
+// the master over loopback, exactly as a remote one would. A worker that dies,
+// or that the master finds silent (kill_silent()), is started again (reap());
+// all are stopped with SIGTERM on destruction.
 class LocalWorkers {
  public:
   // Finds sinew-worker beside the running binary (or in the build tree's
@@ -29,6 +30,11 @@ class LocalWorkers {
   void start(int count);
   // Collects exited workers and starts replacements; cheap, call often.
   void reap();
+  // Kills (SIGKILL) the worker with this pid, if it is one of ours, so that
+  // reap() starts another: for a worker the master found silent past its
+  // liveness (stopped, or blocked without using CPU time, which its own
+  // watchdog does not see).
+  void kill_silent(pid_t pid);
   void stop();
   int running() const;
 
