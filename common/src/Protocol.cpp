@@ -1,6 +1,7 @@
 #include "sinew/common/Protocol.hpp"
 
 #include <google/protobuf/io/coded_stream.h>
+#include <unistd.h>
 
 namespace sinew {
 
@@ -38,6 +39,12 @@ const char* to_string(DecodeStatus status) {
       return "malformed message";
   }
   return "unknown";
+}
+
+std::string host_name() {
+  char name[256] = {};
+  ::gethostname(name, sizeof name - 1);
+  return name;
 }
 
 std::string endpoint_problem(std::string_view endpoint, bool bind) {

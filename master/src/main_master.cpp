@@ -88,12 +88,6 @@ std::vector<ConfigOverride> overrides_of(const RunArgs& a) {
 // Runs one experiment into `dir` (a new run, or resumes the one there) with
 // the master, the dispatcher and local workers set up as `a` says. Returns
 // the exit code: 0 done, 130 interrupted.
-std::string this_host() {
-  char name[256] = {};
-  ::gethostname(name, sizeof name - 1);
-  return name;
-}
-
 int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool resuming,
                 const RunArgs& a, master::RunSummary* summary_out = nullptr) {
   const int workers = a.workers >= 0
@@ -124,7 +118,7 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
     if (local)
       local->reap();
   };
-  opts.on_silent_worker = [&local, host = this_host()](const std::string& worker_host,
+  opts.on_silent_worker = [&local, host = host_name()](const std::string& worker_host,
                                                        std::uint32_t pid) {
     if (local && worker_host == host)
       local->kill_silent(static_cast<pid_t>(pid));

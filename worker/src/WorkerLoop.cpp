@@ -37,12 +37,6 @@ double crash_value(const v1::Genome& genome) {
   return genome.genes_size() > 0 ? genome.genes(0) : -std::numeric_limits<double>::infinity();
 }
 
-std::string host_name() {
-  char buf[256] = {};
-  ::gethostname(buf, sizeof buf - 1);
-  return buf;
-}
-
 // Compiled scenarios by hash. A worker seldom sees more than one; the bound
 // keeps a long-lived worker that serves many runs from growing.
 struct CachedScenario {

@@ -163,9 +163,7 @@ int main(int argc, char** argv) {
     return sinew::kExitUsage;
   }
   if (opts.id.empty()) {
-    char host[256] = {};
-    ::gethostname(host, sizeof host - 1);
-    opts.id = std::string(host) + ":" + std::to_string(::getpid());
+    opts.id = sinew::host_name() + ":" + std::to_string(::getpid());
   }
   opts.heartbeat_interval = std::chrono::milliseconds(heartbeat_ms);
   if (!curve_key_file.empty()) {

@@ -36,4 +36,7 @@ const char* to_string(DecodeStatus status);
 // ipc://PATH. Whether the host resolves is left to ZeroMQ.
 std::string endpoint_problem(std::string_view endpoint, bool bind);
 
+// This machine's name (gethostname), as a worker's hello gives it.
+std::string host_name();
+
 }  // namespace sinew
