@@ -404,12 +404,8 @@ void check_rules(const ExperimentConfig& c, const std::string& where) {
       fail(where, "scenario.controller",
            "a benchmark task (scenario.task) has no controller; remove it");
     }
-    if (s.task().kind() != v1::BenchmarkTaskConfig::XOR) {
-      if (s.task().activations() != 0)
-        fail(where, "scenario.task.activations", "only the xor task uses it");
-      if (s.task().solve_fitness() != 0.0)
-        fail(where, "scenario.task.solve_fitness", "only the xor task uses it");
-    }
+    if (const char* key = xor_only_key_set(s.task()))
+      fail(where, std::string("scenario.task.") + key, "only the xor task uses it");
     return;
   }
   if (s.control_period() < s.timestep()) {

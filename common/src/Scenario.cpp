@@ -13,6 +13,16 @@
 
 namespace sinew {
 
+const char* xor_only_key_set(const v1::BenchmarkTaskConfig& task) {
+  if (task.kind() == v1::BenchmarkTaskConfig::XOR)
+    return nullptr;
+  if (task.activations() != 0)
+    return "activations";
+  if (task.solve_fitness() != 0.0)
+    return "solve_fitness";
+  return nullptr;
+}
+
 void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
   if (!scenario.robot().has_description())
     return;

@@ -121,12 +121,8 @@ std::shared_ptr<const CompiledScenario> compile_task(const v1::ScenarioConfig& s
   if (scenario.task().max_steps() < 1)
     fail("task.max_steps", "must be at least 1");
   t.rules = tasks::task_rules(scenario.task());
-  if (t.rules.kind != v1::BenchmarkTaskConfig::XOR) {
-    if (t.rules.activations != 0)
-      fail("task.activations", "only the xor task uses it");
-    if (t.rules.solve_fitness != 0.0)
-      fail("task.solve_fitness", "only the xor task uses it");
-  }
+  if (const char* key = xor_only_key_set(scenario.task()))
+    fail(std::string("task.") + key, "only the xor task uses it");
   t.options = network_options(scenario.task().network(), "task.network");
   t.shape = network_shape(scenario);
   return out;

@@ -15,6 +15,11 @@ using v1::ScenarioConfig;
 // references. Throws ConfigError naming the key path under `where`.
 void check_scenario(const ScenarioConfig& scenario, const std::string& where);
 
+// The key of a benchmark task that only the xor task reads ("activations",
+// "solve_fitness") if it is set on another task, else nullptr. The master's
+// config check and the worker's scenario compile both refuse it.
+const char* xor_only_key_set(const v1::BenchmarkTaskConfig& task);
+
 // The scenario a worker receives: the same config with the robot compiled to
 // an explicit description (generators run here, on the master), so workers
 // need nothing but the task to evaluate it.
