@@ -22,3 +22,9 @@ target_link_libraries(sinew_common
 add_library(sinew_curve STATIC src/Curve.cpp)
 target_include_directories(sinew_curve PUBLIC include)
 target_link_libraries(sinew_curve PUBLIC sinew_common PRIVATE PkgConfig::ZMQ)
+
+# The command-line rules every program shares (number ranges, exit codes,
+# --version); kept apart so sinew_common does not need CLI11.
+add_library(sinew_cli STATIC src/Cli.cpp)
+target_include_directories(sinew_cli PUBLIC include)
+target_link_libraries(sinew_cli PUBLIC sinew_common CLI11::CLI11)

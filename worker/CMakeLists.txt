@@ -10,10 +10,10 @@ target_include_directories(sinew_worker_loop PUBLIC include PRIVATE src)
 target_link_libraries(sinew_worker_loop PUBLIC sinew_sim sinew_curve PkgConfig::ZMQ Threads::Threads)
 
 add_executable(sinew-worker src/main_worker.cpp)
-target_link_libraries(sinew-worker PRIVATE sinew_worker_loop CLI11::CLI11)
+target_link_libraries(sinew-worker PRIVATE sinew_worker_loop sinew_cli)
 
 add_executable(sinew-eval src/main_eval.cpp)
-target_link_libraries(sinew-eval PRIVATE sinew_sim CLI11::CLI11)
+target_link_libraries(sinew-eval PRIVATE sinew_sim sinew_cli)
 
 # NEAT's benchmark tasks (XOR, pole balancing) in plain C++, no ODE, so the
 # master-side study command (sinew-neat-bench) may link them.

@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "sinew/common/Cli.hpp"
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Random.hpp"
@@ -366,11 +367,18 @@ int main(int argc, char** argv) {
   for (const std::string& name : kDefaultStudies)
     defaults += (defaults.empty() ? "" : " ") + name;
   app.add_option("study", names, "studies to run (default: " + defaults + ")");
-  app.add_option("--seeds", seeds, "runs per study (default: the study's)");
-  app.add_option("--generations", generations, "generations before a run counts as failed");
-  app.add_option("--population", population, "population size (default: the study's)");
-  app.add_option("--first-seed", first_seed, "seed of the first run; the others follow");
-  app.add_option("--jobs", jobs, "runs at once, one thread each")->check(CLI::Range(1u, 256u));
+  cli::add_version(app, "sinew-neat-bench");
+  const auto* experiment = v1::ExperimentConfig::descriptor();
+  app.add_option("--seeds", seeds, "runs per study (default: the study's)")
+      ->check(cli::unsigned_range(1, 1000000));
+  app.add_option("--generations", generations, "generations before a run counts as failed")
+      ->check(cli::range_of_key(experiment, "generations"));
+  app.add_option("--population", population, "population size (default: the study's)")
+      ->check(cli::range_of_key(experiment, "neat.population"));
+  app.add_option("--first-seed", first_seed, "seed of the first run; the others follow")
+      ->check(cli::range_of_key(experiment, "seed"));
+  app.add_option("--jobs", jobs, "runs at once, one thread each")
+      ->check(cli::unsigned_range(1, 256));
   app.add_flag("--list", list, "list the studies and exit");
   app.add_option("--set", sets,
                  "NeatConfig fields in protobuf text format, merged into every study's, e.g. "
@@ -381,7 +389,11 @@ int main(int argc, char** argv) {
                  "the benchmark configs the studies run (their task, network, generations and "
                  "NEAT parameters)")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli::parse_error_exit(app, e, "sinew-neat-bench");
+  }
 
   const std::vector<StudySpec> studies = all_studies();
   if (list) {

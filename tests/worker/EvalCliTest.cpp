@@ -146,10 +146,18 @@ TEST_F(EvalCli, BadInputExitsWithUsageNamingTheFile) {
   o = run("--config config.yaml");  // neither --champion nor --genome
   EXPECT_EQ(o.code, kExitUsage);
 
-  // A genome that does not fit is a result, not a usage error.
+  // A genome that does not fit is printed as a result, and the exit status
+  // says the evaluation did not succeed.
   o = run("--config config.yaml --genome short.json");
-  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(o.code, kExitFailure) << o.err;
   EXPECT_THAT(o.out, HasSubstr("outcome OUTCOME_INVALID_GENOME"));
+  EXPECT_THAT(o.err, HasSubstr("the evaluation ended OUTCOME_INVALID_GENOME"));
+  o = run("--config config.yaml --genome short.json --json");
+  EXPECT_EQ(o.code, kExitFailure) << o.err;
+
+  o = run("--version");
+  EXPECT_EQ(o.code, 0);
+  EXPECT_EQ(o.out, "sinew-eval 0.1.0\n");
 }
 
 // A NEAT champion (genome.neat beside the hybrid's DMM genes) and a

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "sinew/common/Cli.hpp"
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Results.hpp"
@@ -107,6 +108,8 @@ int main(int argc, char** argv) {
       "prints fitness, outcome and each metric, one per line at full precision. The scenario\n"
       "is a robot driven by the DMM (genome.genes) or a NEAT network (genome.neat; sc and ic\n"
       "hybrids also genome.genes), or a benchmark task (genome.neat; metrics include solved).\n"
+      "Exit status: 0 when the outcome is OUTCOME_OK, 1 for any other outcome (the result\n"
+      "is printed all the same), 2 for a bad flag or file.\n"
       "Example: sinew-eval --config RUN/config.yaml --champion RUN/champions/gen_00003.json"};
   std::string config_file;
   std::string champion_file;
@@ -135,17 +138,14 @@ int main(int argc, char** argv) {
   app.add_option("--trace", trace_file,
                  "write the step-by-step trajectory to this CSV file (robots only; network "
                  "controllers add their inputs)");
+  sinew::cli::add_version(app, "sinew-eval");
   try {
     app.parse(argc, argv);
     if (champion->count() == 0 && genome->count() == 0) {
       throw CLI::RequiredError("--champion or --genome");
     }
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
   } catch (const CLI::ParseError& e) {
-    std::cerr << "sinew-eval: " << e.what() << " (see --help)\n";
-    return sinew::kExitUsage;
+    return sinew::cli::parse_error_exit(app, e, "sinew-eval");
   }
 
   try {
@@ -218,6 +218,12 @@ int main(int argc, char** argv) {
       std::cout << text;
     } else {
       print_text(result);
+    }
+    // The result is printed whatever it is; only a sound evaluation is a success.
+    if (result.outcome() != sinew::v1::OUTCOME_OK) {
+      std::cerr << "sinew-eval: the evaluation ended " << sinew::v1::Outcome_Name(result.outcome())
+                << (result.has_error() ? ": " + result.error() : std::string()) << '\n';
+      return sinew::kExitFailure;
     }
     return 0;
   } catch (const sinew::ConfigError& e) {

@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "sinew/common/Cli.hpp"
 #include "sinew/common/Curve.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Log.hpp"
@@ -108,7 +109,7 @@ int supervise(sinew::worker::WorkerOptions opts, int processes) {
 
 int main(int argc, char** argv) {
   CLI::App app{"sinew-worker: evaluates robot genomes for a sinew master"};
-  app.set_version_flag("--version", "sinew-worker 0.1.0");
+  sinew::cli::add_version(app, "sinew-worker");
   sinew::worker::WorkerOptions opts;
   std::string log_file;
   std::string log_level = "info";
@@ -128,7 +129,7 @@ int main(int argc, char** argv) {
   app.add_option("--heartbeat-ms", heartbeat_ms,
                  "Heartbeat interval until the master's welcome sets it")
       ->capture_default_str()
-      ->check(CLI::Range(10, 600000));
+      ->check(sinew::cli::integer_range(10, 600000));
   app.add_option("--protocol-version", opts.protocol_version,
                  "Claim another protocol version (for testing the master's checks)")
       ->group("");
@@ -140,7 +141,7 @@ int main(int argc, char** argv) {
                  "crash or hang (e.g. one per core; 1 for a supervised single process). Without "
                  "it, this process evaluates and a crash ends it")
       ->capture_default_str()
-      ->check(CLI::Range(1, 4096));
+      ->check(sinew::cli::integer_range(1, 4096));
   auto* curve_opt =
       app.add_option("--curve-key", curve_key_file,
                      "This worker's CURVE key pair (from `sinew keygen`): encrypt and "
@@ -154,7 +155,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : sinew::kExitUsage;
+    return sinew::cli::parse_error_exit(app, e, "sinew-worker");
   }
   try {
     sinew::setup_logging("worker", sinew::parse_log_level(log_level), log_file);
