@@ -8,7 +8,9 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
+#include <type_traits>
 
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Scenario.hpp"
@@ -58,6 +60,12 @@ double parse_double(const std::string& text, const std::string& where, const std
 
 template <typename Int>
 Int parse_int(const std::string& text, const std::string& where, const std::string& path) {
+  if constexpr (std::is_unsigned_v<Int>) {
+    std::int64_t negative = 0;
+    const auto [p, e] = std::from_chars(text.data(), text.data() + text.size(), negative);
+    if (e == std::errc() && p == text.data() + text.size() && negative < 0)
+      fail(where, path, text + " is below the minimum 0");
+  }
   Int value{};
   auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (ec == std::errc::result_out_of_range) {
@@ -153,6 +161,67 @@ void set_scalar(const YAML::Node& node, pb::Message& msg, const FD* field, bool 
   }
 }
 
+// Edit distance (insertions, deletions, substitutions) between two keys.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j)
+    row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// "unknown key", with the nearest key of `message` when one is close enough
+// to be a slip of the fingers: "unknown key; did you mean ga.population?".
+std::string unknown_key(const pb::Descriptor& message, const std::string& path,
+                        const std::string& key) {
+  const FD* nearest = nullptr;
+  std::size_t best = std::max<std::size_t>(1, key.size() / 3) + 1;
+  for (int i = 0; i < message.field_count(); ++i) {
+    const std::size_t d = edit_distance(key, message.field(i)->name());
+    if (d < best) {
+      best = d;
+      nearest = message.field(i);
+    }
+  }
+  return nearest == nullptr ? "unknown key"
+                            : "unknown key; did you mean " + join(path, nearest->name()) + "?";
+}
+
+// yaml-cpp keeps both entries of a key given twice in a mapping, and the
+// later would silently win: refuse it, naming both lines.
+void check_duplicate_keys(const YAML::Node& node, const std::string& where,
+                          const std::string& path) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      check_duplicate_keys(node[i], where, path + "[" + std::to_string(i) + "]");
+    return;
+  }
+  if (!node.IsMap())
+    return;
+  std::map<std::string, int> lines;
+  for (const auto& item : node) {
+    if (!item.first.IsScalar())
+      continue;  // fill() says what is wrong with it
+    const std::string key = item.first.Scalar();
+    const int line = item.first.Mark().line + 1;
+    const auto [it, fresh] = lines.emplace(key, line);
+    if (!fresh) {
+      fail(where, join(path, key),
+           "given twice (lines " + std::to_string(it->second) + " and " + std::to_string(line) +
+               "); keep one");
+    }
+    check_duplicate_keys(item.second, where, join(path, key));
+  }
+}
+
 void fill(const YAML::Node& node, pb::Message& msg, const std::string& where,
           const std::string& path) {
   if (node.IsNull())
@@ -166,7 +235,7 @@ void fill(const YAML::Node& node, pb::Message& msg, const std::string& where,
     const std::string key_path = join(path, key);
     const FD* field = desc->FindFieldByName(key);
     if (field == nullptr)
-      fail(where, key_path, "unknown key");
+      fail(where, key_path, unknown_key(*desc, path, key));
     if (field->containing_oneof() != nullptr) {
       const FD* set = refl->GetOneofFieldDescriptor(msg, field->containing_oneof());
       if (set != nullptr && set != field) {
@@ -337,23 +406,43 @@ void emit(YAML::Emitter& out, const pb::Message& msg) {
   out << YAML::EndMap;
 }
 
+// Applies an override to the YAML before conversion, walking the schema
+// beside it: a misspelt key is blamed on the flag (or plan entry) it came
+// from, and the override wins over everything in the file, so setting one
+// member of a oneof (neat.population in a ga file, robot.hexapod where the
+// file has a quadruped) drops the file's other member.
 void apply_override(YAML::Node& root, const ConfigOverride& o) {
+  const pb::Descriptor* message = ExperimentConfig::descriptor();
   YAML::Node node = root;
+  std::string path;
   std::size_t start = 0;
   while (true) {
     const std::size_t dot = o.path.find('.', start);
     const std::string key = o.path.substr(start, dot == std::string::npos ? dot : dot - start);
     if (key.empty())
-      throw ConfigError("--set " + o.path + ": empty key in path");
+      throw ConfigError(o.source + " " + o.path + ": empty key in path");
+    const FD* field = message->FindFieldByName(key);
+    if (field == nullptr)
+      throw ConfigError(o.source + " " + o.path + ": " + unknown_key(*message, path, key));
+    path = join(path, key);
+    if (const auto* oneof = field->containing_oneof()) {
+      for (int i = 0; i < oneof->field_count(); ++i) {
+        if (oneof->field(i) != field)
+          node.remove(oneof->field(i)->name());
+      }
+    }
     if (dot == std::string::npos) {
       node[key] = YAML::Load(o.value);
       return;
     }
+    if (field->cpp_type() != FD::CPPTYPE_MESSAGE || field->is_repeated())
+      throw ConfigError(o.source + " " + o.path + ": '" + path + "' is not a section");
     if (!node[key] || node[key].IsNull())
       node[key] = YAML::Node(YAML::NodeType::Map);
     if (!node[key].IsMap())
-      throw ConfigError("--set " + o.path + ": '" + key + "' is not a section");
+      throw ConfigError(o.source + " " + o.path + ": '" + path + "' is not a section");
     node.reset(node[key]);
+    message = field->message_type();
     start = dot + 1;
   }
 }
@@ -531,14 +620,20 @@ void resolve_experiment(ExperimentConfig& config, const std::string& where) {
 namespace {
 
 YAML::Node parse_yaml(const std::string& text, const std::string& where) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(where + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+  check_duplicate_keys(root, where, "");
+  return root;
 }
 
 std::string read_file_text(const std::filesystem::path& file, const std::string& kind) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw ConfigError(file.string() + ": is a directory, not a " + kind + " file");
   std::ifstream in(file);
   if (!in)
     throw ConfigError(file.string() + ": cannot open the " + kind + " file");
@@ -555,7 +650,7 @@ ExperimentConfig experiment_from_yaml(YAML::Node root, const std::string& where,
     try {
       apply_override(root, o);
     } catch (const YAML::Exception& e) {
-      throw ConfigError("--set " + o.path + ": " + e.msg);
+      throw ConfigError(o.source + " " + o.path + ": " + e.msg);
     }
   }
   ExperimentConfig config;
@@ -567,7 +662,14 @@ ExperimentConfig experiment_from_yaml(YAML::Node root, const std::string& where,
 }  // namespace
 
 YAML::Node load_yaml_file(const std::filesystem::path& file, const std::string& kind) {
-  return parse_yaml(read_file_text(file, kind), file.string());
+  YAML::Node root = parse_yaml(read_file_text(file, kind), file.string());
+  if (!root || root.IsNull()) {
+    // Most likely the wrong file, or one cut short: running the defaults
+    // (100 x 100) instead would be a surprise.
+    throw ConfigError(file.string() + ": the " + kind +
+                      " file is empty; write {} to take every default");
+  }
+  return root;
 }
 
 ExperimentConfig parse_experiment(const std::string& yaml_text, const std::string& where,

@@ -50,7 +50,73 @@ TEST(Config, ValuesOverrideDefaults) {
 TEST(Config, UnknownKeyNamesItsPath) {
   EXPECT_EQ(error_of("ga:\n  popsize: 3\n"), "test.yaml: ga.popsize: unknown key");
   EXPECT_EQ(error_of("scenario:\n  physics:\n    frction: 1\n"),
-            "test.yaml: scenario.physics.frction: unknown key");
+            "test.yaml: scenario.physics.frction: unknown key; did you mean "
+            "scenario.physics.friction?");
+}
+
+TEST(Config, MisspeltKeysOfferTheNearestKey) {
+  EXPECT_EQ(error_of("ga:\n  populaton: 3\n"),
+            "test.yaml: ga.populaton: unknown key; did you mean ga.population?");
+  EXPECT_EQ(error_of("genrations: 3\n"),
+            "test.yaml: genrations: unknown key; did you mean generations?");
+  EXPECT_EQ(error_of("scenario:\n  robot:\n    quadrupd: {}\n"),
+            "test.yaml: scenario.robot.quadrupd: unknown key; did you mean "
+            "scenario.robot.quadruped?");
+  // Nothing near: no guess.
+  EXPECT_EQ(error_of("ga:\n  colour: 3\n"), "test.yaml: ga.colour: unknown key");
+}
+
+TEST(Config, AKeyGivenTwiceIsAnErrorNamingBothLines) {
+  EXPECT_EQ(error_of("generations: 2\ngenerations: 5\n"),
+            "test.yaml: generations: given twice (lines 1 and 2); keep one");
+  EXPECT_EQ(error_of("ga:\n  population: 10\n  elitism: 1\n  population: 12\n"),
+            "test.yaml: ga.population: given twice (lines 2 and 4); keep one");
+  EXPECT_EQ(error_of("ga: {population: 10, population: 12}\n"),
+            "test.yaml: ga.population: given twice (lines 1 and 1); keep one");
+  // --set is not a second occurrence: it replaces the file's value.
+  const auto c = parse_experiment("generations: 5\n", "t.yaml", {{"generations", "1"}});
+  EXPECT_EQ(c.generations(), 1);
+}
+
+TEST(Config, AnOverrideWinsOverEverythingInTheFile) {
+  // One member of a oneof replaces the file's other member, instead of
+  // "cannot be given together".
+  const auto robot = parse_experiment("scenario:\n  robot:\n    quadruped: {torso_mass: 2}\n",
+                                      "t.yaml", {{"scenario.robot.hexapod.torso_mass", "3"}});
+  EXPECT_TRUE(robot.scenario().robot().has_hexapod());
+  EXPECT_DOUBLE_EQ(robot.scenario().robot().hexapod().torso_mass(), 3.0);
+  const auto algorithm =
+      parse_experiment("ga: {population: 10}\nscenario: {controller: {network: {mapping: sc}}}\n",
+                       "t.yaml", {{"neat.population", "20"}});
+  EXPECT_FALSE(algorithm.has_ga());
+  EXPECT_EQ(algorithm.neat().population(), 20);
+  const auto later = parse_experiment("ga: {population: 10}\n", "t.yaml",
+                                      {{"ga.population", "12"}, {"ga.population", "14"}});
+  EXPECT_EQ(later.ga().population(), 14);  // the last --set of a key wins
+}
+
+TEST(Config, EmptyFilesAndDirectoriesAreNotConfigs) {
+  const auto dir = test::scratch_dir("config-not-files");
+  std::ofstream(dir / "empty.yaml").close();
+  std::ofstream(dir / "blank.yaml") << "\n# only a comment\n\n";
+  for (const char* name : {"empty.yaml", "blank.yaml"}) {
+    try {
+      load_experiment(dir / name);
+      ADD_FAILURE() << name << " loaded";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()), (dir / name).string() +
+                                           ": the config file is empty; write {} to take "
+                                           "every default");
+    }
+  }
+  try {
+    load_experiment(dir);
+    ADD_FAILURE() << "a directory loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.string() + ": is a directory, not a config file");
+  }
+  std::ofstream(dir / "braces.yaml") << "{}\n";
+  EXPECT_EQ(load_experiment(dir / "braces.yaml").ga().population(), 100);
 }
 
 TEST(Config, WrongTypesAreNamed) {
@@ -63,7 +129,8 @@ TEST(Config, WrongTypesAreNamed) {
             "test.yaml: ga.crossover_rate: expected a number, got a list");
   EXPECT_THAT(error_of("scenario:\n  physics:\n    stepper: fast\n"),
               HasSubstr("scenario.physics.stepper: 'fast' is not one of: quick, exact"));
-  EXPECT_EQ(error_of("seed: -1\n"), "test.yaml: seed: expected an integer, got '-1'");
+  EXPECT_EQ(error_of("seed: -1\n"), "test.yaml: seed: -1 is below the minimum 0");
+  EXPECT_EQ(error_of("seed: -x\n"), "test.yaml: seed: expected an integer, got '-x'");
   EXPECT_EQ(error_of("ga:\n  population: 99999999999\n"),
             "test.yaml: ga.population: '99999999999' does not fit the field's integer type");
   EXPECT_EQ(error_of("scenario:\n  duration: nan\n"),
@@ -112,8 +179,12 @@ TEST(Config, RobotDescriptionReferencesAreChecked) {
 TEST(Config, OverridesAreCheckedLikeKeys) {
   const auto c = parse_experiment("", "t.yaml", {parse_override("ga.population=12")});
   EXPECT_EQ(c.ga().population(), 12);
+  // A misspelt override is blamed on the flag, not on the file.
   EXPECT_EQ(error_of("", {parse_override("ga.populaton=12")}),
-            "test.yaml: ga.populaton: unknown key");
+            "--set ga.populaton: unknown key; did you mean ga.population?");
+  EXPECT_EQ(error_of("", {parse_override("seed.x=1")}), "--set seed.x: 'seed' is not a section");
+  EXPECT_EQ(error_of("", {{"ga.popsize", "3", "treatments[0].set"}}),
+            "treatments[0].set ga.popsize: unknown key");
   EXPECT_EQ(error_of("", {parse_override("ga.population=x")}),
             "test.yaml: ga.population: expected an integer, got 'x'");
   EXPECT_THROW(parse_override("ga.population"), ConfigError);

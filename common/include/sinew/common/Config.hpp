@@ -28,7 +28,8 @@ void yaml_to_message(const YAML::Node& node, google::protobuf::Message& msg,
                      const std::string& where);
 
 // The YAML document in `file`. ConfigError "FILE: cannot open the KIND file"
-// (KIND: config, plan, ...) or "FILE: line N: what" on a syntax error.
+// (KIND: config, plan, ...), "FILE: line N: what" on a syntax error, or if
+// the file is a directory, is empty, or gives a key twice in one mapping.
 YAML::Node load_yaml_file(const std::filesystem::path& file, const std::string& kind);
 
 // Checks every set numeric field against its (range_min)/(range_max) options.
@@ -47,6 +48,7 @@ std::string message_to_yaml(const google::protobuf::Message& msg);
 struct ConfigOverride {
   std::string path;
   std::string value;
+  std::string source = "--set";  // where it came from, for errors: "--set PATH: unknown key"
 };
 // Parses "a.b.c=value"; throws ConfigError if there is no '='.
 ConfigOverride parse_override(const std::string& text);
