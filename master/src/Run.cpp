@@ -13,6 +13,7 @@
 #include <fstream>
 #include <memory>
 #include <numeric>
+#include <optional>
 
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
@@ -120,7 +121,11 @@ long count_rows_through(const fs::path& path, std::uint32_t generation) {
   return n;
 }
 
-std::uint64_t config_hash(const v1::ExperimentConfig& config) {
+// Of everything but `generations`: a finished run extended to more
+// generations (--resume DIR --generations N) keeps its checkpoints, since the
+// generations before N do not depend on N.
+std::uint64_t config_hash(v1::ExperimentConfig config) {
+  config.clear_generations();
   return fnv1a(message_to_yaml(config));
 }
 
@@ -173,17 +178,61 @@ void prepare_run_directory(const fs::path& dir, const v1::ExperimentConfig& conf
   if (fs::exists(dir / "generations.csv", ec) || fs::exists(dir / "config.yaml", ec)) {
     throw Error(dir.string() + ": already holds a run; choose another --out");
   }
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw ConfigError(dir.string() + ": is a file, not a directory; choose another --out");
+  if (fs::is_directory(dir, ec) && !fs::is_empty(dir, ec)) {
+    throw ConfigError(dir.string() +
+                      ": is not empty and holds no run; give a new or empty directory as --out");
+  }
   fs::create_directories(dir / "champions", ec);
   if (ec)
     throw Error(dir.string() + ": cannot create the run directory: " + ec.message());
+  // config.yaml marks a run directory: from the moment it exists the run
+  // can be resumed (from its checkpoint, or from the start if none yet).
   write_file_atomically(dir / "config.yaml", message_to_yaml(config));
 }
 
 v1::ExperimentConfig load_run_config(const fs::path& dir) {
-  if (!fs::exists(dir / "checkpoint.pb")) {
-    throw Error(dir.string() + ": no checkpoint.pb to resume from");
+  if (!fs::exists(dir / "config.yaml")) {
+    throw ConfigError(dir.string() + ": not a run directory (no config.yaml to resume from)");
   }
   return load_experiment(dir / "config.yaml");
+}
+
+v1::ExperimentConfig extend_run(const fs::path& dir, v1::ExperimentConfig config, int generations) {
+  if (generations < config.generations()) {
+    throw ConfigError("--generations " + std::to_string(generations) + ": the run in " +
+                      dir.string() + " has " + std::to_string(config.generations()) +
+                      " generations; a resumed run can be extended, not shortened");
+  }
+  if (generations == config.generations())
+    return config;
+  config.set_generations(generations);
+  write_file_atomically(dir / "config.yaml", message_to_yaml(config));
+  spdlog::info("{}: extended to {} generations", dir.string(), generations);
+  return config;
+}
+
+std::optional<v1::RunCheckpoint> read_checkpoint(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::exists(file, ec))
+    return std::nullopt;
+  std::ifstream in(file, std::ios::binary);
+  if (!in)
+    throw Error(file.string() + ": cannot open the checkpoint");
+  v1::RunCheckpoint cp;
+  const auto size = fs::file_size(file, ec);
+  if (size == 0) {
+    throw Error(file.string() +
+                ": is empty (0 bytes): the checkpoint was truncated; restore it or remove the "
+                "run");
+  }
+  // Every checkpoint written has its config hash, so one without it was cut short.
+  if (!cp.ParseFromIstream(&in) || !cp.has_config_hash()) {
+    throw Error(file.string() + ": is truncated or damaged (" + std::to_string(size) +
+                " bytes that do not parse as a checkpoint); restore it or remove the run");
+  }
+  return cp;
 }
 
 RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& evaluator,
@@ -209,11 +258,15 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
   const fs::path checkpoint_path = dir / "checkpoint.pb";
 
   long keep_rows = -1;
-  if (options.resume) {
-    std::ifstream in(checkpoint_path, std::ios::binary);
-    if (!in || !recorded.ParseFromIstream(&in)) {
-      throw Error(checkpoint_path.string() + ": cannot read the checkpoint");
-    }
+  // A run directory without a checkpoint yet (stopped in its first
+  // generations) starts again from generation 0: that is what it would
+  // have done, as generation 0 depends only on the config and seed.
+  const std::optional<v1::RunCheckpoint> checkpoint =
+      options.resume ? read_checkpoint(checkpoint_path) : std::nullopt;
+  if (options.resume && !checkpoint)
+    spdlog::info("{}: no checkpoint yet; starting again from generation 0", dir.string());
+  if (checkpoint) {
+    recorded = *checkpoint;
     if (recorded.config_hash() != hash) {
       throw Error(checkpoint_path.string() + ": belongs to another config than " +
                   (dir / "config.yaml").string());
@@ -240,12 +293,13 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     evolver->initialize(rng);
   }
 
+  fs::create_directories(dir / "champions");
   CsvFile generations(dir / "generations.csv", kGenerationsHeader, keep_rows);
   CsvFile timings(dir / "timings.csv", kTimingsHeader, keep_rows);
   // Evaluations given up after max_attempts, with the last reason (which can
   // depend on timing, so it is kept out of generations.csv).
   CsvFile failures(dir / "failures.csv", "generation,individual,reason",
-                   options.resume ? count_rows_through(dir / "failures.csv", first) : -1);
+                   checkpoint ? count_rows_through(dir / "failures.csv", first) : -1);
 
   auto save_checkpoint = [&] {
     write_file_atomically(checkpoint_path, recorded.SerializeAsString());

@@ -12,8 +12,10 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <optional>
 #include <thread>
 
+#include "sinew/common/Cli.hpp"
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Curve.hpp"
 #include "sinew/common/Error.hpp"
@@ -31,6 +33,7 @@ namespace fs = std::filesystem;
 using namespace sinew;
 
 std::atomic<bool> g_stop{false};
+constexpr int kMaxLocalWorkers = 4096;
 
 void on_signal(int) {
   g_stop.store(true);
@@ -65,8 +68,8 @@ struct RunArgs {
   int workers = -1;
   std::string bind = "tcp://127.0.0.1:*";
   std::string out;
-  int generations = 0;
-  long long seed = -1;
+  std::optional<int> generations;
+  std::optional<std::uint64_t> seed;
   std::string log_level = "info";
   bool quiet = false;
   std::string resume;
@@ -78,10 +81,10 @@ std::vector<ConfigOverride> overrides_of(const RunArgs& a) {
   std::vector<ConfigOverride> out;
   for (const auto& s : a.sets)
     out.push_back(parse_override(s));
-  if (a.generations > 0)
-    out.push_back({"generations", std::to_string(a.generations)});
-  if (a.seed >= 0)
-    out.push_back({"seed", std::to_string(a.seed)});
+  if (a.generations)
+    out.push_back({"generations", std::to_string(*a.generations)});
+  if (a.seed)
+    out.push_back({"seed", std::to_string(*a.seed)});
   return out;
 }
 
@@ -175,11 +178,11 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
                                 r.hidden_nodes, r.species, r.solved > 0 ? ", solved" : "")
                   : std::string();
       spdlog::info(
-          "gen {:>{}}/{}  best {:.5g}{}  mean {:.5g}  {:.1f} evals/s  {} worker{}  "
+          "gen {:>{}} ({}/{})  best {:.5g}{}  mean {:.5g}  {:.1f} evals/s  {} worker{}  "
           "{}:{:02}:{:02} left",
-          r.generation + 1, std::to_string(r.generations).size(), r.generations, r.best, shape,
-          r.mean, r.evaluations_per_second, r.workers, r.workers == 1 ? "" : "s", left / 3600,
-          left / 60 % 60, left % 60);
+          r.generation, std::to_string(r.generations - 1).size(), r.generation + 1, r.generations,
+          r.best, shape, r.mean, r.evaluations_per_second, r.workers, r.workers == 1 ? "" : "s",
+          left / 3600, left / 60 % 60, left % 60);
     };
   }
   const master::RunSummary summary = master::run_experiment(config, dispatcher, run_opts);
@@ -196,11 +199,13 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
       st.tasks_sent, st.results_accepted, st.results_duplicate, st.results_invalid,
       st.messages_malformed, st.tasks_requeued, st.tasks_failed, st.workers_joined);
   if (summary.interrupted) {
-    spdlog::warn(
-        "interrupted after {} generations; results so far are in {}; continue with: "
-        "sinew run --resume {}",
-        summary.generations_done, dir.string(), dir.string());
-    return 130;
+    // Generations are numbered from 0, in the log as in the files.
+    spdlog::warn("interrupted {}; results so far are in {}; continue with: sinew run --resume {}",
+                 summary.generations_done == 0
+                     ? std::string("before generation 0 was recorded")
+                     : fmt::format("after generation {}", summary.generations_done - 1),
+                 dir.string(), dir.string());
+    return cli::kExitInterrupted;
   }
   std::cout << "results: " << dir.string() << "\n"
             << "best fitness " << summary.best_fitness << " (generation " << summary.best_generation
@@ -213,16 +218,18 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
 int command_run(const RunArgs& a) {
   setup_logging("sinew", parse_log_level(a.log_level));
   const bool resuming = !a.resume.empty();
-  if (resuming && (!a.config.empty() || !overrides_of(a).empty() || !a.out.empty())) {
+  if (resuming && (!a.config.empty() || !a.sets.empty() || a.seed || !a.out.empty())) {
     throw ConfigError(
-        "--resume takes the run's own config: give no CONFIG, --set, --generations, "
-        "--seed or --out with it");
+        "--resume takes the run's own config: give no CONFIG, --set, --seed or --out with it "
+        "(--generations N extends a run to N generations)");
   }
   if (!resuming && a.config.empty()) {
     throw ConfigError("run: give a CONFIG file (or --resume RUN_DIR)");
   }
-  const v1::ExperimentConfig config =
+  v1::ExperimentConfig config =
       resuming ? master::load_run_config(a.resume) : load_experiment(a.config, overrides_of(a));
+  if (resuming && a.generations)
+    config = master::extend_run(a.resume, config, *a.generations);
   const fs::path dir = resuming        ? fs::path(a.resume)
                        : a.out.empty() ? fs::path("runs") / (config.name() + "-" + timestamp())
                                        : fs::path(a.out);
@@ -245,8 +252,8 @@ int command_experiment(const StudyArgs& a) {
   o.replicates = a.replicates;
   for (const auto& s : a.run.sets)
     o.sets.push_back(parse_override(s));
-  if (a.run.generations > 0)
-    o.sets.push_back({"generations", std::to_string(a.run.generations)});
+  if (a.run.generations)
+    o.sets.push_back({"generations", std::to_string(*a.run.generations)});
   v1::ExperimentPlan plan;
   auto runs = master::plan_study(a.run.config, o, {}, &plan);
   const fs::path out = a.run.out.empty() ? fs::path("studies") / plan.name() : fs::path(a.run.out);
@@ -285,6 +292,34 @@ int command_experiment(const StudyArgs& a) {
   return 0;
 }
 
+// `sinew help [COMMAND]`: the help of the program or of one command.
+int command_help(const CLI::App& app, const std::vector<std::string>& topic) {
+  if (topic.empty()) {
+    std::cout << app.help();
+    return 0;
+  }
+  for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (sub->get_name() == topic.front()) {
+      std::cout << sub->help();
+      return 0;
+    }
+  }
+  std::cerr << "sinew: help: no command '" << topic.front() << "' (see sinew --help)\n";
+  return kExitUsage;
+}
+
+// A secret key is not replaced by accident: `sinew keygen` over an existing
+// pair needs --force.
+void refuse_to_overwrite_keys(const std::string& prefix, bool force) {
+  for (const char* ext : {".key", ".pub"}) {
+    if (!force && fs::exists(prefix + ext)) {
+      throw ConfigError(prefix + ext +
+                        ": already exists; give --force to replace the key pair (workers and "
+                        "masters holding the old public key will no longer be admitted)");
+    }
+  }
+}
+
 int command_config(const std::string& file, const std::vector<std::string>& sets) {
   std::vector<ConfigOverride> overrides;
   for (const auto& s : sets)
@@ -298,16 +333,22 @@ int command_config(const std::string& file, const std::vector<std::string>& sets
 int main(int argc, char** argv) {
   CLI::App app{"sinew: distributed evolution of robot controllers (master)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "sinew 0.1.0");
+  sinew::cli::add_version(app, "sinew");
+  const auto* experiment = sinew::v1::ExperimentConfig::descriptor();
+  const CLI::Validator generations_range = sinew::cli::range_of_key(experiment, "generations");
+  const CLI::Validator seed_range = sinew::cli::range_of_key(experiment, "seed");
+  const CLI::Validator workers_range = sinew::cli::integer_range(0, kMaxLocalWorkers);
 
   RunArgs run;
   auto* run_cmd = app.add_subcommand("run", "Run an experiment: the master plus local workers");
   run_cmd->add_option("config", run.config, "Experiment config (YAML)");
   run_cmd->add_option("--resume", run.resume,
                       "Continue the run in this directory from its last checkpoint");
-  run_cmd->add_option("-w,--workers", run.workers,
-                      "Local worker processes to start (default: one per core; 0: wait for "
-                      "external workers to connect)");
+  run_cmd
+      ->add_option("-w,--workers", run.workers,
+                   "Local worker processes to start (default: one per core; 0: wait for "
+                   "external workers to connect)")
+      ->check(workers_range);
   const CLI::Validator bind_endpoint(
       [](std::string& endpoint) { return sinew::endpoint_problem(endpoint, true); }, "ENDPOINT");
   run_cmd
@@ -316,8 +357,11 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(bind_endpoint);
   run_cmd->add_option("-o,--out", run.out, "Run directory (default: runs/NAME-TIMESTAMP)");
-  run_cmd->add_option("-g,--generations", run.generations, "Override the number of generations");
-  run_cmd->add_option("--seed", run.seed, "Override the run seed");
+  run_cmd
+      ->add_option("-g,--generations", run.generations,
+                   "Override the number of generations (with --resume: extend a run to this many)")
+      ->check(generations_range);
+  run_cmd->add_option("--seed", run.seed, "Override the run seed")->check(seed_range);
   run_cmd->add_option("-s,--set", run.sets,
                       "Override a config key: KEY=VALUE, e.g. ga.population=50");
   run_cmd->add_option("--log-level", run.log_level, "debug, info, warn or error")
@@ -347,13 +391,18 @@ int main(int argc, char** argv) {
       "Wilcoxon tests (docs/experiments.md); run it again to continue an interrupted study");
   exp_cmd->add_option("plan", study.run.config, "Plan file (YAML): treatments and replicates")
       ->required();
-  exp_cmd->add_option("-r,--replicates", study.replicates, "Override the replicates per treatment");
-  exp_cmd->add_option("-g,--generations", study.run.generations,
-                      "Override the generations of every run");
+  exp_cmd->add_option("-r,--replicates", study.replicates, "Override the replicates per treatment")
+      ->check(sinew::cli::range_of_key(sinew::v1::ExperimentPlan::descriptor(), "replicates"));
+  exp_cmd
+      ->add_option("-g,--generations", study.run.generations,
+                   "Override the generations of every run")
+      ->check(generations_range);
   exp_cmd->add_option("-s,--set", study.run.sets,
                       "Override a config key of every treatment: KEY=VALUE");
-  exp_cmd->add_option("-w,--workers", study.run.workers,
-                      "Local worker processes (default: one per core; 0: external workers)");
+  exp_cmd
+      ->add_option("-w,--workers", study.run.workers,
+                   "Local worker processes (default: one per core; 0: external workers)")
+      ->check(workers_range);
   exp_cmd->add_option("-b,--bind", study.run.bind, "ZeroMQ endpoint to listen on")
       ->capture_default_str()
       ->check(bind_endpoint);
@@ -368,14 +417,22 @@ int main(int argc, char** argv) {
   auto* keygen_cmd = app.add_subcommand(
       "keygen", "Write a CURVE key pair: PREFIX.key (secret, mode 0600) and PREFIX.pub");
   keygen_cmd->add_option("prefix", keygen_prefix, "Path prefix of the two files")->required();
+  bool keygen_force = false;
+  keygen_cmd->add_flag("--force", keygen_force, "Replace a key pair that is already there");
 
   auto* keys_cmd = app.add_subcommand(
       "keys", "Print every config key (type, default, range, unit, meaning) as Markdown");
 
+  std::vector<std::string> help_topic;
+  auto* help_cmd = app.add_subcommand("help", "Print this help, or a command's: sinew help run");
+  help_cmd->add_option("command", help_topic, "The command to explain");
+
   try {
     app.parse(argc, argv);
+    if (*help_cmd)
+      return command_help(app, help_topic);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : sinew::kExitUsage;
+    return sinew::cli::parse_error_exit(app, e, "sinew");
   }
   try {
     if (*run_cmd) {
@@ -388,6 +445,7 @@ int main(int argc, char** argv) {
       return command_config(config_file, config_sets);
     }
     if (*keygen_cmd) {
+      refuse_to_overwrite_keys(keygen_prefix, keygen_force);
       sinew::write_curve_keypair(keygen_prefix, sinew::generate_curve_keypair());
       std::cout << "wrote " << keygen_prefix << ".key (secret) and " << keygen_prefix
                 << ".pub (public)\n";

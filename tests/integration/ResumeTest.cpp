@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
+#include <fstream>
+#include <random>
 #include <thread>
 
 #include "support/Process.hpp"
@@ -117,15 +120,142 @@ TEST_F(Resume, ExternalWorkerServesTheRestartedMaster) {
   EXPECT_EQ(w.wait(10s), 0);
 }
 
+TEST_F(Resume, ARunStoppedBeforeItsFirstCheckpointStartsAgain) {
+  // SIGKILL in generation 0 (the directory exists, nothing recorded), then
+  // SIGINT in generation 1 (a row recorded, no checkpoint yet): each time
+  // --resume, as the message at Ctrl-C says, continues to the same end.
+  const fs::path dir = scratch_dir("resume-early") / "run";
+  {
+    Background master(run_args(dir), dir.parent_path() / "master1.log");
+    const auto end = std::chrono::steady_clock::now() + 60s;
+    while (!fs::exists(dir / "config.yaml") && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(1ms);
+    master.signal(SIGKILL);
+    EXPECT_EQ(master.wait(10s), 128 + SIGKILL);
+  }
+  ASSERT_TRUE(fs::exists(dir / "config.yaml"));
+  ASSERT_FALSE(fs::exists(dir / "checkpoint.pb"));
+  auto resume = std::vector<std::string>{sinew(), "run", "--resume", dir.string(), "--quiet"};
+  {
+    Background again(resume, dir.parent_path() / "master2.log");
+    ASSERT_TRUE(wait_for_rows(dir / "generations.csv", 1));
+    again.signal(SIGINT);
+    EXPECT_EQ(again.wait(30s), 130);
+  }
+  const std::string log = read_file(dir.parent_path() / "master2.log");
+  EXPECT_THAT(log, HasSubstr("no checkpoint yet; starting again from generation 0"));
+  EXPECT_THAT(log, HasSubstr("interrupted after generation "));
+  EXPECT_THAT(log, HasSubstr("continue with: sinew run --resume " + dir.string()));
+  const auto resumed = run_program(resume);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(expect_same_outputs(*reference_, dir), 2 + 9);
+  EXPECT_EQ(read_file(*reference_ / "checkpoint.pb"), read_file(dir / "checkpoint.pb"));
+}
+
+TEST_F(Resume, ExtendsAFinishedRunAsIfStartedLonger) {
+  const fs::path dir = scratch_dir("resume-extend") / "run";
+  auto args = run_args(dir);
+  args[std::find(args.begin(), args.end(), "--generations") - args.begin() + 1] = "5";
+  ASSERT_EQ(run_program(args).exit_code, 0);
+  ASSERT_EQ(csv_rows(dir / "generations.csv"), 5);
+
+  const auto shorter =
+      run_program({sinew(), "run", "--resume", dir.string(), "--generations", "3", "--quiet"});
+  EXPECT_EQ(shorter.exit_code, 2);
+  EXPECT_THAT(shorter.err, HasSubstr("has 5 generations; a resumed run can be extended, not "
+                                     "shortened"));
+  EXPECT_EQ(csv_rows(dir / "generations.csv"), 5);
+
+  const auto longer =
+      run_program({sinew(), "run", "--resume", dir.string(), "--generations", "8", "--quiet"});
+  ASSERT_EQ(longer.exit_code, 0) << longer.err;
+  // config.yaml (now 8 generations), every row, every champion, the checkpoint.
+  EXPECT_EQ(expect_same_outputs(*reference_, dir), 2 + 9);
+  EXPECT_EQ(read_file(*reference_ / "checkpoint.pb"), read_file(dir / "checkpoint.pb"));
+}
+
 TEST_F(Resume, RefusesWhatItCannotResume) {
   const fs::path dir = scratch_dir("resume-bad");
   const auto none = run_program({sinew(), "run", "--resume", (dir / "missing").string()});
-  EXPECT_NE(none.exit_code, 0);
-  EXPECT_THAT(none.err, HasSubstr("no checkpoint.pb to resume from"));
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_THAT(none.err, HasSubstr("not a run directory (no config.yaml to resume from)"));
   const auto mixed = run_program({sinew(), "run", "--resume", reference_->string(), "--seed", "4"});
   EXPECT_EQ(mixed.exit_code, 2);
   EXPECT_THAT(mixed.err, HasSubstr("--resume takes the run's own config"));
 }
 
+// A small study: 1 treatment x 2 replicates of 3 short generations, a
+// checkpoint after each.
+fs::path write_small_plan(const fs::path& dir) {
+  const fs::path plan = dir / "small.plan.yaml";
+  std::ofstream(plan) << "name: small\nreplicates: 2\ntreatments:\n  - name: dmm\n    config: "
+                      << (source_dir() / "configs" / "quickstart.yaml").string()
+                      << "\n    set: [generations=3, ga.population=8, checkpoint_every=1, "
+                         "scenario.duration=0.5]\n";
+  return plan;
+}
+
+std::vector<std::string> study_args(const fs::path& plan, const fs::path& out) {
+  return {sinew(), "experiment", plan.string(), "-o", out.string(), "--workers", "1", "--quiet"};
+}
+
+// Any *.tmp under `dir`: a checkpoint (or champion, CSV) being written.
+bool writing_something(const fs::path& dir) {
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->path().extension() == ".tmp")
+      return true;
+  }
+  return false;
+}
+
+TEST(StudyResume, KilledAtRandomMomentsTheSameCommandFinishesIt) {
+  const fs::path dir = scratch_dir("study-kill");
+  const fs::path plan = write_small_plan(dir);
+  const auto reference = run_program(study_args(plan, dir / "reference"));
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+
+  const fs::path out = dir / "killed";
+  std::mt19937 rng(20261217);  // the moments are random, and the same every time
+  std::uniform_int_distribution<int> delay_ms(0, 700);
+  int kills = 0;
+  bool caught_writing = false;
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    Background study(study_args(plan, out), dir / ("attempt" + std::to_string(attempt) + ".log"));
+    if (attempt == 3) {
+      // Wait for a file being written (a checkpoint, most likely) and kill then.
+      const auto end = std::chrono::steady_clock::now() + 10s;
+      while (!writing_something(out) && std::chrono::steady_clock::now() < end)
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      caught_writing = writing_something(out);
+    } else {
+      // The first attempts start at 0 ms: before the first run, inside its generation 0.
+      std::this_thread::sleep_for(
+          std::chrono::milliseconds(attempt < 2 ? 30 * attempt : delay_ms(rng)));
+    }
+    study.signal(SIGKILL);
+    const int code = study.wait(20s);
+    kills += code == 128 + SIGKILL;
+    if (code == 0)
+      break;  // it finished before the kill
+  }
+  EXPECT_GE(kills, 3) << "the study finished too fast to be killed";
+  // What a kill while writing the checkpoint leaves: the old one, and a
+  // temporary file cut short.
+  if (fs::exists(out / "dmm" / "seed_1" / "checkpoint.pb")) {
+    std::ofstream(out / "dmm" / "seed_1" / "checkpoint.pb.tmp") << "\x08";
+  }
+  const auto finished = run_program(study_args(plan, out));
+  ASSERT_EQ(finished.exit_code, 0) << finished.out << finished.err;
+  for (const char* seed : {"seed_1", "seed_2"}) {
+    SCOPED_TRACE(seed);
+    EXPECT_EQ(expect_same_outputs(dir / "reference" / "dmm" / seed, out / "dmm" / seed), 2 + 4);
+    EXPECT_EQ(read_file(dir / "reference" / "dmm" / seed / "checkpoint.pb"),
+              read_file(out / "dmm" / seed / "checkpoint.pb"));
+  }
+  EXPECT_EQ(read_file(dir / "reference" / "summary.csv"), read_file(out / "summary.csv"));
+  RecordProperty("killed_while_writing", caught_writing ? "yes" : "no");
+}
 }  // namespace
 }  // namespace sinew::test

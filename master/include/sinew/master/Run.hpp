@@ -4,9 +4,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "sinew/master/BatchEvaluator.hpp"
+#include "sinew/v1/checkpoint.pb.h"
 #include "sinew/v1/config.pb.h"
 
 namespace sinew::master {
@@ -44,12 +46,24 @@ struct RunSummary {
 };
 
 // Creates the run directory, or throws sinew::Error naming it if it cannot be
-// created or already holds a run. Writes the resolved config as config.yaml.
+// created, already holds a run, or holds other files (ConfigError: a run
+// never writes beside a user's files). Writes the resolved config as
+// config.yaml, last: a directory with config.yaml is a run, resumable at once.
 void prepare_run_directory(const std::filesystem::path& dir, const v1::ExperimentConfig& config);
 
 // Loads a run directory's resolved config, for --resume. Throws
-// sinew::Error naming the directory if it holds no resumable run.
+// ConfigError naming the directory if it holds no run (no config.yaml).
 v1::ExperimentConfig load_run_config(const std::filesystem::path& dir);
+
+// `config` (the run in `dir`'s) with `generations` generations, saved as the
+// run's config.yaml, so a finished run continues as if started with that many.
+// Throws ConfigError if `generations` is below the run's.
+v1::ExperimentConfig extend_run(const std::filesystem::path& dir, v1::ExperimentConfig config,
+                                int generations);
+
+// The checkpoint in `file`, or nothing if there is none yet. Throws
+// sinew::Error naming the file if it is empty, truncated or damaged.
+std::optional<v1::RunCheckpoint> read_checkpoint(const std::filesystem::path& file);
 
 // Runs an experiment (GA or NEAT) to the end (or until the evaluator is interrupted),
 // writing into a prepared run directory:
@@ -60,7 +74,8 @@ v1::ExperimentConfig load_run_config(const std::filesystem::path& dir);
 //   checkpoint.pb    state after the last checkpointed generation (a
 //                    v1::RunCheckpoint), every config.checkpoint_every
 //                    generations, at the end and when interrupted
-// With options.resume it continues from checkpoint.pb: rows and champions
+// With options.resume it continues from checkpoint.pb (or, if the run has
+// none yet, starts again from generation 0): rows and champions
 // past the checkpoint are rewritten, so the finished run is byte-identical
 // to one that never stopped.
 // The loop reads: select and reproduce, evaluate, record. Results are applied
