@@ -121,4 +121,29 @@ double rank_sum_p(std::span<const double> a, std::span<const double> b) {
   return std::min(1.0, 2.0 * std::min(normal_cdf(z), 1.0 - normal_cdf(z)));
 }
 
+double rank_sum_min_p(std::size_t n1, std::size_t n2) {
+  if (n1 == 0 || n2 == 0)
+    return 1.0;
+  // C(n1 + n2, n1) as a product, in doubles: exact enough far past any study's size.
+  double splits = 1.0;
+  for (std::size_t k = 1; k <= n1; ++k)
+    splits = splits * static_cast<double>(n2 + k) / static_cast<double>(k);
+  return std::min(1.0, 2.0 / splits);
+}
+
+std::vector<double> holm(std::span<const double> p) {
+  const std::size_t m = p.size();
+  std::vector<std::size_t> order(m);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> adjusted(m);
+  double running = 0.0;  // adjusted values never decrease along the sorted order
+  for (std::size_t k = 0; k < m; ++k) {
+    running = std::max(running, std::min(1.0, static_cast<double>(m - k) * p[order[k]]));
+    adjusted[order[k]] = running;
+  }
+  return adjusted;
+}
+
 }  // namespace sinew::stats

@@ -5,11 +5,14 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include "sinew/common/Error.hpp"
+#include "sinew/master/Run.hpp"
 #include "sinew/master/Stats.hpp"
 #include "sinew/v1/checkpoint.pb.h"
 
@@ -88,6 +91,73 @@ struct RunRow {
   std::vector<double> best_curve, mean_curve;
 };
 
+// The pairwise Wilcoxon rank-sum tests of comparison.md: treatments of the
+// same group (sweep value) against each other, all pairs without a sweep.
+// `sample(name, measure)` gives a treatment's finished runs' values of
+// measure 0 (best fitness), 1 (connections) or 2 (hidden nodes). Each
+// column's p-values are Holm-adjusted over the tests of the table.
+std::string comparison_table(
+    const std::vector<std::string>& order, const std::map<std::string, std::string>& group_of,
+    const std::function<std::vector<double>(const std::string&, int)>& sample) {
+  struct Test {
+    std::string a, b;
+    std::size_t na = 0, nb = 0;
+    double p[3] = {1, 1, 1};
+  };
+  std::vector<Test> tests;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    for (std::size_t j = i + 1; j < order.size(); ++j) {
+      if (group_of.at(order[i]) != group_of.at(order[j]))
+        continue;
+      Test t{order[i], order[j], sample(order[i], 0).size(), sample(order[j], 0).size(), {}};
+      for (int m = 0; m < 3; ++m)
+        t.p[m] = stats::rank_sum_p(sample(t.a, m), sample(t.b, m));
+      tests.push_back(t);
+    }
+  }
+  // A group's tests together, groups in the order they first appear.
+  std::stable_sort(tests.begin(), tests.end(), [&](const Test& x, const Test& y) {
+    const auto first = [&](const std::string& g) {
+      for (std::size_t k = 0; k < order.size(); ++k)
+        if (group_of.at(order[k]) == g)
+          return k;
+      return order.size();
+    };
+    return first(group_of.at(x.a)) < first(group_of.at(y.a));
+  });
+  // Tests that cannot tell anything (a side with under 2 runs) are left out of the family.
+  std::vector<double> family[3];
+  for (const auto& t : tests)
+    for (int m = 0; m < 3 && t.na >= 2 && t.nb >= 2; ++m)
+      family[m].push_back(t.p[m]);
+  std::vector<double> adjusted[3];
+  for (int m = 0; m < 3; ++m)
+    adjusted[m] = stats::holm(family[m]);
+  if (tests.empty())
+    return "";
+  const bool grouped = !group_of.at(order.front()).empty();
+  std::string md =
+      "\nWilcoxon rank-sum tests (two-sided; exact without ties), " +
+      std::string(grouped ? "between treatments of the same sweep value, " : "") +
+      "p-values Holm-adjusted over the " + std::to_string(family[0].size()) + " test" +
+      (family[0].size() == 1 ? "" : "s") +
+      " of each column. n/a: a treatment with fewer than 2 finished runs. "
+      "Smallest p: the lowest p-value the test can reach with these runs (before "
+      "adjustment).\n\n| treatments | runs | best fitness | connections | hidden nodes "
+      "| smallest p |\n| --- | --- | --- | --- | --- | --- |\n";
+  std::size_t k = 0;
+  for (const auto& t : tests) {
+    const bool testable = t.na >= 2 && t.nb >= 2;
+    md += "| " + t.a + " vs " + t.b + " | " + std::to_string(t.na) + " vs " + std::to_string(t.nb) +
+          " | ";
+    for (int m = 0; m < 3; ++m)
+      md += (testable ? fmt(adjusted[m][k], 3) : std::string("n/a")) + " | ";
+    md += (testable ? fmt(stats::rank_sum_min_p(t.na, t.nb), 3) : std::string("n/a")) + " |\n";
+    k += testable;
+  }
+  return md;
+}
+
 }  // namespace
 
 std::vector<StudyRun> plan_study(const fs::path& plan_file, const StudyOverrides& overrides,
@@ -107,6 +177,7 @@ std::vector<StudyRun> plan_study(const fs::path& plan_file, const StudyOverrides
     std::string name;
     fs::path config;
     std::vector<ConfigOverride> sets;
+    std::string group;  // the sweep value
   };
   std::vector<Treatment> treatments;
   for (int i = 0; i < plan.treatments_size(); ++i) {
@@ -118,9 +189,11 @@ std::vector<StudyRun> plan_study(const fs::path& plan_file, const StudyOverrides
     }
     if (t.config().empty())
       throw ConfigError(p + ".config: give the treatment's experiment config file");
-    Treatment out{t.name(), plan_file.parent_path() / t.config(), {}};
-    for (const auto& s : t.set())
+    Treatment out{t.name(), plan_file.parent_path() / t.config(), {}, {}};
+    for (const auto& s : t.set()) {
       out.sets.push_back(parse_override(s));
+      out.sets.back().source = "treatments[" + std::to_string(i) + "].set";
+    }
     if (plan.has_sweep() && !plan.sweep().key().empty()) {
       const auto& sw = plan.sweep();
       if (sw.values_size() == 0)
@@ -129,7 +202,8 @@ std::vector<StudyRun> plan_study(const fs::path& plan_file, const StudyOverrides
       for (const auto& v : sw.values()) {
         Treatment swept = out;
         swept.name += "-" + label + v;
-        swept.sets.push_back({sw.key(), v});
+        swept.sets.push_back({sw.key(), v, "sweep.key"});
+        swept.group = label + v;
         treatments.push_back(std::move(swept));
       }
     } else {
@@ -152,6 +226,7 @@ std::vector<StudyRun> plan_study(const fs::path& plan_file, const StudyOverrides
       sets.push_back({"name", plan.name() + "-" + t.name});
       StudyRun run;
       run.treatment = t.name;
+      run.group = t.group;
       run.replicate = r;
       try {
         run.config = load_experiment(t.config, sets);
@@ -175,11 +250,12 @@ RunState run_state(const StudyRun& run) {
                 ": holds a run of another config (the plan or an override changed); give "
                 "another --out or remove it");
   }
-  v1::RunCheckpoint cp;
-  std::ifstream in(run.dir / "checkpoint.pb", std::ios::binary);
-  if (!in || !cp.ParseFromIstream(&in))
-    return fs::exists(run.dir / "generations.csv") ? RunState::kPartial : RunState::kNew;
-  const bool done = cp.generation() + 1 >= static_cast<std::uint32_t>(run.config.generations());
+  // A run directory is resumable from the moment it has its config.yaml:
+  // from its checkpoint, or from generation 0 if it has none yet.
+  const auto cp = read_checkpoint(run.dir / "checkpoint.pb");
+  if (!cp)
+    return RunState::kPartial;
+  const bool done = cp->generation() + 1 >= static_cast<std::uint32_t>(run.config.generations());
   if (done)
     return RunState::kDone;
   // A run that stopped when solved is finished too.
@@ -275,6 +351,7 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
   const auto links_of = [](const RunRow& r) { return static_cast<double>(r.connections); };
   const auto hidden_of = [](const RunRow& r) { return static_cast<double>(r.hidden); };
   const auto height_of = [](const RunRow& r) { return r.height; };
+  static_assert(std::is_same_v<decltype(+best_of), decltype(+links_of)>);
 
   std::string md = "# Study summary\n\n";
   md +=
@@ -291,31 +368,20 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
       continue;
     }
     const auto s = stats::summarize(b);
-    md += "| " + name + " | " + std::to_string(s.n) + " | " + fmt(s.mean) + " | +-" +
-          fmt(s.ci95, 3) + " | " + fmt(s.median) + " | " +
+    // One run has no spread to speak of: no interval rather than "+-0".
+    md += "| " + name + " | " + std::to_string(s.n) + " | " + fmt(s.mean) + " | " +
+          (s.n < 2 ? std::string("n/a") : "+-" + fmt(s.ci95, 3)) + " | " + fmt(s.median) + " | " +
           fmt(*std::max_element(b.begin(), b.end())) + " | " +
           fmt(stats::summarize(values(name, links_of)).mean) + " | " +
           fmt(stats::summarize(values(name, hidden_of)).mean) + " | " +
           fmt(stats::summarize(values(name, height_of)).mean, 3) + " |\n";
   }
-  if (order.size() > 1) {
-    md +=
-        "\nWilcoxon rank-sum tests (two-sided p-values; exact without ties):\n\n"
-        "| treatments | best fitness | connections | hidden nodes |\n"
-        "| --- | --- | --- | --- |\n";
-    for (std::size_t i = 0; i < order.size(); ++i) {
-      for (std::size_t j = i + 1; j < order.size(); ++j) {
-        const auto& a = order[i];
-        const auto& b = order[j];
-        if (by[a].empty() || by[b].empty())
-          continue;
-        md += "| " + a + " vs " + b + " | " +
-              fmt(stats::rank_sum_p(values(a, best_of), values(b, best_of)), 3) + " | " +
-              fmt(stats::rank_sum_p(values(a, links_of), values(b, links_of)), 3) + " | " +
-              fmt(stats::rank_sum_p(values(a, hidden_of), values(b, hidden_of)), 3) + " |\n";
-      }
-    }
-  }
+  std::map<std::string, std::string> group_of;
+  for (const auto& run : runs)
+    group_of[run.treatment] = run.group;
+  md += comparison_table(order, group_of, [&](const std::string& name, int measure) {
+    return values(name, measure == 0 ? +best_of : measure == 1 ? +links_of : +hidden_of);
+  });
   std::ofstream(out_dir / "comparison.md", std::ios::binary) << md;
   return md;
 }

@@ -46,5 +46,30 @@ TEST(Stats, IdenticalSamplesGiveOne) {
   EXPECT_DOUBLE_EQ(rank_sum_p(a, {}), 1.0);
 }
 
+// The exact test's most extreme split: 2 / C(n1 + n2, n1).
+TEST(Stats, SmallestReachablePValue) {
+  EXPECT_DOUBLE_EQ(rank_sum_min_p(1, 1), 1.0);
+  EXPECT_DOUBLE_EQ(rank_sum_min_p(1, 5), 1.0 / 3.0);
+  EXPECT_NEAR(rank_sum_min_p(3, 3), 0.1, 1e-12);
+  EXPECT_NEAR(rank_sum_min_p(5, 5), 2.0 / 252.0, 1e-12);
+  EXPECT_DOUBLE_EQ(rank_sum_min_p(0, 4), 1.0);
+  // It is what the test gives for fully separated samples.
+  const std::vector<double> a{1, 2, 3}, b{4, 5, 6};
+  EXPECT_NEAR(rank_sum_p(a, b), rank_sum_min_p(3, 3), 1e-12);
+}
+
+// R: p.adjust(c(0.01, 0.04, 0.03, 0.5), "holm") = 0.04 0.09 0.09 0.50
+TEST(Stats, HolmAdjustment) {
+  const std::vector<double> p{0.01, 0.04, 0.03, 0.5};
+  const auto adjusted = holm(p);
+  ASSERT_EQ(adjusted.size(), 4u);
+  EXPECT_NEAR(adjusted[0], 0.04, 1e-12);
+  EXPECT_NEAR(adjusted[1], 0.09, 1e-12);
+  EXPECT_NEAR(adjusted[2], 0.09, 1e-12);
+  EXPECT_NEAR(adjusted[3], 0.5, 1e-12);
+  EXPECT_TRUE(holm(std::vector<double>{}).empty());
+  EXPECT_DOUBLE_EQ(holm(std::vector<double>{0.7, 0.6})[0], 1.0);  // capped at 1
+}
+
 }  // namespace
 }  // namespace sinew::stats

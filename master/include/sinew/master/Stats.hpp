@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstddef>
 #include <span>
+#include <vector>
 
 namespace sinew::stats {
 
@@ -19,5 +21,14 @@ Summary summarize(std::span<const double> values);
 // the normal approximation with tie correction and continuity correction.
 // 1 if either sample is empty.
 double rank_sum_p(std::span<const double> a, std::span<const double> b);
+
+// The smallest two-sided p-value the exact rank-sum test can give for
+// samples of n1 and n2 (all of one above all of the other): 2 / C(n1 + n2,
+// n1), at most 1. With 3 and 3 runs it is 0.1: no difference can reach 0.05.
+double rank_sum_min_p(std::size_t n1, std::size_t n2);
+
+// Holm's step-down adjustment of a family of p-values (Holm 1979), in the
+// order given: controls the chance of any false positive among them.
+std::vector<double> holm(std::span<const double> p);
 
 }  // namespace sinew::stats

@@ -16,6 +16,9 @@ struct StudyRun {
   int replicate = 0;  // 0-based
   v1::ExperimentConfig config;
   std::filesystem::path dir;  // out_dir/treatment/seed_N
+  // The sweep value of its treatment ("" without a sweep): treatments are
+  // compared with those of the same value (chapter 8: the same joint count).
+  std::string group;
 };
 
 // Changes to a plan from the command line, for a quick look.
@@ -48,7 +51,11 @@ RunState run_state(const StudyRun& run);
 //   curves.csv     per treatment and generation: mean of the replicates'
 //                  best and mean fitness, with 95% confidence half-widths
 //   comparison.md  per treatment summaries and pairwise Wilcoxon rank-sum
-//                  p-values of best fitness, connections, hidden nodes
+//                  p-values of best fitness, connections, hidden nodes,
+//                  between treatments of the same sweep value (all pairs
+//                  without a sweep), Holm-adjusted per column; "n/a" where a
+//                  treatment has fewer than 2 finished runs, and the
+//                  smallest p the test can reach with the runs there are
 // Returns the comparison text.
 std::string write_study_summary(const std::filesystem::path& out_dir,
                                 const std::vector<StudyRun>& runs);
