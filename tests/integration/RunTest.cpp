@@ -77,16 +77,42 @@ TEST(Run, ExternalWorkersJoinAMasterThatWaits) {
   EXPECT_EQ(w2.wait(10s), 0) << read_file(dir / "w2.log");
 }
 
-TEST(Run, WorkerStartedBeforeItsMasterConnectsWhenItComes) {
+TEST(Run, WorkersStartedBeforeTheirMasterJoinItOnce) {
   const fs::path dir = scratch_dir("early-worker");
   const std::string endpoint = loopback_endpoint(__LINE__);
-  Background w({worker(), "--connect", endpoint}, dir / "w.log");
-  std::this_thread::sleep_for(1500ms);  // a few reconnect attempts with backoff
+  Background w1({worker(), "--connect", endpoint, "--id", "early-1"}, dir / "w1.log");
+  Background w2({worker(), "--connect", endpoint, "--id", "early-2"}, dir / "w2.log");
+  // Past two heartbeat intervals of waiting: each used to queue a hello,
+  // and every hello joined the master afresh.
+  std::this_thread::sleep_for(2500ms);
   auto args = short_run(dir / "run", 0);
   args.insert(args.end(), {"--bind", endpoint});
   const auto run = run_program(args, 120s);
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(csv_rows(dir / "run" / "generations.csv"), 3);
+  const std::string log = read_file(dir / "run" / "log.txt");
+  EXPECT_THAT(log, HasSubstr(", 2 workers joined"));
+  EXPECT_EQ(log.find("said hello again"), std::string::npos) << log;
+  for (const char* id : {"worker early-1 joined", "worker early-2 joined"}) {
+    ASSERT_NE(log.find(id), std::string::npos) << log;
+    EXPECT_EQ(log.find(id), log.rfind(id)) << id << " more than once:\n" << log;
+  }
+}
+
+TEST(Run, TheLogNumbersGenerationsAsTheFilesDo) {
+  const fs::path dir = scratch_dir("numbering");
+  const auto r = run_program({sinew(), "run", quickstart(), "--generations", "2", "--set",
+                              "ga.population=8", "--set", "scenario.duration=0.5", "--workers", "1",
+                              "--out", (dir / "run").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Generation 0 is gen_00000.json and row 0 of generations.csv; the log
+  // says "gen 0 (1/2)", then "gen 1 (2/2)".
+  const std::string log = read_file(dir / "run" / "log.txt");
+  EXPECT_THAT(log, HasSubstr("gen 0 (1/2)"));
+  EXPECT_THAT(log, HasSubstr("gen 1 (2/2)"));
+  EXPECT_EQ(log.find("gen 2"), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(dir / "run" / "champions" / "gen_00001.json"));
+  EXPECT_FALSE(fs::exists(dir / "run" / "champions" / "gen_00002.json"));
 }
 
 TEST(Run, ChampionReEvaluatesToItsRecordedFitness) {
@@ -106,7 +132,8 @@ TEST(Run, ConfigErrorsExitWithCode2AndWriteNothing) {
   std::ofstream(bad) << "ga:\n  populaton: 10\n";
   const auto r = run_program({sinew(), "run", bad.string(), "--out", (dir / "run").string()});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "sinew: " + bad.string() + ": ga.populaton: unknown key\n");
+  EXPECT_EQ(r.err, "sinew: " + bad.string() +
+                       ": ga.populaton: unknown key; did you mean ga.population?\n");
   EXPECT_FALSE(fs::exists(dir / "run"));
 
   const auto missing = run_program({sinew(), "run", (dir / "nope.yaml").string()});

@@ -197,13 +197,14 @@ class Session {
             std::chrono::duration_cast<std::chrono::milliseconds>(now - last_heard_).count());
         return SessionEnd::kReconnect;
       }
-      if (now - last_sent_ >= interval_) {
+      // One hello per session: the socket queues it until the master is
+      // there. Another would reach it too, and each hello starts a session
+      // afresh there: a worker started before its master joined, left and
+      // joined again. A master that never answers ends the session above,
+      // and the next one (a new socket) says hello again.
+      if (welcomed_ && now - last_sent_ >= interval_) {
         v1::Envelope env;
-        if (welcomed_) {
-          env.mutable_heartbeat();
-        } else {
-          fill_hello(env);  // the master may have been away: ask again
-        }
+        env.mutable_heartbeat();
         send(env);
       }
     }
