@@ -6,5 +6,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-scripts/build.sh release --target sinew sinew-worker sinew-eval
+scripts/build.sh release --target sinew sinew-worker sinew-eval sinew-neat-bench
 exec build/release/master/sinew run configs/quickstart.yaml "$@"
