@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "sinew/common/Error.hpp"
+#include "sinew/master/Csv.hpp"
 #include "sinew/master/Stats.hpp"
 #include "sinew/v1/checkpoint.pb.h"
 
@@ -23,49 +24,6 @@ std::string read_text(const fs::path& file) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// A CSV with a header, by column name.
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-
-  int column(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
-  }
-  double number(std::size_t row, const std::string& name) const {
-    const int c = column(name);
-    if (c < 0 || static_cast<std::size_t>(c) >= rows[row].size() || rows[row][c].empty())
-      return 0.0;
-    return std::stod(rows[row][c]);
-  }
-};
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::stringstream s(line);
-  while (std::getline(s, cell, ','))
-    out.push_back(cell);
-  if (!line.empty() && line.back() == ',')
-    out.emplace_back();
-  return out;
-}
-
-Table read_csv(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    throw Error(file.string() + ": cannot open");
-  Table t;
-  std::string line;
-  std::getline(in, line);
-  t.header = split(line);
-  while (std::getline(in, line)) {
-    if (!line.empty())
-      t.rows.push_back(split(line));
-  }
-  return t;
 }
 
 std::string fmt(double v, int digits = 4) {
@@ -184,7 +142,7 @@ RunState run_state(const StudyRun& run) {
     return RunState::kDone;
   // A run that stopped when solved is finished too.
   if (run.config.stop_when_solved()) {
-    const Table t = read_csv(run.dir / "generations.csv");
+    const CsvTable t = read_csv(run.dir / "generations.csv");
     if (!t.rows.empty() && t.number(t.rows.size() - 1, "solved") > 0)
       return RunState::kDone;
   }
@@ -201,7 +159,7 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
     // comparison towards fewer generations.
     if (!fs::exists(run.dir / "generations.csv") || run_state(run) != RunState::kDone)
       continue;
-    const Table t = read_csv(run.dir / "generations.csv");
+    const CsvTable t = read_csv(run.dir / "generations.csv");
     if (t.rows.empty())
       continue;
     RunRow r;
