@@ -46,5 +46,20 @@ TEST(Stats, IdenticalSamplesGiveOne) {
   EXPECT_DOUBLE_EQ(rank_sum_p(a, {}), 1.0);
 }
 
+// R: p.adjust(c(0.01, 0.04, 0.03, 0.005), "holm") = 0.03 0.06 0.06 0.02
+TEST(Stats, HolmCorrectionAsR) {
+  const std::vector<double> p{0.01, 0.04, 0.03, 0.005};
+  const auto h = holm(p);
+  ASSERT_EQ(h.size(), 4u);
+  EXPECT_DOUBLE_EQ(h[0], 0.03);
+  EXPECT_DOUBLE_EQ(h[1], 0.06);
+  EXPECT_DOUBLE_EQ(h[2], 0.06);
+  EXPECT_DOUBLE_EQ(h[3], 0.02);
+  const std::vector<double> big{0.5, 0.6};
+  EXPECT_DOUBLE_EQ(holm(big)[0], 1.0);  // capped at 1
+  EXPECT_DOUBLE_EQ(holm(big)[1], 1.0);
+  EXPECT_TRUE(holm({}).empty());
+}
+
 }  // namespace
 }  // namespace sinew::stats

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <span>
+#include <vector>
 
 namespace sinew::stats {
 
@@ -19,5 +20,10 @@ Summary summarize(std::span<const double> values);
 // the normal approximation with tie correction and continuity correction.
 // 1 if either sample is empty.
 double rank_sum_p(std::span<const double> a, std::span<const double> b);
+
+// Holm's step-down correction of a family of p-values (R's p.adjust(p,
+// "holm")): the i-th smallest is multiplied by (m - i + 1), made
+// non-decreasing in that order and capped at 1. Same order as p.
+std::vector<double> holm(std::span<const double> p);
 
 }  // namespace sinew::stats
