@@ -5,7 +5,7 @@
 # Set SINEW_SKIP_ASAN=1 to run the release suite alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+scripts/setup.sh --with-browser  # chromium: the report's browser test
 jobs=$(nproc)
 
 scripts/build.sh release
