@@ -17,7 +17,7 @@ RUN apt-get update \
       cmake ninja-build g++ pkg-config \
       libode-dev libeigen3-dev libzmq3-dev cppzmq-dev libsodium-dev \
       libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev \
-      libyaml-cpp-dev libcli11-dev \
+      libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
  && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /src
@@ -30,11 +30,12 @@ COPY master/ master/
 COPY worker/ worker/
 
 # The same flags as the `release` preset (RelWithDebInfo: optimised, with
-# debug info for backtraces), minus tests and benchmarks. Warnings stay
+# debug info for backtraces), minus tests, benchmarks and `sinew report`
+# (its browser libraries come from npm: make reports outside the image). Warnings stay
 # warnings here; CI's preset build is where they are errors.
 ARG JOBS=2
 RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DSINEW_BUILD_TESTS=OFF -DSINEW_BUILD_BENCH=OFF \
+      -DSINEW_BUILD_TESTS=OFF -DSINEW_BUILD_BENCH=OFF -DSINEW_REPORT=OFF \
  && nice -n 19 cmake --build build --parallel "${JOBS}" \
  && mkdir -p /out \
  && cp build/master/sinew build/worker/sinew-worker build/worker/sinew-eval /out/

@@ -18,3 +18,46 @@ add_executable(sinew-neat-bench src/main_neat_bench.cpp)
 target_link_libraries(sinew-neat-bench PRIVATE sinew_master sinew_tasks CLI11::CLI11)
 target_compile_definitions(sinew-neat-bench PRIVATE
     SINEW_BENCHMARK_CONFIGS="${PROJECT_SOURCE_DIR}/configs/benchmarks")
+
+# `sinew report` (docs/report.md): the page template, its Vega-Lite specs
+# (web/report/) and the browser libraries npm installs into web/node_modules
+# (scripts/setup.sh runs `npm ci`) are built into the program, so a report
+# is one file that opens offline, from a build folder or an installed copy.
+option(SINEW_REPORT "Build the report's page and browser libraries into sinew (needs web/node_modules)" ON)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(sinew_master PRIVATE nlohmann_json::nlohmann_json)
+set(SINEW_WEB_DIR ${PROJECT_SOURCE_DIR}/web)
+set(report_assets "")
+set(report_files "")
+if(SINEW_REPORT)
+  foreach(lib vega vega-lite vega-embed)
+    set(file ${SINEW_WEB_DIR}/node_modules/${lib}/build/${lib}.min.js)
+    if(NOT EXISTS ${file})
+      message(FATAL_ERROR "${file} is missing: run scripts/setup.sh (it runs `npm ci` in web/), "
+                          "or configure with -DSINEW_REPORT=OFF to build sinew without reports")
+    endif()
+    list(APPEND report_assets "${lib}=${file}")
+  endforeach()
+  list(APPEND report_assets "template=${SINEW_WEB_DIR}/report/template.html")
+  file(GLOB report_specs CONFIGURE_DEPENDS ${SINEW_WEB_DIR}/report/specs/*.vl.json)
+  foreach(spec IN LISTS report_specs)
+    get_filename_component(spec_name ${spec} NAME)
+    string(REPLACE ".vl.json" "" spec_name ${spec_name})
+    list(APPEND report_assets "spec/${spec_name}=${spec}")
+  endforeach()
+  foreach(entry IN LISTS report_assets)
+    string(REGEX REPLACE "^[^=]*=" "" file "${entry}")
+    list(APPEND report_files ${file})
+  endforeach()
+endif()
+set(report_source ${CMAKE_CURRENT_BINARY_DIR}/generated/ReportAssetsData.cpp)
+list(JOIN report_assets "|" report_assets_arg)
+add_custom_command(
+  OUTPUT ${report_source}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${report_source} -DASSETS=${report_assets_arg}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedAssets.cmake
+  DEPENDS ${report_files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedAssets.cmake
+  COMMENT "Embedding the report's page and libraries"
+  VERBATIM)
+file(GLOB report_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cpp)
+target_sources(sinew_master PRIVATE ${report_sources} ${report_source})

@@ -22,6 +22,7 @@
 #include "sinew/common/Scenario.hpp"
 #include "sinew/master/Dispatcher.hpp"
 #include "sinew/master/LocalWorkers.hpp"
+#include "sinew/master/Report.hpp"
 #include "sinew/master/Run.hpp"
 #include "sinew/master/Study.hpp"
 
@@ -369,6 +370,15 @@ int main(int argc, char** argv) {
       "keygen", "Write a CURVE key pair: PREFIX.key (secret, mode 0600) and PREFIX.pub");
   keygen_cmd->add_option("prefix", keygen_prefix, "Path prefix of the two files")->required();
 
+  std::string report_dir, report_out;
+  auto* report_cmd = app.add_subcommand(
+      "report",
+      "Write one self-contained HTML page of a run or a study directory: charts, the "
+      "champion's network, the statistics (docs/report.md); it opens offline");
+  report_cmd->add_option("dir", report_dir, "Run directory (runs/NAME) or study directory")
+      ->required();
+  report_cmd->add_option("-o,--out", report_out, "HTML file to write (default: DIR/report.html)");
+
   auto* keys_cmd = app.add_subcommand(
       "keys", "Print every config key (type, default, range, unit, meaning) as Markdown");
 
@@ -391,6 +401,12 @@ int main(int argc, char** argv) {
       sinew::write_curve_keypair(keygen_prefix, sinew::generate_curve_keypair());
       std::cout << "wrote " << keygen_prefix << ".key (secret) and " << keygen_prefix
                 << ".pub (public)\n";
+      return 0;
+    }
+    if (*report_cmd) {
+      const auto r = sinew::master::write_report(report_dir, report_out);
+      std::cout << "wrote " << r.file.string() << " (" << r.kind << " report, " << r.charts
+                << " charts)\n";
       return 0;
     }
     if (*keys_cmd) {

@@ -1,0 +1,68 @@
+#pragma once
+
+// The page of `sinew report`: its datasets, sections and charts, turned into
+// one HTML file with web/report/template.html and the embedded libraries.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sinew/master/Csv.hpp"
+
+namespace sinew::master::report {
+
+using Json = nlohmann::ordered_json;
+
+struct Chart {
+  std::string id;  // unique on the page; the test reads its view by it
+  std::string title;
+  std::string caption;  // what it shows and where it comes from
+  Json spec;            // Vega-Lite, from web/report/specs/NAME.vl.json
+};
+
+struct Section {
+  std::string id;
+  std::string title;
+  std::string text;  // plain text
+  std::string html;  // tables made with html_table (escaped)
+  std::vector<Chart> charts;
+};
+
+struct Page {
+  std::string title;
+  std::string subtitle;
+  Json datasets = Json::object();  // name -> array of rows, shared by every chart
+  std::vector<Section> sections;
+
+  int chart_count() const;
+};
+
+// The Vega-Lite spec web/report/specs/NAME.vl.json, as built into sinew.
+Json spec(const std::string& name);
+Chart chart(const std::string& id, const std::string& spec_name, const std::string& title,
+            const std::string& caption);
+
+// The rows of a CSV table as objects, numbers as numbers.
+Json csv_rows(const CsvTable& table);
+
+// An HTML table; every cell is escaped. `emphasis[r][c]` (if given) bolds a cell.
+std::string html_table(const std::vector<std::string>& header,
+                       const std::vector<std::vector<std::string>>& rows,
+                       const std::vector<std::vector<bool>>& emphasis = {});
+std::string escape_html(const std::string& text);
+// A number with `digits` significant digits, as the study tables print it.
+std::string format_number(double v, int digits = 4);
+
+// The last name of a directory path ("runs/a/" gives "a"); a study's run
+// (".../TREATMENT/seed_N") gives "TREATMENT/seed_N".
+std::string directory_name(const std::filesystem::path& dir);
+
+// The whole page as one HTML document.
+std::string render(const Page& page);
+
+// Pages of a run directory and of a study directory (RunPage.cpp, StudyPage.cpp).
+Page run_page(const std::filesystem::path& dir);
+Page study_page(const std::filesystem::path& dir);
+
+}  // namespace sinew::master::report

@@ -1,0 +1,264 @@
+// sinew report: the page's data and tables from run and study directories,
+// and the files it refuses. The browser test (tests/report/) checks what a
+// browser draws from them.
+
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/master/Report.hpp"
+#include "sinew/v1/wire.pb.h"
+#include "support/TestPaths.hpp"
+
+namespace sinew::master {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const fs::path& file, const std::string& text) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file, std::ios::binary) << text;
+}
+
+// The page's embedded data (the JSON the template's script reads).
+Json page_data(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"sinew-data\">";
+  const auto from = html.find(open);
+  EXPECT_NE(from, std::string::npos);
+  const auto begin = from + open.size();
+  return Json::parse(html.substr(begin, html.find("</script>", begin) - begin));
+}
+
+std::set<std::string> chart_ids(const Json& data) {
+  std::set<std::string> ids;
+  for (const auto& s : data["sections"])
+    for (const auto& c : s["charts"])
+      ids.insert(c["id"].get<std::string>());
+  return ids;
+}
+
+const char* kGenerationsHeader =
+    "generation,evaluations,best_fitness,mean_fitness,median_fitness,worst_fitness,"
+    "best_individual,best_distance,best_mean_torso_height,mean_torso_height,unstable,invalid,"
+    "failed,best_connections,best_hidden_nodes,species,solved\n";
+
+void write_champion(const fs::path& file, const v1::Genome& genome) {
+  v1::ChampionRecord r;
+  r.set_generation(1);
+  r.set_fitness(2.5);
+  *r.mutable_genome() = genome;
+  auto* m = r.add_metrics();
+  m->set_name("distance");
+  m->set_value(2.5);
+  std::string json;
+  ASSERT_TRUE(google::protobuf::util::MessageToJsonString(r, &json).ok());
+  write(file, json);
+}
+
+// A GA run of the default DMM quadruped: 8 groups of 4 nodes.
+fs::path dmm_run(const std::string& name) {
+  const fs::path dir = test::scratch_dir(name);
+  write(dir / "config.yaml", "name: t\ngenerations: 3\n");
+  write(dir / "generations.csv", std::string(kGenerationsHeader) +
+                                     "0,10,1.5,0.5,0.4,0,3,1.5,0.2,0.18,1,0,0,0,0,0,0\n" +
+                                     "1,10,2.5,0.9,0.8,0,1,2.5,0.21,0.19,0,0,0,0,0,0,0\n");
+  write(dir / "timings.csv",
+        "generation,wall_seconds,evaluations_per_second,workers,elapsed_seconds,master_seconds\n"
+        "0,1.0,10,2,1.0,0.01\n1,1.1,9.1,2,2.1,0.01\n");
+  v1::Genome g;
+  for (int i = 0; i < 8 * 4; ++i) {
+    for (const double v : {0.1, 0.2, 0.5, 0.25 * i})
+      g.add_genes(v);
+  }
+  write_champion(dir / "champions" / "best.json", g);
+  return dir;
+}
+
+TEST(Report, RunPageHoldsItsGenerationsAndTheMuscleGroups) {
+  const fs::path dir = dmm_run("report-dmm-run");
+  const auto r = write_report(dir, {});
+  EXPECT_EQ(r.kind, "run");
+  EXPECT_EQ(r.file, dir / "report.html");
+  const std::string html = read(r.file);
+  EXPECT_NE(html.find("vegaEmbed"), std::string::npos);  // the libraries are inline
+  EXPECT_EQ(html.find("sourceMappingURL"), std::string::npos);
+  const Json data = page_data(html);
+  EXPECT_EQ(chart_ids(data), (std::set<std::string>{"fitness", "outcomes", "height", "muscles",
+                                                    "muscle_curves", "throughput"}));
+  EXPECT_EQ(r.charts, 6);
+  ASSERT_EQ(data["datasets"]["generations"].size(), 2u);
+  EXPECT_EQ(data["datasets"]["generations"][1]["best_fitness"], 2.5);
+  EXPECT_EQ(data["datasets"]["timings"][0]["workers"], 2);
+  int nodes = 0;
+  std::set<int> groups;
+  for (const auto& p : data["datasets"]["muscle_nodes"]) {
+    if (p["kind"] == "node") {
+      ++nodes;
+      groups.insert(p["group"].get<int>());
+      EXPECT_NEAR(p["sigma"].get<double>(), std::sqrt(0.2), 1e-12);
+    }
+  }
+  EXPECT_EQ(nodes, 32);
+  EXPECT_EQ(groups.size(), 8u);
+}
+
+TEST(Report, NetworkDrawingKeepsRecurrentLinksAndLeavesOutDisabledOnes) {
+  const fs::path dir = test::scratch_dir("report-neat-run");
+  write(dir / "config.yaml",
+        "name: t\ngenerations: 2\nneat: {population: 10}\n"
+        "scenario: {task: {kind: xor}}\n");
+  write(dir / "generations.csv",
+        std::string(kGenerationsHeader) + "0,10,1.5,0.5,0.4,0,3,0,0,0,0,0,0,3,1,2,0\n");
+  // Inputs 0, 1; bias 2; output 3; hidden 4 and 5 (5 deeper than 4).
+  v1::Genome g;
+  auto* n = g.mutable_neat();
+  n->set_inputs(2);
+  n->set_outputs(1);
+  const v1::NeatNeuronGene::Type types[] = {v1::NeatNeuronGene::INPUT,  v1::NeatNeuronGene::INPUT,
+                                            v1::NeatNeuronGene::BIAS,   v1::NeatNeuronGene::OUTPUT,
+                                            v1::NeatNeuronGene::HIDDEN, v1::NeatNeuronGene::HIDDEN};
+  for (std::uint32_t id = 0; id < 6; ++id) {
+    auto* neuron = n->add_neurons();
+    neuron->set_id(id);
+    neuron->set_type(types[id]);
+  }
+  struct L {
+    std::uint32_t from, to;
+    double w;
+    bool recurrent, enabled;
+  };
+  for (const L& l :
+       {L{0, 4, 1.0, false, true}, L{4, 5, -2.0, false, true}, L{5, 3, 0.5, false, true},
+        L{3, 4, 0.3, true, true}, L{5, 5, 0.7, true, true}, L{1, 3, 0.9, false, false}}) {
+    auto* link = n->add_links();
+    link->set_from(l.from);
+    link->set_to(l.to);
+    link->set_weight(l.w);
+    link->set_recurrent(l.recurrent);
+    link->set_enabled(l.enabled);
+  }
+  write_champion(dir / "champions" / "best.json", g);
+  const Json data = page_data(read(write_report(dir, dir / "page.html").file));
+  EXPECT_EQ(chart_ids(data),
+            (std::set<std::string>{"fitness", "outcomes", "species", "network_size", "network"}));
+  std::map<int, double> x;
+  for (const auto& node : data["datasets"]["network_nodes"])
+    x[node["id"].get<int>()] = node["x"].get<double>();
+  ASSERT_EQ(x.size(), 6u);
+  EXPECT_EQ(x[0], 0.0);
+  EXPECT_EQ(x[2], 0.0);
+  EXPECT_EQ(x[3], 1.0);
+  EXPECT_GT(x[4], 0.0);
+  EXPECT_GT(x[5], x[4]);  // by depth, not fooled by the recurrent 3 -> 4
+  EXPECT_LT(x[5], 1.0);
+  std::map<int, std::string> kind;
+  for (const auto& p : data["datasets"]["network_edges"])
+    kind[p["link"].get<int>()] = p["kind"].get<std::string>();
+  ASSERT_EQ(kind.size(), 5u);  // the disabled 1 -> 3 is not drawn
+  EXPECT_EQ(kind[3], "recurrent");
+  EXPECT_EQ(kind[4], "self-loop");
+  EXPECT_EQ(kind[0], "forward");
+}
+
+fs::path study(const std::string& name, const std::vector<std::string>& treatments) {
+  const fs::path dir = test::scratch_dir(name);
+  std::string summary =
+      "treatment,replicate,seed,best_fitness,best_generation,best_connections,best_hidden_nodes,"
+      "best_mean_torso_height,last_mean_fitness,generations\n";
+  std::string curves =
+      "treatment,generation,replicates,best_fitness_mean,best_fitness_ci95,mean_fitness_mean,"
+      "mean_fitness_ci95\n";
+  for (std::size_t t = 0; t < treatments.size(); ++t) {
+    for (int r = 0; r < 4; ++r) {
+      summary += treatments[t] + "," + std::to_string(r) + "," + std::to_string(r + 1) + "," +
+                 std::to_string(t * 10 + r) + ",1," + std::to_string(5 + t) + ",1,0.2,1,2\n";
+    }
+    for (int g = 0; g < 2; ++g)
+      curves += treatments[t] + "," + std::to_string(g) + ",4,1,0.1,0.5,0.05\n";
+  }
+  write(dir / "summary.csv", summary);
+  write(dir / "curves.csv", curves);
+  return dir;
+}
+
+TEST(Report, StudyPageTestsEveryPairWithHolmsCorrection) {
+  const fs::path dir = study("report-study", {"dmm", "ann", "ic"});
+  const auto r = write_report(dir, {});
+  EXPECT_EQ(r.kind, "study");
+  const std::string html = read(r.file);
+  const Json data = page_data(html);
+  EXPECT_EQ(chart_ids(data), (std::set<std::string>{"best_curve", "mean_curve", "box"}));
+  EXPECT_EQ(data["datasets"]["replicates"].size(), 3u * 4 * 4);  // runs x metrics
+  std::string tests;
+  for (const auto& s : data["sections"])
+    if (s["id"] == "tests")
+      tests = s["html"];
+  // 3 pairs; R: wilcox.test(0:3, 10:13)$p.value = 0.02857, x 3 pairs = 0.08571.
+  EXPECT_NE(tests.find("dmm vs ann"), std::string::npos);
+  EXPECT_NE(tests.find("ann vs ic"), std::string::npos);
+  EXPECT_NE(tests.find("<td>0.0286</td><td>0.0857</td>"), std::string::npos) << tests;
+}
+
+TEST(Report, StudyOfASweepPlotsTheMetricAgainstTheSweptValue) {
+  const fs::path dir = study("report-sweep", {"sc-j2", "sc-j10", "ic-j2", "ic-j10"});
+  const Json data = page_data(read(write_report(dir, {}).file));
+  ASSERT_TRUE(chart_ids(data).contains("sweep"));
+  std::set<std::pair<std::string, double>> points;
+  for (const auto& row : data["datasets"]["sweep"])
+    points.insert({row["group"].get<std::string>(), row["value"].get<double>()});
+  EXPECT_EQ(points, (std::set<std::pair<std::string, double>>{
+                        {"sc", 2}, {"sc", 10}, {"ic", 2}, {"ic", 10}}));
+  std::string tests;
+  for (const auto& s : data["sections"])
+    if (s["id"] == "tests")
+      tests = s["html"];
+  // Only treatments at the same joint count are compared.
+  EXPECT_NE(tests.find("sc-j2 vs ic-j2"), std::string::npos);
+  EXPECT_EQ(tests.find("sc-j2 vs sc-j10"), std::string::npos);
+}
+
+TEST(Report, NamesAreEscapedInThePage) {
+  const fs::path dir = study("report-escape", {"<b>x</b>", "a&b"});
+  const std::string html = read(write_report(dir, {}).file);
+  EXPECT_EQ(html.find("<b>x</b>"), std::string::npos);
+  EXPECT_NE(html.find("&lt;b&gt;x&lt;/b&gt;"), std::string::npos);  // in the tables
+}
+
+TEST(Report, RefusesWhatIsNotARunOrAStudyAndNeverOverwritesOtherFiles) {
+  const fs::path empty = test::scratch_dir("report-empty");
+  EXPECT_THROW(write_report(empty, {}), ConfigError);
+  EXPECT_THROW(write_report(empty / "missing", {}), ConfigError);
+  const fs::path dir = dmm_run("report-no-overwrite");
+  const std::string csv = read(dir / "generations.csv");
+  EXPECT_THROW(write_report(dir, dir / "generations.csv"), ConfigError);
+  EXPECT_EQ(read(dir / "generations.csv"), csv);
+  // A report is replaced.
+  write_report(dir, dir / "r.html");
+  EXPECT_NO_THROW(write_report(dir, dir / "r.html"));
+  // A broken file is an error naming it, not a crash.
+  write(dir / "generations.csv", std::string(kGenerationsHeader) + "0,ten,1\n");
+  try {
+    write_report(dir, {});
+    FAIL() << "a non-number was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("generations.csv: row 1, column evaluations"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace sinew::master
