@@ -36,3 +36,12 @@ if(SINEW_BUILD_INTEGRATION_TESTS)
     add_dependencies(test_integration sinew-neat-bench)  # NeatBenchTest runs it
   endif()
 endif()
+
+# `sinew report` in headless Chromium: a short run and a tiny study, their
+# reports loaded and their charts read back (about 30 s; screenshots stay in
+# the build folder's report-test/).
+if(SINEW_BUILD_INTEGRATION_TESTS AND SINEW_REPORT)
+  add_test(NAME ReportInBrowser
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(ReportInBrowser PROPERTIES TIMEOUT 180)
+endif()

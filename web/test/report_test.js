@@ -4,10 +4,10 @@
 // Also: no console error, no page error, no network request (the page is
 // self-contained), and a full-page screenshot that is not blank.
 //
-//   node report_test.js CHECKS.json
+//   node report_test.js CHECKS.json...    (one browser for them all)
 //
 // CHECKS.json: {"report": FILE, "screenshot": PNG, "charts": {ID: [EXPECT...]},
-//               "tables": {CSS_SELECTOR: ROWS}, "browser": "/usr/bin/chromium"}
+//               "tables": {CSS_SELECTOR: ROWS}}
 // where EXPECT is {"type": "line", "series": N, "points": M} (points: the
 // items of every instance; omitted: not checked; "name": a substring of the
 // mark's name, to pick a layer).
@@ -17,9 +17,7 @@ const os = require("os");
 const path = require("path");
 const { chromium } = require("playwright-core");
 
-const checks = JSON.parse(fs.readFileSync(process.argv[2], "utf8"));
 const failures = [];
-const fail = (what) => failures.push(what);
 
 // Every data mark of a view's scene graph: {type, name, items} per instance.
 function marksOfViews() {
@@ -61,67 +59,71 @@ async function inkOf(context, png) {
   return ink;
 }
 
+// Loads one report and checks it; failures go to `failures`.
+async function check(context, checks) {
+  const fail = (what) => failures.push(path.basename(checks.report) + ": " + what);
+  const page = await context.newPage();
+  page.on("console", (m) => { if (m.type() === "error" || m.type() === "warning") fail("console " + m.type() + ": " + m.text()); });
+  page.on("pageerror", (e) => fail("page error: " + e));
+  await page.route("**/*", (route) => {
+    const url = route.request().url();
+    if (url.startsWith("file:") || url.startsWith("data:")) return route.continue();
+    fail("network request (the page must be self-contained): " + url);
+    return route.abort();
+  });
+  await page.goto("file://" + path.resolve(checks.report));
+  await page.waitForFunction(() => window.sinewReady !== undefined, null, { timeout: 15000 });
+  await page.evaluate(() => window.sinewReady);
+  const marks = await page.evaluate(marksOfViews);
+
+  const wanted = Object.keys(checks.charts).sort();
+  const drawn = Object.keys(marks).sort();
+  if (JSON.stringify(wanted) !== JSON.stringify(drawn))
+    fail("charts drawn " + JSON.stringify(drawn) + ", expected " + JSON.stringify(wanted));
+  for (const [id, expects] of Object.entries(checks.charts)) {
+    for (const e of expects) {
+      const got = (marks[id] || []).filter((m) => m.type === e.type && m.name.includes(e.name || ""));
+      const what = id + ": " + e.type + (e.name ? " '" + e.name + "'" : "");
+      if (e.series !== undefined && got.length !== e.series)
+        fail(what + ": " + got.length + " series, expected " + e.series);
+      if (e.points !== undefined) {
+        const bad = got.filter((m) => m.items !== e.points);
+        if (bad.length || !got.length)
+          fail(what + ": points per series " + JSON.stringify(got.map((m) => m.items)) + ", expected " + e.points);
+      }
+    }
+  }
+  for (const [selector, rows] of Object.entries(checks.tables || {})) {
+    const n = await page.locator(selector).count();
+    if (n !== rows) fail("table " + selector + ": " + n + " rows, expected " + rows);
+  }
+  const png = await page.screenshot({ path: checks.screenshot, fullPage: true });
+  await page.close();
+  const ink = await inkOf(context, png);
+  if (ink.share < 0.02 || ink.colours < 8)
+    fail("screenshot looks blank: " + JSON.stringify(ink));
+  console.log(path.basename(checks.report) + ": " + drawn.length + " charts, screenshot " +
+              ink.width + "x" + ink.height + " (" + (100 * ink.share).toFixed(1) + "% ink) in " + checks.screenshot);
+}
+
 (async () => {
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), "sinew-chromium-"));
   const context = await chromium.launchPersistentContext(profile, {
-    executablePath: checks.browser || "/usr/bin/chromium",
+    executablePath: "/usr/bin/chromium",
     headless: true,
     args: ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
            "--disable-component-update", "--disable-sync", "--no-first-run"],
     viewport: { width: 1200, height: 900 },
   });
   try {
-    const page = await context.newPage();
-    page.on("console", (m) => { if (m.type() === "error" || m.type() === "warning") fail("console " + m.type() + ": " + m.text()); });
-    page.on("pageerror", (e) => fail("page error: " + e));
-    await page.route("**/*", (route) => {
-      const url = route.request().url();
-      if (url.startsWith("file:") || url.startsWith("data:")) return route.continue();
-      fail("network request (the page must be self-contained): " + url);
-      return route.abort();
-    });
-    await page.goto("file://" + path.resolve(checks.report));
-    await page.waitForFunction(() => window.sinewReady !== undefined, null, { timeout: 15000 });
-    await page.evaluate(() => window.sinewReady);
-    const marks = await page.evaluate(marksOfViews);
-
-    const wanted = Object.keys(checks.charts).sort();
-    const drawn = Object.keys(marks).sort();
-    if (JSON.stringify(wanted) !== JSON.stringify(drawn))
-      fail("charts drawn " + JSON.stringify(drawn) + ", expected " + JSON.stringify(wanted));
-    for (const [id, expects] of Object.entries(checks.charts)) {
-      for (const e of expects) {
-        const got = (marks[id] || []).filter((m) => m.type === e.type && m.name.includes(e.name || ""));
-        const what = id + ": " + e.type + (e.name ? " '" + e.name + "'" : "");
-        if (e.series !== undefined && got.length !== e.series)
-          fail(what + ": " + got.length + " series, expected " + e.series);
-        if (e.points !== undefined) {
-          const bad = got.filter((m) => m.items !== e.points);
-          if (bad.length || !got.length)
-            fail(what + ": points per series " + JSON.stringify(got.map((m) => m.items)) + ", expected " + e.points);
-        }
-        if (e.total !== undefined) {
-          const total = got.reduce((s, m) => s + m.items, 0);
-          if (total !== e.total) fail(what + ": " + total + " points in all, expected " + e.total);
-        }
-      }
-    }
-    for (const [selector, rows] of Object.entries(checks.tables || {})) {
-      const n = await page.locator(selector).count();
-      if (n !== rows) fail("table " + selector + ": " + n + " rows, expected " + rows);
-    }
-    const png = await page.screenshot({ path: checks.screenshot, fullPage: true });
-    const ink = await inkOf(context, png);
-    if (ink.share < 0.02 || ink.colours < 8)
-      fail("screenshot looks blank: " + JSON.stringify(ink));
-    console.log(path.basename(checks.report) + ": " + drawn.length + " charts, screenshot " +
-                ink.width + "x" + ink.height + " (" + (100 * ink.share).toFixed(1) + "% ink) in " + checks.screenshot);
+    for (const file of process.argv.slice(2))
+      await check(context, JSON.parse(fs.readFileSync(file, "utf8")));
   } finally {
     await context.close();
     fs.rmSync(profile, { recursive: true, force: true });
   }
   if (failures.length) {
-    for (const f of failures) console.error("FAIL " + path.basename(checks.report) + ": " + f);
+    for (const f of failures) console.error("FAIL " + f);
     process.exit(1);
   }
 })().catch((e) => { console.error(e); process.exit(1); });

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# The report in a real browser (docs/report.md): a short real GA run and a
+# small NEAT sweep study, `sinew report` of the run, of one study run and of
+# the study, each loaded in headless Chromium by web/test/report_test.js,
+# which reads the charts' series and points from their Vega views. The
+# screenshots stay in OUT (the build folder's report-test/).
+#   tests/report/browser_test.sh BUILD_DIR
+set -euo pipefail
+src=$(cd "$(dirname "$0")/../.." && pwd)
+build=$(cd "$1" && pwd)
+sinew=$build/master/sinew
+out=$build/report-test
+for need in /usr/bin/chromium "$src/web/node_modules/playwright-core"; do
+  [ -e "$need" ] || { echo "browser_test: $need is missing: run scripts/setup.sh --with-browser" >&2; exit 1; }
+done
+rm -rf "$out/run" "$out/study"
+mkdir -p "$out"
+
+"$sinew" run "$src/configs/quickstart.yaml" --generations 3 --set ga.population=10 \
+  --workers 2 --out "$out/run" -q >"$out/run.log" 2>&1 || { cat "$out/run.log"; exit 1; }
+"$sinew" experiment "$src/tests/report/sweep.plan.yaml" --workers 2 --out "$out/study" -q \
+  >"$out/study.log" 2>&1 || { cat "$out/study.log"; exit 1; }
+"$sinew" report "$out/run"
+"$sinew" report "$out/study"
+neat_run=$out/study/sc-j3/seed_2
+"$sinew" report "$neat_run" -o "$out/neat-run.html"
+
+# What the page must draw, from what the runs were: 3 generations; the
+# quadruped's 4 legs of two 2-DOF joints (8 muscle groups) of 4 nodes; the
+# champion network's neurons and enabled links (its genome, in best.json).
+read -r neurons links < <(node -e '
+  const g = require(process.argv[1]).genome.neat;
+  console.log(g.neurons.length, g.links.filter((l) => l.enabled !== false).length);' \
+  "$neat_run/champions/best.json")
+
+cat >"$out/run.checks.json" <<JSON
+{"report": "$out/run/report.html", "screenshot": "$out/run-report.png",
+ "charts": {
+  "fitness": [{"type": "line", "series": 3, "points": 3}],
+  "outcomes": [{"type": "line", "series": 3, "points": 3}],
+  "height": [{"type": "line", "series": 2, "points": 3}],
+  "muscles": [{"type": "symbol", "series": 8, "points": 4}, {"type": "rule", "series": 8, "points": 4}],
+  "muscle_curves": [{"type": "line", "series": 32, "points": 81}],
+  "throughput": [{"type": "line", "series": 2, "points": 3}]}}
+JSON
+cat >"$out/neat-run.checks.json" <<JSON
+{"report": "$out/neat-run.html", "screenshot": "$out/neat-run-report.png",
+ "charts": {
+  "fitness": [{"type": "line", "series": 3, "points": 2}],
+  "outcomes": [{"type": "line", "series": 3, "points": 2}],
+  "height": [{"type": "line", "series": 2, "points": 2}],
+  "species": [{"type": "area", "series": 1, "points": 2}],
+  "network_size": [{"type": "line", "series": 2, "points": 2}],
+  "network": [{"type": "line", "series": $links}, {"type": "symbol", "series": 1, "points": $neurons},
+              {"type": "text", "series": 1, "points": $neurons}],
+  "muscles": [{"type": "symbol", "series": 3, "points": 4}],
+  "muscle_curves": [{"type": "line", "series": 12, "points": 81}],
+  "throughput": [{"type": "line", "series": 2, "points": 2}]}}
+JSON
+# 4 treatments (sc, ann x 2, 3 joints) x 2 replicates, 2 generations; 4
+# metrics (fitness, height, connections, hidden nodes); tests between the
+# treatments at the same joint count: 2.
+cat >"$out/study.checks.json" <<JSON
+{"report": "$out/study/report.html", "screenshot": "$out/study-report.png",
+ "charts": {
+  "best_curve": [{"type": "line", "series": 4, "points": 2}, {"type": "area", "series": 4, "points": 2}],
+  "mean_curve": [{"type": "line", "series": 4, "points": 2}, {"type": "area", "series": 4, "points": 2}],
+  "box": [{"type": "symbol", "series": 4, "points": 8}],
+  "sweep": [{"type": "line", "series": 8, "points": 2}, {"type": "area", "series": 8, "points": 2}]},
+ "tables": {"#treatments table tbody tr": 4, "#tests table tbody tr": 2}}
+JSON
+cd "$src/web"
+node test/report_test.js "$out/run.checks.json" "$out/neat-run.checks.json" "$out/study.checks.json"
