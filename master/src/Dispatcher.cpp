@@ -82,6 +82,14 @@ namespace {
 // The reason a session ends when its worker stops cleanly: no task it held
 // is to blame.
 constexpr const char* kSaidGoodbye = "said goodbye";
+// The reason a session ends when the master drops it for its answers: the
+// tasks it held did not fail, it did.
+constexpr const char* kDropped = "dropped for its results";
+
+// Whether a session ending for `why` blames none of the tasks it held.
+bool blameless(const char* why) {
+  return std::string_view(why) == kSaidGoodbye || std::string_view(why) == kDropped;
+}
 
 std::string printable(const std::string& identity) {
   static const char* hex = "0123456789abcdef";
@@ -101,6 +109,35 @@ std::string sanitized(const std::string& text, std::size_t limit) {
     out += (c >= 0x20 && c < 0x7f) ? c : '?';
   }
   return out;
+}
+
+// Whether a task is among the share `fraction` chosen for verification: a
+// hash of its evaluation seed (itself from the run's seed) and its id, so
+// the choice depends only on the config and seed, and draws nothing from
+// the breeding random streams.
+bool chosen_for_verification(const v1::Task& task, double fraction) {
+  if (!(fraction > 0.0))
+    return false;
+  std::uint64_t x = task.seed() ^ (std::uint64_t{task.id().generation()} << 40) ^
+                    (std::uint64_t{task.id().individual()} << 16) ^ task.id().trial();
+  x += 0x9e3779b97f4a7c15ull;  // splitmix64's finaliser
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  x ^= x >> 31;
+  return static_cast<double>(x >> 11) * 0x1.0p-53 < fraction;
+}
+
+// Two results of one task, compared bit for bit in what enters a run's
+// outputs (outcome, fitness, metrics, error): not the id's attempt, nor
+// the wall time.
+bool same_result(const v1::Result& a, const v1::Result& b) {
+  v1::Result x = a;
+  v1::Result y = b;
+  for (v1::Result* r : {&x, &y}) {
+    r->clear_id();
+    r->clear_wall_seconds();
+  }
+  return x.SerializeAsString() == y.SerializeAsString();
 }
 
 bool same_task(const v1::TaskId& a, const v1::TaskId& b) {
@@ -195,6 +232,15 @@ bool Dispatcher::session_log_budget() {
   return ++session_logs_in_window_ <= 50;
 }
 
+bool Dispatcher::drop_log_budget() {
+  const auto now = Clock::now();
+  if (now - drop_log_window_start_ >= std::chrono::seconds(1)) {
+    drop_log_window_start_ = now;
+    drop_logs_in_window_ = 0;
+  }
+  return ++drop_logs_in_window_ <= 10;
+}
+
 bool Dispatcher::reject_budget() {
   const auto now = Clock::now();
   if (now - reject_window_start_ >= std::chrono::seconds(1)) {
@@ -275,6 +321,13 @@ void Dispatcher::handle_message(const std::string& identity, std::string_view he
     log_peer_problem(identity, std::string(to_string(status)) + ", dropped");
     return;
   }
+  if (refused_.contains(identity)) {
+    // Dropped for its results: whatever it says, it gets no session again.
+    if (reject_budget()) {
+      send_reject(identity, "refused for the rest of this run: it sent invalid results");
+    }
+    return;
+  }
   if (env.has_hello()) {
     on_hello(identity, env.hello());
     return;
@@ -298,6 +351,7 @@ void Dispatcher::handle_message(const std::string& identity, std::string_view he
       on_result(identity, session, env.result());
       break;
     case v1::Envelope::kHeartbeat:
+      ++session.heartbeats;
       break;
     case v1::Envelope::kGoodbye:
       if (session_log_budget()) {
@@ -338,6 +392,7 @@ void Dispatcher::on_hello(const std::string& identity, const v1::Hello& hello) {
     expire(identity, it->second, "said hello again");
   }
   Session s;
+  s.serial = next_serial_++;
   s.worker_id = sanitized(hello.worker_id(), 128);
   s.host = sanitized(hello.host(), 128);
   s.pid = hello.pid();
@@ -358,6 +413,47 @@ void Dispatcher::on_hello(const std::string& identity, const v1::Hello& hello) {
   send(identity, env);
 }
 
+std::size_t Dispatcher::find_task(const v1::TaskId& id) const {
+  const Batch& b = *batch_;
+  const std::size_t index = b.stride > 0 ? static_cast<std::size_t>(id.individual()) * b.stride +
+                                               static_cast<std::size_t>(id.trial())
+                                         : static_cast<std::size_t>(id.individual());
+  // Tasks of a batch are indexed by position; the id must match that task.
+  if (index < b.tasks.size() && same_task(b.tasks[index].id(), id)) {
+    return index;
+  }
+  for (std::size_t i = 0; i < b.tasks.size(); ++i) {
+    if (same_task(b.tasks[i].id(), id))
+      return i;
+  }
+  return b.tasks.size();
+}
+
+std::string Dispatcher::invalid_reason(const v1::Result& result) {
+  if (!v1::Outcome_IsValid(result.outcome()) || result.outcome() == v1::OUTCOME_FAILED) {
+    return "an outcome a worker never gives";
+  }
+  if (!std::isfinite(result.fitness())) {
+    return "a non-finite fitness";
+  }
+  if (result.metrics_size() > 256) {
+    return "over 256 metrics";
+  }
+  // An evaluation that ran (OK or unstable) always reports its metrics; a
+  // result without them did not come from an evaluation.
+  const bool evaluated =
+      result.outcome() == v1::OUTCOME_OK || result.outcome() == v1::OUTCOME_UNSTABLE;
+  if (evaluated && result.metrics_size() == 0) {
+    return "no metrics";
+  }
+  for (const auto& m : result.metrics()) {
+    if (!std::isfinite(m.value()) || m.name().size() > 64) {
+      return "a non-finite or oversized metric";
+    }
+  }
+  return "";
+}
+
 void Dispatcher::on_result(const std::string& identity, Session& session,
                            const v1::Result& result) {
   if (!batch_) {
@@ -365,75 +461,237 @@ void Dispatcher::on_result(const std::string& identity, Session& session,
     return;
   }
   Batch& b = *batch_;
-  const std::size_t index = b.stride > 0
-                                ? static_cast<std::size_t>(result.id().individual()) * b.stride +
-                                      static_cast<std::size_t>(result.id().trial())
-                                : static_cast<std::size_t>(result.id().individual());
-  // Tasks of a batch are indexed by position; the id must match that task.
-  std::size_t found = b.tasks.size();
-  if (index < b.tasks.size() && same_task(b.tasks[index].id(), result.id())) {
-    found = index;
-  } else {
-    for (std::size_t i = 0; i < b.tasks.size(); ++i) {
-      if (same_task(b.tasks[i].id(), result.id())) {
-        found = i;
-        break;
-      }
-    }
-  }
+  const std::size_t found = find_task(result.id());
   if (found == b.tasks.size()) {
     // A stale generation's result, or an id we never issued.
     ++stats_.results_duplicate;
     return;
   }
+  // Only this session may answer a task sent to it: a socket that said
+  // hello again, or a worker whose session ended, holds no claim.
   const auto& holders = b.holders[found];
-  if (std::find(holders.begin(), holders.end(), identity) == holders.end()) {
-    // Only a worker that was sent this task may answer it.
+  if (std::find(holders.begin(), holders.end(), session.serial) == holders.end()) {
     ++stats_.results_invalid;
     log_peer_problem(identity, "result for a task it was never sent, dropped");
     return;
   }
   session.outstanding.erase(found);
   if (b.results[found]) {
+    release(found, session.serial);
     ++stats_.results_duplicate;
     return;
   }
-  const bool outcome_known =
-      v1::Outcome_IsValid(result.outcome()) && result.outcome() != v1::OUTCOME_FAILED;
-  // An evaluation that ran (OK or unstable) always reports its metrics; a
-  // result without them did not come from an evaluation.
-  const bool evaluated =
-      result.outcome() == v1::OUTCOME_OK || result.outcome() == v1::OUTCOME_UNSTABLE;
-  if (!outcome_known || !std::isfinite(result.fitness()) || result.metrics_size() > 256 ||
-      (evaluated && result.metrics_size() == 0)) {
+  if (const std::string why = invalid_reason(result); !why.empty()) {
     ++stats_.results_invalid;
-    log_peer_problem(identity, "invalid result for individual " + std::to_string(found));
-    requeue(found, "invalid result");
+    release(found, session.serial);
+    if (b.active[found].empty()) {
+      requeue(found, "invalid result", false);
+    }
+    drop_worker(identity, session, why + " for individual " + std::to_string(found));
     return;
   }
   if (result.outcome() == v1::OUTCOME_INTERNAL_ERROR) {
-    log_peer_problem(identity, "worker " + session.worker_id + " failed individual " +
-                                   std::to_string(found) + ": " + sanitized(result.error(), 200));
-    requeue(found, "worker error: " + sanitized(result.error(), 200));
+    on_worker_error(identity, session, found, result);
     return;
   }
-  for (const auto& m : result.metrics()) {
-    if (!std::isfinite(m.value()) || m.name().size() > 64) {
-      ++stats_.results_invalid;
-      log_peer_problem(identity, "non-finite or oversized metric, result dropped");
-      requeue(found, "invalid result");
-      return;
-    }
+  const auto& active = b.active[found];
+  const auto mine = std::find_if(active.begin(), active.end(),
+                                 [&](const Holder& h) { return h.session == session.serial; });
+  if (mine != active.end()) {
+    const double turnaround = std::chrono::duration<double>(Clock::now() - mine->sent_at).count();
+    ++turnarounds_;
+    mean_turnaround_s_ += (turnaround - mean_turnaround_s_) / static_cast<double>(turnarounds_);
   }
-  const double turnaround = std::chrono::duration<double>(Clock::now() - b.sent_at[found]).count();
-  ++turnarounds_;
-  mean_turnaround_s_ += (turnaround - mean_turnaround_s_) / static_cast<double>(turnarounds_);
   warn_if_near_liveness(session, result.wall_seconds());
-  b.results[found] = result;
-  b.assigned_to[found].clear();
+  v1::Result accepted = result;
+  if (b.verify[found] && !settle_vote(found, session, accepted)) {
+    return;  // another worker evaluates it too
+  }
+  b.results[found] = std::move(accepted);
+  b.answered_by[found] = session.serial;
+  b.active[found].clear();  // other copies' answers are duplicates now
   ++session.results_ok;
   ++b.done;
   ++stats_.results_accepted;
+  // An evaluation is a function of the task: a worker that failed this
+  // one, which another worker evaluated, is at fault, not the task.
+  for (std::uint64_t serial : b.failed_by[found]) {
+    auto it = find_serial(serial);
+    if (it != sessions_.end() && it->second.state == SessionState::kReady) {
+      drop_worker(it->first, it->second,
+                  "failed individual " + std::to_string(found) + ", which worker " +
+                      session.worker_id + " evaluated");
+    }
+  }
+}
+
+bool Dispatcher::voted(std::size_t index, std::uint64_t serial) const {
+  const auto& votes = batch_->votes[index];
+  return std::any_of(votes.begin(), votes.end(),
+                     [serial](const Vote& v) { return v.session == serial; });
+}
+
+bool Dispatcher::settle_vote(std::size_t index, const Session& session, v1::Result& result) {
+  Batch& b = *batch_;
+  release(index, session.serial);
+  if (voted(index, session.serial)) {
+    ++stats_.results_duplicate;  // one session, one vote
+    return false;
+  }
+  auto& votes = b.votes[index];
+  votes.push_back({session.serial, session.worker_id, result});
+  // The value two workers gave, if any.
+  const Vote* agreed = nullptr;
+  for (std::size_t i = 0; i < votes.size() && agreed == nullptr; ++i) {
+    for (std::size_t j = i + 1; j < votes.size(); ++j) {
+      if (same_result(votes[i].result, votes[j].result)) {
+        agreed = &votes[i];
+        break;
+      }
+    }
+  }
+  if (agreed != nullptr) {
+    result = agreed->result;
+    const v1::Result truth = agreed->result;
+    std::vector<std::pair<std::uint64_t, std::string>> liars;
+    for (const Vote& v : votes) {
+      if (!same_result(v.result, truth))
+        liars.emplace_back(v.session, v.worker_id);
+    }
+    if (liars.empty()) {
+      ++stats_.results_verified;
+    }
+    votes.clear();
+    for (const auto& [serial, worker_id] : liars) {
+      punish_liar(serial, worker_id, index);
+    }
+    return true;
+  }
+  std::vector<std::uint64_t> voters;
+  for (const Vote& v : votes)
+    voters.push_back(v.session);
+  for (std::uint64_t serial : b.failed_by[index])
+    voters.push_back(serial);
+  if (votes.size() == 1 && !someone_else_ready(voters)) {
+    ++stats_.verify_skipped;  // a pool of one: nobody to compare with
+    votes.clear();
+    return true;
+  }
+  if (votes.size() == 2) {
+    ++stats_.verify_mismatches;
+    spdlog::warn("workers {} and {} gave different results for individual {}: a third decides",
+                 votes[0].worker_id, votes[1].worker_id, index);
+  }
+  if (b.active[index].empty()) {
+    requeue(index, "verification", false);
+  }
+  return false;
+}
+
+void Dispatcher::punish_liar(std::uint64_t serial, const std::string& worker_id,
+                             std::size_t index) {
+  Batch& b = *batch_;
+  if (drop_log_budget()) {
+    spdlog::warn(
+        "worker {} gave a result for individual {} that two other workers contradict: dropped, "
+        "and its results of this generation are evaluated again",
+        worker_id, index);
+  }
+  auto it = find_serial(serial);
+  if (it != sessions_.end() && it->second.state == SessionState::kReady) {
+    drop_worker(
+        it->first, it->second,
+        "a result for individual " + std::to_string(index) + " that two other workers contradict");
+  }
+  for (std::size_t i = 0; i < b.tasks.size(); ++i) {
+    auto& votes = b.votes[i];
+    votes.erase(std::remove_if(votes.begin(), votes.end(),
+                               [serial](const Vote& v) { return v.session == serial; }),
+                votes.end());
+    if (b.answered_by[i] == serial && b.results[i] && i != index) {
+      b.results[i].reset();
+      b.answered_by[i] = 0;
+      --b.done;
+      ++stats_.results_redone;
+      requeue(i, "redone", false);
+    }
+  }
+}
+
+void Dispatcher::on_worker_error(const std::string& identity, Session& session, std::size_t index,
+                                 const v1::Result& result) {
+  Batch& b = *batch_;
+  ++stats_.worker_errors;
+  const std::string error = sanitized(result.error(), 200);
+  log_peer_problem(identity, "worker " + session.worker_id + " failed individual " +
+                                 std::to_string(index) + ": " + error);
+  release(index, session.serial);
+  if (b.failed_by[index].empty()) {
+    b.first_failure[index] = Clock::now();
+  }
+  b.failed_by[index].push_back(session.serial);
+  if (!b.active[index].empty()) {
+    return;  // another copy is out
+  }
+  // The worker is charged, not the task, while a worker that has not
+  // failed it is there to take it; when every worker has failed it, each
+  // failure counts and the task is scored failed after max_attempts.
+  requeue(index, "worker error: " + error, error_charges(index, session));
+}
+
+bool Dispatcher::error_charges(std::size_t index, const Session& s) const {
+  const Batch& b = *batch_;
+  if (someone_else_ready(b.failed_by[index])) {
+    return false;
+  }
+  // A stranger alone (say, before the honest workers have joined) cannot
+  // use up a task's attempts at once: the task first waits a liveness
+  // window for a worker that has not failed it. A proven worker's
+  // failure, with no one else there, is the genome's.
+  const auto window = std::chrono::milliseconds(options_.config.heartbeat_interval_ms()) *
+                      options_.config.liveness();
+  return s.results_ok > 0 || Clock::now() - b.first_failure[index] >= window;
+}
+
+bool Dispatcher::may_give(std::size_t index, const Session& s) const {
+  const auto& failed = batch_->failed_by[index];
+  if (std::find(failed.begin(), failed.end(), s.serial) == failed.end()) {
+    return true;
+  }
+  return error_charges(index, s);
+}
+
+void Dispatcher::drop_worker(const std::string& identity, Session& session,
+                             const std::string& why) {
+  ++stats_.workers_dropped;
+  if (refused_.size() < 65536) {
+    refused_.insert(identity);  // bounded: a flood of liars cannot grow memory for ever
+  }
+  if (drop_log_budget()) {
+    spdlog::warn("worker {} (host {}, pid {}) dropped for the rest of the run: it sent {}",
+                 session.worker_id, session.host, session.pid, why);
+  }
+  send_reject(identity, "dropped for the rest of this run: it sent " + why);
+  expire(identity, session, kDropped);
+}
+
+bool Dispatcher::someone_else_ready(const std::vector<std::uint64_t>& excluded) const {
+  return std::any_of(sessions_.begin(), sessions_.end(), [&](const auto& entry) {
+    return entry.second.state == SessionState::kReady &&
+           std::find(excluded.begin(), excluded.end(), entry.second.serial) == excluded.end();
+  });
+}
+
+std::map<std::string, Dispatcher::Session>::iterator Dispatcher::find_serial(std::uint64_t serial) {
+  return std::find_if(sessions_.begin(), sessions_.end(),
+                      [serial](const auto& entry) { return entry.second.serial == serial; });
+}
+
+void Dispatcher::release(std::size_t index, std::uint64_t serial) {
+  auto& active = batch_->active[index];
+  active.erase(std::remove_if(active.begin(), active.end(),
+                              [serial](const Holder& h) { return h.session == serial; }),
+               active.end());
 }
 
 void Dispatcher::requeue(std::size_t index, const std::string& why, bool charge) {
@@ -441,7 +699,7 @@ void Dispatcher::requeue(std::size_t index, const std::string& why, bool charge)
   if (b.results[index]) {
     return;
   }
-  b.assigned_to[index].clear();
+  b.active[index].clear();
   if (!charge && b.attempts[index] > 0) {
     --b.attempts[index];  // never started: this attempt does not count
   }
@@ -464,6 +722,7 @@ void Dispatcher::requeue(std::size_t index, const std::string& why, bool charge)
 }
 
 void Dispatcher::expire(const std::string& identity, Session& session, const char* why) {
+  (void)identity;
   if (session.state == SessionState::kExpired)
     return;
   session.state = SessionState::kExpired;
@@ -475,15 +734,22 @@ void Dispatcher::expire(const std::string& identity, Session& session, const cha
     // each goes out alone from now on, where a genome that kills its
     // worker is charged every time and runs out of attempts, and the
     // tasks that happened to share a worker with it are never charged.
+    // A task another session still holds (a backup copy) stays with it.
     Batch& b = *batch_;
     std::vector<std::size_t> held;
     for (std::size_t index : session.outstanding) {
-      if (b.assigned_to[index] == identity) {
+      const auto& active = b.active[index];
+      if (std::any_of(active.begin(), active.end(),
+                      [&](const Holder& h) { return h.session == session.serial; })) {
         held.push_back(index);
       }
     }
-    const bool clean = std::string_view(why) == kSaidGoodbye;
+    const bool clean = blameless(why);
     for (std::size_t index : held) {
+      release(index, session.serial);
+      if (!b.active[index].empty()) {
+        continue;
+      }
       if (held.size() > 1 && !clean) {
         b.suspect[index] = 1;
       }
@@ -497,8 +763,8 @@ void Dispatcher::expire(const std::string& identity, Session& session, const cha
 }
 
 bool Dispatcher::charges(const Session& session, std::size_t index, const char* why) {
-  if (std::string_view(why) == kSaidGoodbye) {
-    return false;  // a clean stop is not the task's fault
+  if (blameless(why)) {
+    return false;  // a clean stop, or a worker dropped for its answers, is not the task's fault
   }
   if (session.results_ok > 0) {
     return true;
@@ -584,15 +850,47 @@ void Dispatcher::check_deadlines() {
   const auto now = Clock::now();
   const auto deadline = task_deadline();
   for (std::size_t i = 0; i < b.tasks.size(); ++i) {
-    if (b.results[i] || b.assigned_to[i].empty() || now - b.sent_at[i] < deadline)
+    const auto& active = b.active[i];
+    if (b.results[i] || active.empty() ||
+        std::any_of(active.begin(), active.end(),
+                    [&](const Holder& h) { return now - h.sent_at < deadline; })) {
       continue;
-    // The worker may still answer; the first valid result wins either way.
-    if (auto it = sessions_.find(b.assigned_to[i]); it != sessions_.end()) {
-      it->second.outstanding.erase(i);
+    }
+    // The workers may still answer; the first valid result wins either way.
+    for (const Holder& h : active) {
+      if (auto it = find_serial(h.session); it != sessions_.end()) {
+        it->second.outstanding.erase(i);
+      }
     }
     ++stats_.deadlines_missed;
     requeue(i, "deadline passed");
   }
+}
+
+bool Dispatcher::give(const std::string& identity, Session& s, std::size_t index, bool backup) {
+  Batch& b = *batch_;
+  v1::Envelope env;
+  v1::Task* task = env.mutable_task();
+  *task = b.tasks[index];
+  task->mutable_id()->set_attempt(backup ? b.attempts[index] - 1 : b.attempts[index]);
+  task->set_scenario_hash(scenario_hash_);
+  if (!s.has_scenario)
+    *task->mutable_scenario() = scenario_;
+  if (!send(identity, env)) {
+    expire(identity, s, "unreachable");
+    return false;
+  }
+  s.has_scenario = true;
+  s.outstanding.insert(index);
+  b.active[index].push_back({s.serial, Clock::now(), s.heartbeats});
+  b.holders[index].push_back(s.serial);
+  if (backup) {
+    ++stats_.backups_sent;
+  } else {
+    ++b.attempts[index];
+    ++stats_.tasks_sent;
+  }
+  return true;
 }
 
 void Dispatcher::assign_work() {
@@ -607,38 +905,78 @@ void Dispatcher::assign_work() {
       // (unless no proven worker is left to take it).
       // A suspect task goes only to a worker holding nothing else, and
       // that worker is sent nothing more until it answers.
+      // A task this worker failed waits for another worker while one is there.
       if (holds_suspect(s)) {
         break;
       }
       const bool wary = s.results_ok == 0 && any_proven();
       auto pick = std::find_if(b.queue.begin(), b.queue.end(), [&](std::size_t index) {
         return !(wary && b.unproven_losses[index] > 0) &&
-               !(b.suspect[index] && !s.outstanding.empty());
+               !(b.suspect[index] && !s.outstanding.empty()) && may_give(index, s) &&
+               !voted(index, s.serial);
       });
       if (pick == b.queue.end()) {
         break;
       }
       const std::size_t index = *pick;
-      v1::Envelope env;
-      v1::Task* task = env.mutable_task();
-      *task = b.tasks[index];
-      task->mutable_id()->set_attempt(b.attempts[index]);
-      task->set_scenario_hash(scenario_hash_);
-      if (!s.has_scenario)
-        *task->mutable_scenario() = scenario_;
-      if (!send(identity, env)) {
-        expire(identity, s, "unreachable");
+      b.queue.erase(pick);
+      if (!give(identity, s, index, false)) {
+        b.queue.push_front(index);
         break;
       }
-      b.queue.erase(pick);
-      s.has_scenario = true;
-      s.outstanding.insert(index);
-      b.assigned_to[index] = identity;
-      b.sent_at[index] = Clock::now();
-      b.holders[index].push_back(identity);
-      ++b.attempts[index];
-      ++stats_.tasks_sent;
     }
+  }
+}
+
+void Dispatcher::assign_backups() {
+  Batch& b = *batch_;
+  auto idle = [this](const Session& s) {
+    return s.state == SessionState::kReady &&
+           s.outstanding.size() < std::min<std::size_t>(s.slots, credit(s)) && !holds_suspect(s);
+  };
+  if (!b.queue.empty() || std::none_of(sessions_.begin(), sessions_.end(),
+                                       [&](const auto& entry) { return idle(entry.second); })) {
+    return;
+  }
+  // A worker is silent while it evaluates (docs/protocol.md), so one that
+  // has sent two heartbeats since it was sent a task holds the task without
+  // working on it: a straggler, or a peer that takes tasks and never
+  // answers. A silent holder is presumed to be evaluating; the liveness
+  // window covers it. A suspect task, or one already lost once, is never
+  // copied (it may kill the worker it goes to), nor a task out twice.
+  std::vector<std::pair<Clock::time_point, std::size_t>> late;
+  for (std::size_t i = 0; i < b.tasks.size(); ++i) {
+    if (b.results[i] || b.active[i].size() != 1 || b.suspect[i] || b.attempts[i] > 1 ||
+        b.unproven_losses[i] > 0) {
+      continue;
+    }
+    const Holder& h = b.active[i].front();
+    auto it = find_serial(h.session);
+    if (it != sessions_.end() && it->second.heartbeats >= h.heartbeats_before + 2) {
+      late.emplace_back(h.sent_at, i);
+    }
+  }
+  std::sort(late.begin(), late.end());
+  for (auto& [identity, s] : sessions_) {
+    if (late.empty()) {
+      return;
+    }
+    if (!idle(s)) {
+      continue;
+    }
+    auto pick = std::find_if(late.begin(), late.end(), [&](const auto& entry) {
+      const std::size_t i = entry.second;
+      const auto& failed = b.failed_by[i];
+      return b.active[i].front().session != s.serial &&
+             std::find(failed.begin(), failed.end(), s.serial) == failed.end() &&
+             !voted(i, s.serial);
+    });
+    if (pick == late.end()) {
+      continue;
+    }
+    const std::size_t index = pick->second;
+    late.erase(pick);
+    give(identity, s, index, true);
   }
 }
 
@@ -648,9 +986,16 @@ std::vector<v1::Result> Dispatcher::evaluate(std::span<const v1::Task> tasks) {
   b.tasks = tasks;
   b.results.resize(tasks.size());
   b.attempts.assign(tasks.size(), 0);
-  b.assigned_to.assign(tasks.size(), std::string());
-  b.sent_at.assign(tasks.size(), Clock::time_point{});
+  b.active.assign(tasks.size(), {});
   b.holders.assign(tasks.size(), {});
+  b.failed_by.assign(tasks.size(), {});
+  b.first_failure.assign(tasks.size(), Clock::time_point{});
+  b.votes.assign(tasks.size(), {});
+  b.answered_by.assign(tasks.size(), 0);
+  b.verify.assign(tasks.size(), 0);
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    b.verify[i] = chosen_for_verification(tasks[i], options_.config.verify_fraction());
+  }
   b.unproven_losses.assign(tasks.size(), 0);
   b.suspect.assign(tasks.size(), 0);
   for (std::size_t i = 0; i < tasks.size(); ++i)
@@ -678,6 +1023,7 @@ std::vector<v1::Result> Dispatcher::evaluate(std::span<const v1::Task> tasks) {
       throw Interrupted{};
     }
     assign_work();
+    assign_backups();
     poll_once(tick);
     check_liveness();
     check_deadlines();

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -504,6 +505,301 @@ TEST(Dispatcher, ResultsForTasksNotSentToThatWorkerAreRefused) {
   }
   EXPECT_GE(true_results, 1);
   EXPECT_GE(d.stats().results_invalid, 1u);
+}
+
+// What a liar answers in place of an evaluation: each is a result no
+// honest worker sends, or an error for a task that honest workers evaluate.
+v1::Result lie(const v1::Task& t, int kind) {
+  v1::Result r = ok(t, 1e6);
+  switch (kind) {
+    case 0:
+      r.set_fitness(std::nan(""));
+      break;
+    case 1:
+      r.set_fitness(std::numeric_limits<double>::infinity());
+      break;
+    case 2:
+      r.set_fitness(-std::numeric_limits<double>::infinity());
+      break;
+    case 3:
+      r.mutable_metrics(0)->set_value(std::nan(""));
+      break;
+    default:
+      r.set_outcome(v1::OUTCOME_INTERNAL_ERROR);
+      r.set_fitness(0.0);
+      r.clear_metrics();
+      r.set_error("lying");
+      break;
+  }
+  return r;
+}
+
+TEST(Dispatcher, InvalidResultsChargeTheWorkerNotTheTask) {
+  for (int kind = 0; kind < 5; ++kind) {
+    SCOPED_TRACE("lie " + std::to_string(kind));
+    DispatcherOptions o = options(50, 20);
+    o.config.set_max_attempts(1);  // one charge to a task fails it: any misplaced blame shows
+    Dispatcher d(o, scenario());
+    FakeWorker liar(d.endpoint(), [kind](const v1::Task& t) { return lie(t, kind); });
+    for (int i = 0; i < 500 && d.workers() == 0; ++i) {
+      d.serve_for(5ms);  // the liar joins first, so it is sent work
+    }
+    FakeWorker a(d.endpoint(), echo(2ms));
+    FakeWorker b(d.endpoint(), echo(2ms));
+    const auto tasks = make_tasks(20);
+    const auto results = d.evaluate(tasks);
+    for (int i = 0; i < 20; ++i) {
+      EXPECT_EQ(results[i].outcome(), v1::OUTCOME_OK) << "individual " << i << " was charged";
+      EXPECT_EQ(results[i].fitness(), 2.0 * i);
+    }
+    EXPECT_EQ(d.stats().tasks_failed, 0u);
+    EXPECT_GE(liar.tasks_seen(), 1);
+    // Dropped once its lie is known (an invalid result: at once; an error:
+    // once another worker evaluated that task), never sent a task twice.
+    if (kind < 4) {
+      EXPECT_EQ(liar.tasks_seen(), 1);
+    }
+    EXPECT_EQ(static_cast<std::size_t>(liar.tasks_seen()), liar.given().size());
+    for (int i = 0; i < 100 && !liar.reject(); ++i) {
+      d.serve_for(10ms);
+    }
+    ASSERT_TRUE(liar.reject().has_value());
+    EXPECT_FALSE(liar.reject()->retry());
+    EXPECT_NE(liar.reject()->reason().find("dropped for the rest of this run"), std::string::npos)
+        << liar.reject()->reason();
+    EXPECT_EQ(d.stats().workers_dropped, 1u);
+  }
+}
+
+// A scripted peer on its own socket, driven step by step by the test while
+// a batch runs on another thread.
+class Peer {
+ public:
+  Peer(zmq::context_t& ctx, const std::string& endpoint, const std::string& id)
+      : socket_(join(ctx, endpoint, id)) {}
+  void hello(const std::string& id) { say_hello(socket_, id); }
+  void goodbye() {
+    v1::Envelope env;
+    env.mutable_goodbye()->set_reason("leaving");
+    send(socket_, env);
+  }
+  void answer(const v1::Result& r) {
+    v1::Envelope env;
+    *env.mutable_result() = r;
+    send(socket_, env);
+  }
+  // The next message from the master other than a heartbeat (heartbeating
+  // meanwhile), or nullopt after `timeout`.
+  std::optional<v1::Envelope> next(std::chrono::milliseconds timeout = 5000ms) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      std::vector<zmq::message_t> frames;
+      if (zmq::recv_multipart(socket_, std::back_inserter(frames), zmq::recv_flags::dontwait)) {
+        v1::Envelope env;
+        if (decode_envelope(frames[0].to_string_view(), frames[1].to_string_view(), 1 << 22, env) ==
+                DecodeStatus::kOk &&
+            !env.has_heartbeat()) {
+          return env;
+        }
+        continue;
+      }
+      beat_every_20ms(socket_, last_beat_);
+      std::this_thread::sleep_for(1ms);
+    }
+    return std::nullopt;
+  }
+  std::optional<v1::Task> next_task(std::chrono::milliseconds timeout = 5000ms) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      auto env = next(std::chrono::duration_cast<std::chrono::milliseconds>(
+          end - std::chrono::steady_clock::now()));
+      if (env && env->has_task())
+        return env->task();
+    }
+    return std::nullopt;
+  }
+
+ private:
+  zmq::socket_t socket_;
+  std::chrono::steady_clock::time_point last_beat_ = std::chrono::steady_clock::now();
+};
+
+TEST(Dispatcher, AWorkerDroppedForItsResultsIsRefusedOnItsSocket) {
+  Dispatcher d(options(50, 20), scenario());
+  zmq::context_t ctx(1);
+  Peer liar(ctx, d.endpoint(), "liar");
+  for (int i = 0; i < 500 && d.workers() == 0; ++i) {
+    d.serve_for(5ms);
+  }
+  const auto tasks = make_tasks(6);
+  std::vector<v1::Result> results;
+  std::thread batch([&] {
+    FakeWorker good(d.endpoint(), echo(5ms));
+    results = d.evaluate(tasks);
+  });
+  const auto task = liar.next_task();
+  ASSERT_TRUE(task.has_value());
+  liar.answer(lie(*task, 0));
+  auto reply = liar.next();
+  ASSERT_TRUE(reply && reply->has_reject());
+  EXPECT_FALSE(reply->reject().retry());
+  liar.hello("liar");  // the same socket, as a new worker
+  reply = liar.next();
+  ASSERT_TRUE(reply.has_value());
+  EXPECT_TRUE(reply->has_reject()) << "welcomed again";
+  EXPECT_NE(reply->reject().reason().find("refused for the rest of this run"), std::string::npos)
+      << reply->reject().reason();
+  batch.join();
+  for (int i = 0; i < 6; ++i)
+    EXPECT_EQ(results[i].fitness(), 2.0 * i);
+}
+
+TEST(Dispatcher, ATaskAWorkerFailedGoesToAnotherAndEveryWorkerFailingItEndsIt) {
+  // Individual 2 makes every worker fail (an error in the genome's
+  // evaluation): it is scored failed, and no worker is blamed for it.
+  {
+    Dispatcher d(options(50, 20), scenario());
+    auto fails_two = [](const v1::Task& t) -> std::optional<v1::Result> {
+      return t.id().individual() == 2 ? lie(t, 4) : ok(t, 1.0);
+    };
+    FakeWorker a(d.endpoint(), fails_two);
+    FakeWorker b(d.endpoint(), fails_two);
+    const auto results = d.evaluate(make_tasks(6));
+    EXPECT_EQ(results[2].outcome(), v1::OUTCOME_FAILED);
+    EXPECT_NE(results[2].error().find("last: worker error: lying"), std::string::npos)
+        << results[2].error();
+    EXPECT_EQ(results[3].outcome(), v1::OUTCOME_OK);
+    EXPECT_EQ(d.stats().workers_dropped, 0u);
+    EXPECT_EQ(d.workers(), 2);
+  }
+  // Only one worker fails it: it goes to the other, never back to the first.
+  Dispatcher d(options(50, 20), scenario());
+  std::atomic<int> twos{0};
+  FakeWorker bad(d.endpoint(), [&twos](const v1::Task& t) -> std::optional<v1::Result> {
+    if (t.id().individual() != 2)
+      return ok(t, t.genome().genes(0) * 2);
+    ++twos;
+    return lie(t, 4);
+  });
+  for (int i = 0; i < 500 && d.workers() == 0; ++i) {
+    d.serve_for(5ms);
+  }
+  FakeWorker good(d.endpoint(), echo(20ms));
+  const auto results = d.evaluate(make_tasks(6));
+  for (int i = 0; i < 6; ++i)
+    EXPECT_EQ(results[i].fitness(), 2.0 * i);
+  EXPECT_LE(twos.load(), 1);
+  EXPECT_EQ(d.stats().tasks_failed, 0u);
+}
+
+TEST(Dispatcher, ASessionThatEndedHoldsNoClaimOnItsTasks) {
+  Dispatcher d(options(50, 20), scenario());
+  zmq::context_t ctx(1);
+  Peer forger(ctx, d.endpoint(), "forger");
+  for (int i = 0; i < 500 && d.workers() == 0; ++i) {
+    d.serve_for(5ms);
+  }
+  const auto tasks = make_tasks(6);
+  std::vector<v1::Result> results;
+  std::thread batch([&] {
+    FakeWorker good(d.endpoint(), echo(30ms));
+    results = d.evaluate(tasks);
+  });
+  const auto task = forger.next_task();
+  ASSERT_TRUE(task.has_value());
+  // Takes a task, leaves, comes back on the same socket and, before its
+  // new session is sent anything, answers its old session's task with a
+  // forged fitness. It answers nothing else.
+  forger.goodbye();
+  forger.hello("forger");
+  forger.answer(ok(*task, 1e6));
+  while (forger.next(300ms)) {
+  }
+  batch.join();
+  const std::uint32_t stolen = task->id().individual();
+  EXPECT_EQ(results[stolen].fitness(), 2.0 * stolen) << "forged result accepted";
+  EXPECT_GE(d.stats().results_invalid, 1u);
+}
+
+TEST(Dispatcher, ASilentButHeartbeatingWorkerDoesNotDelayTheBatch) {
+  DispatcherOptions o = options(50, 20);
+  o.config.set_min_task_deadline_ms(30000);  // without backups, the batch waits this long
+  Dispatcher d(o, scenario());
+  FakeWorker hoarder(d.endpoint(), [](const v1::Task&) { return std::nullopt; });
+  for (int i = 0; i < 500 && d.workers() == 0; ++i) {
+    d.serve_for(5ms);
+  }
+  FakeWorker good(d.endpoint(), echo(2ms));
+  const auto start = std::chrono::steady_clock::now();
+  const auto tasks = make_tasks(10);
+  const auto results = d.evaluate(tasks);
+  const auto took = std::chrono::steady_clock::now() - start;
+  for (int i = 0; i < 10; ++i)
+    EXPECT_EQ(results[i].fitness(), 2.0 * i);
+  EXPECT_GE(hoarder.tasks_seen(), 1);
+  EXPECT_GE(d.stats().backups_sent, 1u);
+  EXPECT_LT(took, 10s) << "the batch waited for the silent worker's deadline";
+  EXPECT_EQ(d.stats().deadlines_missed, 0u);
+}
+
+TEST(Dispatcher, VerificationCatchesAPlausibleLiarAndRedoesItsResults) {
+  DispatcherOptions o = options(50, 20);
+  o.config.set_verify_fraction(1.0);
+  Dispatcher d(o, scenario());
+  // Finite fitness, metrics and all: only a second evaluation tells it apart.
+  FakeWorker liar(d.endpoint(),
+                  [](const v1::Task& t) -> std::optional<v1::Result> { return ok(t, 1e6); });
+  for (int i = 0; i < 500 && d.workers() == 0; ++i) {
+    d.serve_for(5ms);
+  }
+  FakeWorker a(d.endpoint(), echo(2ms));
+  FakeWorker b(d.endpoint(), echo(2ms));
+  const auto results = d.evaluate(make_tasks(12));
+  for (int i = 0; i < 12; ++i)
+    EXPECT_EQ(results[i].fitness(), 2.0 * i) << "individual " << i;
+  EXPECT_GE(d.stats().verify_mismatches, 1u);
+  EXPECT_EQ(d.stats().workers_dropped, 1u);
+  EXPECT_GE(d.stats().results_verified, 1u);
+  for (int i = 0; i < 100 && !liar.reject(); ++i) {
+    d.serve_for(10ms);
+  }
+  ASSERT_TRUE(liar.reject().has_value());
+  EXPECT_NE(liar.reject()->reason().find("that two other workers contradict"), std::string::npos)
+      << liar.reject()->reason();
+}
+
+TEST(Dispatcher, VerificationChoosesItsShareFromTheTasksAlone) {
+  DispatcherOptions o = options(50, 20);
+  o.config.set_verify_fraction(0.25);
+  std::vector<std::uint64_t> verified;
+  for (int round = 0; round < 2; ++round) {
+    Dispatcher d(o, scenario());
+    FakeWorker a(d.endpoint(), echo(round == 0 ? 1ms : 4ms));
+    FakeWorker b(d.endpoint(), echo(2ms));
+    for (int i = 0; i < 500 && d.workers() < 2; ++i) {
+      d.serve_for(5ms);
+    }
+    const auto results = d.evaluate(make_tasks(80));
+    for (int i = 0; i < 80; ++i)
+      EXPECT_EQ(results[i].fitness(), 2.0 * i);
+    verified.push_back(d.stats().results_verified);
+    EXPECT_EQ(d.stats().verify_skipped, 0u);
+  }
+  // The same tasks are chosen whatever the workers' speeds: about a quarter.
+  EXPECT_EQ(verified[0], verified[1]);
+  EXPECT_GE(verified[0], 10u);
+  EXPECT_LE(verified[0], 30u);
+}
+
+TEST(Dispatcher, VerificationWithOneWorkerAcceptsItsResults) {
+  DispatcherOptions o = options(50, 20);
+  o.config.set_verify_fraction(1.0);
+  Dispatcher d(o, scenario());
+  FakeWorker a(d.endpoint(), echo());
+  const auto results = d.evaluate(make_tasks(5));
+  for (int i = 0; i < 5; ++i)
+    EXPECT_EQ(results[i].fitness(), 2.0 * i);
+  EXPECT_EQ(d.stats().verify_skipped, 5u);
 }
 
 TEST(Dispatcher, BadBindAddressIsNamed) {
