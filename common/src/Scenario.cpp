@@ -23,6 +23,10 @@ const char* xor_only_key_set(const v1::BenchmarkTaskConfig& task) {
   return nullptr;
 }
 
+bool champion_tested(v1::BenchmarkTaskConfig::Kind kind) {
+  return kind == v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES;
+}
+
 void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
   if (!scenario.robot().has_description())
     return;

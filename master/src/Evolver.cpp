@@ -6,6 +6,7 @@
 
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Scenario.hpp"
+#include "sinew/master/neat/Champion.hpp"
 
 namespace sinew::master {
 namespace {
@@ -31,6 +32,10 @@ class GaEvolver final : public Evolver {
   }
   GenomeSize genome_size(std::size_t) const override { return {}; }
   int species() const override { return 0; }
+  std::size_t champion_to_test(std::span<const double> fitness) override {
+    return static_cast<std::size_t>(std::max_element(fitness.begin(), fitness.end()) -
+                                    fitness.begin());
+  }
 
   void save(v1::RunCheckpoint& cp) const override {
     for (const auto& g : population_)
@@ -99,6 +104,9 @@ class NeatEvolver final : public Evolver {
     return {static_cast<int>(enabled), static_cast<int>(g.hidden_count())};
   }
   int species() const override { return static_cast<int>(population_.species.size()); }
+  std::size_t champion_to_test(std::span<const double> fitness) override {
+    return neat::champion_to_test(population_, fitness);
+  }
 
   void save(v1::RunCheckpoint& cp) const override {
     *cp.mutable_neat() = neat::to_proto(population_);

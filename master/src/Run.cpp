@@ -13,6 +13,7 @@
 #include <fstream>
 #include <memory>
 #include <numeric>
+#include <optional>
 
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
@@ -164,6 +165,26 @@ GenerationStats summarise(const std::vector<v1::Result>& results) {
   const std::size_t n = sorted.size();
   s.median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
   return s;
+}
+
+// A champion-tested task (champion_tested, common/Scenario.hpp): the one
+// individual NEAT 1.2.1's rule picks from the evaluated generation runs the
+// task's solve test, as task (generation, individual, trial = trials) so no
+// result of the generation's batch can answer it. Not counted in the
+// evaluations, as NEAT 1.2.1 does not count it. Throws Interrupted.
+v1::Result solve_test_champion(Evolver& evolver, BatchEvaluator& evaluator,
+                               std::span<const double> fitness, std::span<const v1::Task> tasks,
+                               std::uint32_t trials) {
+  const std::size_t chosen = evolver.champion_to_test(fitness);
+  v1::Task test = tasks[chosen * trials];  // trial 0: its genome and seed
+  test.mutable_id()->set_trial(trials);
+  test.set_solve_test(true);
+  std::vector<v1::Result> result = evaluator.evaluate(std::span<const v1::Task>(&test, 1));
+  if (result.size() != 1)
+    throw Error("the solve test of generation " + std::to_string(test.id().generation()) + " got " +
+                std::to_string(result.size()) + " results");
+  *result[0].mutable_id() = test.id();
+  return result[0];
 }
 
 }  // namespace
@@ -320,7 +341,26 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
     fitness.resize(results.size());
     for (std::size_t i = 0; i < results.size(); ++i)
       fitness[i] = results[i].fitness();
-    const GenerationStats s = summarise(results);
+    GenerationStats s = summarise(results);
+    std::optional<v1::Result> solve_test;
+    if (config.scenario().has_task() && champion_tested(config.scenario().task().kind())) {
+      try {
+        solve_test = solve_test_champion(*evolver, evaluator, fitness, tasks, trials);
+      } catch (const Interrupted&) {
+        if (gen > 0)
+          save_checkpoint();
+        summary.interrupted = true;
+        return summary;
+      }
+      if (solve_test->outcome() == v1::OUTCOME_FAILED) {
+        std::string reason = "solve test: " + solve_test->error();
+        std::replace(reason.begin(), reason.end(), ',', ';');
+        std::replace(reason.begin(), reason.end(), '\n', ' ');
+        failures.row(std::to_string(gen) + "," + std::to_string(solve_test->id().individual()) +
+                     "," + reason);
+      }
+      s.solved = metric(*solve_test, "solved", 0.0) == 1.0 ? 1 : 0;
+    }
     const v1::Result& top = results[s.best_index];
     const GenomeSize size = evolver->genome_size(s.best_index);
     const bool network = config.has_neat();
@@ -354,6 +394,19 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
       summary.best_generation = gen;
       best = record;
       write_file_atomically(dir / "champions" / "best.json", json);
+    }
+    if (solve_test && s.solved > 0) {
+      // The solver of a champion-tested task, with its solve test's metrics.
+      const std::uint32_t i = solve_test->id().individual();
+      v1::ChampionRecord solver;
+      solver.set_generation(gen);
+      solver.set_individual(i);
+      solver.set_seed(tasks[i * trials].seed());
+      solver.set_fitness(solve_test->fitness());
+      solver.set_outcome(solve_test->outcome());
+      *solver.mutable_metrics() = solve_test->metrics();
+      *solver.mutable_genome() = tasks[i * trials].genome();
+      write_file_atomically(dir / "champions" / "solver.json", champion_json(solver));
     }
     summary.generations_done = gen + 1;
     summary.solved = s.solved > 0;

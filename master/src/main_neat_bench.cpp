@@ -31,6 +31,7 @@
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
 #include "sinew/common/neat/Network.hpp"
+#include "sinew/master/neat/Champion.hpp"
 #include "sinew/master/neat/Neat.hpp"
 #include "sinew/worker/tasks/PoleBalancing.hpp"
 #include "sinew/worker/tasks/Task.hpp"
@@ -52,6 +53,9 @@ struct StudySpec {
   std::string overlay;
   std::uint32_t seeds = 100;
   std::string task_overlay;
+  std::string reference;          // the published or measured figure the study compares with
+  std::uint32_t generations = 0;  // 0: the config's
+  std::uint32_t block = 0;        // > 0: also a row per block of this many seeds
 };
 
 // A study resolved from its files.
@@ -65,6 +69,8 @@ struct Study {
   neat::Network::Options network;
   std::uint32_t seeds = 100;
   std::uint32_t generations = 100;  // a run not solved within this many is a failure
+  std::string reference;
+  std::uint32_t block = 0;
 };
 
 // The parameter sets (docs/neat.md, "Benchmarks"), each in its config:
@@ -75,45 +81,65 @@ struct Study {
 // pole); its p2nv.ne for the double pole without velocities, population
 // 1000.
 const std::vector<std::string> kDefaultStudies = {"xor-multineat",
+                                                  "xor-multineat-300",
                                                   "xor-multineat-scored",
+                                                  "xor-multineat-scored-300",
                                                   "xor-multineat-earlier",
                                                   "xor-multineat-earlier-step03",
                                                   "xor-table71",
                                                   "xor-stanley",
                                                   "dpv"};
 
+// The figures the studies compare with (docs/neat.md, "Benchmarks").
+constexpr const char* kMultineatStanleyCriterion =
+    "MultiNEAT 2024 head, same parameters, one feed-forward pass and the 0.5 criterion, 300 "
+    "generations: 100/100 at 3,441";
+constexpr const char* kMultineatExampleScoring =
+    "MultiNEAT 2024 head, its example's scoring, 300 generations: 100/100 at 5,131";
+constexpr const char* kPublishedXor = "NEAT 1.2.1 published (Stanley 2002): 100/100 at 4,755";
+constexpr const char* kPublishedDpv = "NEAT published: 3,600";
+constexpr const char* kPublishedDpnv = "NEAT 1.2.1 published: 33,184";
+
 std::vector<StudySpec> all_studies() {
+  const std::string scored = "network { mode: SYNCHRONOUS } activations: 2 solve_fitness: 15";
   return {
       {"xor-multineat", "XOR, MultiNEAT's XOR example parameters (2024)",
-       "xor_multineat_example.yaml", "", "", 100, ""},
+       "xor_multineat_example.yaml", "", "", 100, "", kMultineatStanleyCriterion},
+      {"xor-multineat-300",
+       "XOR, MultiNEAT's XOR example parameters (2024), 300 generations as the example allows",
+       "xor_multineat_example.yaml", "", "", 100, "", kMultineatStanleyCriterion, 300},
       // As the example scores and stops: two synchronous activations per
       // pattern, solved when the fitness exceeds 15.
       {"xor-multineat-scored",
        "XOR, MultiNEAT's XOR example parameters (2024), scored as the example: two "
        "synchronous activations, solved above fitness 15",
-       "xor_multineat_example.yaml", "", "", 100,
-       "network { mode: SYNCHRONOUS } activations: 2 solve_fitness: 15"},
+       "xor_multineat_example.yaml", "", "", 100, scored, kMultineatExampleScoring},
+      {"xor-multineat-scored-300",
+       "XOR, MultiNEAT's XOR example parameters (2024), scored as the example, 300 generations",
+       "xor_multineat_example.yaml", "", "", 100, scored, kMultineatExampleScoring, 300},
       {"xor-multineat-earlier", "XOR, an earlier MultiNEAT XOR example's parameters",
-       "xor_multineat_example_earlier.yaml", "", "", 100, ""},
+       "xor_multineat_example_earlier.yaml", "", "", 100, "", ""},
       // The earlier example leaves the threshold step at MultiNEAT's
       // default: 0.3 in 2012-2015 (CompatTresholdModifier), 0.1 since.
       {"xor-multineat-earlier-step03",
        "XOR, an earlier MultiNEAT XOR example's parameters, threshold step 0.3 (MultiNEAT "
        "2012-2015)",
-       "xor_multineat_example_earlier.yaml", "", "compatibility_modifier: 0.3", 100, ""},
+       "xor_multineat_example_earlier.yaml", "", "compatibility_modifier: 0.3", 100, "", ""},
       {"xor-table71", "XOR, the dissertation's table 7.1 parameters", "xor_table71.yaml", "", "",
-       100, ""},
+       100, "", ""},
       {"xor-stanley", "XOR, NEAT 1.2.1 parameters (Stanley vocabulary)", "xor_stanley.yaml", "", "",
-       100, ""},
+       100, "", kPublishedXor},
       {"dpv", "double pole with velocities, NEAT 1.2.1 parameters", "double_pole.yaml", "", "", 20,
-       ""},
+       "", kPublishedDpv},
       {"dpv-multineat",
        "double pole with velocities, the earlier MultiNEAT XOR example's parameters",
-       "double_pole.yaml", "xor_multineat_example_earlier.yaml", "", 20, ""},
-      {"dpnv", "double pole without velocities, NEAT 1.2.1 p2nv parameters",
-       "double_pole_no_velocities.yaml", "", "", 10, ""},
+       "double_pole.yaml", "xor_multineat_example_earlier.yaml", "", 20, "", kPublishedDpv},
+      // NEAT 1.2.1's pole2_epoch: one champion a generation is solve-tested
+      // (neat::champion_to_test), as `sinew run` does.
+      {"dpnv", "double pole without velocities, NEAT 1.2.1 p2nv parameters and champion rule",
+       "double_pole_no_velocities.yaml", "", "", 40, "", kPublishedDpnv, 0, 20},
       {"pole1", "single pole, NEAT 1.2.1 parameters, random starts", "single_pole.yaml", "", "", 20,
-       ""},
+       "", ""},
   };
 }
 
@@ -164,7 +190,10 @@ Study resolve(const StudySpec& spec, const std::filesystem::path& dir) {
   s.config = merged(params.neat(), spec.overlay);
   s.network = {t.network().mode(), t.network().bias()};
   s.seeds = spec.seeds;
-  s.generations = static_cast<std::uint32_t>(task.generations());
+  s.generations =
+      spec.generations > 0 ? spec.generations : static_cast<std::uint32_t>(task.generations());
+  s.reference = spec.reference;
+  s.block = spec.block;
   return s;
 }
 
@@ -172,52 +201,81 @@ Study resolve(const StudySpec& spec, const std::filesystem::path& dir) {
 
 struct RunResult {
   bool solved = false;
-  std::uint64_t evaluations = 0;     // genomes evaluated up to and including the solving generation
-  std::uint32_t generations = 0;     // generations evaluated
-  std::size_t hidden = 0;            // hidden neurons of the first solver
-  std::size_t links = 0;             // enabled links of the first solver
-  std::uint32_t generalization = 0;  // dpnv only
-  double epoch_seconds = 0.0;        // total time in epoch()
-  std::size_t species = 0;           // at the end
+  std::uint64_t evaluations = 0;  // genomes evaluated up to and including the solving generation
+  std::uint64_t neat_evaluations = 0;  // as NEAT 1.2.1 counts them (neat_winner_id)
+  std::uint32_t generations = 0;       // generations evaluated
+  std::size_t hidden = 0;              // hidden neurons of the solver
+  std::size_t links = 0;               // enabled links of the solver
+  std::uint32_t generalization = 0;    // champion-tested tasks: the solver's starts survived
+  std::uint32_t solve_tests = 0;       // champion-tested tasks: solve tests run
+  double epoch_seconds = 0.0;          // total time in epoch()
+  std::size_t species = 0;             // at the end
 };
 
 bool g_trace = false;  // --trace: one line per generation
+
+// The winner NEAT 1.2.1's experiment reports among a generation's solvers:
+// the champion it tested (pole2_epoch without velocities), the first one
+// (pole2_epoch with velocities: its champion, the first of the top
+// fitness), else the last (xor_epoch and pole1_epoch keep the last).
+std::ptrdiff_t neat_winner(v1::BenchmarkTaskConfig::Kind kind, std::ptrdiff_t tested,
+                           std::ptrdiff_t first, std::ptrdiff_t last) {
+  if (champion_tested(kind))
+    return tested;
+  return kind == v1::BenchmarkTaskConfig::DOUBLE_POLE ? first : last;
+}
+
+// NEAT 1.2.1's genome id of individual `i`, which its experiments add to
+// pop x (generation - 1): in the first generation the position from 1, then
+// the position among its species' offspring from 0 (Species::reproduce
+// numbers them so). Sinew breeds species by species as NEAT does, so that
+// is i less the first index bred by the same species (`bred_by`: the
+// species id each individual was bred by; empty in generation 0).
+std::uint64_t neat_winner_id(std::size_t i, const std::vector<std::uint32_t>& bred_by) {
+  if (bred_by.empty())
+    return i + 1;
+  std::size_t first = i;
+  while (first > 0 && bred_by[first - 1] == bred_by[i])
+    --first;
+  return i - first;
+}
 
 RunResult run_one(const Study& study, std::uint64_t seed) {
   const neat::Neat engine(study.config, study.inputs, study.outputs);
   Rng rng(evolution_seed(seed));
   neat::Population population = engine.initial_population(rng);
+  const bool tested = champion_tested(study.rules.kind);
   RunResult result;
   std::vector<double> fitness;
+  std::vector<neat::Parents> lineage;
+  std::vector<std::uint32_t> bred_by;  // species id that bred each genome (after generation 0)
   for (std::uint32_t gen = 0; gen < study.generations; ++gen) {
     const std::size_t n = population.genomes.size();
     fitness.assign(n, 0.0);
-    std::ptrdiff_t solver = -1;
-    const bool dpnv = study.rules.kind == v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES;
+    std::ptrdiff_t first = -1;
+    std::ptrdiff_t last = -1;
     for (std::size_t i = 0; i < n; ++i) {
       neat::Network net(population.genomes[i], study.network);
-      if (dpnv) {  // Gruau's fitness only; the champion is tested below
-        fitness[i] = tasks::gruau_fitness(net);
-        continue;
-      }
       const tasks::TaskScore s =
           tasks::score_task(study.rules, net, population.genomes[i].hidden_count(),
                             evaluation_seed(seed, gen, static_cast<std::uint32_t>(i), 0));
       fitness[i] = s.fitness;
-      if (s.solved && solver < 0)
-        solver = static_cast<std::ptrdiff_t>(i);
+      if (s.solved) {
+        first = first < 0 ? static_cast<std::ptrdiff_t>(i) : first;
+        last = static_cast<std::ptrdiff_t>(i);
+      }
     }
-    if (dpnv) {
-      // As NEAT 1.2.1: only the generation's champion is tested for the
-      // 100,000 steps and the generalisation starts.
-      const auto best = static_cast<std::size_t>(std::max_element(fitness.begin(), fitness.end()) -
-                                                 fitness.begin());
-      neat::Network net(population.genomes[best], study.network);
-      const tasks::TaskScore s =
-          tasks::score_task(study.rules, net, population.genomes[best].hidden_count(), 0);
-      result.generalization = std::max(result.generalization, s.generalization);
-      if (s.solved)
-        solver = static_cast<std::ptrdiff_t>(best);
+    std::ptrdiff_t champion = -1;
+    if (tested) {  // as `sinew run`: one champion a generation, NEAT 1.2.1's rule
+      const std::uint32_t c = neat::champion_to_test(population, fitness);
+      neat::Network net(population.genomes[c], study.network);
+      const tasks::TaskScore s = tasks::champion_test(
+          study.rules, net, population.genomes[c].hidden_count(), evaluation_seed(seed, gen, c, 0));
+      ++result.solve_tests;
+      if (s.solved) {
+        first = last = champion = c;
+        result.generalization = s.generalization;
+      }
     }
     result.generations = gen + 1;
     result.evaluations += n;
@@ -236,17 +294,29 @@ RunResult run_one(const Study& study, std::uint64_t seed) {
           population.compatibility_threshold, hidden / static_cast<double>(n),
           links / static_cast<double>(n));
     }
-    if (solver >= 0) {
-      const auto& g = population.genomes[static_cast<std::size_t>(solver)];
+    if (first >= 0) {
+      const auto& g = population.genomes[static_cast<std::size_t>(first)];
       result.solved = true;
       result.hidden = g.hidden_count();
       result.links = static_cast<std::size_t>(std::count_if(
           g.links.begin(), g.links.end(), [](const neat::LinkGene& l) { return l.enabled; }));
+      const auto winner =
+          static_cast<std::size_t>(neat_winner(study.rules.kind, champion, first, last));
+      result.neat_evaluations =
+          static_cast<std::uint64_t>(n) * gen + neat_winner_id(winner, bred_by);
       break;
     }
+    std::vector<std::uint32_t> species_id(n);
+    for (const neat::Species& sp : population.species) {
+      for (std::uint32_t m : sp.members)
+        species_id[m] = sp.id;
+    }
     const auto t0 = Clock::now();
-    engine.epoch(population, fitness, rng);
+    engine.epoch(population, fitness, rng, &lineage);
     result.epoch_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    bred_by.resize(lineage.size());
+    for (std::size_t i = 0; i < lineage.size(); ++i)
+      bred_by[i] = species_id[lineage[i].mom];
   }
   result.species = population.species.size();
   return result;
@@ -282,6 +352,52 @@ Summary summarize(std::vector<double> xs) {
   return s;
 }
 
+// The solved runs of results[begin, end) (seeds first_seed + begin, ...).
+struct Rows {
+  std::uint32_t runs = 0;
+  std::uint32_t failures = 0;
+  std::string failed_seeds;
+  std::vector<double> evals, neat_evals, gens, hidden, links, generalization;
+};
+
+Rows collect(const std::vector<RunResult>& results, std::size_t begin, std::size_t end,
+             std::uint64_t first_seed) {
+  Rows r;
+  for (std::size_t i = begin; i < end; ++i) {
+    const RunResult& x = results[i];
+    ++r.runs;
+    if (!x.solved) {
+      ++r.failures;
+      r.failed_seeds += " " + std::to_string(first_seed + i);
+      continue;
+    }
+    r.evals.push_back(static_cast<double>(x.evaluations));
+    r.neat_evals.push_back(static_cast<double>(x.neat_evaluations));
+    r.gens.push_back(static_cast<double>(x.generations));
+    r.hidden.push_back(static_cast<double>(x.hidden));
+    r.links.push_back(static_cast<double>(x.links));
+    r.generalization.push_back(static_cast<double>(x.generalization));
+  }
+  return r;
+}
+
+// One table row: solved/runs, failures, Sinew's evaluations (mean (sd),
+// median, min, max), generations, hidden neurons, links, NEAT 1.2.1's
+// count, what it compares with.
+void print_row(const std::string& label, const Rows& r, const std::string& reference) {
+  const Summary e = summarize(r.evals);
+  const Summary g = summarize(r.gens);
+  const Summary h = summarize(r.hidden);
+  const Summary l = summarize(r.links);
+  const Summary n = summarize(r.neat_evals);
+  std::printf(
+      "|%s %zu/%u | %u | %.0f (%.0f) | %.0f | %.0f | %.0f | %.1f | %.2f (%.2f) | %.2f | "
+      "%.0f | %s |\n",
+      label.empty() ? "" : (" " + label + " |").c_str(), r.evals.size(), r.runs, r.failures, e.mean,
+      e.sd, e.median, e.min, e.max, g.mean, h.mean, h.sd, l.mean, n.mean,
+      reference.empty() ? "-" : reference.c_str());
+}
+
 void run_study(const Study& study, std::uint64_t first_seed, unsigned jobs) {
   std::vector<RunResult> results(study.seeds);
   std::atomic<std::uint32_t> next{0};
@@ -298,52 +414,45 @@ void run_study(const Study& study, std::uint64_t first_seed, unsigned jobs) {
     t.join();
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
 
-  std::vector<double> evals;
-  std::vector<double> gens;
-  std::vector<double> hidden;
-  std::vector<double> links;
-  std::vector<double> generalization;
   double epoch_seconds = 0.0;
   std::uint64_t epochs = 0;
-  std::uint32_t failures = 0;
-  std::string failed_seeds;
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const RunResult& r = results[i];
+  std::uint64_t solve_tests = 0;
+  for (const RunResult& r : results) {
     epoch_seconds += r.epoch_seconds;
     epochs += r.solved ? r.generations - 1 : r.generations;
-    if (!r.solved) {
-      ++failures;
-      failed_seeds += " " + std::to_string(first_seed + i);
-      continue;
-    }
-    evals.push_back(static_cast<double>(r.evaluations));
-    gens.push_back(static_cast<double>(r.generations));
-    hidden.push_back(static_cast<double>(r.hidden));
-    links.push_back(static_cast<double>(r.links));
-    generalization.push_back(static_cast<double>(r.generalization));
+    solve_tests += r.solve_tests;
   }
-  const Summary e = summarize(evals);
-  const Summary g = summarize(gens);
-  const Summary h = summarize(hidden);
-  const Summary l = summarize(links);
+  const Rows all = collect(results, 0, results.size(), first_seed);
+  const char* header =
+      "| solved | failures | evaluations mean (sd) | median | min | max | generations mean |"
+      " hidden neurons mean (sd) | enabled links mean | NEAT 1.2.1 count mean | compare with |\n";
+  const char* rule = "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::printf("\n%s: %s\n", study.name.c_str(), study.description.c_str());
   std::printf("population %d, %u seeds from %llu, at most %u generations\n",
               study.config.population(), study.seeds, static_cast<unsigned long long>(first_seed),
               study.generations);
-  std::printf(
-      "| solved | failures | evaluations mean (sd) | median | min | max | generations mean |"
-      " hidden neurons mean (sd) | enabled links mean |\n");
-  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
-  std::printf("| %zu/%u | %u | %.0f (%.0f) | %.0f | %.0f | %.0f | %.1f | %.2f (%.2f) | %.2f |\n",
-              evals.size(), study.seeds, failures, e.mean, e.sd, e.median, e.min, e.max, g.mean,
-              h.mean, h.sd, l.mean);
-  if (study.rules.kind == v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES &&
-      !generalization.empty()) {
-    std::printf("generalisation of the solvers (of 625): mean %.1f\n",
-                summarize(generalization).mean);
+  std::printf("%s%s", header, rule);
+  print_row("", all, study.reference);
+  if (study.block > 0 && study.block < study.seeds) {
+    std::printf("\n| seeds |%s| --- |%s", header + 1, rule + 1);
+    for (std::size_t b = 0; b < results.size(); b += study.block) {
+      const std::size_t e = std::min<std::size_t>(b + study.block, results.size());
+      print_row(std::to_string(first_seed + b) + "-" + std::to_string(first_seed + e - 1),
+                collect(results, b, e, first_seed), study.reference);
+    }
   }
-  if (failures > 0)
-    std::printf("failed seeds:%s\n", failed_seeds.c_str());
+  std::printf(
+      "evaluations: every genome of every generation up to the solving one; NEAT 1.2.1's "
+      "count: population x (generation - 1) + the winner's genome id\n");
+  if (champion_tested(study.rules.kind) && !all.generalization.empty()) {
+    const Summary s = summarize(all.generalization);
+    std::printf(
+        "generalisation of the solvers (of 625): mean %.1f, min %.0f, max %.0f; %llu solve "
+        "tests (one champion a generation, NEAT 1.2.1's rule)\n",
+        s.mean, s.min, s.max, static_cast<unsigned long long>(solve_tests));
+  }
+  if (all.failures > 0)
+    std::printf("failed seeds:%s\n", all.failed_seeds.c_str());
   std::printf("wall %.1f s with %u job(s); epoch() mean %.3f ms over %llu epochs\n", wall, jobs,
               epochs > 0 ? 1e3 * epoch_seconds / static_cast<double>(epochs) : 0.0,
               static_cast<unsigned long long>(epochs));

@@ -8,6 +8,8 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -283,6 +285,77 @@ TEST(NeatRun, BenchmarkTaskStopsWhenSolved) {
   for (std::size_t row = 1; row + 1 < t.size(); ++row)
     EXPECT_EQ(column(t, row, "solved"), "0");
   expect_champion_reproduces(out);
+}
+
+// The cells of the first table row sinew-neat-bench prints under "NAME: ".
+std::vector<std::string> bench_row(const std::string& out, const std::string& name) {
+  std::istringstream in(out);
+  std::string line;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line.rfind(name + ": ", 0) == 0) {
+      inside = true;
+    } else if (inside && line.size() > 2 && line[0] == '|' && std::isdigit(line[2])) {
+      std::vector<std::string> cells;
+      std::string cell;
+      std::istringstream row(line.substr(1));
+      while (std::getline(row, cell, '|'))
+        cells.push_back(cell);
+      return cells;
+    }
+  }
+  return {};
+}
+
+// The double pole without velocities: `sinew run` solve-tests one champion a
+// generation by NEAT 1.2.1's rule (not every genome), as sinew-neat-bench
+// does, so the two solve a seed at the same generation after the same
+// evaluations, and the solver replays. Population 150 and seed 2 solve in
+// a few generations (a few seconds).
+TEST(NeatRun, DoublePoleWithoutVelocitiesIsSolvedWhereTheBenchSolvesIt) {
+  const std::string seed = "2";
+  const std::string population = "150";
+  const fs::path out = scratch_dir("neat-dpnv") / "run";
+  const auto r = run_program(
+      run_args(config("benchmarks/double_pole_no_velocities.yaml"), out,
+               {"--workers", "2", "--seed", seed, "--set", "neat.population=" + population}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto bench = run_program({neat_bench(), "dpnv", "--seeds", "1", "--first-seed", seed,
+                                  "--population", population, "--jobs", "1"});
+  ASSERT_EQ(bench.exit_code, 0) << bench.err;
+  const auto cells = bench_row(bench.out, "dpnv");
+  ASSERT_GE(cells.size(), 7u) << bench.out;
+  ASSERT_EQ(cells[0], " 1/1 ") << bench.out;  // solved
+  const auto t = csv(out / "generations.csv");
+  ASSERT_GE(t.size(), 2u);
+  const std::size_t last = t.size() - 1;
+  EXPECT_EQ(column(t, last, "solved"), "1");
+  for (std::size_t row = 1; row < last; ++row)
+    EXPECT_EQ(column(t, row, "solved"), "0") << "generation " << row - 1;
+  // The bench's mean evaluations (one run: its own) and generations.
+  EXPECT_EQ(std::stod(column(t, last, "evaluations")), std::stod(cells[2])) << bench.out;
+  EXPECT_EQ(static_cast<double>(last), std::stod(cells[6])) << bench.out;
+  EXPECT_LT(last, 50u) << "the seed no longer solves quickly: pick another";
+
+  // The solver, with its solve test's metrics; sinew-eval --solve-test
+  // reproduces them.
+  const fs::path solver = out / "champions" / "solver.json";
+  ASSERT_TRUE(fs::exists(solver));
+  const v1::ChampionRecord record = read_champion(solver);
+  double generalization = -1.0;
+  for (const auto& m : record.metrics()) {
+    if (m.name() == "generalization")
+      generalization = m.value();
+  }
+  EXPECT_GE(generalization, 200.0);
+  const auto replay = run_program({evaluator(), "--config", (out / "config.yaml").string(),
+                                   "--champion", solver.string(), "--solve-test"});
+  ASSERT_EQ(replay.exit_code, 0) << replay.err;
+  EXPECT_THAT(replay.out, HasSubstr("solved 1\n"));
+  EXPECT_EQ(printed_fitness(replay.out), record.fitness());
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "generalization %.17g\n", generalization);
+  EXPECT_THAT(replay.out, HasSubstr(expected));
 }
 
 TEST(NeatRun, ConfigErrorsNameTheKey) {

@@ -324,6 +324,92 @@ TEST(NeatMutation, MultineatRouletteFollowsItsWeights) {
   EXPECT_EQ(g.hidden_count(), 20u);
 }
 
+// Seed 2 x 1 (links 0-2 -> 3) and a hidden neuron 4 on 0 -> 4 -> 3, so
+// neuron 0 has two links out and every other source one.
+Genome two_links_from_input_0() {
+  Genome g = seed_genome(2, 1, kSigmoid);
+  g.neurons.push_back({4, v1::NeatNeuronGene::HIDDEN, kSigmoid});
+  g.links.push_back({3, 0, 4, 0.5});
+  g.links.push_back({4, 4, 3, 0.5});
+  return g;
+}
+
+TEST(NeatMutation, ToggleEnableDisablesOnlyALinkWhoseSourceKeepsAnother) {
+  int disabled = 0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    Genome g = two_links_from_input_0();
+    Rng rng(seed);
+    const Genome before = g;
+    const bool changed = toggle_enable(g, rng);
+    EXPECT_EQ(changed, g != before);
+    EXPECT_EQ(validate(g), "");
+    for (const LinkGene& l : g.links) {
+      if (l.enabled)
+        continue;
+      ++disabled;
+      EXPECT_EQ(l.from, 0u) << "a link whose source had no other was disabled";
+      EXPECT_EQ(std::count_if(g.links.begin(), g.links.end(),
+                              [&](const LinkGene& o) { return o.enabled && o.from == l.from; }),
+                1);
+    }
+    // A disabled link, drawn again, is enabled again.
+    if (changed) {
+      for (int i = 0; i < 64 && g != before; ++i)
+        toggle_enable(g, rng);
+      EXPECT_EQ(g, before);
+    }
+  }
+  EXPECT_GT(disabled, 0);
+}
+
+TEST(NeatMutation, ReenableEnablesTheFirstDisabledLink) {
+  Genome g = two_links_from_input_0();
+  g.links[1].enabled = false;
+  g.links[3].enabled = false;
+  ASSERT_TRUE(reenable_link(g));
+  EXPECT_TRUE(g.links[1].enabled);
+  EXPECT_FALSE(g.links[3].enabled);
+  ASSERT_TRUE(reenable_link(g));
+  EXPECT_TRUE(g.links[3].enabled);
+  EXPECT_FALSE(reenable_link(g));
+}
+
+// Stanley's non-structural mutations, in NEAT 1.2.1's order; a probability
+// of 0 draws nothing, so older configs keep their random streams.
+TEST(NeatMutation, StanleyToggleAndReenableDrawOnlyWhenOn) {
+  v1::NeatConfig c;
+  auto* st = c.mutable_stanley();
+  st->set_mutate_add_node_prob(0.0);
+  st->set_mutate_add_link_prob(0.0);
+  st->set_mutate_link_weights_prob(0.0);
+  const Genome start = two_links_from_input_0();
+  {
+    Genome g = start;
+    InnovationHistory h(g);
+    Rng rng(3);
+    Rng three(3);
+    for (int i = 0; i < 3; ++i)
+      three.uniform();
+    EXPECT_EQ(mutate(g, h, resolve(c), rng), Mutation::kNone);
+    EXPECT_EQ(rng.state(), three.state());  // add node, add link, weights: 3 draws
+    EXPECT_EQ(g, start);
+  }
+  st->set_mutate_gene_reenable_prob(1.0);
+  Genome g = start;
+  g.links[2].enabled = false;
+  InnovationHistory h(g);
+  Rng rng(3);
+  EXPECT_EQ(mutate(g, h, resolve(c), rng), Mutation::kEnable);
+  EXPECT_TRUE(g.links[2].enabled);
+  st->set_mutate_gene_reenable_prob(0.0);
+  st->set_mutate_toggle_enable_prob(1.0);
+  int toggled = 0;
+  for (int i = 0; i < 50; ++i)
+    toggled += mutate(g, h, resolve(c), rng) == Mutation::kEnable;
+  EXPECT_GT(toggled, 0);
+  EXPECT_EQ(validate(g), "");
+}
+
 Genome random_genome(std::uint32_t inputs, std::uint32_t outputs, int mutations,
                      InnovationHistory& h, const Settings& s, Rng& rng) {
   Genome g = seed_genome(inputs, outputs, kSigmoid);

@@ -163,7 +163,7 @@ TEST(Tasks, SinglePoleStartsFromTheSeed) {
   EXPECT_TRUE(differ) << "every seed gave the same start";
 }
 
-TEST(Tasks, DoublePoleWithoutVelocitiesUsesGruausFitness) {
+TEST(Tasks, DoublePoleWithoutVelocitiesScoresGruausFitnessAndSolveTestsOnRequest) {
   const neat::Genome g = test::random_network(3, 1, 1, 2, 1.0, 31);
   neat::Network net(g, {v1::NeatNetworkConfig::SYNCHRONOUS, 0.5});
   const double gruau = tasks::gruau_fitness(net);
@@ -171,23 +171,45 @@ TEST(Tasks, DoublePoleWithoutVelocitiesUsesGruausFitness) {
   const auto run =
       tasks::balance_double_pole_no_velocities(net, tasks::DoublePole::standard_start(), 100000);
   const auto model = compile(task("kind: double_pole_no_velocities, network: {bias: 0.5}"));
+  // A plain evaluation: Gruau's fitness only, never solved (the run
+  // solve-tests one champion a generation).
   const v1::Result r = evaluate(*model, with_network(g), 3);
   ASSERT_EQ(r.outcome(), v1::OUTCOME_OK) << r.error();
   EXPECT_EQ(r.fitness(), gruau);
-  EXPECT_EQ(metric(r, "steps"), static_cast<double>(run.steps));
-  EXPECT_EQ(metric(r, "generalization"), 0.0);  // not run: it fell before 100,000
   EXPECT_EQ(metric(r, "solved"), 0.0);
+  EXPECT_EQ(metric(r, "steps", -1.0), -1.0);
+  EXPECT_EQ(metric(r, "generalization", -1.0), -1.0);
+
+  // The solve test (Task.solve_test): 100,000 steps from the standard start.
+  EvaluationOptions test_it;
+  test_it.solve_test = true;
+  const v1::Result fell = evaluate(*model, with_network(g), 3, test_it);
+  ASSERT_EQ(fell.outcome(), v1::OUTCOME_OK) << fell.error();
+  EXPECT_EQ(fell.fitness(), gruau);
+  EXPECT_EQ(metric(fell, "steps"), static_cast<double>(run.steps));
+  EXPECT_EQ(metric(fell, "generalization"), 0.0);  // not run: it fell before 100,000
+  EXPECT_EQ(metric(fell, "solved"), 0.0);
 
   // Surviving max_steps runs the 625 starts; solved needs 200 of them.
   ASSERT_GE(run.steps, 1u);
   const v1::Result tested = evaluate(
       *compile(task("kind: double_pole_no_velocities, max_steps: " + std::to_string(run.steps) +
                     ", network: {bias: 0.5}")),
-      with_network(g), 3);
+      with_network(g), 3, test_it);
   const double score = tasks::generalization_score(net);
   EXPECT_EQ(metric(tested, "steps"), static_cast<double>(run.steps));
   EXPECT_EQ(metric(tested, "generalization"), score);
   EXPECT_EQ(metric(tested, "solved"), score >= 200 ? 1.0 : 0.0);
+}
+
+// Tasks solved per genome ignore the flag: the solve test is the score.
+TEST(Tasks, SolveTestOfAPerGenomeTaskIsItsScore) {
+  const neat::Genome g = test::random_network(6, 1, 1, 2, 1.0, 33);
+  const auto model = compile(task("kind: double_pole, max_steps: 500"));
+  EvaluationOptions test_it;
+  test_it.solve_test = true;
+  EXPECT_TRUE(test::identical(evaluate(*model, with_network(g), 1),
+                              evaluate(*model, with_network(g), 1, test_it)));
 }
 
 }  // namespace

@@ -319,7 +319,9 @@ class Session {
           spin = spin + 1;
         }
       }
-      *result = evaluate(*scenario->compiled, task.genome(), task.seed());
+      EvaluationOptions options;
+      options.solve_test = task.solve_test();
+      *result = evaluate(*scenario->compiled, task.genome(), task.seed(), options);
     } catch (const std::exception& e) {
       result->Clear();
       result->set_outcome(v1::OUTCOME_INTERNAL_ERROR);

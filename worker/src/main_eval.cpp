@@ -116,6 +116,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   bool json = false;
   bool physics_only = false;
+  bool solve_test = false;
   app.add_option("--config", config_file, "experiment config (YAML), e.g. a run's config.yaml")
       ->required();
   auto* champion = app.add_option("--champion", champion_file,
@@ -132,6 +133,10 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "print the Result message as JSON instead of lines");
   app.add_flag("--physics-only", physics_only,
                "hold every joint at 0 rad instead of running the controller (robots only)");
+  app.add_flag("--solve-test", solve_test,
+               "benchmark tasks: run the task's solve test, as the run does on one champion a "
+               "generation (the double pole without velocities: 100,000 steps, then the 625 "
+               "generalisation starts)");
   app.add_option("--trace", trace_file,
                  "write the step-by-step trajectory to this CSV file (robots only; network "
                  "controllers add their inputs)");
@@ -175,11 +180,14 @@ int main(int argc, char** argv) {
       throw sinew::ConfigError(
           "--physics-only and --trace need a robot; this config is a benchmark task");
     }
+    if (solve_test && !config.scenario().has_task())
+      throw sinew::ConfigError("--solve-test needs a benchmark task config (scenario.task)");
     sinew::worker::init_physics();
     const auto compiled = sinew::worker::compile(sinew::compile_scenario(config.scenario()));
     sinew::worker::EvaluationTrace trace;
     sinew::worker::EvaluationOptions options;
     options.physics_only = physics_only;
+    options.solve_test = solve_test;
     if (!trace_file.empty())
       options.trace = &trace;
     // A run with several trials per genome recorded their mean: replay every

@@ -264,6 +264,31 @@ bool remove_link(Genome& g, const Settings& s, Rng& rng) {
   return false;
 }
 
+bool toggle_enable(Genome& g, Rng& rng) {
+  if (g.links.empty())
+    return false;
+  LinkGene& l = g.links[rng.below(g.links.size())];
+  if (!l.enabled) {
+    l.enabled = true;
+    return true;
+  }
+  const bool other_out = std::any_of(g.links.begin(), g.links.end(), [&](const LinkGene& o) {
+    return o.enabled && o.from == l.from && o.innovation != l.innovation;
+  });
+  if (other_out)
+    l.enabled = false;
+  return other_out;
+}
+
+bool reenable_link(Genome& g) {
+  const auto it =
+      std::find_if(g.links.begin(), g.links.end(), [](const LinkGene& l) { return !l.enabled; });
+  if (it == g.links.end())
+    return false;
+  it->enabled = true;
+  return true;
+}
+
 Mutation mutate(Genome& g, InnovationHistory& history, const Settings& s, Rng& rng) {
   if (s.stanley_rules()) {
     const auto& st = s.stanley;
@@ -271,11 +296,18 @@ Mutation mutate(Genome& g, InnovationHistory& history, const Settings& s, Rng& r
       return add_neuron(g, history, s, rng) ? Mutation::kAddNeuron : Mutation::kNone;
     if (rng.chance(st.mutate_add_link_prob()))
       return add_link(g, history, s, rng) ? Mutation::kAddLink : Mutation::kNone;
-    if (rng.chance(st.mutate_link_weights_prob())) {
+    // NEAT 1.2.1's other non-structural mutations, each independent. A
+    // probability of 0 draws nothing, so configs without them keep their
+    // random streams.
+    const bool weights = rng.chance(st.mutate_link_weights_prob());
+    if (weights)
       mutate_weights_stanley(g, s, rng);
-      return Mutation::kWeights;
-    }
-    return Mutation::kNone;
+    bool enables = false;
+    if (st.mutate_toggle_enable_prob() > 0.0 && rng.chance(st.mutate_toggle_enable_prob()))
+      enables = toggle_enable(g, rng);
+    if (st.mutate_gene_reenable_prob() > 0.0 && rng.chance(st.mutate_gene_reenable_prob()))
+      enables = reenable_link(g) || enables;
+    return weights ? Mutation::kWeights : enables ? Mutation::kEnable : Mutation::kNone;
   }
   const auto& m = s.multineat;
   const double weights[4] = {m.add_neuron_prob(), m.add_link_prob(), m.remove_link_prob(),

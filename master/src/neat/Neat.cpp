@@ -475,6 +475,8 @@ v1::NeatState to_proto(const Population& p) {
     out->set_best_fitness(s.best_fitness);
     if (s.obliterated)
       out->set_obliterated(true);
+    if (s.checked)
+      out->set_checked(true);
     *out->mutable_representative() = to_proto(s.representative);
     out->mutable_members()->Add(s.members.begin(), s.members.end());
   }
@@ -502,6 +504,7 @@ Population from_proto(const v1::NeatState& m) {
     out.gens_no_improvement = s.gens_no_improvement();
     out.best_fitness = s.best_fitness();
     out.obliterated = s.obliterated();
+    out.checked = s.checked();
     out.representative = from_proto(s.representative());
     out.members.assign(s.members().begin(), s.members().end());
     if (out.members.empty())

@@ -203,7 +203,7 @@ v1::Result evaluate(const CompiledScenario& scenario, const v1::Genome& genome, 
                     const EvaluationOptions& options) {
   try {
     if (scenario.is_task)
-      return run_task(scenario, genome, seed);
+      return run_task(scenario, genome, seed, options.solve_test);
     init_physics();
     return run(scenario, genome, seed, options);
   } catch (const std::exception& e) {

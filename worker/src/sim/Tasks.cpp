@@ -4,11 +4,13 @@
 #include <string>
 
 #include "sim/NetworkController.hpp"
+#include "sinew/common/Scenario.hpp"
 #include "sinew/worker/tasks/Task.hpp"
 
 namespace sinew::worker {
 
-v1::Result run_task(const CompiledScenario& model, const v1::Genome& genome, std::uint64_t seed) {
+v1::Result run_task(const CompiledScenario& model, const v1::Genome& genome, std::uint64_t seed,
+                    bool solve_test) {
   const TaskModel& task = model.task;
   v1::Result result;
   std::string what = v1::BenchmarkTaskConfig::Kind_Name(task.rules.kind);
@@ -24,16 +26,19 @@ v1::Result run_task(const CompiledScenario& model, const v1::Genome& genome, std
     return result;
   }
   neat::Network net(decoded, task.options);
-  const tasks::TaskScore s = tasks::score_task(task.rules, net, decoded.hidden_count(), seed);
+  const tasks::TaskScore s =
+      solve_test ? tasks::champion_test(task.rules, net, decoded.hidden_count(), seed)
+                 : tasks::score_task(task.rules, net, decoded.hidden_count(), seed);
   result.set_outcome(v1::OUTCOME_OK);
   result.set_fitness(s.fitness);
   add_metric(result, "solved", s.solved ? 1.0 : 0.0);
+  const bool tested = champion_tested(task.rules.kind);
   if (task.rules.kind == v1::BenchmarkTaskConfig::XOR) {
     add_metric(result, "error", s.error);
-  } else {
+  } else if (!tested || solve_test) {
     add_metric(result, "steps", static_cast<double>(s.steps));
   }
-  if (task.rules.kind == v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES)
+  if (tested && solve_test)
     add_metric(result, "generalization", static_cast<double>(s.generalization));
   return result;
 }

@@ -11,8 +11,11 @@
 namespace sinew::worker {
 
 // fitness and metrics of one task evaluation; `seed` draws the single
-// pole's random start (the other tasks are deterministic). Throws only on
-// internal errors; a genome that does not fit is OUTCOME_INVALID_GENOME.
-v1::Result run_task(const CompiledScenario& model, const v1::Genome& genome, std::uint64_t seed);
+// pole's random start (the other tasks are deterministic). With
+// `solve_test`, the task's champion test (tasks::champion_test) instead of
+// the plain score. Throws only on internal errors; a genome that does not
+// fit is OUTCOME_INVALID_GENOME.
+v1::Result run_task(const CompiledScenario& model, const v1::Genome& genome, std::uint64_t seed,
+                    bool solve_test = false);
 
 }  // namespace sinew::worker

@@ -36,18 +36,26 @@ TaskScore score_task(const TaskRules& rules, neat::Network& network, std::size_t
       s.solved = s.steps == rules.max_steps;
       break;
     }
-    case v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES: {
+    case v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES:
       s.fitness = gruau_fitness(network);
-      network.reset();
-      s.steps =
-          balance_double_pole_no_velocities(network, DoublePole::standard_start(), rules.max_steps)
-              .steps;
-      if (s.steps == rules.max_steps)
-        s.generalization = generalization_score(network);
-      s.solved = s.generalization >= kGeneralizationToSolve;
       break;
-    }
   }
+  return s;
+}
+
+TaskScore champion_test(const TaskRules& rules, neat::Network& network, std::size_t hidden,
+                        std::uint64_t seed) {
+  if (rules.kind != v1::BenchmarkTaskConfig::DOUBLE_POLE_NO_VELOCITIES)
+    return score_task(rules, network, hidden, seed);
+  TaskScore s;
+  s.fitness = gruau_fitness(network);
+  network.reset();
+  s.steps =
+      balance_double_pole_no_velocities(network, DoublePole::standard_start(), rules.max_steps)
+          .steps;
+  if (s.steps == rules.max_steps)
+    s.generalization = generalization_score(network);
+  s.solved = s.generalization >= kGeneralizationToSolve;
   return s;
 }
 

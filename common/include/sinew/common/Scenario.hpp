@@ -20,6 +20,12 @@ void check_scenario(const ScenarioConfig& scenario, const std::string& where);
 // config check and the worker's scenario compile both refuse it.
 const char* xor_only_key_set(const v1::BenchmarkTaskConfig& task);
 
+// True for benchmark tasks whose solve test is too costly for every genome
+// (the double pole without velocities): each generation the run has one
+// champion solve-tested (Task.solve_test; chosen by NEAT 1.2.1's rule,
+// neat::champion_to_test), and the others only scored.
+bool champion_tested(v1::BenchmarkTaskConfig::Kind kind);
+
 // The scenario a worker receives: the same config with the robot compiled to
 // an explicit description (generators run here, on the master), so workers
 // need nothing but the task to evaluate it.

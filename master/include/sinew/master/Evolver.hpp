@@ -41,6 +41,11 @@ class Evolver {
   virtual GenomeSize genome_size(std::size_t i) const = 0;
   // Species of the current generation (0 for the GA).
   virtual int species() const = 0;
+  // The individual of the evaluated current generation (`fitness` in its
+  // order) whose solve test a champion-tested task runs: NEAT 1.2.1's rule
+  // (neat::champion_to_test, which remembers the species it tested in the
+  // state save() keeps), or the GA's fittest (the first on ties).
+  virtual std::size_t champion_to_test(std::span<const double> fitness) = 0;
 
   // The current generation's state into cp (population, and NEAT's
   // species and innovations); restore() reads it back.

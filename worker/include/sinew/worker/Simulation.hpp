@@ -79,6 +79,10 @@ struct EvaluationOptions {
   bool physics_only = false;
   // If set, filled with the evaluation's trajectory (cleared first).
   EvaluationTrace* trace = nullptr;
+  // Benchmark tasks (Task.solve_test): run the task's solve test on the
+  // genome (tasks::champion_test), as the run asks for one champion a
+  // generation of a champion-tested task.
+  bool solve_test = false;
 };
 
 // Evaluates one genome: fitness = f(genome, scenario, seed). Every random
@@ -91,7 +95,7 @@ struct EvaluationOptions {
 // fitness 0), anything else unexpected OUTCOME_INTERNAL_ERROR; `error` says
 // why. Metrics of robots: distance, mean_torso_height, final_torso_x/y/z,
 // simulated_time (docs/physics.md defines them); of tasks: solved (0 or 1)
-// and the task's own (docs/controllers.md). Tasks ignore `options`. Not
+// and the task's own (docs/controllers.md). Tasks read only `options.solve_test`. Not
 // thread-safe (ODE's global RNG): one evaluation at a time per process.
 v1::Result evaluate(const CompiledScenario& scenario, const v1::Genome& genome, std::uint64_t seed,
                     const EvaluationOptions& options = {});

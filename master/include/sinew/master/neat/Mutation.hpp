@@ -55,7 +55,17 @@ bool add_link(Genome& genome, InnovationHistory& history, const Settings& settin
 // than 2 links or no draw qualified.
 bool remove_link(Genome& genome, const Settings& settings, Rng& rng);
 
-enum class Mutation { kNone, kAddNeuron, kAddLink, kRemoveLink, kWeights };
+// NEAT 1.2.1's mutate_toggle_enable(1): a uniformly chosen link's enabled
+// flag flips, except that an enabled link is disabled only if another
+// enabled link leaves the same neuron. Returns whether a flag changed.
+bool toggle_enable(Genome& genome, Rng& rng);
+
+// NEAT 1.2.1's mutate_gene_reenable: the first disabled link (lowest
+// innovation) is enabled. False if every link is enabled. Draws nothing.
+bool reenable_link(Genome& genome);
+
+// kEnable: only enabled flags changed (toggle_enable, reenable_link).
+enum class Mutation { kNone, kAddNeuron, kAddLink, kRemoveLink, kWeights, kEnable };
 
 // The vocabulary's mutation of one baby.
 //   MultiNEAT: exactly one mutation, drawn by roulette in proportion to
@@ -63,8 +73,10 @@ enum class Mutation { kNone, kAddNeuron, kAddLink, kRemoveLink, kWeights };
 //     one that fails (a weight mutation fails if it changed no weight) is
 //     drawn again, at most 64 draws in all.
 //   Stanley (NEAT 1.2.1): add a neuron with mutate_add_node_prob; else add a
-//     link with mutate_add_link_prob; else mutate the weights with
-//     mutate_link_weights_prob.
+//     link with mutate_add_link_prob; else, each independently and in this
+//     order, mutate the weights with mutate_link_weights_prob, toggle_enable
+//     with mutate_toggle_enable_prob and reenable_link with
+//     mutate_gene_reenable_prob (no draw for a probability of 0).
 // Returns the mutation made.
 Mutation mutate(Genome& genome, InnovationHistory& history, const Settings& settings, Rng& rng);
 

@@ -20,6 +20,7 @@ struct Species {
   Genome representative;                  // first member; babies meet the leader instead
   std::vector<std::uint32_t> members;     // indices into Population::genomes
   bool obliterated = false;               // Stanley: fitness x 0.01 for good (obliterate_interval)
+  bool checked = false;  // champion solve-tested since best_fitness last rose (Champion.hpp)
 
   bool operator==(const Species&) const = default;
 };

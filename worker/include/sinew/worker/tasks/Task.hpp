@@ -2,7 +2,8 @@
 
 // One evaluation of a benchmark task (scenario.task), shared by the worker
 // (worker/src/sim/Tasks.cpp) and sinew-neat-bench, so the two score and
-// count "solved" the same way.
+// count "solved" the same way (with the same champion rule,
+// neat::champion_to_test, for champion_tested tasks).
 
 #include <cstddef>
 #include <cstdint>
@@ -37,11 +38,18 @@ struct TaskScore {
 
 // Scores `network` (fresh from its genome, `hidden` hidden neurons) on the
 // task; `seed` draws the single pole's random start (the other tasks are
-// deterministic). The double pole without velocities: Gruau's fitness, and
-// solved if the network also balances max_steps from the standard start and
-// then survives kGeneralizationToSolve of the 625 starts (tried only when
-// the first holds).
+// deterministic). Tasks that are not champion_tested (common/Scenario.hpp) also say whether the
+// network solved them; a champion-tested task scores its fitness only (the
+// double pole without velocities: Gruau's fitness), and `solved` is false.
 TaskScore score_task(const TaskRules& rules, neat::Network& network, std::size_t hidden,
                      std::uint64_t seed);
+
+// The solve test of a champion_tested task, on a network fresh from its
+// genome: its fitness as score_task gives it, and whether it solves the
+// task. The double pole without velocities: it must balance max_steps from
+// the standard start, and then survive kGeneralizationToSolve of the 625
+// starts (tried only when the first holds). Other tasks: score_task.
+TaskScore champion_test(const TaskRules& rules, neat::Network& network, std::size_t hidden,
+                        std::uint64_t seed);
 
 }  // namespace sinew::tasks
