@@ -9,6 +9,7 @@ add_library(sinew_common STATIC
     src/Random.cpp
     src/Scenario.cpp
     src/Results.cpp
+    src/robots/Fish.cpp
     src/robots/Hexapod.cpp
     src/robots/Legged.cpp
     src/robots/Quadruped.cpp

@@ -3,10 +3,13 @@
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "sinew/common/Dmm.hpp"
 #include "sinew/common/Error.hpp"
+#include "sinew/common/robots/Fish.hpp"
 #include "sinew/common/robots/Hexapod.hpp"
 #include "sinew/common/robots/Quadruped.hpp"
 #include "sinew/common/robots/Worm.hpp"
@@ -23,7 +26,29 @@ const char* xor_only_key_set(const v1::BenchmarkTaskConfig& task) {
   return nullptr;
 }
 
+StationSchedule station_schedule(const ScenarioConfig& scenario) {
+  const auto& sk = scenario.station_keeping();
+  const double dt = scenario.timestep();
+  const double steps = std::max(1.0, std::round(scenario.duration() / dt));
+  const double transient = std::round(sk.transient() / dt);
+  const double every = std::max(1.0, std::round(sk.sample_period() / dt));
+  const double samples = std::floor((steps - transient) / every);
+  if (!(samples >= 1) || steps > 1e9) {
+    throw ConfigError(
+        "scenario.station_keeping.transient: must end at least one sample_period before "
+        "scenario.duration (no fitness sample otherwise)");
+  }
+  return {static_cast<int>(transient + every), static_cast<int>(every), static_cast<int>(samples)};
+}
+
 void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
+  if (scenario.objective() == v1::ScenarioConfig::STATION_KEEPING) {
+    try {
+      station_schedule(scenario);
+    } catch (const ConfigError& e) {
+      throw ConfigError((where.empty() ? "" : where + ": ") + e.what());
+    }
+  }
   if (!scenario.robot().has_description())
     return;
   const auto& robot = scenario.robot().description();
@@ -59,6 +84,8 @@ void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
     }
     if (j.parent() == j.child())
       throw ConfigError(p + ": parent and child are the same body");
+    if (j.drive() == v1::Joint::VELOCITY && j.type() != v1::Joint::HINGE)
+      throw ConfigError(p + ".drive: velocity drive is for hinges only");
     if (!(j.lo1() < j.hi1()) || !(j.lo2() < j.hi2())) {
       throw ConfigError(p + ": each lower limit must be below its upper limit");
     }
@@ -75,6 +102,8 @@ ScenarioConfig compile_scenario(const ScenarioConfig& scenario) {
     *out.mutable_robot()->mutable_description() = make_hexapod(scenario.robot().hexapod());
   } else if (scenario.robot().has_worm()) {
     *out.mutable_robot()->mutable_description() = make_worm(scenario.robot().worm());
+  } else if (scenario.robot().has_fish()) {
+    *out.mutable_robot()->mutable_description() = make_fish(scenario.robot().fish());
   }
   return out;
 }
@@ -171,7 +200,6 @@ NetworkShape network_shape(const ScenarioConfig& compiled) {
   shape.sinusoid_inputs = net.sensors().sinusoid() ? 1 : 0;
   shape.touch_inputs = net.sensors().touch() ? touch : 0;
   shape.angle_inputs = net.sensors().joint_angles() ? axes : 0;
-  shape.inputs = shape.sinusoid_inputs + shape.touch_inputs + shape.angle_inputs;
   const int groups = universal_joints(robot);
   switch (net.mapping()) {
     case v1::NetworkControllerConfig::ANN:
@@ -188,6 +216,11 @@ NetworkShape network_shape(const ScenarioConfig& compiled) {
     throw ConfigError(
         "scenario.controller.network.mapping: the robot has no joint for the network to drive");
   }
+  shape.previous_output_inputs = net.sensors().previous_outputs() ? shape.outputs : 0;
+  shape.position_inputs = net.sensors().position() ? 3 : 0;
+  shape.station_inputs = net.sensors().station_offset() ? 3 : 0;
+  shape.inputs = shape.sinusoid_inputs + shape.touch_inputs + shape.angle_inputs +
+                 shape.previous_output_inputs + shape.position_inputs + shape.station_inputs;
   return shape;
 }
 

@@ -151,11 +151,29 @@ void compile_controller(const v1::ScenarioConfig& scenario, CompiledScenario& ou
     n.mapping = net.mapping();
     n.options = network_options(net.network(), "controller.network.network");
     n.shape = network_shape(scenario);
+    n.position_range = net.sensors().position_range();
+    if (!(n.position_range > 0) || !std::isfinite(n.position_range))
+      fail("controller.network.sensors.position_range", "must be positive");
   } else {
     fail("controller", "needs a controller: dmm or network");
   }
   // Counts the genes and, for dmm, sc and ic, checks there is a 2-DOF joint.
   c.genes = static_cast<int>(gene_layout(scenario).genes.size());
+}
+
+void compile_station(const v1::ScenarioConfig& scenario, CompiledScenario& out) {
+  StationModel& st = out.station;
+  st.enabled = scenario.objective() == v1::ScenarioConfig::STATION_KEEPING;
+  if (!st.enabled)
+    return;
+  const auto& cfg = scenario.station_keeping();
+  st.station = to_vec(cfg.station());
+  st.reward_radius = cfg.reward_radius();
+  if (!finite(st.station))
+    fail("station_keeping.station", "must be finite");
+  if (!(st.reward_radius > 0) || !std::isfinite(st.reward_radius))
+    fail("station_keeping.reward_radius", "must be positive");
+  st.schedule = station_schedule(scenario);
 }
 
 }  // namespace
@@ -199,9 +217,18 @@ std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenar
     m.axes = m.type == v1::Joint::UNIVERSAL ? 2 : 1;
     m.first_axis = out->motor_axes;
     out->motor_axes += m.axes;
-    check_limits(j.lo1(), j.hi1(), path + ".lo1/hi1");
-    m.lo[0] = j.lo1();
-    m.hi[0] = j.hi1();
+    m.velocity = j.drive() == v1::Joint::VELOCITY;
+    if (m.velocity && m.type != v1::Joint::HINGE)
+      fail(path + ".drive", "velocity drive is for hinges only");
+    if (m.velocity) {
+      check_finite(j.max_speed(), path + ".max_speed");
+      m.lo[0] = -j.max_speed();
+      m.hi[0] = j.max_speed();
+    } else {
+      check_limits(j.lo1(), j.hi1(), path + ".lo1/hi1");
+      m.lo[0] = j.lo1();
+      m.hi[0] = j.hi1();
+    }
     if (m.type == v1::Joint::UNIVERSAL) {
       m.axis2 = unit_axis(j.axis2(), path + ".axis2");
       const double dot =
@@ -264,6 +291,8 @@ std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenar
 
   c.muscle_groups = groups;
   compile_controller(scenario, *out);
+  out->water = compile_water(scenario, ph.gravity, out->bodies);
+  compile_station(scenario, *out);
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/Water.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/neat/Network.hpp"
 #include "sinew/worker/Simulation.hpp"
@@ -32,18 +33,21 @@ struct BodyModel {
 struct JointModel {
   std::string name;
   v1::Joint::Type type = v1::Joint::UNIVERSAL;
-  int parent = 0;              // body index
-  int child = 0;               // body index
-  Vec3 anchor{};               // m, world frame
-  Vec3 axis1{};                // unit, world frame
-  Vec3 axis2{};                // unit, world frame; universal only
-  int axes = 2;                // motor axes: 2 universal, 1 hinge
-  int first_axis = 0;          // index of axis 1 in per-axis buffers
-  std::array<double, 2> lo{};  // rad, per axis
-  std::array<double, 2> hi{};  // rad, per axis
-  double max_force = 0.0;      // N m per axis; 0 = passive
-  double max_speed = 0.0;      // rad/s per axis
-  int muscle_group = -1;       // DMM group driving it, -1 if none
+  int parent = 0;      // body index
+  int child = 0;       // body index
+  Vec3 anchor{};       // m, world frame
+  Vec3 axis1{};        // unit, world frame
+  Vec3 axis2{};        // unit, world frame; universal only
+  int axes = 2;        // motor axes: 2 universal, 1 hinge
+  int first_axis = 0;  // index of axis 1 in per-axis buffers
+  // rad, per axis; a velocity-driven hinge: -max_speed and max_speed (rad/s),
+  // so its "target" is a speed and a command of 0 stops it.
+  std::array<double, 2> lo{};
+  std::array<double, 2> hi{};
+  bool velocity = false;   // continuous rotation, no stops (hinge only)
+  double max_force = 0.0;  // N m per axis; 0 = passive
+  double max_speed = 0.0;  // rad/s per axis
+  int muscle_group = -1;   // DMM group driving it, -1 if none
 };
 
 struct PhysicsModel {
@@ -58,6 +62,14 @@ struct PhysicsModel {
   int max_contacts = 4;           // per colliding geom pair
   double blowup_speed = 100;      // m/s
   double blowup_distance = 1000;  // m
+};
+
+// Chapter 3's fitness (scenario.objective station_keeping).
+struct StationModel {
+  bool enabled = false;
+  Vec3 station{};              // m, relative to the robot's centre of mass at t = 0
+  StationSchedule schedule;    // physics steps of the samples
+  double reward_radius = 1.0;  // m
 };
 
 // Which controller drives the joints (scenario.controller.kind).
@@ -81,6 +93,7 @@ struct NetworkModel {
   v1::NetworkControllerConfig::Mapping mapping = v1::NetworkControllerConfig::ANN;
   neat::Network::Options options;  // activation mode and bias value
   NetworkShape shape;              // inputs (bias not counted) and outputs
+  double position_range = 1.0;     // m: position and station inputs of 1
 };
 
 // A benchmark task instead of a robot (scenario.task): no world at all.
@@ -114,6 +127,8 @@ class CompiledScenario {
   int touch_sensors = 0;
   bool self_collision = true;  // robot-robot contacts; ground contacts always
   PhysicsModel physics;
+  WaterModel water;  // enabled only in water
+  StationModel station;
   ControlModel control;
   NetworkModel network;  // control.kind == kNetwork only
 };

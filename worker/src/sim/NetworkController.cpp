@@ -18,6 +18,20 @@ std::string lower(std::string s) {
 // "21 inputs (1 sinusoid, 4 touch, 16 joint angles)" for a robot's shape.
 std::string describe_inputs(const NetworkShape& shape) {
   std::string s = std::to_string(shape.inputs) + " inputs";
+  if (shape.previous_output_inputs + shape.position_inputs + shape.station_inputs > 0) {
+    std::string parts;
+    auto part = [&](int n, const char* what) {
+      if (n > 0)
+        parts += (parts.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+    };
+    part(shape.sinusoid_inputs, "sinusoid");
+    part(shape.touch_inputs, "touch");
+    part(shape.angle_inputs, "joint angles");
+    part(shape.previous_output_inputs, "previous outputs");
+    part(shape.position_inputs, "position");
+    part(shape.station_inputs, "station offset");
+    return s + " (" + parts + ")";
+  }
   if (shape.sinusoid_inputs + shape.touch_inputs + shape.angle_inputs == shape.inputs &&
       shape.inputs > 0 && (shape.touch_inputs > 0 || shape.angle_inputs > 0)) {
     s += " (" + std::to_string(shape.sinusoid_inputs) + " sinusoid, " +
@@ -91,13 +105,14 @@ bool NetworkController::load(const CompiledScenario& model, const v1::Genome& ge
 }
 
 void NetworkController::update(double t, const double* angles, const std::uint8_t* touch,
-                               double* out) {
-  sense(t, angles, touch);
+                               const Vec3& position, double* out) {
+  sense(t, angles, touch, position);
   think();
   act(out);
 }
 
-void NetworkController::sense(double t, const double* angles, const std::uint8_t* touch) {
+void NetworkController::sense(double t, const double* angles, const std::uint8_t* touch,
+                              const Vec3& position) {
   const NetworkShape& shape = model_->network.shape;
   double* in = inputs_.data();
   if (shape.sinusoid_inputs > 0)
@@ -108,9 +123,24 @@ void NetworkController::sense(double t, const double* angles, const std::uint8_t
     for (const JointModel& j : model_->joints) {
       for (int a = 0; a < j.axes; ++a) {
         const double angle = angles[j.first_axis + a];
-        *in++ = 2.0 * (angle - j.lo[a]) / (j.hi[a] - j.lo[a]) - 1.0;
+        // A continuous joint's angle wraps at +-pi; a servo's spans its range.
+        *in++ = j.velocity ? angle / std::numbers::pi
+                           : 2.0 * (angle - j.lo[a]) / (j.hi[a] - j.lo[a]) - 1.0;
       }
     }
+  }
+  // The commands of the last update (0 before the first).
+  for (int i = 0; i < shape.previous_output_inputs; ++i)
+    *in++ = commands_[static_cast<std::size_t>(i)];
+  const double range = model_->network.position_range;
+  if (shape.position_inputs > 0) {
+    for (double x : position)
+      *in++ = std::clamp(x / range, -1.0, 1.0);
+  }
+  if (shape.station_inputs > 0) {
+    const Vec3& station = model_->station.station;
+    for (std::size_t c = 0; c < 3; ++c)
+      *in++ = std::clamp((station[c] - position[c]) / range, -1.0, 1.0);
   }
 }
 

@@ -38,16 +38,18 @@ class NetworkController {
   bool load(const CompiledScenario& model, const v1::Genome& genome, std::string& error);
 
   // One controller update at time t (s): sense, one network activation,
-  // then servo targets (rad, one per motor axis) into `out`. `angles` are
-  // the joint angles (rad, one per motor axis), `touch` one flag per touch
-  // sensor. Allocates nothing.
-  void update(double t, const double* angles, const std::uint8_t* touch, double* out);
+  // then servo targets (rad, one per motor axis; rad/s for velocity-driven
+  // hinges) into `out`. `angles` are the joint angles (rad, one per motor
+  // axis), `touch` one flag per touch sensor, `position` the robot's centre
+  // of mass relative to where it started (m, world frame). Allocates nothing.
+  void update(double t, const double* angles, const std::uint8_t* touch, const Vec3& position,
+              double* out);
 
   // The input vector of the last update (network_shape order).
   std::span<const double> inputs() const { return inputs_; }
 
  private:
-  void sense(double t, const double* angles, const std::uint8_t* touch);
+  void sense(double t, const double* angles, const std::uint8_t* touch, const Vec3& position);
   void think();
   void act(double* out) const;
 
@@ -55,7 +57,7 @@ class NetworkController {
   neat::Network network_;
   MuscleGroups groups_;                  // sc and ic
   std::vector<double> inputs_;           // network_shape(...).inputs
-  std::vector<double> commands_;         // one per output, in [-1, 1]
+  std::vector<double> commands_;         // one per output, in [-1, 1]; the last update's
   std::vector<neat::Activation> kinds_;  // each output neuron's transfer function
 };
 

@@ -38,6 +38,51 @@ std::string describe_blowup(const CompiledScenario& model, const Blowup& b, doub
   return "unstable";
 }
 
+Vec3 minus(const Vec3& a, const Vec3& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+
+// Chapter 3's fitness: at each scheduled step, the centre of mass at
+// distance d from the station earns max(0, 1 - d / reward_radius); the
+// fitness is the mean over every scheduled sample (1: on station throughout).
+class StationScore {
+ public:
+  StationScore(const StationModel& model, const Vec3& com_start) : model_(model) {
+    for (std::size_t c = 0; c < 3; ++c)
+      station_[c] = com_start[c] + model.station[c];
+  }
+
+  // After physics step k (k >= 1).
+  void sample(int k, const World& world) {
+    const StationSchedule& s = model_.schedule;
+    if (!model_.enabled || k < s.first || (k - s.first) % s.every != 0 || taken_ >= s.samples)
+      return;
+    const Vec3 d = minus(world.centre_of_mass(), station_);
+    last_ = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    reward_ += std::max(0.0, 1.0 - last_ / model_.reward_radius);
+    distance_sum_ += last_;
+    ++taken_;
+  }
+
+  double fitness() const { return reward_ / model_.schedule.samples; }
+
+  // mean_station_distance and final_station_distance (m) over the samples
+  // taken; station_samples: how many (fewer if the simulation blew up).
+  void add_metrics(v1::Result& result, bool blowup) const {
+    add_metric(result, "station_samples", taken_);
+    add_metric(result, "mean_station_distance", taken_ > 0 ? distance_sum_ / taken_ : 0.0);
+    add_metric(result, "final_station_distance", blowup || taken_ == 0 ? 0.0 : last_);
+  }
+
+ private:
+  const StationModel& model_;
+  Vec3 station_{};  // m, world frame
+  double reward_ = 0.0;
+  double distance_sum_ = 0.0;
+  double last_ = 0.0;
+  int taken_ = 0;
+};
+
 // Per-evaluation buffers, sized before the loop so the loop allocates nothing.
 struct Buffers {
   std::vector<double> angles;   // rad, per motor axis
@@ -93,6 +138,10 @@ v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uin
 
   const ControlModel& c = model.control;
   const Vec3 start = world.position(model.torso);
+  const Vec3 com_start = world.centre_of_mass();
+  const NetworkShape& shape = model.network.shape;
+  const bool senses_position = network && shape.position_inputs + shape.station_inputs > 0;
+  StationScore station(model.station, com_start);
   Vec3 last = start;        // m, torso position in the last trusted state
   double height_sum = 0.0;  // m, torso z summed over completed steps
   int steps_done = 0;
@@ -107,6 +156,7 @@ v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uin
       const Vec3 torso = world.position(model.torso);
       last = torso;
       height_sum += torso[2];
+      station.sample(k, world);
       if (trace != nullptr) {
         trace->time.push_back(k * c.timestep);
         trace->torso_position.push_back(torso);
@@ -135,12 +185,14 @@ v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uin
       if (options.physics_only) {
         fixed_targets(model, buf.targets.data());
       } else if (network) {
-        net.update(k * c.timestep, buf.angles.data(), world.touch(), buf.targets.data());
+        const Vec3 moved = senses_position ? minus(world.centre_of_mass(), com_start) : Vec3{};
+        net.update(k * c.timestep, buf.angles.data(), world.touch(), moved, buf.targets.data());
       } else {
         dmm.targets(k * c.timestep, buf.targets.data());
       }
     }
     world.actuate(buf.targets.data(), buf.angles.data());  // actuate
+    world.apply_water(k * c.timestep);                     // drag, buoyancy (in water)
     world.collide();                                       // contacts and touch sensors
     world.step();                                          // physics
   }
@@ -157,7 +209,7 @@ v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uin
     result.set_error("unstable simulation: " + describe_blowup(model, blowup, simulated_time));
   } else {
     result.set_outcome(v1::OUTCOME_OK);
-    result.set_fitness(distance);
+    result.set_fitness(model.station.enabled ? station.fitness() : distance);
   }
   // An unstable run reports distance 0 like its fitness; its pose and mean
   // height are those of the steps it completed (all finite).
@@ -167,6 +219,8 @@ v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uin
   add_metric(result, "final_torso_y", end[1]);
   add_metric(result, "final_torso_z", end[2]);
   add_metric(result, "simulated_time", simulated_time);
+  if (model.station.enabled)
+    station.add_metrics(result, static_cast<bool>(blowup));
   return result;
 }
 

@@ -12,16 +12,17 @@ namespace {
 constexpr unsigned long kRobotBit = 1;
 constexpr unsigned long kGroundBit = 2;
 
-void set_mass(dMass* m, const BodyModel& b) {
+// `total`: the body's mass plus, in water, its added mass.
+void set_mass(dMass* m, const BodyModel& b, double total) {
   switch (b.shape) {
     case v1::Body::BOX:
-      dMassSetBoxTotal(m, b.mass, b.size[0], b.size[1], b.size[2]);
+      dMassSetBoxTotal(m, total, b.size[0], b.size[1], b.size[2]);
       break;
     case v1::Body::CAPSULE:
-      dMassSetCapsuleTotal(m, b.mass, 3, b.size[0], b.size[2]);  // 3: along local z
+      dMassSetCapsuleTotal(m, total, 3, b.size[0], b.size[2]);  // 3: along local z
       break;
     case v1::Body::SPHERE:
-      dMassSetSphereTotal(m, b.mass, b.size[0]);
+      dMassSetSphereTotal(m, total, b.size[0]);
       break;
   }
 }
@@ -94,7 +95,9 @@ World::World(const CompiledScenario& model) : model_(model) {
   touch_.assign(static_cast<std::size_t>(model.touch_sensors), 0);
 
   bodies_.reserve(model.bodies.size());
-  for (const BodyModel& b : model.bodies) {
+  geoms_.reserve(model.bodies.size());
+  for (std::size_t i = 0; i < model.bodies.size(); ++i) {
+    const BodyModel& b = model.bodies[i];
     dBodyID body = dBodyCreate(world_);
     dBodySetPosition(body, b.position[0], b.position[1], b.position[2]);
     if (b.rotated) {
@@ -103,7 +106,7 @@ World::World(const CompiledScenario& model) : model_(model) {
       dBodySetRotation(body, r);
     }
     dMass m;
-    set_mass(&m, b);
+    set_mass(&m, b, b.mass + (model.water.enabled ? model.water.bodies[i].added_mass : 0.0));
     dBodySetMass(body, &m);
     dGeomID geom = make_geom(space_, b);
     dGeomSetBody(geom, body);
@@ -114,6 +117,7 @@ World::World(const CompiledScenario& model) : model_(model) {
     // Geom data: touch sensor index + 1, or 0 for none.
     dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(b.touch_sensor + 1)));
     bodies_.push_back(body);
+    geoms_.push_back(geom);
   }
 
   joints_.reserve(model.joints.size());
@@ -137,8 +141,10 @@ World::World(const CompiledScenario& model) : model_(model) {
       dJointAttach(j, parent, child);
       dJointSetHingeAnchor(j, jm.anchor[0], jm.anchor[1], jm.anchor[2]);
       dJointSetHingeAxis(j, jm.axis1[0], jm.axis1[1], jm.axis1[2]);
-      dJointSetHingeParam(j, dParamLoStop, jm.lo[0] - kStopMargin);
-      dJointSetHingeParam(j, dParamHiStop, jm.hi[0] + kStopMargin);
+      if (!jm.velocity) {  // continuous rotation: no stops
+        dJointSetHingeParam(j, dParamLoStop, jm.lo[0] - kStopMargin);
+        dJointSetHingeParam(j, dParamHiStop, jm.hi[0] + kStopMargin);
+      }
       dJointSetHingeParam(j, dParamFMax, jm.max_force);
     }
     joints_.push_back(j);
@@ -195,6 +201,10 @@ void World::actuate(const double* targets, const double* angles) {
   for (std::size_t i = 0; i < joints_.size(); ++i) {
     const JointModel& jm = model_.joints[i];
     const int k = jm.first_axis;
+    if (jm.velocity) {  // the target is a speed within lo..hi
+      dJointSetHingeParam(joints_[i], dParamVel, std::clamp(targets[k], jm.lo[0], jm.hi[0]));
+      continue;
+    }
     const double v1 = std::clamp(gain * (targets[k] - angles[k]), -jm.max_speed, jm.max_speed);
     if (jm.type == v1::Joint::UNIVERSAL) {
       const double v2 =
@@ -268,6 +278,61 @@ double World::joint_error() const {
     worst = std::max(worst, d2);
   }
   return std::sqrt(worst);
+}
+
+void World::apply_water(double t) {
+  const WaterModel& w = model_.water;
+  if (!w.enabled)
+    return;
+  const Vec3 flow = flow_velocity(w, t);
+  const double dt = model_.control.timestep;
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const BodyWater& bw = w.bodies[i];
+    dBodyID body = bodies_[i];
+    // kg held up: the added mass is inertia only, but ODE's gravity pulls on it.
+    double lift = bw.added_mass;
+    dReal box[6];  // AABB: min x, max x, min y, max y, min z, max z
+    dGeomGetAABB(geoms_[i], box);
+    if (box[4] >= w.surface) {  // in the air
+      if (lift > 0.0)
+        dBodyAddForce(body, 0, 0, w.gravity * lift);
+      continue;
+    }
+    const bool submerged = box[5] <= w.surface;
+    const double wet = submerged ? 1.0 : (w.surface - box[4]) / (box[5] - box[4]);
+    if (w.buoyancy)
+      lift += w.density * bw.volume * wet;  // the wet share of the volume
+    if (lift > 0.0)
+      dBodyAddForce(body, 0, 0, w.gravity * lift);
+    const dReal* p = dBodyGetPosition(body);
+    const dReal* r = dBodyGetRotation(body);  // row-major 3x4
+    const dReal* v = dBodyGetLinearVel(body);
+    const dReal* a = dBodyGetAngularVel(body);
+    const double rel[3] = {v[0] - flow[0], v[1] - flow[1], v[2] - flow[2]};
+    Vec6 u;  // body frame: R^T (v - flow), R^T w
+    for (int c = 0; c < 3; ++c) {
+      u[c] = r[c] * rel[0] + r[4 + c] * rel[1] + r[8 + c] * rel[2];
+      u[3 + c] = r[c] * a[0] + r[4 + c] * a[1] + r[8 + c] * a[2];
+    }
+    Vec6 f;
+    if (drag_wrench(w, bw, u, dt, submerged ? nullptr : r + 8, p[2], f)) {
+      dBodyAddRelForce(body, f[0], f[1], f[2]);
+      dBodyAddRelTorque(body, f[3], f[4], f[5]);
+    }
+  }
+}
+
+Vec3 World::centre_of_mass() const {
+  Vec3 sum{};
+  double mass = 0.0;
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const dReal* x = dBodyGetPosition(bodies_[i]);
+    const double m = model_.bodies[i].mass;
+    for (int c = 0; c < 3; ++c)
+      sum[static_cast<std::size_t>(c)] += m * x[c];
+    mass += m;
+  }
+  return {sum[0] / mass, sum[1] / mass, sum[2] / mass};
 }
 
 Vec3 World::position(int body) const {

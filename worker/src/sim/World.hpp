@@ -42,6 +42,11 @@ class World {
   // period, within +-max_speed, under the joint's max_force.
   void actuate(const double* targets, const double* angles);
 
+  // In water (model.water.enabled): buoyancy, the added mass's weight
+  // compensation and each body's drag for the step starting at time t (s),
+  // as forces for the next step(). Nothing on land.
+  void apply_water(double t);
+
   // Contacts for this step; also sets touch() for sensor bodies.
   void collide();
   // One physics step, then the contacts are dropped.
@@ -51,6 +56,8 @@ class World {
   double joint_error() const;
 
   Vec3 position(int body) const;
+  // m, world frame: the mass-weighted mean of the bodies' centres.
+  Vec3 centre_of_mass() const;
   // z component of the body's local z axis in the world frame.
   double up(int body) const;
   // One flag per touch sensor: 1 if it touched the ground in the last collide().
@@ -69,6 +76,7 @@ class World {
   dGeomID ground_ = nullptr;
   dSurfaceParameters surface_{};
   std::vector<dBodyID> bodies_;
+  std::vector<dGeomID> geoms_;  // one per body
   std::vector<dJointID> joints_;
   std::vector<dContact> contacts_;   // max_contacts scratch for dCollide
   std::vector<std::uint8_t> touch_;  // one per touch sensor

@@ -15,6 +15,17 @@ using v1::ScenarioConfig;
 // references. Throws ConfigError naming the key path under `where`.
 void check_scenario(const ScenarioConfig& scenario, const std::string& where);
 
+// When chapter 3's station-keeping fitness samples (scenario.objective
+// station_keeping), in physics steps: after step first + i x every for
+// i = 0 .. samples - 1. Throws ConfigError naming the key if the transient
+// leaves no sample before the end of the evaluation.
+struct StationSchedule {
+  int first = 0;    // step of the first sample: transient + sample_period
+  int every = 1;    // steps between samples
+  int samples = 0;  // at least 1
+};
+StationSchedule station_schedule(const ScenarioConfig& scenario);
+
 // The key of a benchmark task that only the xor task reads ("activations",
 // "solve_fitness") if it is set on another task, else nullptr. The master's
 // config check and the worker's scenario compile both refuse it.
@@ -57,11 +68,16 @@ GeneLayout gene_layout(const ScenarioConfig& compiled_scenario);
 // benchmark task needs (docs/controllers.md). The bias is the network's own
 // neuron and not counted in `inputs`.
 struct NetworkShape {
-  int inputs = 0;   // sinusoid, then touch sensors, then joint angles (those enabled)
+  // Sinusoid, touch sensors, joint angles, previous outputs, position,
+  // station offset (those enabled), in this order.
+  int inputs = 0;
   int outputs = 0;  // ann: motor axes; sc: muscle groups; ic: groups x nodes per group
   int sinusoid_inputs = 0;
   int touch_inputs = 0;
   int angle_inputs = 0;
+  int previous_output_inputs = 0;  // one per output
+  int position_inputs = 0;         // 3: x, y, z
+  int station_inputs = 0;          // 3: x, y, z
 };
 // Throws ConfigError if the scenario has neither a network controller nor
 // a task, or the controller has nothing to drive.
