@@ -1,7 +1,9 @@
 # Benchmarks and measurement tools for the simulation (docs/performance.md).
 add_executable(sinew_bench_eval eval_bench.cpp bench_support.cpp)
 target_include_directories(sinew_bench_eval PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sinew_bench_eval PRIVATE sinew_sim benchmark::benchmark)
+target_link_libraries(sinew_bench_eval PRIVATE sinew_sim benchmark::benchmark Eigen3::Eigen)
+# BM_DragOneBody times the drag model's function itself (worker/src/sim/Water.hpp).
+target_include_directories(sinew_bench_eval PRIVATE ${PROJECT_SOURCE_DIR}/worker/src)
 
 # Random-genome survey: how far random DMM genomes move the robot, how many
 # blow up, and how fast it runs (docs/physics.md).

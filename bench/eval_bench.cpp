@@ -1,8 +1,9 @@
 // sinew_bench_eval: evaluations per second of the chapter 6 quadruped, full
-// DMM evaluation against physics alone, and of the chapter 7 hexapod and the
+// DMM evaluation against physics alone, of the chapter 7 hexapod and the
 // 12-joint chapter 8 worm under the SC hybrid with every sensor and
 // evolved-size networks (about 1,000 links, 100 hidden neurons), full
-// evaluation against physics alone (docs/performance.md).
+// evaluation against physics alone, and of the chapter 3 fish (120 s in
+// water) against the same fish without water (docs/performance.md).
 //
 //   sinew_bench_eval [--set KEY=VALUE ...] [Google Benchmark flags]
 //
@@ -18,6 +19,9 @@
 #include <vector>
 
 #include "bench_support.hpp"
+#include "sim/Model.hpp"
+#include "sim/Water.hpp"
+#include "sinew/common/Random.hpp"
 #include "sinew/worker/Simulation.hpp"
 
 namespace {
@@ -104,12 +108,33 @@ scenario:
       sensors: {sinusoid: false, touch: true, joint_angles: true}
 )";
 
+// The chapter 3 fish, trial 1 (configs/chapter3/trial1_front.yaml): 120 s
+// in a 2 cm/s flow, a network every 5 ms. kFishDry: the same fish and
+// controller with no water and no gravity, so the bodies move as freely.
+const char* const kFish = R"(
+scenario:
+  duration: 120
+  control_period: 0.005
+  medium: water
+  water: {flow: {kind: constant, speed: 0.02}}
+  objective: station_keeping
+  robot: {fish: {}}
+  controller:
+    network:
+      sensors: {sinusoid: false, touch: false, joint_angles: false, previous_outputs: true,
+                position: true, station_offset: true}
+)";
+const std::vector<std::string> kDry{"scenario.medium=land", "scenario.physics.gravity=0"};
+constexpr int kFishHidden = 10;  // chapter 3's networks are small
+constexpr int kFishLinks = 60;
+
 struct NetworkFixture {
-  explicit NetworkFixture(const char* yaml)
-      : scenario(sinew::bench::scenario_from_yaml(yaml, overrides())),
+  explicit NetworkFixture(const char* yaml, std::vector<std::string> extra = {},
+                          int hidden = kHidden, int links = kLinks)
+      : scenario(sinew::bench::scenario_from_yaml(yaml, with(overrides(), extra))),
         compiled((sinew::worker::init_physics(), sinew::worker::compile(scenario))) {
     for (int i = 0; i < kNetworkGenomes; ++i) {
-      genomes.push_back(sinew::bench::random_network_genome(scenario, kHidden, kLinks, 3.0,
+      genomes.push_back(sinew::bench::random_network_genome(scenario, hidden, links, 3.0,
                                                             static_cast<std::uint64_t>(2000 + i)));
     }
     // Every alpha 0: the network and the sensors run, but every group
@@ -118,7 +143,17 @@ struct NetworkFixture {
     for (auto& genome : slack) {
       for (int k = 2; k < genome.genes_size(); k += 4)
         genome.set_genes(k, 0.0);
+      // ANN-only: every weight 0 gives every output 0.5, a command of 0.
+      if (genome.genes_size() == 0) {
+        for (auto& link : *genome.mutable_neat()->mutable_links())
+          link.set_weight(0.0);
+      }
     }
+  }
+  static std::vector<std::string> with(std::vector<std::string> a,
+                                       const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
   }
   sinew::v1::ScenarioConfig scenario;
   std::shared_ptr<const sinew::worker::CompiledScenario> compiled;
@@ -132,6 +167,15 @@ const NetworkFixture& hexapod() {
 }
 const NetworkFixture& worm12() {
   static const NetworkFixture f(kWorm12Sc);
+  return f;
+}
+
+const NetworkFixture& fish() {
+  static const NetworkFixture f(kFish, {}, kFishHidden, kFishLinks);
+  return f;
+}
+const NetworkFixture& dry_fish() {
+  static const NetworkFixture f(kFish, kDry, kFishHidden, kFishLinks);
   return f;
 }
 
@@ -179,6 +223,45 @@ void BM_Worm12ScAtRest(benchmark::State& state) {
   run_network(state, worm12(), false, true);
 }
 
+void BM_FishFull(benchmark::State& state) {
+  run_network(state, fish(), false);
+}
+void BM_FishPhysicsOnly(benchmark::State& state) {
+  run_network(state, fish(), true);
+}
+void BM_FishAtRest(benchmark::State& state) {
+  run_network(state, fish(), false, true);
+}
+void BM_FishDryFull(benchmark::State& state) {
+  run_network(state, dry_fish(), false);
+}
+void BM_FishDryPhysicsOnly(benchmark::State& state) {
+  run_network(state, dry_fish(), true);
+}
+
+// The drag of one step on one body of the fish: the 24 patches (2 x 2 per
+// face) and the 6 x 6 solve, for random velocities (half the patches move
+// into the water). Per step the fish pays this for each of its 4 bodies.
+void BM_DragOneBody(benchmark::State& state) {
+  const auto& model = *fish().compiled;
+  const auto& water = model.water;
+  const auto& body = water.bodies[static_cast<std::size_t>(state.range(0))];
+  std::vector<sinew::worker::Vec6> velocities(256);
+  sinew::Rng rng(5);
+  for (auto& u : velocities) {
+    for (int c = 0; c < 6; ++c)
+      u[c] = rng.uniform(-0.5, 0.5);
+  }
+  std::size_t i = 0;
+  sinew::worker::Vec6 f = sinew::worker::Vec6::Zero();
+  for (auto _ : state) {
+    sinew::worker::drag_wrench(water, body, velocities[i++ % velocities.size()], 0.005, nullptr,
+                               0.0, f);
+    benchmark::DoNotOptimize(f);
+  }
+  state.SetLabel(model.bodies[static_cast<std::size_t>(state.range(0))].name);
+}
+
 void BM_FullEvaluation(benchmark::State& state) {
   run(state, false);
 }
@@ -200,6 +283,12 @@ BENCHMARK(BM_HexapodScAtRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Worm12ScFull)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Worm12ScPhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Worm12ScAtRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_FishFull)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_FishPhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_FishAtRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_FishDryFull)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_FishDryPhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_DragOneBody)->Arg(0)->Arg(3)->MinTime(0.5);
 
 int main(int argc, char** argv) {
   // Take our --set options out before Google Benchmark sees the rest.

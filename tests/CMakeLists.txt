@@ -36,3 +36,10 @@ if(SINEW_BUILD_INTEGRATION_TESTS)
     add_dependencies(test_integration sinew-neat-bench)  # NeatBenchTest runs it
   endif()
 endif()
+
+# The water tests check the drag model's functions (worker/src/sim/Water.hpp)
+# directly, besides whole evaluations.
+if(TARGET test_worker)
+  target_include_directories(test_worker PRIVATE ${PROJECT_SOURCE_DIR}/worker/src)
+  target_link_libraries(test_worker PRIVATE Eigen3::Eigen)
+endif()

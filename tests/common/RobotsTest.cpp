@@ -1,5 +1,6 @@
-// The hexapod and worm generators: structure, limits and the worm's
-// invariants (total size and mass whatever its joint count).
+// The hexapod, worm and fish generators: structure, limits, the worm's
+// invariants (total size and mass whatever its joint count) and the fish's
+// prototype dimensions and neutral buoyancy.
 
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Scenario.hpp"
+#include "sinew/common/robots/Fish.hpp"
 #include "sinew/common/robots/Hexapod.hpp"
 #include "sinew/common/robots/Worm.hpp"
 
@@ -218,6 +220,97 @@ TEST(Worm, IsAConfigKeyWithSixJointsByDefault) {
   EXPECT_THROW(compiled("scenario:\n  robot:\n    worm: {joints: 13}\n"), ConfigError);
   EXPECT_THROW(compiled("scenario:\n  robot:\n    worm: {joints: 0}\n"), ConfigError);
   EXPECT_THROW(compiled("scenario:\n  robot:\n    worm: {}\n    hexapod: {}\n"), ConfigError);
+}
+
+// The chapter 3 prototype (fig. 3.1): 13 cm body of 8 cm diameter, fins
+// 8 cm long and 2 cm wide, a caudal fin within +-30 degrees and two
+// flippers without stops, in the network's output order.
+TEST(Fish, HasThePrototypesDimensionsAndJointsInOutputOrder) {
+  const v1::RobotDescription r = make_fish(v1::FishConfig{});
+  ASSERT_EQ(r.bodies_size(), 4);
+  ASSERT_EQ(r.joints_size(), 3);
+  const auto& b = body(r, "body");
+  EXPECT_EQ(b.shape(), v1::Body::CAPSULE);
+  EXPECT_DOUBLE_EQ(2 * b.size().x() + b.size().z(), 0.13);  // caps included
+  EXPECT_DOUBLE_EQ(2 * b.size().x(), 0.08);
+  EXPECT_EQ(b.z_axis().x(), 1.0);  // along x
+  EXPECT_EQ(r.torso(), "body");
+  EXPECT_FALSE(r.self_collision());
+  const auto& caudal = body(r, "caudal");
+  EXPECT_DOUBLE_EQ(caudal.size().x(), 0.08);
+  EXPECT_DOUBLE_EQ(caudal.size().z(), 0.02);
+  EXPECT_DOUBLE_EQ(caudal.position().x() + caudal.size().x() / 2, -0.065);  // at the tail
+  for (const char* name : {"flipper_left", "flipper_right"}) {
+    const auto& f = body(r, name);
+    EXPECT_DOUBLE_EQ(f.size().y(), 0.08) << name;                            // span
+    EXPECT_DOUBLE_EQ(f.size().x(), 0.02) << name;                            // chord
+    EXPECT_GT(std::abs(f.position().y()) - f.size().y() / 2, 0.04) << name;  // off the body
+  }
+  EXPECT_EQ(r.joints(0).child(), "flipper_left");
+  EXPECT_EQ(r.joints(1).child(), "flipper_right");
+  EXPECT_EQ(r.joints(2).child(), "caudal");
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(r.joints(i).type(), v1::Joint::HINGE);
+    EXPECT_EQ(r.joints(i).drive(), v1::Joint::VELOCITY);
+    EXPECT_EQ(r.joints(i).axis1().y(), 1.0);
+  }
+  EXPECT_EQ(r.joints(2).drive(), v1::Joint::POSITION);
+  EXPECT_EQ(r.joints(2).axis1().z(), 1.0);
+  EXPECT_NEAR(r.joints(2).hi1(), 30 * kPi / 180, 1e-12);
+  EXPECT_NEAR(r.joints(2).lo1(), -30 * kPi / 180, 1e-12);
+}
+
+TEST(Fish, EveryPartWeighsItsVolumeOfWater) {
+  const v1::RobotDescription r = make_fish(v1::FishConfig{});
+  const double rr = 0.04, cyl = 0.05;
+  EXPECT_NEAR(body(r, "body").mass(), 1000 * (kPi * rr * rr * cyl + 4.0 / 3 * kPi * rr * rr * rr),
+              1e-12);
+  EXPECT_NEAR(body(r, "caudal").mass(), 1000 * 0.08 * 0.02 * 0.004, 1e-15);
+  v1::FishConfig heavy;
+  heavy.set_density(1100);
+  EXPECT_NEAR(make_fish(heavy).bodies(3).mass(), 1100 * 0.08 * 0.02 * 0.004, 1e-15);
+}
+
+TEST(Fish, ABodyShorterThanItsDiameterIsAConfigError) {
+  v1::FishConfig cfg;
+  cfg.set_body_length(0.05);
+  EXPECT_THROW(make_fish(cfg), ConfigError);
+}
+
+// Chapter 3's network: 9 inputs and 3 outputs (table 3.1).
+TEST(Fish, IsAConfigKeyWithChapter3sNineInputsAndThreeOutputs) {
+  const auto s = compiled(R"(
+scenario:
+  medium: water
+  robot: {fish: {}}
+  controller:
+    network:
+      sensors: {sinusoid: false, touch: false, joint_angles: false, previous_outputs: true,
+                position: true, station_offset: true}
+)");
+  ASSERT_TRUE(s.robot().has_description());
+  const NetworkShape shape = network_shape(s);
+  EXPECT_EQ(shape.inputs, 9);
+  EXPECT_EQ(shape.outputs, 3);
+  EXPECT_EQ(shape.previous_output_inputs, 3);
+  EXPECT_EQ(shape.position_inputs, 3);
+  EXPECT_EQ(shape.station_inputs, 3);
+}
+
+TEST(Fish, AVelocityDriveOnAUniversalJointIsAConfigError) {
+  EXPECT_THROW(compiled(R"(
+scenario:
+  robot:
+    description:
+      torso: a
+      bodies:
+        - {name: a, shape: sphere, size: {x: 0.1}, position: {z: 1}}
+        - {name: b, shape: sphere, size: {x: 0.1}, position: {z: 1.3}}
+      joints:
+        - {name: j, parent: a, child: b, anchor: {z: 1.15}, axis1: {y: 1}, axis2: {x: 1},
+           drive: velocity}
+)"),
+               ConfigError);
 }
 
 }  // namespace

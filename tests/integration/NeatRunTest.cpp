@@ -125,6 +125,12 @@ std::vector<std::string> neat_short(int population) {
   return {"--set", "neat.population=" + std::to_string(population), "--set",
           "scenario.duration=0.4"};
 }
+// Chapter 3: 1.5 s with the first fitness sample after 0.5 s.
+std::vector<std::string> fish_short(int population) {
+  return {"--set", "neat.population=" + std::to_string(population),
+          "--set", "scenario.duration=1.5",
+          "--set", "scenario.station_keeping.transient=0.5"};
+}
 
 const std::vector<Shipped>& shipped() {
   static const std::vector<Shipped> configs{
@@ -141,6 +147,11 @@ const std::vector<Shipped>& shipped() {
       Shipped{"chapter8/worm_sc.yaml", neat_short(6)},
       Shipped{"chapter8/worm_ic.yaml", neat_short(6)},
       Shipped{"chapter8/worm_ann.yaml", neat_short(6)},
+      Shipped{"chapter3/trial1_front.yaml", fish_short(6)},
+      Shipped{"chapter3/trial2_rear.yaml", fish_short(6)},
+      Shipped{"chapter3/trial3_side.yaml", fish_short(6)},
+      Shipped{"chapter3/trial4_45deg.yaml", fish_short(6)},
+      Shipped{"chapter3/sweeping.yaml", fish_short(6)},
       Shipped{"benchmarks/xor_stanley.yaml", {"--set", "neat.population=20"}},
       Shipped{"benchmarks/xor_multineat_example.yaml", {"--set", "neat.population=20"}},
       Shipped{"benchmarks/xor_multineat_example_earlier.yaml", {"--set", "neat.population=20"}},
@@ -170,6 +181,8 @@ void PrintTo(const Plan& p, std::ostream* os) {
 const std::vector<Plan>& study_plans() {
   static const std::vector<Plan> plans{
       Plan{"chapter6/study.plan.yaml", {"--set", "scenario.duration=0.2"}, 2},
+      Plan{"chapter3/station.plan.yaml", fish_short(4), 5},
+      Plan{"studies/station_reduced.plan.yaml", fish_short(4), 2},
       Plan{"chapter7/quadruped.plan.yaml", neat_short(4), 3},
       Plan{"chapter7/hexapod.plan.yaml", neat_short(4), 3},
       Plan{"chapter8/worm.plan.yaml", neat_short(4), 36},
@@ -283,6 +296,34 @@ TEST(NeatRun, BenchmarkTaskStopsWhenSolved) {
   for (std::size_t row = 1; row + 1 < t.size(); ++row)
     EXPECT_EQ(column(t, row, "solved"), "0");
   expect_champion_reproduces(out);
+}
+
+// Chapter 3, sec. 3.4: a champion evolved in trial 1's flow re-evaluated
+// in the sweeping flow is one sinew-eval command with --set; it reproduces
+// its own flow's fitness without it.
+TEST(NeatRun, ATrial1ChampionReEvaluatesInTheSweepingFlow) {
+  const fs::path out = scratch_dir("fish-sweeping") / "run";
+  const auto r = run_program(run_args(config("chapter3/trial1_front.yaml"), out,
+                                      [] {
+                                        auto a = fish_short(6);
+                                        a.insert(a.end(), {"--generations", "2", "--workers", "1"});
+                                        return a;
+                                      }()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_champion_reproduces(out);
+  const fs::path best = out / "champions" / "best.json";
+  const auto swept =
+      run_program({evaluator(), "--config", (out / "config.yaml").string(), "--champion",
+                   best.string(), "--set", "scenario.water.flow.kind=sweeping", "--set",
+                   "scenario.water.flow.sweep_period=1.5"});
+  ASSERT_EQ(swept.exit_code, 0) << swept.err;
+  EXPECT_THAT(swept.out, HasSubstr("outcome OUTCOME_OK"));
+  EXPECT_NE(printed_fitness(swept.out), read_champion(best).fitness());
+  const auto bad = run_program({evaluator(), "--config", (out / "config.yaml").string(),
+                                "--champion", best.string(), "--set",
+                                "scenario.water.flow.kind=whirlpool"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("kind"));
 }
 
 TEST(NeatRun, ConfigErrorsNameTheKey) {
