@@ -45,3 +45,10 @@ if(SINEW_BUILD_INTEGRATION_TESTS AND SINEW_REPORT)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(ReportInBrowser PROPERTIES TIMEOUT 180)
 endif()
+
+# The water tests check the drag model's functions (worker/src/sim/Water.hpp)
+# directly, besides whole evaluations.
+if(TARGET test_worker)
+  target_include_directories(test_worker PRIVATE ${PROJECT_SOURCE_DIR}/worker/src)
+  target_link_libraries(test_worker PRIVATE Eigen3::Eigen)
+endif()
