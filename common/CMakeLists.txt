@@ -10,6 +10,7 @@ add_library(sinew_common STATIC
     src/Scenario.cpp
     src/Results.cpp
     src/robots/Hexapod.cpp
+    src/robots/Hopper.cpp
     src/robots/Legged.cpp
     src/robots/Quadruped.cpp
     src/robots/Worm.cpp)

@@ -8,6 +8,7 @@
 #include "sinew/common/Dmm.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/robots/Hexapod.hpp"
+#include "sinew/common/robots/Hopper.hpp"
 #include "sinew/common/robots/Quadruped.hpp"
 #include "sinew/common/robots/Worm.hpp"
 
@@ -24,6 +25,16 @@ const char* xor_only_key_set(const v1::BenchmarkTaskConfig& task) {
 }
 
 void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
+  // The sinusoid controller's genes are the hopper's (table 5.1): one
+  // without the other has no genome.
+  const bool hopper = scenario.robot().has_hopper();
+  if (hopper != scenario.controller().has_sinusoid()) {
+    const std::string p = where.empty() ? "" : where + ": ";
+    throw ConfigError(p + (hopper ? "scenario.controller: the hopper is driven by the sinusoid "
+                                    "controller (scenario.controller.sinusoid)"
+                                  : "scenario.controller.sinusoid: drives the hopper only "
+                                    "(scenario.robot.hopper)"));
+  }
   if (!scenario.robot().has_description())
     return;
   const auto& robot = scenario.robot().description();
@@ -115,6 +126,9 @@ int universal_joints(const v1::RobotDescription& robot) {
 GeneLayout gene_layout(const ScenarioConfig& compiled) {
   if (compiled.has_task())
     return {};
+  if (compiled.robot().has_hopper()) {
+    return hopper_gene_layout(compiled.robot().hopper(), compiled.controller().sinusoid());
+  }
   if (!compiled.robot().has_description()) {
     throw Error("gene_layout needs a compiled scenario (robot description)");
   }
@@ -164,7 +178,7 @@ NetworkShape network_shape(const ScenarioConfig& compiled) {
   const auto& net = compiled.controller().network();
   int axes = 0;
   for (const auto& j : robot.joints())
-    axes += j.type() == v1::Joint::UNIVERSAL ? 2 : 1;
+    axes += j.type() == v1::Joint::UNIVERSAL ? 2 : j.type() == v1::Joint::HINGE ? 1 : 0;
   int touch = 0;
   for (const auto& b : robot.bodies())
     touch += b.touch_sensor() ? 1 : 0;

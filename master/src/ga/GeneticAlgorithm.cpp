@@ -158,11 +158,14 @@ std::vector<Genes> GeneticAlgorithm::next_generation(std::span<const Genes> popu
   }
 
   // Reproduce: the rest, one child at a time in the documented draw order.
+  // Under ring selection the child at position p draws its parents from
+  // p's neighbours in this generation.
   while (next.size() < count) {
-    const Genes& a = population[tournament(fitness, rng)];
+    const std::size_t position = next.size() % population.size();
+    const Genes& a = population[tournament_at(fitness, position, rng)];
     Genes child;
     if (rng.chance(config_.crossover_rate())) {
-      const Genes& b = population[tournament(fitness, rng)];
+      const Genes& b = population[tournament_at(fitness, position, rng)];
       child = crossover(a, b, rng);
     } else {
       child = a;
@@ -186,10 +189,42 @@ std::size_t GeneticAlgorithm::tournament(std::span<const double> fitness, Rng& r
   return best;
 }
 
+bool GeneticAlgorithm::ring_covers(std::size_t n) const {
+  return config_.selection() == v1::GaConfig::PANMICTIC ||
+         2 * static_cast<std::uint64_t>(config_.ring_radius()) + 1 >= n;
+}
+
+std::size_t GeneticAlgorithm::tournament_at(std::span<const double> fitness, std::size_t position,
+                                            Rng& rng) const {
+  const std::size_t n = fitness.size();
+  if (ring_covers(n))
+    return tournament(fitness, rng);
+  const auto r = static_cast<std::uint64_t>(config_.ring_radius());
+  // n + position - r, then + u: never negative, reduced mod n.
+  auto draw = [&] {
+    return static_cast<std::size_t>((n + position - r + rng.below(2 * r + 1)) % n);
+  };
+  std::size_t best = draw();
+  for (int t = 1; t < config_.tournament_size(); ++t) {
+    const std::size_t c = draw();
+    if (better(fitness[c], fitness[best]))
+      best = c;
+  }
+  return best;
+}
+
 Genes GeneticAlgorithm::crossover(const Genes& a, const Genes& b, Rng& rng) const {
   const std::size_t n = layout_.genes.size();
   check_size(a, n, "parent a");
   check_size(b, n, "parent b");
+  if (config_.crossover() == v1::GaConfig::SINGLE_POINT) {
+    if (n < 2)
+      return a;
+    const auto cut = static_cast<std::ptrdiff_t>(1 + rng.below(n - 1));
+    Genes child(a.begin(), a.begin() + cut);
+    child.insert(child.end(), b.begin() + cut, b.end());
+    return child;
+  }
   const auto block = static_cast<std::size_t>(layout_.block_size);
   Genes child;
   child.reserve(n);

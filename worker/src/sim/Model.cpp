@@ -6,6 +6,7 @@
 
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Scenario.hpp"
+#include "sinew/common/robots/Hopper.hpp"
 
 namespace sinew::worker {
 namespace {
@@ -89,6 +90,10 @@ BodyModel compile_body(const v1::Body& b, const std::string& path) {
         fail(path + ".size", "a sphere needs a radius (x) of at least 1e-5 m");
       break;
   }
+  m.ground_contact = b.ground_contact();
+  m.mass_offset = to_vec(b.mass_offset());
+  if (!finite(m.mass_offset))
+    fail(path + ".mass_offset", "must be finite");
   if (b.has_z_axis()) {
     const Vec3 z = to_vec(b.z_axis());
     if (!finite(z))
@@ -151,75 +156,102 @@ void compile_controller(const v1::ScenarioConfig& scenario, CompiledScenario& ou
     n.mapping = net.mapping();
     n.options = network_options(net.network(), "controller.network.network");
     n.shape = network_shape(scenario);
+  } else if (controller.has_sinusoid()) {
+    c.kind = ControllerKind::kSinusoid;
+    out.sinusoid = controller.sinusoid();
   } else {
-    fail("controller", "needs a controller: dmm or network");
+    fail("controller", "needs a controller: dmm, network or sinusoid");
   }
   // Counts the genes and, for dmm, sc and ic, checks there is a 2-DOF joint.
   c.genes = static_cast<int>(gene_layout(scenario).genes.size());
 }
 
+JointModel compile_joint(const v1::Joint& j, const std::unordered_map<std::string, int>& index,
+                         const std::string& path, int& motor_axes, int& groups) {
+  JointModel m;
+  m.name = j.name();
+  m.type = j.type();
+  m.parent = index.at(j.parent());
+  m.child = index.at(j.child());
+  m.anchor = to_vec(j.anchor());
+  if (!finite(m.anchor))
+    fail(path + ".anchor", "must be finite");
+  m.first_axis = motor_axes;
+  if (m.type == v1::Joint::FIXED) {
+    m.axes = 0;  // welded where the bodies were placed: no axis, no motor
+    return m;
+  }
+  m.axis1 = unit_axis(j.axis1(), path + ".axis1");
+  m.axes = m.type == v1::Joint::UNIVERSAL ? 2 : 1;
+  motor_axes += m.axes;
+  check_limits(j.lo1(), j.hi1(), path + ".lo1/hi1");
+  m.lo[0] = j.lo1();
+  m.hi[0] = j.hi1();
+  if (m.type == v1::Joint::UNIVERSAL) {
+    m.axis2 = unit_axis(j.axis2(), path + ".axis2");
+    const double dot = m.axis1[0] * m.axis2[0] + m.axis1[1] * m.axis2[1] + m.axis1[2] * m.axis2[2];
+    if (std::abs(dot) > 0.99)
+      fail(path, "axis1 and axis2 must not be (nearly) parallel");
+    check_limits(j.lo2(), j.hi2(), path + ".lo2/hi2");
+    m.lo[1] = j.lo2();
+    m.hi[1] = j.hi2();
+    m.muscle_group = groups++;
+  }
+  m.max_force = j.max_force();
+  m.max_speed = j.max_speed();
+  check_finite(m.max_force, path + ".max_force");
+  check_finite(m.max_speed, path + ".max_speed");
+  if (m.max_force < 0 || m.max_speed < 0)
+    fail(path, "max_force and max_speed must be >= 0");
+  return m;
+}
+
 }  // namespace
 
-std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenario) {
-  init_physics();
-  if (scenario.has_task())
-    return compile_task(scenario);
-  if (!scenario.robot().has_description()) {
-    fail("robot", "needs an explicit description (run compile_scenario on the master)");
-  }
-  check_scenario(scenario, "");
-  const auto& robot = scenario.robot().description();
-  auto out = std::make_shared<CompiledScenario>();
-
+void compile_robot(const v1::RobotDescription& robot, CompiledScenario& out) {
+  out.bodies.clear();
+  out.joints.clear();
+  out.motor_axes = 0;
+  out.touch_sensors = 0;
   std::unordered_map<std::string, int> index;
   for (int i = 0; i < robot.bodies_size(); ++i) {
     const std::string path = "robot.description.bodies[" + std::to_string(i) + "]";
     BodyModel body = compile_body(robot.bodies(i), path);
     if (robot.bodies(i).touch_sensor())
-      body.touch_sensor = out->touch_sensors++;
+      body.touch_sensor = out.touch_sensors++;
     index.emplace(body.name, i);
-    out->bodies.push_back(std::move(body));
+    out.bodies.push_back(std::move(body));
   }
-  out->torso = index.at(robot.torso());
-  out->self_collision = robot.self_collision();
+  out.torso = index.at(robot.torso());
+  out.self_collision = robot.self_collision();
 
   int groups = 0;
   for (int i = 0; i < robot.joints_size(); ++i) {
-    const auto& j = robot.joints(i);
     const std::string path = "robot.description.joints[" + std::to_string(i) + "]";
-    JointModel m;
-    m.name = j.name();
-    m.type = j.type();
-    m.parent = index.at(j.parent());
-    m.child = index.at(j.child());
-    m.anchor = to_vec(j.anchor());
-    if (!finite(m.anchor))
-      fail(path + ".anchor", "must be finite");
-    m.axis1 = unit_axis(j.axis1(), path + ".axis1");
-    m.axes = m.type == v1::Joint::UNIVERSAL ? 2 : 1;
-    m.first_axis = out->motor_axes;
-    out->motor_axes += m.axes;
-    check_limits(j.lo1(), j.hi1(), path + ".lo1/hi1");
-    m.lo[0] = j.lo1();
-    m.hi[0] = j.hi1();
-    if (m.type == v1::Joint::UNIVERSAL) {
-      m.axis2 = unit_axis(j.axis2(), path + ".axis2");
-      const double dot =
-          m.axis1[0] * m.axis2[0] + m.axis1[1] * m.axis2[1] + m.axis1[2] * m.axis2[2];
-      if (std::abs(dot) > 0.99)
-        fail(path, "axis1 and axis2 must not be (nearly) parallel");
-      check_limits(j.lo2(), j.hi2(), path + ".lo2/hi2");
-      m.lo[1] = j.lo2();
-      m.hi[1] = j.hi2();
-      m.muscle_group = groups++;
-    }
-    m.max_force = j.max_force();
-    m.max_speed = j.max_speed();
-    check_finite(m.max_force, path + ".max_force");
-    check_finite(m.max_speed, path + ".max_speed");
-    if (m.max_force < 0 || m.max_speed < 0)
-      fail(path, "max_force and max_speed must be >= 0");
-    out->joints.push_back(std::move(m));
+    out.joints.push_back(compile_joint(robot.joints(i), index, path, out.motor_axes, groups));
+  }
+  out.control.muscle_groups = groups;
+}
+
+std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenario) {
+  init_physics();
+  if (scenario.has_task())
+    return compile_task(scenario);
+  auto out = std::make_shared<CompiledScenario>();
+  if (scenario.robot().has_hopper()) {
+    check_scenario(scenario, "");
+    // Its nominal shape: what describe() reports and physics_only runs.
+    out->hopper = scenario.robot().hopper();
+    v1::ScenarioConfig nominal;
+    *nominal.mutable_robot()->mutable_description() =
+        make_hopper(*out->hopper, hopper_nominal(*out->hopper));
+    check_scenario(nominal, "");
+    compile_robot(nominal.robot().description(), *out);
+  } else if (scenario.robot().has_description()) {
+    check_scenario(scenario, "");
+    compile_robot(scenario.robot().description(), *out);
+  } else {
+    fail("robot", "needs an explicit description (run compile_scenario on the master)");
   }
 
   const auto& p = scenario.physics();
@@ -262,7 +294,6 @@ std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenar
   c.steps_per_control = static_cast<int>(std::clamp(per_control, 1.0, 1e9));
   c.control_period = c.steps_per_control * c.timestep;
 
-  c.muscle_groups = groups;
   compile_controller(scenario, *out);
   return out;
 }

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,12 +22,14 @@ using Vec3 = std::array<double, 3>;
 struct BodyModel {
   std::string name;
   v1::Body::Shape shape = v1::Body::BOX;
-  Vec3 size{};            // m: box extents; x = radius, z = length for capsules
-  double mass = 1.0;      // kg
-  Vec3 position{};        // m, centre of mass, world frame
-  bool rotated = false;   // whether z_axis turns the body
-  Vec3 z_axis{0, 0, 1};   // unit vector: where the local z axis points
-  int touch_sensor = -1;  // index into touch buffers, or -1
+  Vec3 size{};                 // m: box extents; x = radius, z = length for capsules
+  double mass = 1.0;           // kg
+  Vec3 position{};             // m, centre of mass, world frame
+  bool rotated = false;        // whether z_axis turns the body
+  Vec3 z_axis{0, 0, 1};        // unit vector: where the local z axis points
+  int touch_sensor = -1;       // index into touch buffers, or -1
+  bool ground_contact = true;  // false: passes through the ground
+  Vec3 mass_offset{};          // m, body frame: centre of mass from the shape's centre
 };
 
 struct JointModel {
@@ -37,7 +40,7 @@ struct JointModel {
   Vec3 anchor{};               // m, world frame
   Vec3 axis1{};                // unit, world frame
   Vec3 axis2{};                // unit, world frame; universal only
-  int axes = 2;                // motor axes: 2 universal, 1 hinge
+  int axes = 2;                // motor axes: 2 universal, 1 hinge, 0 fixed
   int first_axis = 0;          // index of axis 1 in per-axis buffers
   std::array<double, 2> lo{};  // rad, per axis
   std::array<double, 2> hi{};  // rad, per axis
@@ -61,7 +64,7 @@ struct PhysicsModel {
 };
 
 // Which controller drives the joints (scenario.controller.kind).
-enum class ControllerKind { kDmm, kNetwork };
+enum class ControllerKind { kDmm, kNetwork, kSinusoid };
 
 struct ControlModel {
   ControllerKind kind = ControllerKind::kDmm;
@@ -116,6 +119,16 @@ class CompiledScenario {
   PhysicsModel physics;
   ControlModel control;
   NetworkModel network;  // control.kind == kNetwork only
+  // The chapter 5 hopper (control.kind == kSinusoid): bodies and joints
+  // above are its nominal shape (hopper_nominal); each evaluation rebuilds
+  // them from the genome with compile_robot.
+  std::optional<v1::HopperConfig> hopper;
+  v1::SinusoidControllerConfig sinusoid;
 };
+
+// Replaces out's bodies, joints, torso and their counts by the robot's,
+// checking what could make ODE abort. Throws ConfigError naming the field
+// (paths start at robot.description).
+void compile_robot(const v1::RobotDescription& robot, CompiledScenario& out);
 
 }  // namespace sinew::worker

@@ -13,6 +13,7 @@
 #include "sim/DmmController.hpp"
 #include "sim/Model.hpp"
 #include "sim/NetworkController.hpp"
+#include "sim/SinusoidController.hpp"
 #include "sim/Tasks.hpp"
 #include "sim/World.hpp"
 #include "sinew/common/Random.hpp"
@@ -63,21 +64,61 @@ void reserve_trace(EvaluationTrace& t, const CompiledScenario& model) {
   }
 }
 
-v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uint64_t seed,
-               const EvaluationOptions& options) {
+v1::Result invalid_genome(const std::string& error) {
   v1::Result result;
-  // One of the two drives the joints, unless physics_only.
-  const bool network = model.control.kind == ControllerKind::kNetwork;
+  result.set_outcome(v1::OUTCOME_INVALID_GENOME);
+  result.set_fitness(0.0);
+  result.set_error(error);
+  return result;
+}
+
+// The hopper's shape follows its genome (centre of mass, joint power, tail):
+// `model` becomes the scenario with the robot rebuilt from the decoded genes
+// (the nominal shape for physics_only), `drives` its joints' sinusoids.
+bool prepare_hopper(const CompiledScenario& scenario, const v1::Genome& genome, bool physics_only,
+                    CompiledScenario& model, std::vector<SineDrive>& drives, std::string& error) {
+  const v1::HopperConfig& cfg = *scenario.hopper;
+  HopperGenes genes = hopper_nominal(cfg);
+  const std::span<const double> values(genome.genes().data(),
+                                       static_cast<std::size_t>(genome.genes_size()));
+  if (!physics_only && !decode_hopper(cfg, scenario.sinusoid, values, genes, error))
+    return false;
+  model = scenario;
+  compile_robot(make_hopper(cfg, genes, &drives), model);
+  return true;
+}
+
+v1::Result run_model(const CompiledScenario& model, const v1::Genome& genome, std::uint64_t seed,
+                     const EvaluationOptions& options, const std::vector<SineDrive>& drives);
+
+v1::Result run(const CompiledScenario& scenario, const v1::Genome& genome, std::uint64_t seed,
+               const EvaluationOptions& options) {
+  if (!scenario.hopper)
+    return run_model(scenario, genome, seed, options, {});
+  CompiledScenario model;
+  std::vector<SineDrive> drives;
+  std::string error;
+  if (!prepare_hopper(scenario, genome, options.physics_only, model, drives, error))
+    return invalid_genome(error);
+  return run_model(model, genome, seed, options, drives);
+}
+
+v1::Result run_model(const CompiledScenario& model, const v1::Genome& genome, std::uint64_t seed,
+                     const EvaluationOptions& options, const std::vector<SineDrive>& drives) {
+  v1::Result result;
+  // One of the three drives the joints, unless physics_only.
+  const ControllerKind kind = model.control.kind;
+  const bool network = kind == ControllerKind::kNetwork;
   DmmController dmm;
   NetworkController net;
+  SinusoidController sine;
   if (!options.physics_only) {
     std::string error;
-    if (!(network ? net.load(model, genome, error) : dmm.load(model, genome, error))) {
-      result.set_outcome(v1::OUTCOME_INVALID_GENOME);
-      result.set_fitness(0.0);
-      result.set_error(error);
-      return result;
-    }
+    const bool loaded = kind == ControllerKind::kSinusoid ? sine.load(model, drives, error)
+                        : network                         ? net.load(model, genome, error)
+                                                          : dmm.load(model, genome, error);
+    if (!loaded)
+      return invalid_genome(error);
   }
 
   const auto axes = static_cast<std::size_t>(model.motor_axes);
@@ -136,6 +177,8 @@ v1::Result run(const CompiledScenario& model, const v1::Genome& genome, std::uin
         fixed_targets(model, buf.targets.data());
       } else if (network) {
         net.update(k * c.timestep, buf.angles.data(), world.touch(), buf.targets.data());
+      } else if (kind == ControllerKind::kSinusoid) {
+        sine.targets(k * c.timestep, buf.targets.data());
       } else {
         dmm.targets(k * c.timestep, buf.targets.data());
       }

@@ -11,6 +11,9 @@ namespace {
 // before the near callback runs (docs/physics.md, "Contacts").
 constexpr unsigned long kRobotBit = 1;
 constexpr unsigned long kGroundBit = 2;
+// A body without ground contact: ODE pairs two geoms if either one's
+// category matches the other's collide bits, so it gets its own category.
+constexpr unsigned long kGhostBit = 4;
 
 void set_mass(dMass* m, const BodyModel& b) {
   switch (b.shape) {
@@ -96,21 +99,32 @@ World::World(const CompiledScenario& model) : model_(model) {
   bodies_.reserve(model.bodies.size());
   for (const BodyModel& b : model.bodies) {
     dBodyID body = dBodyCreate(world_);
-    dBodySetPosition(body, b.position[0], b.position[1], b.position[2]);
+    dMatrix3 r;
+    dRSetIdentity(r);
     if (b.rotated) {
-      dMatrix3 r;
       dRFromZAxis(r, b.z_axis[0], b.z_axis[1], b.z_axis[2]);
       dBodySetRotation(body, r);
     }
+    // The body's origin is its centre of mass (ODE requires it): the shape's
+    // centre moved by mass_offset, turned into the world frame.
+    const Vec3& o = b.mass_offset;
+    const bool offset = o[0] != 0 || o[1] != 0 || o[2] != 0;
+    dBodySetPosition(body, b.position[0] + r[0] * o[0] + r[1] * o[1] + r[2] * o[2],
+                     b.position[1] + r[4] * o[0] + r[5] * o[1] + r[6] * o[2],
+                     b.position[2] + r[8] * o[0] + r[9] * o[1] + r[10] * o[2]);
     dMass m;
     set_mass(&m, b);
     dBodySetMass(body, &m);
     dGeomID geom = make_geom(space_, b);
     dGeomSetBody(geom, body);
-    dGeomSetCategoryBits(geom, kRobotBit);
+    if (offset)
+      dGeomSetOffsetPosition(geom, -o[0], -o[1], -o[2]);
     // Without self-collision the space drops robot-robot pairs before the
-    // near callback; robot-ground pairs still match.
-    dGeomSetCollideBits(geom, model.self_collision ? (kGroundBit | kRobotBit) : kGroundBit);
+    // near callback; robot-ground pairs still match, unless the body has no
+    // ground contact.
+    const unsigned long robot = model.self_collision ? kRobotBit : 0;
+    dGeomSetCategoryBits(geom, b.ground_contact ? kRobotBit : kGhostBit);
+    dGeomSetCollideBits(geom, robot | (b.ground_contact ? kGroundBit : 0));
     // Geom data: touch sensor index + 1, or 0 for none.
     dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(b.touch_sensor + 1)));
     bodies_.push_back(body);
@@ -132,6 +146,10 @@ World::World(const CompiledScenario& model) : model_(model) {
       dJointSetUniversalParam(j, dParamHiStop2, jm.hi[1] + kStopMargin);
       dJointSetUniversalParam(j, dParamFMax, jm.max_force);
       dJointSetUniversalParam(j, dParamFMax2, jm.max_force);
+    } else if (jm.type == v1::Joint::FIXED) {
+      j = dJointCreateFixed(world_, nullptr);
+      dJointAttach(j, parent, child);
+      dJointSetFixed(j);
     } else {
       j = dJointCreateHinge(world_, nullptr);
       dJointAttach(j, parent, child);
@@ -184,7 +202,7 @@ void World::read_angles(double* angles) const {
     double* a = angles + jm.first_axis;
     if (jm.type == v1::Joint::UNIVERSAL) {
       dJointGetUniversalAngles(joints_[i], &a[0], &a[1]);
-    } else {
+    } else if (jm.type == v1::Joint::HINGE) {
       a[0] = dJointGetHingeAngle(joints_[i]);
     }
   }
@@ -194,6 +212,8 @@ void World::actuate(const double* targets, const double* angles) {
   const double gain = 1.0 / model_.control.control_period;  // 1/s
   for (std::size_t i = 0; i < joints_.size(); ++i) {
     const JointModel& jm = model_.joints[i];
+    if (jm.axes == 0)
+      continue;
     const int k = jm.first_axis;
     const double v1 = std::clamp(gain * (targets[k] - angles[k]), -jm.max_speed, jm.max_speed);
     if (jm.type == v1::Joint::UNIVERSAL) {
@@ -256,6 +276,8 @@ double World::joint_error() const {
   for (std::size_t i = 0; i < joints_.size(); ++i) {
     dVector3 a;
     dVector3 b;
+    if (model_.joints[i].type == v1::Joint::FIXED)
+      continue;  // no anchor; its error shows in the bodies' relative pose
     if (model_.joints[i].type == v1::Joint::UNIVERSAL) {
       dJointGetUniversalAnchor(joints_[i], a);
       dJointGetUniversalAnchor2(joints_[i], b);

@@ -22,7 +22,8 @@ const char* xor_only_key_set(const v1::BenchmarkTaskConfig& task);
 
 // The scenario a worker receives: the same config with the robot compiled to
 // an explicit description (generators run here, on the master), so workers
-// need nothing but the task to evaluate it.
+// need nothing but the task to evaluate it. The hopper stays as it is: its
+// shape depends on the genome, so the worker runs its generator per genome.
 ScenarioConfig compile_scenario(const ScenarioConfig& scenario);
 
 // FNV-1a, 64 bits: a stable hash of bytes (the same on every machine).
@@ -48,8 +49,9 @@ struct GeneLayout {
   int block_size = 1;
 };
 
-// The real-valued genome of a compiled scenario: the DMM controller's, or
-// the DMM half of a hybrid (sc, ic) network controller's. Empty for an
+// The real-valued genome of a compiled scenario: the DMM controller's, the
+// hopper's (table 5.1), or the DMM half of a hybrid (sc, ic) network
+// controller's. Empty for an
 // ANN-only controller and a benchmark task.
 GeneLayout gene_layout(const ScenarioConfig& compiled_scenario);
 

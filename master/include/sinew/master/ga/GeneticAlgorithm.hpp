@@ -12,8 +12,9 @@ namespace sinew::ga {
 
 using Genes = std::vector<double>;
 
-// The chapter 6 genetic algorithm over real-valued genomes (SPEC.md,
-// docs/ga.md): tournament selection, optional elitism, crossover that takes
+// The genetic algorithm of chapters 5 and 6 over real-valued genomes
+// (SPEC.md, docs/ga.md): tournament selection over the whole population or
+// among ring neighbours (geographic selection), optional elitism, crossover that takes
 // whole blocks (muscle groups) from either parent, per-parameter Gaussian
 // mutation relative to the current value, genes kept within their bounds
 // (circular genes wrap). Every decision draws from the Rng passed in, in the
@@ -42,9 +43,11 @@ class GeneticAlgorithm {
   // order, same non-zero size; NaN counts as the worst). The min(elitism,
   // population.size()) best come first, unchanged, best first, ties to the
   // lower index; they draw nothing. Each other child, in order, draws:
-  //   tournament (parent a); one uniform, always (crossover or not);
-  //   if crossover: tournament (parent b, may equal a), then crossover(a, b);
+  //   tournament_at (parent a); one uniform, always (crossover or not);
+  //   if crossover: tournament_at (parent b, may equal a), then crossover(a, b);
   //   mutate(child).
+  // The child's position p is its index in the new generation (elites
+  // included) modulo the population's size.
   // Throws sinew::Error if the sizes disagree or a genome does not match the
   // layout.
   std::vector<Genes> next_generation(std::span<const Genes> population,
@@ -56,8 +59,16 @@ class GeneticAlgorithm {
   // replacement (one below(n) each, in order); the highest fitness wins, ties
   // go to the first drawn, NaN loses to any number. fitness must be non-empty.
   std::size_t tournament(std::span<const double> fitness, Rng& rng) const;
-  // Uniform block crossover: each block of layout.block_size genes, in order,
+  // The tournament of the child at ring position `position`. Panmictic
+  // selection, or a ring whose neighbourhood (2 ring_radius + 1 positions)
+  // covers the whole population, is tournament() itself, draw for draw.
+  // Otherwise each contestant is one below(2 ring_radius + 1) draw u, the
+  // individual at (position - ring_radius + u) mod n; the same winner rule.
+  std::size_t tournament_at(std::span<const double> fitness, std::size_t position, Rng& rng) const;
+  // Block uniform crossover: each block of layout.block_size genes, in order,
   // draws one uniform u and comes whole from a if u < 1/2, else from b.
+  // Single-point crossover: one below(n - 1) draw c; genes 0..c come from a,
+  // the rest from b (a copy of a, drawing nothing, if there is one gene).
   // a and b must both match the layout.
   Genes crossover(const Genes& a, const Genes& b, Rng& rng) const;
   // Each gene, in order, draws one uniform; with probability mutation_rate it
@@ -72,6 +83,8 @@ class GeneticAlgorithm {
   void repair(Genes& genes) const;
 
  private:
+  bool ring_covers(std::size_t n) const;
+
   v1::GaConfig config_;
   GeneLayout layout_;
 };

@@ -1,0 +1,35 @@
+#pragma once
+
+// The chapter 5 controller: each driven joint follows its own sinusoid over
+// its whole range, target = middle + half range x sin(2 pi f t + phase), with
+// the frequency and phase make_hopper derived from the genome.
+
+#include <string>
+#include <vector>
+
+#include "sim/Model.hpp"
+#include "sinew/common/robots/Hopper.hpp"
+
+namespace sinew::worker {
+
+class SinusoidController {
+ public:
+  // One drive per joint of `model`, in joint order. False with `error` set
+  // if the counts differ.
+  bool load(const CompiledScenario& model, const std::vector<SineDrive>& drives,
+            std::string& error);
+
+  // Servo targets (rad, one per motor axis) at time t (s). A universal
+  // joint's second axis holds the middle of its range.
+  void targets(double t, double* out) const;
+
+ private:
+  struct Wave {
+    double omega = 0.0;  // rad/s
+    double phase = 0.0;  // rad
+  };
+  const CompiledScenario* model_ = nullptr;
+  std::vector<Wave> waves_;  // per joint
+};
+
+}  // namespace sinew::worker
