@@ -14,6 +14,7 @@
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/robots/Hexapod.hpp"
+#include "sinew/common/robots/Hopper.hpp"
 #include "sinew/common/robots/Worm.hpp"
 
 namespace sinew {
@@ -222,3 +223,206 @@ TEST(Worm, IsAConfigKeyWithSixJointsByDefault) {
 
 }  // namespace
 }  // namespace sinew
+
+// --- The chapter 5 hopper -------------------------------------------------
+
+namespace hopper {
+
+v1::HopperConfig treatment(v1::HopperConfig::Treatment t) {
+  v1::HopperConfig c;
+  c.set_treatment(t);
+  return c;
+}
+
+double total_mass(const v1::RobotDescription& r) {
+  double m = 0.0;
+  for (const auto& b : r.bodies())
+    m += b.mass();
+  return m;
+}
+
+// x of the whole robot's centre of mass (shape centre + mass offset).
+double centre_of_mass_x(const v1::RobotDescription& r) {
+  double mx = 0.0;
+  for (const auto& b : r.bodies())
+    mx += b.mass() * (b.position().x() + b.mass_offset().x());
+  return mx / total_mass(r);
+}
+
+const v1::Joint& joint(const v1::RobotDescription& r, const std::string& name) {
+  for (const auto& j : r.joints()) {
+    if (j.name() == name)
+      return j;
+  }
+  throw std::runtime_error("no joint " + name);
+}
+
+}  // namespace hopper
+
+TEST(Hopper, GenomeSizesFollowTable51) {
+  using T = v1::HopperConfig;
+  const std::map<T::Treatment, int> sizes{{T::NO_TAIL, 12},
+                                          {T::FIXED_TAIL, 12},
+                                          {T::ACTUATED_TAIL, 14},
+                                          {T::GHOST_TAIL, 14},
+                                          {T::EVOLVED_TAIL, 16}};
+  for (const auto& [t, n] : sizes) {
+    const auto cfg = hopper::treatment(t);
+    EXPECT_EQ(hopper_gene_count(cfg), n) << T::Treatment_Name(t);
+    const GeneLayout layout = hopper_gene_layout(cfg, {});
+    ASSERT_EQ(static_cast<int>(layout.genes.size()), n);
+    EXPECT_EQ(layout.genes[kLegFrequency].hi, 2.5);
+    EXPECT_TRUE(layout.genes[kHipPhase].circular);
+    EXPECT_EQ(layout.genes[kCentreOfMass].lo, -0.25);
+    EXPECT_EQ(layout.genes[kCentreOfMass].hi, 0.25);
+    EXPECT_EQ(layout.genes[kHipPower + 3].hi, 1.0);
+    if (n == 16) {
+      EXPECT_EQ(layout.genes[kTailLength].lo, 0.07);
+      EXPECT_EQ(layout.genes[kTailLength].hi, 2.2);
+      EXPECT_EQ(layout.genes[kTailMass].lo, 3.25e-4);
+      EXPECT_EQ(layout.genes[kTailMass].hi, 0.6);
+    }
+  }
+}
+
+TEST(Hopper, HasTheJointsOfChapter5AndTheTreatmentsTail) {
+  using T = v1::HopperConfig;
+  const auto no_tail = make_hopper(hopper::treatment(T::NO_TAIL), {});
+  EXPECT_EQ(no_tail.bodies_size(), 13);  // torso, 2 x 4 hind, 2 x 2 fore
+  EXPECT_EQ(no_tail.joints_size(), 12);
+  for (const char* side : {"left", "right"}) {
+    for (const char* j : {"hip", "knee", "ankle", "toe", "shoulder", "elbow"}) {
+      EXPECT_EQ(hopper::joint(no_tail, std::string(side) + "_" + j).type(), v1::Joint::HINGE);
+    }
+  }
+  const auto fixed = make_hopper(hopper::treatment(T::FIXED_TAIL), hopper_nominal({}));
+  EXPECT_EQ(hopper::joint(fixed, "tail").type(), v1::Joint::FIXED);
+  EXPECT_TRUE(body(fixed, "tail").ground_contact());
+  const auto actuated = make_hopper(hopper::treatment(T::ACTUATED_TAIL), hopper_nominal({}));
+  EXPECT_EQ(hopper::joint(actuated, "tail").type(), v1::Joint::HINGE);
+  EXPECT_TRUE(body(actuated, "tail").ground_contact());
+  const auto ghost = make_hopper(hopper::treatment(T::GHOST_TAIL), hopper_nominal({}));
+  EXPECT_FALSE(body(ghost, "tail").ground_contact());
+  // Nothing starts inside the ground.
+  for (const auto* r : {&no_tail, &fixed, &actuated, &ghost}) {
+    for (const auto& b : r->bodies()) {
+      const double reach = b.shape() == v1::Body::CAPSULE
+                               ? b.size().x() + 0.5 * b.size().z() * std::abs(b.z_axis().z())
+                               : 0.5 * b.size().z();
+      EXPECT_GE(b.position().z() - reach, 0.0009) << b.name();
+    }
+  }
+}
+
+// Left and right share every gene: the same sinusoid, the same power.
+TEST(Hopper, LeftAndRightAreDrivenByOneGeneEach) {
+  HopperGenes g;
+  g.leg_frequency = 1.25;
+  g.phase_deg = {10, 20, 30, 40, 50, 60};
+  g.power = {0.1, 0.2, 0.3, 0.4};
+  g.tail_frequency = 2.0;
+  g.tail_phase_deg = 70;
+  std::vector<SineDrive> drives;
+  const auto cfg = hopper::treatment(v1::HopperConfig::ACTUATED_TAIL);
+  const auto r = make_hopper(cfg, g, &drives);
+  ASSERT_EQ(drives.size(), static_cast<std::size_t>(r.joints_size()));
+  std::map<std::string, SineDrive> by_name;
+  for (int i = 0; i < r.joints_size(); ++i)
+    by_name[r.joints(i).name()] = drives[static_cast<std::size_t>(i)];
+  const char* names[] = {"hip", "knee", "ankle", "toe", "shoulder", "elbow"};
+  for (int i = 0; i < 6; ++i) {
+    const auto& left = by_name.at(std::string("left_") + names[i]);
+    const auto& right = by_name.at(std::string("right_") + names[i]);
+    EXPECT_EQ(left.frequency, 1.25);
+    EXPECT_EQ(right.frequency, 1.25);
+    EXPECT_DOUBLE_EQ(left.phase, g.phase_deg[static_cast<std::size_t>(i)] * kPi / 180);
+    EXPECT_EQ(left.phase, right.phase);
+  }
+  EXPECT_EQ(by_name.at("tail").frequency, 2.0);
+  EXPECT_DOUBLE_EQ(by_name.at("tail").phase, 70 * kPi / 180);
+  // Power scales the hind joints' torque: power x hind_strength x m g L.
+  const double unit = hopper_torque_unit(cfg);
+  for (int i = 0; i < 4; ++i) {
+    for (const char* side : {"left_", "right_"}) {
+      EXPECT_DOUBLE_EQ(hopper::joint(r, side + std::string(names[i])).max_force(),
+                       g.power[static_cast<std::size_t>(i)] * cfg.hind_strength() * unit);
+    }
+  }
+  EXPECT_DOUBLE_EQ(hopper::joint(r, "left_shoulder").max_force(), cfg.fore_strength() * unit);
+}
+
+// The centre-of-mass gene moves mass inside the torso: the total stays, the
+// shapes stay, the robot's centre of mass moves by torso mass share x gene.
+TEST(Hopper, CentreOfMassGeneMovesMassWithoutChangingTheTotal) {
+  const auto cfg = hopper::treatment(v1::HopperConfig::FIXED_TAIL);
+  HopperGenes g = hopper_nominal(cfg);
+  const auto middle = make_hopper(cfg, g);
+  const double torso_share = body(middle, "torso").mass() / hopper::total_mass(middle);
+  for (const double c : {-0.25, -0.1, 0.25}) {
+    g.centre_of_mass = c;
+    const auto moved = make_hopper(cfg, g);
+    EXPECT_DOUBLE_EQ(hopper::total_mass(moved), hopper::total_mass(middle)) << c;
+    EXPECT_DOUBLE_EQ(body(moved, "torso").mass_offset().x(), c * cfg.body_length());
+    EXPECT_EQ(body(moved, "torso").position().x(), body(middle, "torso").position().x());
+    EXPECT_NEAR(hopper::centre_of_mass_x(moved) - hopper::centre_of_mass_x(middle),
+                torso_share * c * cfg.body_length(), 1e-12)
+        << c;
+  }
+  // Without a tail the animat weighs body_mass exactly; a tail adds its own.
+  const auto bare = make_hopper(hopper::treatment(v1::HopperConfig::NO_TAIL), {});
+  EXPECT_NEAR(hopper::total_mass(bare), cfg.body_mass(), 1e-15);
+  EXPECT_NEAR(hopper::total_mass(middle), cfg.body_mass() * (1 + cfg.tail_mass()), 1e-15);
+}
+
+TEST(Hopper, TreatmentFiveGenesSetTheTailsLengthAndMass) {
+  const auto cfg = hopper::treatment(v1::HopperConfig::EVOLVED_TAIL);
+  std::vector<double> genes{1, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 0.5, 90, 0.07, 0.6};
+  HopperGenes g;
+  std::string error;
+  ASSERT_TRUE(decode_hopper(cfg, {}, genes, g, error)) << error;
+  const auto r = make_hopper(cfg, g);
+  EXPECT_DOUBLE_EQ(body(r, "tail").size().z(), 0.07 * cfg.body_length());
+  EXPECT_DOUBLE_EQ(body(r, "tail").mass(), 0.6 * cfg.body_mass());
+  genes[kTailLength] = 2.2;
+  genes[kTailMass] = 3.25e-4;
+  ASSERT_TRUE(decode_hopper(cfg, {}, genes, g, error)) << error;
+  const auto long_tail = make_hopper(cfg, g);
+  EXPECT_DOUBLE_EQ(body(long_tail, "tail").size().z(), 2.2 * cfg.body_length());
+  EXPECT_DOUBLE_EQ(body(long_tail, "tail").mass(), 3.25e-4 * cfg.body_mass());
+}
+
+TEST(Hopper, DecodeRefusesGenomesOutsideTable51) {
+  const auto cfg = hopper::treatment(v1::HopperConfig::ACTUATED_TAIL);
+  std::vector<double> genes{1, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 0.5, 90};
+  HopperGenes g;
+  std::string error;
+  ASSERT_TRUE(decode_hopper(cfg, {}, genes, g, error));
+  genes[kLegFrequency] = 1e6;  // a phase may be anything finite (it wraps)...
+  genes[kHipPhase] = 1e6;
+  EXPECT_FALSE(decode_hopper(cfg, {}, genes, g, error));
+  EXPECT_NE(error.find("gene 0"), std::string::npos) << error;
+  genes[kLegFrequency] = 1;
+  EXPECT_TRUE(decode_hopper(cfg, {}, genes, g, error));
+  genes[kHipPower + 1] = 1.5;  // ...a power may not
+  EXPECT_FALSE(decode_hopper(cfg, {}, genes, g, error));
+  EXPECT_NE(error.find("gene 9"), std::string::npos) << error;
+  genes[kHipPower + 1] = 1;
+  genes[kHipPhase] = std::nan("");
+  EXPECT_FALSE(decode_hopper(cfg, {}, genes, g, error));
+  genes.pop_back();
+  EXPECT_FALSE(decode_hopper(cfg, {}, genes, g, error));
+  EXPECT_NE(error.find("needs 14"), std::string::npos) << error;
+}
+
+TEST(Hopper, TheHopperNeedsTheSinusoidControllerAndViceVersa) {
+  EXPECT_NO_THROW(compiled("scenario: {robot: {hopper: {}}, controller: {sinusoid: {}}}"));
+  EXPECT_THROW(compiled("scenario: {robot: {hopper: {}}, controller: {dmm: {}}}"), ConfigError);
+  EXPECT_THROW(compiled("scenario: {robot: {quadruped: {}}, controller: {sinusoid: {}}}"),
+               ConfigError);
+  // The master leaves the hopper as it is: its shape follows the genome.
+  const auto s = compiled(
+      "scenario: {robot: {hopper: {treatment: evolved_tail}}, controller: "
+      "{sinusoid: {}}}");
+  EXPECT_TRUE(s.robot().has_hopper());
+  EXPECT_EQ(gene_layout(s).genes.size(), 16u);
+}

@@ -126,12 +126,24 @@ std::vector<std::string> neat_short(int population) {
           "scenario.duration=0.4"};
 }
 
+// The hopper: 6 genomes, 0.4 s each, on a ring of radius 1 (radius 5 would
+// cover a ring of 6: panmictic).
+std::vector<std::string> hopper_short() {
+  return {"--set", "ga.population=6",      "--set", "ga.ring_radius=1",
+          "--set", "scenario.duration=0.4"};
+}
+
 const std::vector<Shipped>& shipped() {
   static const std::vector<Shipped> configs{
       Shipped{"quickstart.yaml", {"--set", "ga.population=6", "--set", "scenario.duration=0.4"}},
       Shipped{"chapter6/dmm_sinusoid.yaml",
               {"--set", "ga.population=6", "--set", "scenario.duration=0.4"}},
       Shipped{"chapter6/ann_sinusoid.yaml", neat_short(6)},
+      Shipped{"chapter5/hopper_no_tail.yaml", hopper_short()},
+      Shipped{"chapter5/hopper_fixed_tail.yaml", hopper_short()},
+      Shipped{"chapter5/hopper_actuated_tail.yaml", hopper_short()},
+      Shipped{"chapter5/hopper_ghost_tail.yaml", hopper_short()},
+      Shipped{"chapter5/hopper_evolved_tail.yaml", hopper_short()},
       Shipped{"chapter7/quadruped_sc.yaml", neat_short(6)},
       Shipped{"chapter7/quadruped_ic.yaml", neat_short(6)},
       Shipped{"chapter7/quadruped_ann.yaml", neat_short(6)},
@@ -170,6 +182,9 @@ void PrintTo(const Plan& p, std::ostream* os) {
 const std::vector<Plan>& study_plans() {
   static const std::vector<Plan> plans{
       Plan{"chapter6/study.plan.yaml", {"--set", "scenario.duration=0.2"}, 2},
+      Plan{"chapter5/hopper.plan.yaml",
+           {"--set", "ga.population=4", "--set", "scenario.duration=0.2"},
+           5},
       Plan{"chapter7/quadruped.plan.yaml", neat_short(4), 3},
       Plan{"chapter7/hexapod.plan.yaml", neat_short(4), 3},
       Plan{"chapter8/worm.plan.yaml", neat_short(4), 36},

@@ -127,5 +127,46 @@ TEST_F(Resume, RefusesWhatItCannotResume) {
   EXPECT_THAT(mixed.err, HasSubstr("--resume takes the run's own config"));
 }
 
+// The chapter 5 GA (ring selection, single-point crossover) with the hopper,
+// whose shape follows the genome: stopped after its second generation and
+// resumed, it ends as a run never stopped, and as one with two workers.
+TEST(ResumeHopper, RingSelectionResumesExactly) {
+  const fs::path dir = scratch_dir("resume-hopper");
+  auto args = [](const fs::path& out, int workers) {
+    return std::vector<std::string>{
+        sinew(),
+        "run",
+        (source_dir() / "configs" / "chapter5" / "hopper_evolved_tail.yaml").string(),
+        "--generations",
+        "8",
+        "--set",
+        "ga.population=12",
+        "--set",
+        "ga.ring_radius=2",
+        "--set",
+        "scenario.duration=0.3",
+        "--set",
+        "checkpoint_every=1",
+        "--workers",
+        std::to_string(workers),
+        "--out",
+        out.string(),
+        "--quiet"};
+  };
+  const auto whole = run_program(args(dir / "whole", 1));
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  Background master(args(dir / "cut", 1), dir / "cut.log");
+  ASSERT_TRUE(wait_for_rows(dir / "cut" / "generations.csv", 2));
+  master.signal(SIGINT);
+  ASSERT_EQ(master.wait(60s), 130) << read_file(dir / "cut.log");
+  ASSERT_LT(csv_rows(dir / "cut" / "generations.csv"), 8);
+  const auto resumed = run_program({sinew(), "run", "--resume", (dir / "cut").string(), "--quiet"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(expect_same_outputs(dir / "whole", dir / "cut"), 2 + 9);
+  const auto two = run_program(args(dir / "two", 2));
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(expect_same_outputs(dir / "whole", dir / "two"), 2 + 9);
+}
+
 }  // namespace
 }  // namespace sinew::test

@@ -582,6 +582,155 @@ TEST(GeneticAlgorithmTest, GoldenGenerationOfTheChapter6Config) {
       << std::hex << hash_population(population);
 }
 
+// --- Geographic (ring) selection and single-point crossover (chapter 5) ---
+
+v1::GaConfig ring_config(int population, int radius) {
+  v1::GaConfig c = ga_config(0.25, 0.2);
+  c.set_population(population);
+  c.set_selection(v1::GaConfig::RING);
+  c.set_ring_radius(radius);
+  c.set_crossover(v1::GaConfig::SINGLE_POINT);
+  return c;
+}
+
+// A ring whose neighbourhood covers the population is the panmictic
+// tournament GA, draw for draw; one position short of it is not.
+TEST(GeneticAlgorithmTest, RingCoveringThePopulationIsPanmictic) {
+  const GeneLayout layout = wide_layout(16, 1);
+  for (const int radius : {75, 1000}) {
+    v1::GaConfig panmictic = ring_config(150, radius);
+    panmictic.set_selection(v1::GaConfig::PANMICTIC);
+    const GeneticAlgorithm ring(ring_config(150, radius), layout);
+    const GeneticAlgorithm whole(panmictic, layout);
+    Rng init(3);
+    auto population = ring.initial_population(init);
+    Rng r1(9);
+    Rng r2(9);
+    auto a = population;
+    auto b = population;
+    for (int gen = 0; gen < 5; ++gen) {
+      std::vector<double> fa(a.size()), fb(b.size());
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        fa[i] = a[i][0];
+        fb[i] = b[i][0];
+      }
+      a = ring.next_generation(a, fa, r1);
+      b = whole.next_generation(b, fb, r2);
+    }
+    EXPECT_EQ(a, b) << radius;
+    EXPECT_EQ(r1, r2) << radius;
+  }
+  const GeneticAlgorithm near_ring(ring_config(150, 74), layout);
+  const GeneticAlgorithm whole(ga_config(0.25, 0.2), layout);
+  Rng init(3);
+  const auto population = near_ring.initial_population(init);
+  std::vector<double> f(population.size());
+  for (std::size_t i = 0; i < f.size(); ++i)
+    f[i] = population[i][0];
+  Rng r1(9);
+  Rng r2(9);
+  EXPECT_NE(near_ring.next_generation(population, f, r1), whole.next_generation(population, f, r2));
+}
+
+// Ring distance between positions a and b of n.
+std::size_t ring_distance(std::size_t a, std::size_t b, std::size_t n) {
+  const std::size_t d = a > b ? a - b : b - a;
+  return std::min(d, n - d);
+}
+
+// Every contestant of child p's tournament lies within the radius of p, and
+// every position of the neighbourhood is drawn.
+TEST(GeneticAlgorithmTest, RingTournamentDrawsOnlyNeighbours) {
+  const GeneticAlgorithm ga(ring_config(40, 3), wide_layout(4, 1));
+  v1::GaConfig one = ring_config(40, 3);
+  one.set_tournament_size(1);
+  const GeneticAlgorithm uniform(one, wide_layout(4, 1));
+  const std::vector<double> fitness(40, 0.0);
+  Rng rng(5);
+  for (const std::size_t p : {std::size_t{0}, std::size_t{1}, std::size_t{20}, std::size_t{39}}) {
+    std::set<std::size_t> seen;
+    for (int k = 0; k < 2000; ++k) {
+      const std::size_t w = uniform.tournament_at(fitness, p, rng);
+      ASSERT_LE(ring_distance(w, p, 40), 3u) << p;
+      seen.insert(w);
+      ASSERT_LE(ring_distance(ga.tournament_at(fitness, p, rng), p, 40), 3u) << p;
+    }
+    EXPECT_EQ(seen.size(), 7u) << p;  // p - 3 .. p + 3
+  }
+}
+
+// With radius 1, a gene held only at position 10 can be at most g positions
+// away after g generations, whatever the draws; and it does spread.
+TEST(GeneticAlgorithmTest, RingOfRadiusOneSpreadsAtMostOnePositionPerGeneration) {
+  constexpr std::size_t kN = 40;
+  constexpr std::size_t kOrigin = 10;
+  GeneLayout layout = wide_layout(4, 1);
+  v1::GaConfig c = ring_config(kN, 1);
+  c.set_mutation_rate(0.0);  // genes move only by selection and crossover
+  const GeneticAlgorithm ga(c, layout);
+  std::size_t farthest_overall = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    std::vector<Genes> population(kN, Genes(4, 0.0));
+    population[kOrigin] = Genes(4, 1.0);
+    Rng rng(seed);
+    for (std::size_t gen = 1; gen <= 8; ++gen) {
+      std::vector<double> fitness(kN);
+      for (std::size_t i = 0; i < kN; ++i)
+        fitness[i] = population[i][0] + population[i][3];  // carriers of the marker win
+      population = ga.next_generation(population, fitness, rng);
+      std::size_t farthest = 0;
+      for (std::size_t i = 0; i < kN; ++i) {
+        const bool carrier = std::any_of(population[i].begin(), population[i].end(),
+                                         [](double v) { return v != 0.0; });
+        if (carrier)
+          farthest = std::max(farthest, ring_distance(i, kOrigin, kN));
+      }
+      ASSERT_LE(farthest, gen) << "seed " << seed << " generation " << gen;
+      farthest_overall = std::max(farthest_overall, farthest);
+    }
+  }
+  EXPECT_GE(farthest_overall, 4u);  // it spreads, not just stays put
+  // A radius of 3 lets it jump further than one position in one generation.
+  const GeneticAlgorithm wider(ring_config(kN, 3), layout);
+  std::size_t jump = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    std::vector<Genes> population(kN, Genes(4, 0.0));
+    population[kOrigin] = Genes(4, 1.0);
+    std::vector<double> fitness(kN, 0.0);
+    fitness[kOrigin] = 1.0;
+    Rng rng(seed);
+    const auto next = wider.next_generation(population, fitness, rng);
+    for (std::size_t i = 0; i < kN; ++i) {
+      if (next[i][0] != 0.0 || next[i][3] != 0.0)
+        jump = std::max(jump, ring_distance(i, kOrigin, kN));
+    }
+  }
+  EXPECT_GT(jump, 1u);
+}
+
+// Single-point crossover: a prefix from a, the rest from b, the cut uniform
+// over the n - 1 places between genes.
+TEST(GeneticAlgorithmTest, SinglePointCrossoverTakesAPrefixAndASuffix) {
+  const GeneticAlgorithm ga(ring_config(10, 1), wide_layout(6, 1));
+  const Genes a(6, 1.0);
+  const Genes b(6, 2.0);
+  std::vector<int> cuts(7, 0);
+  Rng rng(11);
+  for (int k = 0; k < 5000; ++k) {
+    const Genes child = ga.crossover(a, b, rng);
+    ASSERT_EQ(child.size(), 6u);
+    const auto cut = static_cast<std::size_t>(std::count(child.begin(), child.end(), 1.0));
+    ASSERT_GE(cut, 1u);
+    ASSERT_LE(cut, 5u);
+    for (std::size_t i = 0; i < 6; ++i)
+      ASSERT_EQ(child[i], i < cut ? 1.0 : 2.0);
+    ++cuts[cut];
+  }
+  for (int cut = 1; cut <= 5; ++cut)
+    expect_binomial(static_cast<std::size_t>(cuts[static_cast<std::size_t>(cut)]), 5000, 0.2,
+                    "cut " + std::to_string(cut));
+}
+
 TEST(GeneticAlgorithmTest, KeepsThePopulationSizeAndChecksItsInputs) {
   const GeneticAlgorithm ga({}, wide_layout(8, 4));
   const std::vector<Genes> small(7, Genes(8, 1.0));

@@ -244,9 +244,10 @@ v1::RobotDescription make_hopper(const v1::HopperConfig& cfg, const HopperGenes&
   v1::RobotDescription robot;
   if (drives != nullptr)
     drives->clear();
-  // The toe's axis lies 1 mm plus its radius above the ground; the hip and
+  // The toe's axis lies 1 mm plus the thicker of foot and toe above the
+  // ground (the foot's end cap is at the toe joint); the hip and
   // the torso's centre sit the hind leg's drop above that.
-  const double toe_z = kClearance + kHind.back().radius * L;
+  const double toe_z = kClearance + std::max(kHind[2].radius, kHind[3].radius) * L;
   const double torso_z = toe_z + drop(kHind, L);
   auto* torso = robot.add_bodies();
   torso->set_name("torso");

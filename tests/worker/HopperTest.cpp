@@ -1,0 +1,193 @@
+// The chapter 5 hopper in the simulation: the joint power model (a passive
+// joint gives under the body's weight, power 1 holds), the builder's new
+// body and joint options, the five treatments standing, reproducible and
+// golden, and genomes that do not fit.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "sinew/common/robots/Hopper.hpp"
+#include "sinew/worker/Simulation.hpp"
+#include "worker/Fixtures.hpp"
+
+namespace sinew::worker {
+namespace {
+
+using test::identical;
+using test::random_genome;
+using test::scenario_from_yaml;
+
+v1::ScenarioConfig hopper(const std::string& treatment, double duration) {
+  return scenario_from_yaml("scenario:\n  duration: " + std::to_string(duration) +
+                            "\n  control_period: 0.01\n  physics: {stepper: exact}\n"
+                            "  robot: {hopper: {treatment: " +
+                            treatment + "}}\n  controller: {sinusoid: {}}\n");
+}
+
+// Frequency 0 and every phase 0: each servo holds the standing pose.
+v1::Genome holding(int genes, const std::vector<double>& power) {
+  v1::Genome g;
+  for (int i = 0; i < genes; ++i)
+    g.add_genes(0.0);
+  for (int i = 0; i < 4; ++i)
+    g.set_genes(kHipPower + i, power[static_cast<std::size_t>(i)]);
+  return g;
+}
+
+// The largest |angle| the axis reaches over the trace.
+double largest_angle(const EvaluationTrace& t, int axis) {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < t.time.size(); ++k) {
+    const double a =
+        t.angle[k * static_cast<std::size_t>(t.motor_axes) + static_cast<std::size_t>(axis)];
+    worst = std::max(worst, std::abs(a));
+  }
+  return worst;
+}
+
+// Section 5.2.2: power limits the joint's torque. Holding the standing pose
+// under the body's weight, a knee (axis 1 and 5: left and right) at power 1
+// stays within a few degrees; at power 0 it is passive and folds until its
+// stop, 50 degrees + 0.05 rad away; half power gives in between.
+TEST(Hopper, PassiveJointFlexesUnderLoadWhilePowerOneHolds) {
+  const auto model = compile(hopper("no_tail", 1.0));
+  double bent[3] = {};
+  const double powers[3] = {1.0, 0.5, 0.0};
+  for (int i = 0; i < 3; ++i) {
+    EvaluationTrace trace;
+    EvaluationOptions options;
+    options.trace = &trace;
+    const auto r = evaluate(*model, holding(12, {1, powers[i], 1, 1}), 1, options);
+    ASSERT_EQ(r.outcome(), v1::OUTCOME_OK) << r.error();
+    bent[i] = largest_angle(trace, 1);
+    EXPECT_DOUBLE_EQ(bent[i], largest_angle(trace, 5)) << "left and right alike";
+  }
+  EXPECT_LT(bent[0], 0.05);
+  EXPECT_GT(bent[2], 0.5);
+  EXPECT_GT(bent[1], bent[0]);
+  EXPECT_LT(bent[1], bent[2]);
+}
+
+TEST(Hopper, EveryTreatmentStandsWithoutAController) {
+  for (const char* t : {"no_tail", "fixed_tail", "actuated_tail", "ghost_tail", "evolved_tail"}) {
+    const auto model = compile(hopper(t, 2.0));
+    EvaluationTrace trace;
+    EvaluationOptions options;
+    options.physics_only = true;
+    options.trace = &trace;
+    const auto r = evaluate(*model, v1::Genome{}, 1, options);
+    ASSERT_EQ(r.outcome(), v1::OUTCOME_OK) << t << ": " << r.error();
+    const double start = trace.torso_position.front()[2];
+    for (std::size_t k = 0; k < trace.time.size(); ++k) {
+      ASSERT_NEAR(trace.torso_position[k][2], start, 0.005) << t << " at " << trace.time[k];
+      ASSERT_GT(trace.torso_up[k], 0.99) << t << " at " << trace.time[k];
+    }
+    EXPECT_LT(r.fitness(), 0.005) << t;
+  }
+}
+
+TEST(Hopper, GenomesThatDoNotFitAreInvalid) {
+  const auto model = compile(hopper("evolved_tail", 0.1));
+  EXPECT_EQ(describe(*model).genes, 16);
+  v1::Genome short_genome = holding(12, {1, 1, 1, 1});
+  auto r = evaluate(*model, short_genome, 1);
+  EXPECT_EQ(r.outcome(), v1::OUTCOME_INVALID_GENOME);
+  EXPECT_NE(r.error().find("needs 16"), std::string::npos) << r.error();
+  v1::Genome heavy = holding(16, {1, 1, 1, 1});
+  heavy.set_genes(kTailLength, 1.0);
+  heavy.set_genes(kTailMass, 0.7);  // above 0.6 body masses
+  r = evaluate(*model, heavy, 1);
+  EXPECT_EQ(r.outcome(), v1::OUTCOME_INVALID_GENOME);
+  EXPECT_NE(r.error().find("gene 15"), std::string::npos) << r.error();
+}
+
+// The model is rebuilt per genome: evaluating other shapes in between
+// changes nothing, bit for bit.
+TEST(Hopper, EvaluationsDependOnlyOnGenomeAndSeed) {
+  const auto scenario = hopper("evolved_tail", 0.5);
+  const auto model = compile(scenario);
+  const auto a = random_genome(scenario, 3);
+  const auto first = evaluate(*model, a, 3);
+  ASSERT_EQ(first.outcome(), v1::OUTCOME_OK) << first.error();
+  for (std::uint64_t s = 4; s < 7; ++s)
+    evaluate(*model, random_genome(scenario, s), s);
+  EXPECT_TRUE(identical(evaluate(*model, a, 3), first));
+}
+
+// Golden values: one fixed genome per treatment, 2 s. Any change to the
+// hopper's shape, the builder, the controller or the physics changes them;
+// update them only deliberately (Debian 12 x86-64, libode 0.16.2).
+struct Golden {
+  const char* treatment;
+  double fitness;
+  double final_x;
+  double final_z;
+};
+
+TEST(Hopper, GoldenResultPerTreatment) {
+  const Golden golden[] = {
+      {"no_tail", 0, 0, 0},    {"fixed_tail", 0, 0, 0},   {"actuated_tail", 0, 0, 0},
+      {"ghost_tail", 0, 0, 0}, {"evolved_tail", 0, 0, 0},
+  };
+  for (const Golden& g : golden) {
+    const auto scenario = hopper(g.treatment, 2.0);
+    const auto model = compile(scenario);
+    const auto r = evaluate(*model, random_genome(scenario, 42), 42);
+    ASSERT_EQ(r.outcome(), v1::OUTCOME_OK) << g.treatment << ": " << r.error();
+    std::printf("{\"%s\", %.17g, %.17g, %.17g},\n", g.treatment, r.fitness(),
+                metric(r, "final_torso_x"), metric(r, "final_torso_z"));
+    EXPECT_EQ(r.fitness(), g.fitness) << g.treatment;
+    EXPECT_EQ(metric(r, "final_torso_x"), g.final_x) << g.treatment;
+    EXPECT_EQ(metric(r, "final_torso_z"), g.final_z) << g.treatment;
+  }
+}
+
+// Two boxes joined by a universal joint, 10 cm up, falling for 0.5 s: with
+// ground_contact false they pass through the ground; mass_offset puts the
+// body's centre of mass (what the torso's position reports) off the box's
+// centre, in the body frame.
+std::string falling(const char* ground_contact, const char* offset) {
+  return std::string(R"(
+scenario:
+  duration: 0.5
+  robot:
+    description:
+      torso: a
+      bodies:
+        - {name: a, size: {x: 0.1, y: 0.1, z: 0.05}, mass: 1, position: {z: 0.1},
+           ground_contact: )") +
+         ground_contact + ", mass_offset: " + offset + R"(}
+        - {name: b, size: {x: 0.1, y: 0.1, z: 0.05}, mass: 1, position: {x: 0.1, z: 0.1},
+           ground_contact: )" +
+         ground_contact + R"(}
+      joints:
+        - {name: j, parent: a, child: b, anchor: {x: 0.05, z: 0.1}, axis1: {y: 1}, axis2: {z: 1}}
+  controller: {network: {}}
+)";
+}
+
+TEST(Hopper, BodiesWithoutGroundContactFallThroughAndMassOffsetMovesTheCentre) {
+  EvaluationOptions options;
+  options.physics_only = true;
+  EvaluationTrace trace;
+  options.trace = &trace;
+  const auto solid = evaluate(*compile(scenario_from_yaml(falling("true", "{}"))), {}, 1, options);
+  ASSERT_EQ(solid.outcome(), v1::OUTCOME_OK) << solid.error();
+  EXPECT_NEAR(metric(solid, "final_torso_z"), 0.025, 0.003);  // resting on the ground
+  const auto ghost = evaluate(*compile(scenario_from_yaml(falling("false", "{}"))), {}, 1, options);
+  ASSERT_EQ(ghost.outcome(), v1::OUTCOME_OK) << ghost.error();
+  EXPECT_LT(metric(ghost, "final_torso_z"), -1.0);  // 0.1 - g (0.5 s)^2 / 2 = -1.13
+  const auto shifted = evaluate(
+      *compile(scenario_from_yaml(falling("false", "{x: -0.03, y: 0.01}"))), {}, 1, options);
+  ASSERT_EQ(shifted.outcome(), v1::OUTCOME_OK) << shifted.error();
+  EXPECT_NEAR(trace.torso_position.front()[0], -0.03, 1e-9);
+  EXPECT_NEAR(trace.torso_position.front()[1], 0.01, 1e-9);
+}
+
+}  // namespace
+}  // namespace sinew::worker
