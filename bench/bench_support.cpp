@@ -8,6 +8,7 @@
 #include "sinew/common/Random.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/neat/Genome.hpp"
+#include "sinew/common/robots/Hopper.hpp"
 
 namespace sinew::bench {
 
@@ -35,6 +36,22 @@ v1::ScenarioConfig scenario_from_yaml(const std::string& yaml,
   for (const auto& o : overrides)
     parsed.push_back(parse_override(o));
   return compile_scenario(parse_experiment(yaml, "bench", parsed).scenario());
+}
+
+v1::ScenarioConfig scenario_from_file(const std::string& file,
+                                      const std::vector<std::string>& overrides) {
+  std::vector<ConfigOverride> parsed;
+  for (const auto& o : overrides)
+    parsed.push_back(parse_override(o));
+  return compile_scenario(load_experiment(file, parsed).scenario());
+}
+
+v1::RobotDescription nominal_robot(const v1::ScenarioConfig& compiled) {
+  if (compiled.robot().has_hopper()) {
+    const auto& cfg = compiled.robot().hopper();
+    return make_hopper(cfg, hopper_nominal(cfg));
+  }
+  return compiled.robot().description();
 }
 
 v1::Genome random_network_genome(const v1::ScenarioConfig& compiled, int hidden, int links,

@@ -27,6 +27,14 @@ v1::Genome random_genome(const v1::ScenarioConfig& compiled, std::uint64_t seed,
 v1::ScenarioConfig scenario_from_yaml(const std::string& yaml,
                                       const std::vector<std::string>& overrides = {});
 
+// A compiled scenario from an experiment config file, with `overrides`.
+v1::ScenarioConfig scenario_from_file(const std::string& file,
+                                      const std::vector<std::string>& overrides = {});
+
+// The compiled scenario's robot description; for the hopper, whose shape
+// follows the genome, its nominal shape (hopper_nominal).
+v1::RobotDescription nominal_robot(const v1::ScenarioConfig& compiled);
+
 // A genome for a network controller of the size evolution reaches (chapter 7
 // champions: about 1,000 links): the seed genome of the scenario's network
 // shape with weights uniform in +-weight, `hidden` neurons each splitting a

@@ -2,7 +2,8 @@
 // DMM evaluation against physics alone, and of the chapter 7 hexapod and the
 // 12-joint chapter 8 worm under the SC hybrid with every sensor and
 // evolved-size networks (about 1,000 links, 100 hidden neurons), full
-// evaluation against physics alone (docs/performance.md).
+// evaluation against physics alone, and of the chapter 5 hopper
+// (docs/performance.md).
 //
 //   sinew_bench_eval [--set KEY=VALUE ...] [Google Benchmark flags]
 //
@@ -11,6 +12,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -135,16 +137,16 @@ const NetworkFixture& worm12() {
   return f;
 }
 
-void run_network(benchmark::State& state, const NetworkFixture& f, bool physics_only,
-                 bool slack = false) {
-  const auto& genomes = slack ? f.slack : f.genomes;
+// Evaluates genomes in turn; fails the benchmark if one does not end OK.
+void run_genomes(benchmark::State& state, const sinew::worker::CompiledScenario& compiled,
+                 const std::vector<sinew::v1::Genome>& genomes, bool physics_only) {
   sinew::worker::EvaluationOptions options;
   options.physics_only = physics_only;
   std::size_t i = 0;
   double fitness = 0.0;
   int unstable = 0;
   for (auto _ : state) {
-    const auto r = sinew::worker::evaluate(*f.compiled, genomes[i % kNetworkGenomes], i, options);
+    const auto r = sinew::worker::evaluate(compiled, genomes[i % genomes.size()], i, options);
     fitness += r.fitness();
     unstable += r.outcome() != sinew::v1::OUTCOME_OK;
     ++i;
@@ -152,12 +154,68 @@ void run_network(benchmark::State& state, const NetworkFixture& f, bool physics_
   benchmark::DoNotOptimize(fitness);
   if (unstable > 0)
     state.SkipWithError("an evaluation did not end OK");
-  const auto info = sinew::worker::describe(*f.compiled);
+  const auto info = sinew::worker::describe(compiled);
   state.counters["evals_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["steps_per_s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * info.steps, benchmark::Counter::kIsRate);
+}
+
+void run_network(benchmark::State& state, const NetworkFixture& f, bool physics_only,
+                 bool slack = false) {
+  run_genomes(state, *f.compiled, slack ? f.slack : f.genomes, physics_only);
   state.counters["links"] = static_cast<double>(f.genomes[0].neat().links_size());
+}
+
+// The chapter 5 hopper as configs/chapter5 runs it (10 s, exact stepper),
+// treatment 3 (actuated tail) and 5 (evolved tail): random genomes, physics
+// alone (the nominal shape, every servo at 0), and the controller at rest
+// (frequencies and phases 0, every power 1: the sinusoids hold the standing
+// pose, and the shape is still rebuilt from each genome).
+struct HopperFixture {
+  explicit HopperFixture(const char* treatment)
+      : scenario(sinew::bench::scenario_from_yaml(
+            std::string("scenario:\n  duration: 10\n  control_period: 0.01\n"
+                        "  physics: {stepper: exact}\n  robot: {hopper: {treatment: ") +
+                treatment + "}}\n  controller: {sinusoid: {}}\n",
+            overrides())),
+        compiled((sinew::worker::init_physics(), sinew::worker::compile(scenario))) {
+    for (int i = 0; i < kGenomes; ++i)
+      genomes.push_back(
+          sinew::bench::random_genome(scenario, static_cast<std::uint64_t>(3000 + i)));
+    at_rest = genomes;
+    for (auto& g : at_rest) {
+      for (int k = 0; k < 8; ++k)
+        g.set_genes(k, 0.0);  // frequency, phases, centre of mass
+      for (int k = 8; k < 12; ++k)
+        g.set_genes(k, 1.0);  // power
+      for (int k = 12; k < std::min(14, g.genes_size()); ++k)
+        g.set_genes(k, 0.0);  // tail frequency and phase
+    }
+  }
+  sinew::v1::ScenarioConfig scenario;
+  std::shared_ptr<const sinew::worker::CompiledScenario> compiled;
+  std::vector<sinew::v1::Genome> genomes;
+  std::vector<sinew::v1::Genome> at_rest;
+};
+
+const HopperFixture& hopper(const char* treatment) {
+  static const HopperFixture actuated("actuated_tail");
+  static const HopperFixture evolved("evolved_tail");
+  return std::strcmp(treatment, "evolved_tail") == 0 ? evolved : actuated;
+}
+
+void BM_HopperFull(benchmark::State& state) {
+  run_genomes(state, *hopper("actuated_tail").compiled, hopper("actuated_tail").genomes, false);
+}
+void BM_HopperPhysicsOnly(benchmark::State& state) {
+  run_genomes(state, *hopper("actuated_tail").compiled, hopper("actuated_tail").genomes, true);
+}
+void BM_HopperAtRest(benchmark::State& state) {
+  run_genomes(state, *hopper("actuated_tail").compiled, hopper("actuated_tail").at_rest, false);
+}
+void BM_HopperEvolvedTailFull(benchmark::State& state) {
+  run_genomes(state, *hopper("evolved_tail").compiled, hopper("evolved_tail").genomes, false);
 }
 
 void BM_HexapodScFull(benchmark::State& state) {
@@ -192,6 +250,10 @@ void BM_ControllerAtRest(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_FullEvaluation)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_HopperFull)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_HopperPhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_HopperAtRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_HopperEvolvedTailFull)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_PhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ControllerAtRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_HexapodScFull)->Unit(benchmark::kMillisecond)->MinTime(2.0);

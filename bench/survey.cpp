@@ -1,7 +1,8 @@
-// sinew_survey: evaluates many random genomes of the chapter 6 scenario and
-// summarises what they do: distance, torso height, how many end upside
-// down or blow up, and evaluations per second. Used to choose the
-// quadruped's and the physics' defaults (docs/physics.md).
+// sinew_survey: evaluates many random genomes of the chapter 6 scenario (or
+// of any experiment config, --config) and summarises what they do:
+// distance, torso height, how many end upside down or blow up, and
+// evaluations per second. Used to choose the robots' and the physics'
+// defaults (docs/physics.md).
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -41,7 +42,11 @@ int main(int argc, char** argv) {
   bool no_trace = false;
   std::uint64_t seed_offset = 0;
   std::vector<std::string> overrides;
+  std::string config_file;
   app.add_option("-n,--count", count, "genomes to evaluate");
+  app.add_option("--config", config_file,
+                 "experiment config (YAML) whose scenario to survey (default: chapter 6)")
+      ->check(CLI::ExistingFile);
   app.add_option("--first", first, "seed of the first genome (genome i uses first + i)");
   app.add_option("--set", overrides, "config override, e.g. --set scenario.timestep=0.01");
   app.add_flag("--random-theta", random_theta, "draw node angles at random too");
@@ -56,13 +61,17 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   sinew::worker::init_physics();
-  const auto scenario = sinew::bench::chapter6_scenario(overrides);
+  const auto scenario = config_file.empty()
+                            ? sinew::bench::chapter6_scenario(overrides)
+                            : sinew::bench::scenario_from_file(config_file, overrides);
   const auto compiled = sinew::worker::compile(scenario);
   std::vector<double> distance, height, final_z, min_up, joint_error, mean_gap, contacts;
   int unstable = 0, invalid = 0, flipped = 0, tipped = 0;
   // Joint stops per motor axis, to count how often an axis sits on a stop.
   std::vector<double> lo, hi;
-  for (const auto& j : scenario.robot().description().joints()) {
+  for (const auto& j : sinew::bench::nominal_robot(scenario).joints()) {
+    if (j.type() == sinew::v1::Joint::FIXED)
+      continue;  // no motor axis
     lo.push_back(j.lo1());
     hi.push_back(j.hi1());
     if (j.type() == sinew::v1::Joint::UNIVERSAL) {

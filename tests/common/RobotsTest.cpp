@@ -221,9 +221,6 @@ TEST(Worm, IsAConfigKeyWithSixJointsByDefault) {
   EXPECT_THROW(compiled("scenario:\n  robot:\n    worm: {}\n    hexapod: {}\n"), ConfigError);
 }
 
-}  // namespace
-}  // namespace sinew
-
 // --- The chapter 5 hopper -------------------------------------------------
 
 namespace hopper {
@@ -426,3 +423,6 @@ TEST(Hopper, TheHopperNeedsTheSinusoidControllerAndViceVersa) {
   EXPECT_TRUE(s.robot().has_hopper());
   EXPECT_EQ(gene_layout(s).genes.size(), 16u);
 }
+
+}  // namespace
+}  // namespace sinew

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -51,26 +50,34 @@ double largest_angle(const EvaluationTrace& t, int axis) {
 }
 
 // Section 5.2.2: power limits the joint's torque. Holding the standing pose
-// under the body's weight, a knee (axis 1 and 5: left and right) at power 1
-// stays within a few degrees; at power 0 it is passive and folds until its
-// stop, 50 degrees + 0.05 rad away; half power gives in between.
+// under the body's weight (frequency 0, phases 0), hind legs at power 1 stay
+// put; at power 0.1 the most loaded joint (the ankle) starts to give; at
+// power 0 every hind joint is passive and folds (0.2-0.4 rad in 1 s, the
+// torso sinking). Left and right alike. Axes 0-3: left hip, knee, ankle, toe.
 TEST(Hopper, PassiveJointFlexesUnderLoadWhilePowerOneHolds) {
   const auto model = compile(hopper("no_tail", 1.0));
+  const double powers[3] = {1.0, 0.1, 0.0};
   double bent[3] = {};
-  const double powers[3] = {1.0, 0.5, 0.0};
+  double height[3] = {};
   for (int i = 0; i < 3; ++i) {
     EvaluationTrace trace;
     EvaluationOptions options;
     options.trace = &trace;
-    const auto r = evaluate(*model, holding(12, {1, powers[i], 1, 1}), 1, options);
+    const double p = powers[i];
+    const auto r = evaluate(*model, holding(12, {p, p, p, p}), 1, options);
     ASSERT_EQ(r.outcome(), v1::OUTCOME_OK) << r.error();
-    bent[i] = largest_angle(trace, 1);
-    EXPECT_DOUBLE_EQ(bent[i], largest_angle(trace, 5)) << "left and right alike";
+    for (int axis = 0; axis < 4; ++axis) {
+      bent[i] = std::max(bent[i], largest_angle(trace, axis));
+      EXPECT_NEAR(largest_angle(trace, axis), largest_angle(trace, axis + 4), 1e-6)
+          << "left and right alike";
+    }
+    height[i] = metric(r, "final_torso_z");
   }
-  EXPECT_LT(bent[0], 0.05);
-  EXPECT_GT(bent[2], 0.5);
-  EXPECT_GT(bent[1], bent[0]);
-  EXPECT_LT(bent[1], bent[2]);
+  EXPECT_LT(bent[0], 0.005) << "power 1 holds";
+  EXPECT_GT(bent[1], 0.02) << "power 0.1 gives";
+  EXPECT_LT(bent[1], 0.2);
+  EXPECT_GT(bent[2], 0.3) << "power 0 is passive";
+  EXPECT_GT(height[0] - height[2], 0.005) << "the torso sinks on passive legs";
 }
 
 TEST(Hopper, EveryTreatmentStandsWithoutAController) {
@@ -131,16 +138,17 @@ struct Golden {
 
 TEST(Hopper, GoldenResultPerTreatment) {
   const Golden golden[] = {
-      {"no_tail", 0, 0, 0},    {"fixed_tail", 0, 0, 0},   {"actuated_tail", 0, 0, 0},
-      {"ghost_tail", 0, 0, 0}, {"evolved_tail", 0, 0, 0},
+      {"no_tail", 0.010004705649727856, 0.012745843204485375, 0.03252349591813293},
+      {"fixed_tail", 0.022159890096946511, 0.00059065875726671785, 0.032423793935961918},
+      {"actuated_tail", 0.046464486445626743, -0.023713937591413513, 0.03329122393412344},
+      {"ghost_tail", 0.012042127998722355, 0.034792676852935585, 0.032145511313860897},
+      {"evolved_tail", 0.052760700203534905, -0.030010151349321671, 0.031821599063610033},
   };
   for (const Golden& g : golden) {
     const auto scenario = hopper(g.treatment, 2.0);
     const auto model = compile(scenario);
     const auto r = evaluate(*model, random_genome(scenario, 42), 42);
     ASSERT_EQ(r.outcome(), v1::OUTCOME_OK) << g.treatment << ": " << r.error();
-    std::printf("{\"%s\", %.17g, %.17g, %.17g},\n", g.treatment, r.fitness(),
-                metric(r, "final_torso_x"), metric(r, "final_torso_z"));
     EXPECT_EQ(r.fitness(), g.fitness) << g.treatment;
     EXPECT_EQ(metric(r, "final_torso_x"), g.final_x) << g.treatment;
     EXPECT_EQ(metric(r, "final_torso_z"), g.final_z) << g.treatment;
