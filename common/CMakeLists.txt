@@ -11,6 +11,7 @@ add_library(sinew_common STATIC
     src/Results.cpp
     src/robots/Fish.cpp
     src/robots/Hexapod.cpp
+    src/robots/Hopper.cpp
     src/robots/Legged.cpp
     src/robots/Quadruped.cpp
     src/robots/Worm.cpp)

@@ -11,6 +11,7 @@
 #include "sinew/common/Error.hpp"
 #include "sinew/common/robots/Fish.hpp"
 #include "sinew/common/robots/Hexapod.hpp"
+#include "sinew/common/robots/Hopper.hpp"
 #include "sinew/common/robots/Quadruped.hpp"
 #include "sinew/common/robots/Worm.hpp"
 
@@ -52,6 +53,16 @@ void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
     } catch (const ConfigError& e) {
       throw ConfigError((where.empty() ? "" : where + ": ") + e.what());
     }
+  }
+  // The sinusoid controller's genes are the hopper's (table 5.1): one
+  // without the other has no genome.
+  const bool hopper = scenario.robot().has_hopper();
+  if (hopper != scenario.controller().has_sinusoid()) {
+    const std::string p = where.empty() ? "" : where + ": ";
+    throw ConfigError(p + (hopper ? "scenario.controller: the hopper is driven by the sinusoid "
+                                    "controller (scenario.controller.sinusoid)"
+                                  : "scenario.controller.sinusoid: drives the hopper only "
+                                    "(scenario.robot.hopper)"));
   }
   if (!scenario.robot().has_description())
     return;
@@ -148,6 +159,9 @@ int universal_joints(const v1::RobotDescription& robot) {
 GeneLayout gene_layout(const ScenarioConfig& compiled) {
   if (compiled.has_task())
     return {};
+  if (compiled.robot().has_hopper()) {
+    return hopper_gene_layout(compiled.robot().hopper(), compiled.controller().sinusoid());
+  }
   if (!compiled.robot().has_description()) {
     throw Error("gene_layout needs a compiled scenario (robot description)");
   }
@@ -197,7 +211,7 @@ NetworkShape network_shape(const ScenarioConfig& compiled) {
   const auto& net = compiled.controller().network();
   int axes = 0;
   for (const auto& j : robot.joints())
-    axes += j.type() == v1::Joint::UNIVERSAL ? 2 : 1;
+    axes += j.type() == v1::Joint::UNIVERSAL ? 2 : j.type() == v1::Joint::HINGE ? 1 : 0;
   int touch = 0;
   for (const auto& b : robot.bodies())
     touch += b.touch_sensor() ? 1 : 0;
