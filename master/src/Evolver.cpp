@@ -31,6 +31,7 @@ class GaEvolver final : public Evolver {
   }
   GenomeSize genome_size(std::size_t) const override { return {}; }
   int species() const override { return 0; }
+  std::vector<SpeciesSize> species_sizes() const override { return {}; }
 
   void save(v1::RunCheckpoint& cp) const override {
     for (const auto& g : population_)
@@ -99,6 +100,12 @@ class NeatEvolver final : public Evolver {
     return {static_cast<int>(enabled), static_cast<int>(g.hidden_count())};
   }
   int species() const override { return static_cast<int>(population_.species.size()); }
+  std::vector<SpeciesSize> species_sizes() const override {
+    std::vector<SpeciesSize> out;
+    for (const auto& sp : population_.species)
+      out.push_back({sp.id, static_cast<int>(sp.members.size())});
+    return out;
+  }
 
   void save(v1::RunCheckpoint& cp) const override {
     *cp.mutable_neat() = neat::to_proto(population_);

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <memory>
 #include <numeric>
+#include <optional>
 
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
@@ -246,6 +247,14 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
   // depend on timing, so it is kept out of generations.csv).
   CsvFile failures(dir / "failures.csv", "generation,individual,reason",
                    options.resume ? count_rows_through(dir / "failures.csv", first) : -1);
+  // NEAT runs: each generation's species by id and size (deterministic). A
+  // run from before this file existed resumes with it started afresh.
+  std::optional<CsvFile> species;
+  if (config.has_neat()) {
+    const bool keep = options.resume && fs::exists(dir / "species.csv");
+    species.emplace(dir / "species.csv", "generation,species,size",
+                    keep ? count_rows_through(dir / "species.csv", first) : -1);
+  }
 
   auto save_checkpoint = [&] {
     write_file_atomically(checkpoint_path, recorded.SerializeAsString());
@@ -336,6 +345,11 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
                                    std::to_string(evolver->species())
                              : std::string(",,")) +
                     "," + std::to_string(s.solved));
+    if (species) {
+      for (const auto& sp : evolver->species_sizes())
+        species->row(std::to_string(gen) + "," + std::to_string(sp.id) + "," +
+                     std::to_string(sp.size));
+    }
 
     v1::ChampionRecord record;
     record.set_generation(gen);

@@ -209,7 +209,7 @@ TEST(NeatRun, HybridOutputsDoNotDependOnTheWorkerCount) {
   ASSERT_EQ(one.exit_code, 0) << one.err;
   const auto two = run_program(hybrid_run(dir / "two", 2));
   ASSERT_EQ(two.exit_code, 0) << two.err;
-  EXPECT_EQ(expect_same_outputs(dir / "one", dir / "two"), 2 + 4 + 1);  // + best.json
+  EXPECT_EQ(expect_same_outputs(dir / "one", dir / "two"), 3 + 4 + 1);  // + best.json
   const auto t = csv(dir / "one" / "generations.csv");
   ASSERT_EQ(t.size(), 5u);
   // Evolution did something: the champion moved and NEAT reports its size.
@@ -240,7 +240,7 @@ TEST(NeatRun, ResumeAfterAnInterruptionIsExact) {
   const auto resumed = run_program(
       {sinew(), "run", "--resume", (dir / "cut").string(), "--workers", "1", "--quiet"});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  EXPECT_EQ(expect_same_outputs(dir / "whole", dir / "cut"), 2 + 10 + 1);
+  EXPECT_EQ(expect_same_outputs(dir / "whole", dir / "cut"), 3 + 10 + 1);
 }
 
 // Several trials per genome: each under its own seed, averaged; the run is

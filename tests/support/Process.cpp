@@ -121,6 +121,11 @@ int expect_same_outputs(const std::filesystem::path& a, const std::filesystem::p
     EXPECT_EQ(read_file(a / name), read_file(b / name)) << name << " differs";
     ++compared;
   }
+  // NEAT runs only.
+  if (std::filesystem::exists(a / "species.csv") || std::filesystem::exists(b / "species.csv")) {
+    EXPECT_EQ(read_file(a / "species.csv"), read_file(b / "species.csv")) << "species.csv differs";
+    ++compared;
+  }
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(a / "champions")) {
     names.push_back(e.path().filename().string());

@@ -20,6 +20,12 @@ struct GenomeSize {
   int hidden_nodes = 0;  // hidden neurons
 };
 
+// One species of a generation (NEAT), for species.csv.
+struct SpeciesSize {
+  std::uint32_t id = 0;  // stable over the run
+  int size = 0;          // members
+};
+
 // The run's population and the algorithm that breeds it: the chapter 6 GA
 // over real-valued genomes, or NEAT (with the DMM half of a hybrid genome
 // bred beside it). Every decision draws from the Rng passed in, so a
@@ -41,6 +47,8 @@ class Evolver {
   virtual GenomeSize genome_size(std::size_t i) const = 0;
   // Species of the current generation (0 for the GA).
   virtual int species() const = 0;
+  // The current generation's species by id and size (empty for the GA).
+  virtual std::vector<SpeciesSize> species_sizes() const = 0;
 
   // The current generation's state into cp (population, and NEAT's
   // species and innovations); restore() reads it back.

@@ -54,6 +54,7 @@ v1::ExperimentConfig load_run_config(const std::filesystem::path& dir);
 // Runs an experiment (GA or NEAT) to the end (or until the evaluator is interrupted),
 // writing into a prepared run directory:
 //   generations.csv  one row per generation, deterministic columns only
+//   species.csv      NEAT runs: each generation's species by id and size
 //   timings.csv      wall time, evaluations per second, workers: not deterministic
 //   champions/gen_NNNNN.json  each generation's best (a v1::ChampionRecord)
 //   champions/best.json       the best of the run so far
