@@ -8,11 +8,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "sinew/common/Error.hpp"
 #include "sinew/master/Report.hpp"
 #include "sinew/v1/wire.pb.h"
+#include "support/Process.hpp"
 #include "support/TestPaths.hpp"
 
 namespace sinew::master {
@@ -22,10 +22,7 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 std::string read(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return test::read_file(file);
 }
 
 void write(const fs::path& file, const std::string& text) {

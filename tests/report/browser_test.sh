@@ -13,25 +13,38 @@ out=$build/report-test
 for need in /usr/bin/chromium "$src/web/node_modules/playwright-core"; do
   [ -e "$need" ] || { echo "browser_test: $need is missing: run scripts/setup.sh --with-browser" >&2; exit 1; }
 done
-rm -rf "$out/run" "$out/study"
+rm -rf "$out/run" "$out/study" "$out/xor"
 mkdir -p "$out"
 
 "$sinew" run "$src/configs/quickstart.yaml" --generations 3 --set ga.population=10 \
   --workers 2 --out "$out/run" -q >"$out/run.log" 2>&1 || { cat "$out/run.log"; exit 1; }
 "$sinew" experiment "$src/tests/report/sweep.plan.yaml" --workers 2 --out "$out/study" -q \
   >"$out/study.log" 2>&1 || { cat "$out/study.log"; exit 1; }
+# NEAT on XOR, with a low compatibility threshold: many species.
+"$sinew" run "$src/configs/benchmarks/xor_stanley.yaml" --generations 10 --set neat.population=40 \
+  --set stop_when_solved=false --set neat.compatibility_threshold=1.0 --workers 1 \
+  --out "$out/xor" -q >"$out/xor.log" 2>&1 || { cat "$out/xor.log"; exit 1; }
 "$sinew" report "$out/run"
+"$sinew" report "$out/xor"
 "$sinew" report "$out/study"
 neat_run=$out/study/sc-j3/seed_2
 "$sinew" report "$neat_run" -o "$out/neat-run.html"
 
 # What the page must draw, from what the runs were: 3 generations; the
 # quadruped's 4 legs of two 2-DOF joints (8 muscle groups) of 4 nodes; the
-# champion network's neurons and enabled links (its genome, in best.json).
+# champion network's neurons and enabled links (its genome, in best.json);
+# the species the NEAT run had (species.csv), one stacked area each.
 read -r neurons links < <(node -e '
   const g = require(process.argv[1]).genome.neat;
   console.log(g.neurons.length, g.links.filter((l) => l.enabled !== false).length);' \
   "$neat_run/champions/best.json")
+species=$(tail -n +2 "$neat_run/species.csv" | cut -d, -f2 | sort -u | wc -l)
+read -r xor_neurons xor_links < <(node -e '
+  const g = require(process.argv[1]).genome.neat;
+  console.log(g.neurons.length, g.links.filter((l) => l.enabled !== false).length);' \
+  "$out/xor/champions/best.json")
+xor_species=$(tail -n +2 "$out/xor/species.csv" | cut -d, -f2 | sort -u | wc -l)
+[ "$xor_species" -ge 3 ] || { echo "browser_test: the XOR run has $xor_species species; want several" >&2; exit 1; }
 
 cat >"$out/run.checks.json" <<JSON
 {"report": "$out/run/report.html", "screenshot": "$out/run-report.png",
@@ -49,13 +62,23 @@ cat >"$out/neat-run.checks.json" <<JSON
   "fitness": [{"type": "line", "series": 3, "points": 2}],
   "outcomes": [{"type": "line", "series": 3, "points": 2}],
   "height": [{"type": "line", "series": 2, "points": 2}],
-  "species": [{"type": "area", "series": 1, "points": 2}],
+  "species": [{"type": "area", "series": $species, "points": 2}],
   "network_size": [{"type": "line", "series": 2, "points": 2}],
   "network": [{"type": "line", "series": $links}, {"type": "symbol", "series": 1, "points": $neurons},
               {"type": "text", "series": 1, "points": $neurons}],
   "muscles": [{"type": "symbol", "series": 3, "points": 4}],
   "muscle_curves": [{"type": "line", "series": 12, "points": 81}],
   "throughput": [{"type": "line", "series": 2, "points": 2}]}}
+JSON
+cat >"$out/xor.checks.json" <<JSON
+{"report": "$out/xor/report.html", "screenshot": "$out/xor-report.png",
+ "charts": {
+  "fitness": [{"type": "line", "series": 3, "points": 10}],
+  "outcomes": [{"type": "line", "series": 3, "points": 10}],
+  "species": [{"type": "area", "series": $xor_species, "points": 10}],
+  "network_size": [{"type": "line", "series": 2, "points": 10}],
+  "network": [{"type": "line", "series": $xor_links}, {"type": "symbol", "series": 1, "points": $xor_neurons}],
+  "throughput": [{"type": "line", "series": 2, "points": 10}]}}
 JSON
 # 4 treatments (sc, ann x 2, 3 joints) x 2 replicates, 2 generations; 4
 # metrics (fitness, height, connections, hidden nodes); tests between the
@@ -70,4 +93,5 @@ cat >"$out/study.checks.json" <<JSON
  "tables": {"#treatments table tbody tr": 4, "#tests table tbody tr": 2}}
 JSON
 cd "$src/web"
-node test/report_test.js "$out/run.checks.json" "$out/neat-run.checks.json" "$out/study.checks.json"
+node test/report_test.js "$out/run.checks.json" "$out/neat-run.checks.json" "$out/xor.checks.json" \
+  "$out/study.checks.json"

@@ -65,9 +65,9 @@ Section overview(const fs::path& dir, const v1::ExperimentConfig& config,
       {"generations recorded",
        std::to_string(generations.rows.size()) + " of " + std::to_string(config.generations())},
   };
-  double evaluations = 0;
-  for (std::size_t r = 0; r < generations.rows.size(); ++r)
-    evaluations += generations.number(r, "evaluations");
+  // generations.csv counts evaluations cumulatively.
+  const double evaluations =
+      generations.rows.empty() ? 0 : generations.number(generations.rows.size() - 1, "evaluations");
   rows.push_back({"evaluations", format_number(evaluations, 12)});
   if (champion != nullptr) {
     rows.push_back({"best fitness", format_number(champion->fitness(), 8) + " (generation " +
@@ -102,12 +102,19 @@ Section fitness_section(const v1::ExperimentConfig& config) {
   return s;
 }
 
-Section neat_section() {
+Section neat_section(const fs::path& dir, Json& datasets) {
   Section s{"neat", "Species and network size", "", "", {}};
-  s.charts.push_back(chart("species", "run_species", "Species",
-                           "The number of species in each generation. generations.csv records "
-                           "the count only, not each species' size, so it is not stacked by "
-                           "species."));
+  if (fs::exists(dir / "species.csv")) {
+    datasets["species"] = csv_rows(read_csv(dir / "species.csv"));
+    s.charts.push_back(chart("species", "run_species_stacked", "Species",
+                             "Each species' size (genomes) in each generation, stacked, by "
+                             "species id (species.csv)."));
+  } else {
+    s.charts.push_back(chart("species", "run_species", "Species",
+                             "The number of species in each generation. This run has no "
+                             "species.csv (it predates it), so the sizes of each species are "
+                             "not known and the chart is not stacked by species."));
+  }
   s.charts.push_back(chart("network_size", "run_network_size", "The champion's network size",
                            "Enabled connections and hidden nodes of each generation's best."));
   return s;
@@ -343,7 +350,7 @@ Page run_page(const fs::path& dir) {
   page.sections.push_back(overview(dir, config, generations, has_champion ? &champion : nullptr));
   page.sections.push_back(fitness_section(config));
   if (config.has_neat())
-    page.sections.push_back(neat_section());
+    page.sections.push_back(neat_section(dir, page.datasets));
   if (has_champion)
     add_champion_sections(config, champion, page);
   if (fs::exists(dir / "timings.csv")) {
