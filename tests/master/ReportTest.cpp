@@ -112,6 +112,15 @@ TEST(Report, RunPageHoldsItsGenerationsAndTheMuscleGroups) {
   EXPECT_EQ(groups.size(), 8u);
 }
 
+TEST(Report, RunWithNoGenerationYetHasNoEmptyCharts) {
+  const fs::path dir = dmm_run("report-no-generation");
+  write(dir / "generations.csv", kGenerationsHeader);
+  fs::remove(dir / "champions" / "best.json");
+  const auto r = write_report(dir, {});
+  EXPECT_EQ(r.charts, 0);
+  EXPECT_NE(read(r.file).find("No generation is recorded yet"), std::string::npos);
+}
+
 TEST(Report, NetworkDrawingKeepsRecurrentLinksAndLeavesOutDisabledOnes) {
   const fs::path dir = test::scratch_dir("report-neat-run");
   write(dir / "config.yaml",

@@ -348,6 +348,10 @@ Page run_page(const fs::path& dir) {
                   std::to_string(config.seed());
   page.datasets["generations"] = csv_rows(generations);
   page.sections.push_back(overview(dir, config, generations, has_champion ? &champion : nullptr));
+  if (generations.rows.empty()) {
+    page.sections.back().text += ". No generation is recorded yet: make the report again later.";
+    return page;
+  }
   page.sections.push_back(fitness_section(config));
   if (config.has_neat())
     page.sections.push_back(neat_section(dir, page.datasets));
