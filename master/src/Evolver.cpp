@@ -36,6 +36,7 @@ class GaEvolver final : public Evolver {
     return static_cast<std::size_t>(std::max_element(fitness.begin(), fitness.end()) -
                                     fitness.begin());
   }
+  std::vector<SpeciesSize> species_sizes() const override { return {}; }
 
   void save(v1::RunCheckpoint& cp) const override {
     for (const auto& g : population_)
@@ -106,6 +107,12 @@ class NeatEvolver final : public Evolver {
   int species() const override { return static_cast<int>(population_.species.size()); }
   std::size_t champion_to_test(std::span<const double> fitness) override {
     return neat::champion_to_test(population_, fitness);
+  }
+  std::vector<SpeciesSize> species_sizes() const override {
+    std::vector<SpeciesSize> out;
+    for (const auto& sp : population_.species)
+      out.push_back({sp.id, static_cast<int>(sp.members.size())});
+    return out;
   }
 
   void save(v1::RunCheckpoint& cp) const override {

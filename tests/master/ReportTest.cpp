@@ -8,11 +8,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "sinew/common/Error.hpp"
 #include "sinew/master/Report.hpp"
 #include "sinew/v1/wire.pb.h"
+#include "support/Process.hpp"
 #include "support/TestPaths.hpp"
 
 namespace sinew::master {
@@ -22,10 +22,7 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 std::string read(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return test::read_file(file);
 }
 
 void write(const fs::path& file, const std::string& text) {
@@ -113,6 +110,15 @@ TEST(Report, RunPageHoldsItsGenerationsAndTheMuscleGroups) {
   }
   EXPECT_EQ(nodes, 32);
   EXPECT_EQ(groups.size(), 8u);
+}
+
+TEST(Report, RunWithNoGenerationYetHasNoEmptyCharts) {
+  const fs::path dir = dmm_run("report-no-generation");
+  write(dir / "generations.csv", kGenerationsHeader);
+  fs::remove(dir / "champions" / "best.json");
+  const auto r = write_report(dir, {});
+  EXPECT_EQ(r.charts, 0);
+  EXPECT_NE(read(r.file).find("No generation is recorded yet"), std::string::npos);
 }
 
 TEST(Report, NetworkDrawingKeepsRecurrentLinksAndLeavesOutDisabledOnes) {

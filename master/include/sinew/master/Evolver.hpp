@@ -20,6 +20,12 @@ struct GenomeSize {
   int hidden_nodes = 0;  // hidden neurons
 };
 
+// One species of a generation (NEAT), for species.csv.
+struct SpeciesSize {
+  std::uint32_t id = 0;  // stable over the run
+  int size = 0;          // members
+};
+
 // The run's population and the algorithm that breeds it: the chapter 6 GA
 // over real-valued genomes, or NEAT (with the DMM half of a hybrid genome
 // bred beside it). Every decision draws from the Rng passed in, so a
@@ -46,6 +52,8 @@ class Evolver {
   // (neat::champion_to_test, which remembers the species it tested in the
   // state save() keeps), or the GA's fittest (the first on ties).
   virtual std::size_t champion_to_test(std::span<const double> fitness) = 0;
+  // The current generation's species by id and size (empty for the GA).
+  virtual std::vector<SpeciesSize> species_sizes() const = 0;
 
   // The current generation's state into cp (population, and NEAT's
   // species and innovations); restore() reads it back.
