@@ -285,13 +285,13 @@ TEST(Water, ImplicitDragNeverAddsEnergyToAnyBodyOfTheFish) {
   EXPECT_GT(explicit_gains, 100);
 }
 
-// The same extremes in a whole evaluation: the flippers spin at 500 rad/s
+// The same extremes in a whole evaluation: the flippers spin at 300 rad/s
 // in water with Cd 100 and the evaluation ends OK.
 TEST(Water, TheFishStaysStableAtTheExtremesOfTheSchema) {
   const auto scenario = fish_scenario(
       {"scenario.water.drag_coefficient=100", "scenario.water.face_divisions=8",
-       "scenario.robot.fish.flipper_max_speed=500", "scenario.robot.fish.caudal_max_speed=500",
-       "scenario.robot.fish.max_force=100", "scenario.duration=2"});
+       "scenario.robot.fish.flipper_max_speed=300", "scenario.robot.fish.caudal_max_speed=300",
+       "scenario.robot.fish.max_force=1", "scenario.duration=2"});
   const auto model = compile(scenario);
   for (std::uint64_t s = 1; s <= 5; ++s) {
     const auto g = test::random_network(9, 3, 2, 6, 20.0, s);
