@@ -303,12 +303,11 @@ TEST(NeatRun, BenchmarkTaskStopsWhenSolved) {
 // its own flow's fitness without it.
 TEST(NeatRun, ATrial1ChampionReEvaluatesInTheSweepingFlow) {
   const fs::path out = scratch_dir("fish-sweeping") / "run";
-  const auto r = run_program(run_args(config("chapter3/trial1_front.yaml"), out,
-                                      [] {
-                                        auto a = fish_short(6);
-                                        a.insert(a.end(), {"--generations", "2", "--workers", "1"});
-                                        return a;
-                                      }()));
+  const auto r = run_program(run_args(config("chapter3/trial1_front.yaml"), out, [] {
+    auto a = fish_short(6);
+    a.insert(a.end(), {"--generations", "2", "--workers", "1"});
+    return a;
+  }()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_champion_reproduces(out);
   const fs::path best = out / "champions" / "best.json";
@@ -319,9 +318,9 @@ TEST(NeatRun, ATrial1ChampionReEvaluatesInTheSweepingFlow) {
   ASSERT_EQ(swept.exit_code, 0) << swept.err;
   EXPECT_THAT(swept.out, HasSubstr("outcome OUTCOME_OK"));
   EXPECT_NE(printed_fitness(swept.out), read_champion(best).fitness());
-  const auto bad = run_program({evaluator(), "--config", (out / "config.yaml").string(),
-                                "--champion", best.string(), "--set",
-                                "scenario.water.flow.kind=whirlpool"});
+  const auto bad =
+      run_program({evaluator(), "--config", (out / "config.yaml").string(), "--champion",
+                   best.string(), "--set", "scenario.water.flow.kind=whirlpool"});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err, HasSubstr("kind"));
 }
