@@ -310,18 +310,17 @@ std::vector<std::string> bench_row(const std::string& out, const std::string& na
 // The double pole without velocities: `sinew run` solve-tests one champion a
 // generation by NEAT 1.2.1's rule (not every genome), as sinew-neat-bench
 // does, so the two solve a seed at the same generation after the same
-// evaluations, and the solver replays. Population 150 and seed 2 solve in
-// a few generations (a few seconds).
+// evaluations, and the solver replays. Seed 1 solves in 14 generations of
+// 1000 (a few seconds).
 TEST(NeatRun, DoublePoleWithoutVelocitiesIsSolvedWhereTheBenchSolvesIt) {
-  const std::string seed = "2";
-  const std::string population = "150";
+  const std::string seed = "1";
   const fs::path out = scratch_dir("neat-dpnv") / "run";
   const auto r = run_program(
       run_args(config("benchmarks/double_pole_no_velocities.yaml"), out,
                {"--workers", "2", "--seed", seed, "--set", "neat.population=" + population}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto bench = run_program({neat_bench(), "dpnv", "--seeds", "1", "--first-seed", seed,
-                                  "--population", population, "--jobs", "1"});
+  const auto bench =
+      run_program({neat_bench(), "dpnv", "--seeds", "1", "--first-seed", seed, "--jobs", "1"});
   ASSERT_EQ(bench.exit_code, 0) << bench.err;
   const auto cells = bench_row(bench.out, "dpnv");
   ASSERT_GE(cells.size(), 7u) << bench.out;
@@ -335,7 +334,7 @@ TEST(NeatRun, DoublePoleWithoutVelocitiesIsSolvedWhereTheBenchSolvesIt) {
   // The bench's mean evaluations (one run: its own) and generations.
   EXPECT_EQ(std::stod(column(t, last, "evaluations")), std::stod(cells[2])) << bench.out;
   EXPECT_EQ(static_cast<double>(last), std::stod(cells[6])) << bench.out;
-  EXPECT_LT(last, 50u) << "the seed no longer solves quickly: pick another";
+  EXPECT_LE(last, 20u) << "the seed no longer solves quickly: pick another";
 
   // The solver, with its solve test's metrics; sinew-eval --solve-test
   // reproduces them.
