@@ -117,9 +117,10 @@ TEST(NeatBench, BadArgumentsAreOneLineErrors) {
 TEST(NeatBench, ListNamesEveryStudyWithItsConfig) {
   const auto r = run_program({neat_bench(), "--list"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* study : {"xor-multineat ", "xor-multineat-scored ", "xor-multineat-earlier ",
-                            "xor-multineat-earlier-step03 ", "xor-table71 ", "xor-stanley ", "dpv ",
-                            "dpnv ", "pole1 ", "dpv-multineat "}) {
+  for (const char* study :
+       {"xor-multineat ", "xor-multineat-scored ", "xor-multineat-earlier ",
+        "xor-multineat-earlier-step03 ", "xor-table71 ", "xor-stanley ", "dpv ",
+        "xor-multineat-300 ", "xor-multineat-scored-300 ", "dpnv ", "pole1 ", "dpv-multineat "}) {
     EXPECT_THAT(r.out, HasSubstr(study));
   }
   EXPECT_THAT(r.out, HasSubstr("xor_multineat_example.yaml"));
