@@ -315,9 +315,8 @@ std::vector<std::string> bench_row(const std::string& out, const std::string& na
 TEST(NeatRun, DoublePoleWithoutVelocitiesIsSolvedWhereTheBenchSolvesIt) {
   const std::string seed = "1";
   const fs::path out = scratch_dir("neat-dpnv") / "run";
-  const auto r = run_program(
-      run_args(config("benchmarks/double_pole_no_velocities.yaml"), out,
-               {"--workers", "2", "--seed", seed, "--set", "neat.population=" + population}));
+  const auto r = run_program(run_args(config("benchmarks/double_pole_no_velocities.yaml"), out,
+                                      {"--workers", "2", "--seed", seed}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto bench =
       run_program({neat_bench(), "dpnv", "--seeds", "1", "--first-seed", seed, "--jobs", "1"});
