@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "support/BenchTable.hpp"
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"
 
@@ -30,28 +31,14 @@ struct Row {
 
 // The table row printed under the line "NAME: description".
 Row row_of(const std::string& out, const std::string& name) {
-  std::istringstream in(out);
-  std::string line;
-  bool inside = false;
-  while (std::getline(in, line)) {
-    if (line.rfind(name + ": ", 0) == 0) {
-      inside = true;
-    } else if (inside && line.size() > 2 && line[0] == '|' && std::isdigit(line[2])) {
-      Row r;
-      std::istringstream cells(line);
-      std::string cell;
-      std::vector<std::string> c;
-      while (std::getline(cells, cell, '|'))
-        c.push_back(cell);
-      // c[0] is empty (before the first '|'): solved/runs, failures, mean (sd), ...
-      if (c.size() < 4 || std::sscanf(c[1].c_str(), " %d/%d", &r.solved, &r.runs) != 2)
-        return {};
-      r.failures = std::stoi(c[2]);
-      r.mean = std::stod(c[3]);
-      return r;
-    }
-  }
-  return {};
+  const std::vector<std::string> c = bench_row(out, name);
+  Row r;
+  // solved/runs, failures, mean (sd), ...
+  if (c.size() < 3 || std::sscanf(c[0].c_str(), " %d/%d", &r.solved, &r.runs) != 2)
+    return {};
+  r.failures = std::stoi(c[1]);
+  r.mean = std::stod(c[2]);
+  return r;
 }
 
 TEST(NeatBench, XorAndDoublePoleMeetTheIssuesTargets) {

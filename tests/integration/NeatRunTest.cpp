@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "sinew/v1/wire.pb.h"
+#include "support/BenchTable.hpp"
 #include "support/Champions.hpp"
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"
@@ -285,26 +286,6 @@ TEST(NeatRun, BenchmarkTaskStopsWhenSolved) {
   for (std::size_t row = 1; row + 1 < t.size(); ++row)
     EXPECT_EQ(column(t, row, "solved"), "0");
   expect_champion_reproduces(out);
-}
-
-// The cells of the first table row sinew-neat-bench prints under "NAME: ".
-std::vector<std::string> bench_row(const std::string& out, const std::string& name) {
-  std::istringstream in(out);
-  std::string line;
-  bool inside = false;
-  while (std::getline(in, line)) {
-    if (line.rfind(name + ": ", 0) == 0) {
-      inside = true;
-    } else if (inside && line.size() > 2 && line[0] == '|' && std::isdigit(line[2])) {
-      std::vector<std::string> cells;
-      std::string cell;
-      std::istringstream row(line.substr(1));
-      while (std::getline(row, cell, '|'))
-        cells.push_back(cell);
-      return cells;
-    }
-  }
-  return {};
 }
 
 // The double pole without velocities: `sinew run` solve-tests one champion a
