@@ -294,13 +294,14 @@ int command_experiment(const StudyArgs& a) {
 
 // `sinew help [COMMAND]`: the help of the program or of one command.
 int command_help(const CLI::App& app, const std::vector<std::string>& topic) {
+  // app.help() would give the help of the command parsed: `help` itself.
   if (topic.empty()) {
-    std::cout << app.help();
+    std::cout << app.get_formatter()->make_help(&app, "sinew", CLI::AppFormatMode::Normal);
     return 0;
   }
   for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
     if (sub->get_name() == topic.front()) {
-      std::cout << sub->help();
+      std::cout << sub->help("sinew");
       return 0;
     }
   }
