@@ -17,7 +17,8 @@
 #   SINEW_CONFIG     experiment config in the image   (/opt/sinew/configs/quickstart.yaml)
 #   SINEW_ARGS       more `sinew run` arguments, e.g. "--generations 3 --set ga.population=20"
 #                    or "--out runs/mine" (relative to the runs/ mount's parent)
-#   SINEW_BIND       address the master binds         (127.0.0.1; 0.0.0.0 for remote workers)
+#   SINEW_BIND       address the master binds         (127.0.0.1; 0.0.0.0 for remote workers,
+#                    which needs CURVE keys or --insecure in SINEW_ARGS)
 #   SINEW_PORT       its port                         (5555)
 #   SINEW_MASTER     where workers connect            (127.0.0.1:5555)
 #   SINEW_RUNS_DIR   host folder for run directories  (../runs, i.e. the repository's runs/)

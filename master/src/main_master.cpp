@@ -53,10 +53,19 @@ std::string timestamp() {
   return buf;
 }
 
+// Whether only this machine can reach the endpoint: ipc, or tcp on
+// localhost, [::1] or an address 127.x.y.z (not a name that merely starts so).
 bool is_loopback(const std::string& endpoint) {
-  return endpoint.starts_with("tcp://127.") || endpoint.starts_with("tcp://localhost:") ||
-         endpoint.starts_with("tcp://[::1]") || endpoint.starts_with("ipc://") ||
-         endpoint.starts_with("inproc://");
+  if (endpoint.starts_with("ipc://") || endpoint.starts_with("inproc://"))
+    return true;
+  if (!endpoint.starts_with("tcp://"))
+    return false;
+  const std::string rest = endpoint.substr(6);
+  const std::string host = rest.substr(0, rest.rfind(':'));
+  if (host == "localhost" || host == "[::1]")
+    return true;
+  return host.starts_with("127.") && std::count(host.begin(), host.end(), '.') == 3 &&
+         host.find_first_not_of("0123456789.") == std::string::npos;
 }
 
 struct RunArgs {
@@ -72,7 +81,42 @@ struct RunArgs {
   std::string resume;
   std::string curve_key;
   std::string allow_workers;
+  bool insecure = false;
 };
+
+// Protected mode: a master reachable from other hosts admits only workers
+// with an allowed CURVE key, unless the user says the network is trusted.
+void check_protected_mode(const RunArgs& a) {
+  if (a.curve_key.empty() && !a.insecure && !is_loopback(a.bind)) {
+    throw ConfigError("--bind " + a.bind +
+                      " reaches beyond loopback without encryption, so any host could join and "
+                      "answer tasks: give --curve-key KEY --allow-workers FILE (keys from `sinew "
+                      "keygen`), or --insecure to accept any worker on a trusted network");
+  }
+}
+
+// The options by which a master listens and whom it admits, the same for
+// `sinew run` and `sinew experiment`.
+void add_listen_options(CLI::App* cmd, RunArgs& a) {
+  const CLI::Validator bind_endpoint(
+      [](std::string& endpoint) { return sinew::endpoint_problem(endpoint, true); }, "ENDPOINT");
+  cmd->add_option("-b,--bind", a.bind,
+                  "ZeroMQ endpoint to listen on; '*' as port picks a free one. Beyond loopback "
+                  "it needs --curve-key and --allow-workers, or --insecure")
+      ->capture_default_str()
+      ->check(bind_endpoint);
+  auto* curve_opt = cmd->add_option(
+      "--curve-key", a.curve_key,
+      "The master's CURVE key pair (from `sinew keygen`): encrypt, and admit only allowed workers");
+  cmd->add_option("--allow-workers", a.allow_workers,
+                  "File of allowed worker public keys, one per line")
+      ->needs(curve_opt);
+  curve_opt->needs("--allow-workers");
+  cmd->add_flag("--insecure", a.insecure,
+                "Bind beyond loopback without CURVE: any host that reaches the port may join as "
+                "a worker (a trusted network only)")
+      ->excludes(curve_opt);
+}
 
 std::vector<ConfigOverride> overrides_of(const RunArgs& a) {
   std::vector<ConfigOverride> out;
@@ -142,8 +186,8 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
                  opts.curve_allowed_keys.size() == 1 ? "" : "s");
   } else if (!is_loopback(dispatcher.endpoint())) {
     spdlog::warn(
-        "bound beyond loopback ({}) without encryption: any host that reaches it can "
-        "join as a worker",
+        "--insecure: bound beyond loopback ({}) without encryption: any host that reaches it "
+        "can join as a worker",
         dispatcher.endpoint());
   }
   if (workers > 0) {
@@ -192,9 +236,11 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
   const auto& st = dispatcher.stats();
   spdlog::info(
       "dispatch: {} tasks sent, {} results, {} duplicates dropped, {} invalid, {} "
-      "malformed messages, {} requeued, {} failed, {} workers joined",
+      "malformed messages, {} requeued, {} failed, {} workers joined, {} dropped, {} backup "
+      "tasks, {} results verified, {} verification mismatches",
       st.tasks_sent, st.results_accepted, st.results_duplicate, st.results_invalid,
-      st.messages_malformed, st.tasks_requeued, st.tasks_failed, st.workers_joined);
+      st.messages_malformed, st.tasks_requeued, st.tasks_failed, st.workers_joined,
+      st.workers_dropped, st.backups_sent, st.results_verified, st.verify_mismatches);
   if (summary.interrupted) {
     spdlog::warn(
         "interrupted after {} generations; results so far are in {}; continue with: "
@@ -212,6 +258,7 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
 
 int command_run(const RunArgs& a) {
   setup_logging("sinew", parse_log_level(a.log_level));
+  check_protected_mode(a);
   const bool resuming = !a.resume.empty();
   if (resuming && (!a.config.empty() || !overrides_of(a).empty() || !a.out.empty())) {
     throw ConfigError(
@@ -241,6 +288,7 @@ struct StudyArgs {
 // the summaries.
 int command_experiment(const StudyArgs& a) {
   setup_logging("sinew", parse_log_level(a.run.log_level));
+  check_protected_mode(a.run);
   master::StudyOverrides o;
   o.replicates = a.replicates;
   for (const auto& s : a.run.sets)
@@ -308,13 +356,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("-w,--workers", run.workers,
                       "Local worker processes to start (default: one per core; 0: wait for "
                       "external workers to connect)");
-  const CLI::Validator bind_endpoint(
-      [](std::string& endpoint) { return sinew::endpoint_problem(endpoint, true); }, "ENDPOINT");
-  run_cmd
-      ->add_option("-b,--bind", run.bind,
-                   "ZeroMQ endpoint to listen on; '*' as port picks a free one")
-      ->capture_default_str()
-      ->check(bind_endpoint);
+  add_listen_options(run_cmd, run);
   run_cmd->add_option("-o,--out", run.out, "Run directory (default: runs/NAME-TIMESTAMP)");
   run_cmd->add_option("-g,--generations", run.generations, "Override the number of generations");
   run_cmd->add_option("--seed", run.seed, "Override the run seed");
@@ -331,15 +373,6 @@ int main(int argc, char** argv) {
   cfg_cmd->add_option("config", config_file, "Experiment config (YAML)")->required();
   cfg_cmd->add_option("-s,--set", config_sets, "Override a config key: KEY=VALUE");
 
-  auto* curve_opt = run_cmd->add_option(
-      "--curve-key", run.curve_key,
-      "The master's CURVE key pair (from `sinew keygen`): encrypt, and admit only allowed workers");
-  run_cmd
-      ->add_option("--allow-workers", run.allow_workers,
-                   "File of allowed worker public keys, one per line")
-      ->needs(curve_opt);
-  curve_opt->needs("--allow-workers");
-
   StudyArgs study;
   auto* exp_cmd = app.add_subcommand(
       "experiment",
@@ -354,9 +387,7 @@ int main(int argc, char** argv) {
                       "Override a config key of every treatment: KEY=VALUE");
   exp_cmd->add_option("-w,--workers", study.run.workers,
                       "Local worker processes (default: one per core; 0: external workers)");
-  exp_cmd->add_option("-b,--bind", study.run.bind, "ZeroMQ endpoint to listen on")
-      ->capture_default_str()
-      ->check(bind_endpoint);
+  add_listen_options(exp_cmd, study.run);
   exp_cmd->add_option("-o,--out", study.run.out, "Study directory (default: studies/NAME)");
   exp_cmd->add_option("--log-level", study.run.log_level, "debug, info, warn or error")
       ->capture_default_str();
