@@ -221,33 +221,27 @@ void Dispatcher::send_reject(const std::string& identity, const std::string& rea
   ++stats_.workers_rejected;
 }
 
+bool Dispatcher::PerSecond::allow(int limit) {
+  const auto now = Clock::now();
+  if (now - window_start >= std::chrono::seconds(1)) {
+    window_start = now;
+    used = 0;
+  }
+  return ++used <= limit;
+}
+
 bool Dispatcher::session_log_budget() {
   // Joins and departures: all of them normally, at most 50 a second under a
   // flood of hellos (the rest are counted in DispatcherStats).
-  const auto now = Clock::now();
-  if (now - session_log_window_start_ >= std::chrono::seconds(1)) {
-    session_log_window_start_ = now;
-    session_logs_in_window_ = 0;
-  }
-  return ++session_logs_in_window_ <= 50;
+  return session_logs_.allow(50);
 }
 
 bool Dispatcher::drop_log_budget() {
-  const auto now = Clock::now();
-  if (now - drop_log_window_start_ >= std::chrono::seconds(1)) {
-    drop_log_window_start_ = now;
-    drop_logs_in_window_ = 0;
-  }
-  return ++drop_logs_in_window_ <= 10;
+  return drop_logs_.allow(10);
 }
 
 bool Dispatcher::reject_budget() {
-  const auto now = Clock::now();
-  if (now - reject_window_start_ >= std::chrono::seconds(1)) {
-    reject_window_start_ = now;
-    rejects_in_window_ = 0;
-  }
-  return ++rejects_in_window_ <= 200;
+  return rejects_.allow(200);
 }
 
 void Dispatcher::log_peer_problem(const std::string& identity, const std::string& what) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <fstream>
 #include <thread>
 
@@ -101,6 +102,54 @@ TEST_F(Curve, AllowedWorkerWorksAndUnknownOrPlaintextWorkersGetNothing) {
   EXPECT_THAT(log, HasSubstr("CURVE on"));
   EXPECT_THAT(read_file(dir_ / "stranger.log"), Not(HasSubstr("welcomed")));
   EXPECT_THAT(read_file(dir_ / "plain.log"), Not(HasSubstr("welcomed")));
+}
+
+TEST_F(Curve, RefusedWorkersSayWhyAndStop) {
+  Background master(master_args(dir_ / "run", 0), dir_ / "master.log");
+  Background stranger(worker_args("stranger"), dir_ / "stranger.log");
+  Background plaintext({worker(), "--connect", endpoint_, "--id", "plain"}, dir_ / "plain.log");
+  // Retrying cannot fix a key the master does not allow, or plaintext
+  // against CURVE: each says so and exits 1 after a few refused handshakes.
+  EXPECT_EQ(stranger.wait(60s), 1);
+  EXPECT_EQ(plaintext.wait(60s), 1);
+  EXPECT_THAT(read_file(dir_ / "stranger.log"),
+              HasSubstr("the master refused this worker's CURVE key (ZAP status 400)"));
+  EXPECT_THAT(read_file(dir_ / "stranger.log"), HasSubstr("giving up after 3 failed handshakes"));
+  EXPECT_THAT(read_file(dir_ / "plain.log"),
+              HasSubstr("the master speaks CURVE: give this worker --curve-key and --master-key"));
+  master.signal(SIGTERM);
+  EXPECT_EQ(master.wait(10s), 130);
+}
+
+TEST_F(Curve, AMasterBeyondLoopbackWithoutCurveRefusesToStart) {
+  for (const std::string command : {"run", "experiment"}) {
+    const std::string config =
+        command == "run" ? (source_dir() / "configs" / "quickstart.yaml").string()
+                         : (source_dir() / "configs" / "chapter6" / "study.plan.yaml").string();
+    const auto r = run_program({sinew(), command, config, "--workers", "0", "--bind",
+                                "tcp://0.0.0.0:5", "--out", (dir_ / command).string()});
+    EXPECT_EQ(r.exit_code, 2) << command;
+    EXPECT_THAT(r.err, HasSubstr("--bind tcp://0.0.0.0:5 reaches beyond loopback without "
+                                 "encryption"));
+    EXPECT_THAT(r.err, HasSubstr("--curve-key KEY --allow-workers FILE"));
+    EXPECT_THAT(r.err, HasSubstr("--insecure"));
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / command)) << command;
+  }
+}
+
+TEST_F(Curve, AStudyRunsEncrypted) {
+  std::ofstream(dir_ / "plan.yaml")
+      << "name: curve-study\nreplicates: 1\ntreatments:\n"
+      << "  - name: q\n    config: " << (source_dir() / "configs" / "quickstart.yaml").string()
+      << "\n";
+  auto args = master_args(dir_ / "unused", 1);
+  args[1] = "experiment";
+  args[2] = (dir_ / "plan.yaml").string();
+  args[std::find(args.begin(), args.end(), "--out") - args.begin() + 1] = (dir_ / "study").string();
+  const auto r = run_program(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_THAT(read_file(dir_ / "study" / "q" / "seed_1" / "log.txt"), HasSubstr("CURVE on"));
 }
 
 TEST_F(Curve, LocalWorkersGetKeysOfTheirOwnAndResultsMatchPlaintext) {

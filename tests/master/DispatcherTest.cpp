@@ -18,6 +18,7 @@
 #include "sinew/common/Protocol.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/master/Dispatcher.hpp"
+#include "support/Forged.hpp"
 
 namespace sinew::master {
 namespace {
@@ -507,31 +508,8 @@ TEST(Dispatcher, ResultsForTasksNotSentToThatWorkerAreRefused) {
   EXPECT_GE(d.stats().results_invalid, 1u);
 }
 
-// What a liar answers in place of an evaluation: each is a result no
-// honest worker sends, or an error for a task that honest workers evaluate.
 v1::Result lie(const v1::Task& t, int kind) {
-  v1::Result r = ok(t, 1e6);
-  switch (kind) {
-    case 0:
-      r.set_fitness(std::nan(""));
-      break;
-    case 1:
-      r.set_fitness(std::numeric_limits<double>::infinity());
-      break;
-    case 2:
-      r.set_fitness(-std::numeric_limits<double>::infinity());
-      break;
-    case 3:
-      r.mutable_metrics(0)->set_value(std::nan(""));
-      break;
-    default:
-      r.set_outcome(v1::OUTCOME_INTERNAL_ERROR);
-      r.set_fitness(0.0);
-      r.clear_metrics();
-      r.set_error("lying");
-      break;
-  }
-  return r;
+  return test::forged(t, kind);
 }
 
 TEST(Dispatcher, InvalidResultsChargeTheWorkerNotTheTask) {
@@ -748,7 +726,7 @@ TEST(Dispatcher, VerificationCatchesAPlausibleLiarAndRedoesItsResults) {
   Dispatcher d(o, scenario());
   // Finite fitness, metrics and all: only a second evaluation tells it apart.
   FakeWorker liar(d.endpoint(),
-                  [](const v1::Task& t) -> std::optional<v1::Result> { return ok(t, 1e6); });
+                  [](const v1::Task& t) -> std::optional<v1::Result> { return lie(t, 5); });
   for (int i = 0; i < 500 && d.workers() == 0; ++i) {
     d.serve_for(5ms);
   }

@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <memory>
@@ -150,10 +152,54 @@ class Watchdog {
 
 enum class SessionEnd { kStopped, kReconnect, kRejected };
 
+// What a failed ZeroMQ handshake means for this worker, from the socket
+// monitor's event (ZMQ_EVENT_HANDSHAKE_FAILED_*) and its value.
+std::string handshake_problem(std::uint16_t event, std::uint32_t value, bool curve) {
+  if (event == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH) {
+    return "the master refused this worker's CURVE key (ZAP status " + std::to_string(value) +
+           "): add its public key (the .pub beside --curve-key) to the master's --allow-workers "
+           "file";
+  }
+  std::string detail;
+  if (event == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL) {
+    char code[16];
+    std::snprintf(code, sizeof code, "0x%08x", value);
+    detail = std::string("ZMTP error ") + code;
+  } else {
+    detail = zmq_strerror(static_cast<int>(value));
+  }
+  // Two plaintext peers always complete their handshake: one that fails
+  // is a mismatch of security settings.
+  return (curve ? std::string("the master does not speak CURVE, or --master-key is not its "
+                              "public key")
+                : std::string("the master speaks CURVE: give this worker --curve-key and "
+                              "--master-key")) +
+         " (the security handshake failed: " + detail + ")";
+}
+
 class Session {
  public:
-  Session(zmq::context_t& ctx, const WorkerOptions& opts, ScenarioCache& cache, Watchdog& watchdog)
-      : opts_(opts), cache_(cache), watchdog_(watchdog), socket_(ctx, zmq::socket_type::dealer) {
+  Session(zmq::context_t& ctx, const WorkerOptions& opts, ScenarioCache& cache, Watchdog& watchdog,
+          int& refused_handshakes)
+      : opts_(opts),
+        cache_(cache),
+        watchdog_(watchdog),
+        socket_(ctx, zmq::socket_type::dealer),
+        monitor_(ctx, zmq::socket_type::pair),
+        refused_handshakes_(refused_handshakes) {
+    // Handshake failures are told only to a socket monitor: without it a
+    // refused worker would see a master that is silent for ever.
+    static std::atomic<int> monitors{0};
+    const std::string monitor_address =
+        "inproc://sinew-worker-monitor-" + std::to_string(++monitors);
+    if (zmq_socket_monitor(
+            socket_.handle(), monitor_address.c_str(),
+            ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL |
+                ZMQ_EVENT_HANDSHAKE_FAILED_AUTH | ZMQ_EVENT_HANDSHAKE_SUCCEEDED) != 0) {
+      throw Error(std::string("cannot monitor the worker's socket: ") + zmq_strerror(zmq_errno()));
+    }
+    monitor_.set(zmq::sockopt::linger, 0);
+    monitor_.connect(monitor_address);
     socket_.set(zmq::sockopt::linger, 0);
     socket_.set(zmq::sockopt::maxmsgsize, static_cast<std::int64_t>(opts.max_message_bytes) + 1024);
     if (!opts.curve_server_key.empty()) {
@@ -169,11 +215,14 @@ class Session {
 
   bool welcomed() const { return welcomed_; }
 
+  ~Session() { zmq_socket_monitor(socket_.handle(), nullptr, 0); }
+
   SessionEnd run() {
     send_hello();
     last_heard_ = Clock::now();
     while (!stopped()) {
-      std::vector<zmq::pollitem_t> items = {{socket_.handle(), 0, ZMQ_POLLIN, 0}};
+      std::vector<zmq::pollitem_t> items = {{socket_.handle(), 0, ZMQ_POLLIN, 0},
+                                            {monitor_.handle(), 0, ZMQ_POLLIN, 0}};
       try {
         zmq::poll(items, std::min(interval_ / 4, std::chrono::milliseconds(100)));
       } catch (const zmq::error_t& e) {
@@ -181,6 +230,8 @@ class Session {
           throw;
         continue;  // a signal: the loop condition checks the stop flag
       }
+      if (auto end = check_handshakes())
+        return *end;
       std::vector<zmq::message_t> frames;
       while (zmq::recv_multipart(socket_, std::back_inserter(frames), zmq::recv_flags::dontwait)) {
         last_heard_ = Clock::now();
@@ -217,6 +268,35 @@ class Session {
 
  private:
   bool stopped() const { return opts_.stop != nullptr && opts_.stop->load(); }
+
+  // Reads the socket monitor's events: each failed handshake is logged with
+  // its meaning; kMaxRefusedHandshakes in a row (over sessions) end the worker.
+  std::optional<SessionEnd> check_handshakes() {
+    std::vector<zmq::message_t> event;
+    while (zmq::recv_multipart(monitor_, std::back_inserter(event), zmq::recv_flags::dontwait)) {
+      if (event.size() < 1 || event[0].size() < 6) {
+        event.clear();
+        continue;
+      }
+      std::uint16_t id = 0;
+      std::uint32_t value = 0;
+      std::memcpy(&id, event[0].data(), sizeof id);
+      std::memcpy(&value, static_cast<const char*>(event[0].data()) + 2, sizeof value);
+      event.clear();
+      if (id == ZMQ_EVENT_HANDSHAKE_SUCCEEDED) {
+        refused_handshakes_ = 0;
+        continue;
+      }
+      const std::string why = handshake_problem(id, value, !opts_.curve_server_key.empty());
+      if (++refused_handshakes_ >= kMaxRefusedHandshakes) {
+        spdlog::error("cannot join the master {}: {}; giving up after {} failed handshakes",
+                      opts_.endpoint, why, refused_handshakes_);
+        return SessionEnd::kRejected;
+      }
+      spdlog::warn("master {}: {}", opts_.endpoint, why);
+    }
+    return std::nullopt;
+  }
 
   void fill_hello(v1::Envelope& env) const {
     auto* h = env.mutable_hello();
@@ -336,6 +416,8 @@ class Session {
   ScenarioCache& cache_;
   Watchdog& watchdog_;
   zmq::socket_t socket_;
+  zmq::socket_t monitor_;  // handshake events of socket_
+  int& refused_handshakes_;
   std::string header_;
   std::chrono::milliseconds interval_;
   int liveness_;
@@ -363,12 +445,13 @@ int run_worker(const WorkerOptions& options) {
   ScenarioCache cache;
   Watchdog watchdog;
   auto backoff = options.backoff_initial;
+  int refused_handshakes = 0;  // in a row, over sessions
   spdlog::info("worker {} connecting to {}", options.id, options.endpoint);
   while (options.stop == nullptr || !options.stop->load()) {
     SessionEnd end;
     bool was_welcomed = false;
     {
-      Session session(ctx, options, cache, watchdog);
+      Session session(ctx, options, cache, watchdog, refused_handshakes);
       end = session.run();
       was_welcomed = session.welcomed();
     }

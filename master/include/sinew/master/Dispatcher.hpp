@@ -230,12 +230,15 @@ class Dispatcher final : public BatchEvaluator {
   DispatcherStats stats_;
   Clock::time_point last_problem_log_{};
   std::uint64_t problems_suppressed_ = 0;
-  Clock::time_point reject_window_start_{};
-  Clock::time_point session_log_window_start_{};
-  int session_logs_in_window_ = 0;
-  int rejects_in_window_ = 0;
-  Clock::time_point drop_log_window_start_{};
-  int drop_logs_in_window_ = 0;
+  // A budget of events per second (rejects, log lines) under a flood.
+  struct PerSecond {
+    Clock::time_point window_start{};
+    int used = 0;
+    bool allow(int limit);
+  };
+  PerSecond rejects_;
+  PerSecond session_logs_;
+  PerSecond drop_logs_;
   double mean_turnaround_s_ = 0.0;  // running mean of send-to-result time
   std::uint64_t turnarounds_ = 0;
   bool warned_near_liveness_ = false;

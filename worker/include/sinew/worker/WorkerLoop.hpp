@@ -31,11 +31,16 @@ struct WorkerOptions {
 // liveness window (a simulation that hangs): its supervisor starts another.
 inline constexpr int kExitEvaluationHung = 3;
 
+// Failed security handshakes in a row after which a worker gives up.
+inline constexpr int kMaxRefusedHandshakes = 3;
+
 // The worker's life (docs/protocol.md): connect, hello, then evaluate tasks
 // and return results, one at a time, sending heartbeats while idle. A master
 // silent past its liveness, or gone, means a fresh socket and hello again
 // after an exponential backoff. Returns 0 when stopped, 1 when the master
-// rejects the worker for good (the reason is logged).
+// rejects the worker for good, or when kMaxRefusedHandshakes handshakes in a
+// row fail (a CURVE key not allowed, plaintext against CURVE, the wrong
+// master key: retrying cannot fix them); the reason is logged.
 int run_worker(const WorkerOptions& options);
 
 }  // namespace sinew::worker
