@@ -905,7 +905,9 @@ void Dispatcher::assign_work() {
       }
       const bool wary = s.results_ok == 0 && any_proven();
       auto pick = std::find_if(b.queue.begin(), b.queue.end(), [&](std::size_t index) {
-        return !(wary && b.unproven_losses[index] > 0) &&
+        // A second or third opinion comes from a proven worker while one
+        // is there: a liar's fresh sessions cannot outvote an honest one.
+        return !(wary && (b.unproven_losses[index] > 0 || !b.votes[index].empty())) &&
                !(b.suspect[index] && !s.outstanding.empty()) && may_give(index, s) &&
                !voted(index, s.serial);
       });

@@ -52,8 +52,9 @@ std::vector<std::string> run_args(const fs::path& out, int generations,
 // One scripted peer's connection: a DEALER that says hello and heartbeats.
 class Connection {
  public:
-  Connection(zmq::context_t& ctx, const std::string& endpoint, const std::string& id)
-      : socket_(ctx, zmq::socket_type::dealer), id_(id) {
+  Connection(zmq::context_t& ctx, const std::string& endpoint, const std::string& id,
+             const std::atomic<bool>& stop)
+      : socket_(ctx, zmq::socket_type::dealer), id_(id), stop_(stop) {
     socket_.set(zmq::sockopt::linger, 0);
     socket_.connect(endpoint);
     hello();
@@ -74,7 +75,7 @@ class Connection {
   // The next message from the master (heartbeating meanwhile), or nullopt.
   std::optional<v1::Envelope> next(std::chrono::milliseconds timeout) {
     const auto end = Clock::now() + timeout;
-    while (Clock::now() < end) {
+    while (Clock::now() < end && !stop_) {  // nothing more once the run is over
       std::vector<zmq::message_t> frames;
       if (zmq::recv_multipart(socket_, std::back_inserter(frames), zmq::recv_flags::dontwait)) {
         v1::Envelope env;
@@ -99,6 +100,7 @@ class Connection {
  private:
   zmq::socket_t socket_;
   std::string id_;
+  const std::atomic<bool>& stop_;
   Clock::time_point last_beat_ = Clock::now();
 };
 
@@ -109,7 +111,7 @@ void impostor(const std::string& endpoint, const std::atomic<bool>& stop,
   zmq::context_t ctx(1);
   const auto end = Clock::now() + 120s;
   while (!stop && Clock::now() < end) {
-    Connection c(ctx, endpoint, "impostor");
+    Connection c(ctx, endpoint, "impostor", stop);
     if (!script(c))
       return;
   }
@@ -174,10 +176,12 @@ TEST(Impostor, InvalidResultsChangeNothingAndTheLiarIsDropped) {
 
 TEST(Impostor, ForgedResultsFromAnEndedSessionAreDropped) {
   std::atomic<int> forgeries{0};
-  // Takes a task, says goodbye, says hello again on the same socket and
-  // answers the old session's task (now another worker's) with 1e6.
+  // Takes a task and, without answering it, says hello again on the same
+  // socket: the old session ends and the task goes to an honest worker
+  // (it waits for a proven one, so never to this new session). Then it
+  // answers the old session's task with a plausible 1e6, again and again.
   expect_unchanged(scratch_dir("impostor-session"), 4, [&](Connection& c) {
-    for (int i = 0; i < 2000; ++i) {
+    for (int i = 0; i < 200; ++i) {
       auto env = c.next(100ms);
       if (!env)
         continue;
@@ -185,18 +189,23 @@ TEST(Impostor, ForgedResultsFromAnEndedSessionAreDropped) {
         return false;
       if (!env->has_task())
         continue;
-      v1::Envelope bye;
-      bye.mutable_goodbye()->set_reason("back soon");
-      c.send(bye);
+      const v1::Task task = env->task();
+      const auto until = Clock::now() + 300ms;  // the honest workers have proven themselves
+      while (Clock::now() < until) {
+        c.next(10ms);
+      }
       c.hello();
       v1::Envelope answer;
-      *answer.mutable_result() = forged(env->task(), 5);
-      c.send(answer);
-      ++forgeries;
+      *answer.mutable_result() = forged(task, 5);
+      for (int k = 0; k < 20; ++k) {
+        c.send(answer);
+        ++forgeries;
+        std::this_thread::sleep_for(2ms);
+      }
     }
     return true;
   });
-  EXPECT_GE(forgeries.load(), 3);
+  EXPECT_GE(forgeries.load(), 20);
 }
 
 TEST(Impostor, VerificationOutvotesAPlausibleLiar) {
