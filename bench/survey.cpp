@@ -69,7 +69,8 @@ int main(int argc, char** argv) {
   int unstable = 0, invalid = 0, flipped = 0, tipped = 0;
   // Joint stops per motor axis, to count how often an axis sits on a stop.
   std::vector<double> lo, hi;
-  for (const auto& j : sinew::bench::nominal_robot(scenario).joints()) {
+  const sinew::v1::RobotDescription nominal = sinew::bench::nominal_robot(scenario);
+  for (const auto& j : nominal.joints()) {
     if (j.type() == sinew::v1::Joint::FIXED)
       continue;  // no motor axis
     lo.push_back(j.lo1());
