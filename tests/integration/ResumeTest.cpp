@@ -184,14 +184,14 @@ TEST_F(Resume, RefusesWhatItCannotResume) {
   EXPECT_THAT(mixed.err, HasSubstr("--resume takes the run's own config"));
 }
 
-// A small study: 1 treatment x 2 replicates of 3 short generations, a
+// A small study: 1 treatment x 2 replicates of 5 short generations, a
 // checkpoint after each.
 fs::path write_small_plan(const fs::path& dir) {
   const fs::path plan = dir / "small.plan.yaml";
   std::ofstream(plan) << "name: small\nreplicates: 2\ntreatments:\n  - name: dmm\n    config: "
                       << (source_dir() / "configs" / "quickstart.yaml").string()
-                      << "\n    set: [generations=3, ga.population=8, checkpoint_every=1, "
-                         "scenario.duration=0.5]\n";
+                      << "\n    set: [generations=5, ga.population=8, checkpoint_every=1, "
+                         "scenario.duration=10]\n";
   return plan;
 }
 

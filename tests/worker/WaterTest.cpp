@@ -36,14 +36,14 @@ constexpr double kGoldenFishStation = 0.0296095012338418;
 // One box of `mass` kg and `size` m (x y z) released at rest 50 m deep
 // in still water 100 m deep, under the given water settings.
 std::string falling_box(double mass, const std::string& size, const std::string& water,
-                        const std::string& z_axis = "{z: 1}") {
+                        const std::string& z_axis = "{z: 1}", const std::string& depth = "100") {
   return R"(
 scenario:
   duration: 4
   physics: {stepper: exact}
   medium: water
-  water: {depth: 100, )" +
-         water + R"(}
+  water: {depth: )" +
+         depth + ", " + water + R"(}
   controller: {network: {sensors: {sinusoid: true, touch: false, joint_angles: false}}}
   robot:
     description:
@@ -117,7 +117,8 @@ TEST(Water, BuoyancyTakesTheDisplacedWaterOffTheWeight) {
   // Not equal: the 2 kg box's inertia halves its drag splitting bias.
   EXPECT_NEAR(final_speed(heavy), final_speed(light), 0.01 * final_speed(light));
   // A box lighter than the water it displaces rises and floats at the surface.
-  const auto cork = at_rest(falling_box(0.5, "{x: 0.1, y: 0.1, z: 0.1}", "depth: 50.2"));
+  const auto cork =
+      at_rest(falling_box(0.5, "{x: 0.1, y: 0.1, z: 0.1}", "buoyancy: true", "{z: 1}", "50.2"));
   EXPECT_NEAR(cork.torso_position.back()[2], 50.2, 0.02);  // half out: its centre at the surface
 }
 
