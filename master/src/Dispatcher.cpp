@@ -799,6 +799,16 @@ bool Dispatcher::any_proven() const {
   return false;
 }
 
+bool Dispatcher::proven_for(std::size_t index) const {
+  for (const auto& [id, s] : sessions_) {
+    if (s.state == SessionState::kReady && s.results_ok > 0 && !voted(index, s.serial) &&
+        may_give(index, s)) {
+      return true;
+    }
+  }
+  return false;
+}
+
 void Dispatcher::check_liveness() {
   const auto now = Clock::now();
   const auto interval = std::chrono::milliseconds(options_.config.heartbeat_interval_ms());
@@ -906,8 +916,11 @@ void Dispatcher::assign_work() {
       const bool wary = s.results_ok == 0 && any_proven();
       auto pick = std::find_if(b.queue.begin(), b.queue.end(), [&](std::size_t index) {
         // A second or third opinion comes from a proven worker while one
-        // is there: a liar's fresh sessions cannot outvote an honest one.
-        return !(wary && (b.unproven_losses[index] > 0 || !b.votes[index].empty())) &&
+        // that has not yet given its opinion is there: a liar's fresh
+        // sessions cannot outvote an honest one, and a task the only proven
+        // worker has already answered still reaches a newcomer.
+        return !(wary && (b.unproven_losses[index] > 0 ||
+                          (!b.votes[index].empty() && proven_for(index)))) &&
                !(b.suspect[index] && !s.outstanding.empty()) && may_give(index, s) &&
                !voted(index, s.serial);
       });

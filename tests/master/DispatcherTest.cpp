@@ -663,6 +663,11 @@ TEST(Dispatcher, ATaskAWorkerFailedGoesToAnotherAndEveryWorkerFailingItEndsIt) {
     d.serve_for(5ms);
   }
   FakeWorker good(d.endpoint(), echo(20ms));
+  // Both there before the batch: alone, the first worker would rightly be
+  // sent the task again (every worker there has failed it).
+  for (int i = 0; i < 500 && d.workers() < 2; ++i) {
+    d.serve_for(5ms);
+  }
   const auto results = d.evaluate(make_tasks(6));
   for (int i = 0; i < 6; ++i)
     EXPECT_EQ(results[i].fitness(), 2.0 * i);
@@ -670,7 +675,18 @@ TEST(Dispatcher, ATaskAWorkerFailedGoesToAnotherAndEveryWorkerFailingItEndsIt) {
   EXPECT_EQ(d.stats().tasks_failed, 0u);
 }
 
-TEST(Dispatcher, ASessionThatEndedHoldsNoClaimOnItsTasks) {
+// One try of the forgery below. `conclusive` is false when the forger's new
+// session was itself sent the stolen task: if that happened before its
+// forgery arrived, it answers as that task's holder, which no master can
+// tell from an honest answer (verification is for that).
+struct ForgeryTry {
+  bool conclusive = false;
+  double fitness = 0.0;  // what the batch recorded for the stolen task
+  double expected = 0.0;
+  std::uint64_t invalid = 0;
+};
+
+ForgeryTry try_forgery() {
   Dispatcher d(options(50, 20), scenario());
   zmq::context_t ctx(1);
   Peer forger(ctx, d.endpoint(), "forger");
@@ -679,24 +695,55 @@ TEST(Dispatcher, ASessionThatEndedHoldsNoClaimOnItsTasks) {
   }
   const auto tasks = make_tasks(6);
   std::vector<v1::Result> results;
+  std::atomic<int> answered{0};
   std::thread batch([&] {
-    FakeWorker good(d.endpoint(), echo(30ms));
+    FakeWorker good(d.endpoint(), [&answered, honest = echo(30ms)](const v1::Task& t) {
+      auto r = honest(t);
+      ++answered;
+      return r;
+    });
     results = d.evaluate(tasks);
   });
+  ForgeryTry out;
   const auto task = forger.next_task();
-  ASSERT_TRUE(task.has_value());
-  // Takes a task, leaves, comes back on the same socket and, before its
-  // new session is sent anything, answers its old session's task with a
-  // forged fitness. It answers nothing else.
+  if (!task) {
+    batch.join();
+    return out;
+  }
+  // Once the honest worker has answered, the forger takes a task, leaves,
+  // comes back on the same socket and answers its old session's task with
+  // a forged fitness. It answers nothing else.
+  for (int i = 0; i < 1000 && answered.load() == 0; ++i)
+    std::this_thread::sleep_for(10ms);
   forger.goodbye();
   forger.hello("forger");
   forger.answer(ok(*task, 1e6));
-  while (forger.next(300ms)) {
+  const std::uint32_t stolen = task->id().individual();
+  bool resent = false;
+  while (auto env = forger.next(300ms)) {
+    resent = resent || (env->has_task() && env->task().id().individual() == stolen);
   }
   batch.join();
-  const std::uint32_t stolen = task->id().individual();
-  EXPECT_EQ(results[stolen].fitness(), 2.0 * stolen) << "forged result accepted";
-  EXPECT_GE(d.stats().results_invalid, 1u);
+  out.conclusive = !resent;
+  out.fitness = results[stolen].fitness();
+  out.expected = 2.0 * stolen;
+  out.invalid = d.stats().results_invalid;
+  return out;
+}
+
+TEST(Dispatcher, ASessionThatEndedHoldsNoClaimOnItsTasks) {
+  int refused = 0;
+  for (int attempt = 0; attempt < 6 && refused < 2; ++attempt) {
+    const ForgeryTry t = try_forgery();
+    if (t.fitness == t.expected) {
+      ++refused;
+      EXPECT_GE(t.invalid, 1u) << "the forgery was not counted";
+    } else {
+      // Accepted only as the answer of a session that held the task.
+      EXPECT_FALSE(t.conclusive) << "forged result accepted from an ended session";
+    }
+  }
+  EXPECT_GE(refused, 1) << "the forger's new session was sent its old task every time";
 }
 
 TEST(Dispatcher, ASilentButHeartbeatingWorkerDoesNotDelayTheBatch) {

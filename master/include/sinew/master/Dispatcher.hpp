@@ -214,7 +214,10 @@ class Dispatcher final : public BatchEvaluator {
   bool holds_suspect(const Session& session) const;  // holds a task marked suspect
   // Logs once when an evaluation took over half the liveness window.
   void warn_if_near_liveness(const Session& session, double wall_seconds);
-  bool any_proven() const;
+  bool any_proven() const;  // a ready worker with a valid result behind it
+  // A ready worker with a valid result behind it that may still give task
+  // `index` its opinion (it has not voted on it, nor failed it).
+  bool proven_for(std::size_t index) const;
 
   DispatcherOptions options_;
   v1::ScenarioConfig scenario_;
