@@ -250,7 +250,7 @@ TEST(StudyResume, KilledAtRandomMomentsTheSameCommandFinishesIt) {
   ASSERT_EQ(finished.exit_code, 0) << finished.out << finished.err;
   for (const char* seed : {"seed_1", "seed_2"}) {
     SCOPED_TRACE(seed);
-    EXPECT_EQ(expect_same_outputs(dir / "reference" / "dmm" / seed, out / "dmm" / seed), 2 + 4);
+    EXPECT_EQ(expect_same_outputs(dir / "reference" / "dmm" / seed, out / "dmm" / seed), 2 + 6);
     EXPECT_EQ(read_file(dir / "reference" / "dmm" / seed / "checkpoint.pb"),
               read_file(out / "dmm" / seed / "checkpoint.pb"));
   }
