@@ -306,12 +306,20 @@ TEST(Water, TheFishStaysStableAtTheExtremesOfTheSchema) {
 // 500 random networks (up to 4 hidden neurons, recurrent links, weights
 // up to +-20, so commands slam between the limits) drive the fish for 3 s
 // in the trial 4 flow: none blows up, and most move it.
+// The survey is 500 genomes in the release suite (3 s there); the sanitizer
+// build, some 80 times slower, runs the first 25 of them for memory errors.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::uint64_t kSurveyedFish = 25;
+#else
+constexpr std::uint64_t kSurveyedFish = 500;
+#endif
+
 TEST(Water, FiveHundredRandomFishGenomesNeverBlowUp) {
   const auto scenario = fish_scenario({"scenario.duration=3", "scenario.water.flow.kind=constant",
                                        "scenario.water.flow.from_deg=-45"});
   const auto model = compile(scenario);
   int moved = 0;
-  for (std::uint64_t s = 1; s <= 500; ++s) {
+  for (std::uint64_t s = 1; s <= kSurveyedFish; ++s) {
     const auto g = test::random_network(9, 3, static_cast<int>(s % 5), static_cast<int>(s % 9),
                                         s % 2 ? 20.0 : 3.0, s);
     v1::Genome genome;
@@ -320,7 +328,7 @@ TEST(Water, FiveHundredRandomFishGenomesNeverBlowUp) {
     ASSERT_EQ(r.outcome(), v1::OUTCOME_OK) << "genome " << s << ": " << r.error();
     moved += metric(r, "distance") > 0.01;
   }
-  EXPECT_GT(moved, 250);
+  EXPECT_GT(moved, static_cast<int>(kSurveyedFish / 2));
 }
 
 // Golden values: a fixed fish genome and seed in the trial 1 flow, 4 s with
