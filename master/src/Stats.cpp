@@ -42,6 +42,8 @@ Summary summarize(std::span<const double> values) {
   std::sort(sorted.begin(), sorted.end());
   const auto n = sorted.size();
   s.median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+  s.min = sorted.front();
+  s.max = sorted.back();
   return s;
 }
 

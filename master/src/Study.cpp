@@ -14,6 +14,7 @@
 #include "sinew/common/Error.hpp"
 #include "sinew/master/Csv.hpp"
 #include "sinew/master/Run.hpp"
+#include "sinew/master/RunRecorder.hpp"
 #include "sinew/master/Stats.hpp"
 #include "sinew/v1/checkpoint.pb.h"
 
@@ -218,8 +219,8 @@ RunState run_state(const StudyRun& run) {
     return RunState::kDone;
   // A run that stopped when solved is finished too.
   if (run.config.stop_when_solved()) {
-    const CsvTable t = read_csv(run.dir / "generations.csv");
-    if (!t.rows.empty() && t.number(t.rows.size() - 1, "solved") > 0)
+    const std::vector<GenerationRow> gens = RunRecorder::read_generations(run.dir);
+    if (!gens.empty() && gens.back().solved > 0)
       return RunState::kDone;
   }
   return RunState::kPartial;
@@ -235,26 +236,26 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
     // comparison towards fewer generations.
     if (!fs::exists(run.dir / "generations.csv") || run_state(run) != RunState::kDone)
       continue;
-    const CsvTable t = read_csv(run.dir / "generations.csv");
-    if (t.rows.empty())
+    const std::vector<GenerationRow> gens = RunRecorder::read_generations(run.dir);
+    if (gens.empty())
       continue;
     RunRow r;
     r.treatment = run.treatment;
     r.replicate = run.replicate;
     r.seed = run.config.seed();
     std::size_t best_row = 0;
-    for (std::size_t i = 0; i < t.rows.size(); ++i) {
-      const double b = t.number(i, "best_fitness");
-      r.best_curve.push_back(b);
-      r.mean_curve.push_back(t.number(i, "mean_fitness"));
-      if (b > t.number(best_row, "best_fitness"))
+    for (std::size_t i = 0; i < gens.size(); ++i) {
+      r.best_curve.push_back(gens[i].best);
+      r.mean_curve.push_back(gens[i].mean);
+      if (gens[i].best > gens[best_row].best)
         best_row = i;
     }
-    r.best = t.number(best_row, "best_fitness");
-    r.best_generation = static_cast<int>(t.number(best_row, "generation"));
-    r.connections = static_cast<int>(t.number(best_row, "best_connections"));
-    r.hidden = static_cast<int>(t.number(best_row, "best_hidden_nodes"));
-    r.height = t.number(best_row, "best_mean_torso_height");
+    const GenerationRow& top = gens[best_row];
+    r.best = top.best;
+    r.best_generation = static_cast<int>(top.generation);
+    r.connections = top.best_size ? top.best_size->connections : 0;
+    r.hidden = top.best_size ? top.best_size->hidden_nodes : 0;
+    r.height = top.best_mean_torso_height;
     r.mean_last = r.mean_curve.back();
     rows.push_back(std::move(r));
   }

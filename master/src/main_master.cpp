@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <thread>
 
@@ -27,6 +28,7 @@
 #include "sinew/master/Report.hpp"
 #include "sinew/master/Run.hpp"
 #include "sinew/master/Study.hpp"
+#include "sinew/master/StudyRunner.hpp"
 
 namespace {
 
@@ -133,83 +135,166 @@ std::vector<ConfigOverride> overrides_of(const RunArgs& a) {
   return out;
 }
 
+// The master's side of a worker pool, the same for a run and a study: the
+// dispatcher bound to its address (before anything is written, so a bad
+// address leaves no empty run), CURVE keys, and local worker processes.
+class MasterPool {
+ public:
+  MasterPool(const RunArgs& a, const v1::DispatchConfig& dispatch,
+             const v1::ScenarioConfig& scenario, const std::string& name)
+      : workers_(a.workers >= 0
+                     ? a.workers
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))) {
+    install_signal_handlers();
+    opts_.bind = a.bind;
+    opts_.config = dispatch;
+    opts_.run_id = name;
+    opts_.stop = &g_stop;
+    if (!a.curve_key.empty()) {
+      master_keys_ = read_curve_secret(a.curve_key);
+      opts_.curve = true;
+      opts_.curve_secret_key = master_keys_.secret_key;
+      opts_.curve_allowed_keys = read_curve_allowlist(a.allow_workers);
+      if (workers_ > 0) {
+        // Local workers get a key pair of their own for this run.
+        local_keys_ = generate_curve_keypair();
+        opts_.curve_allowed_keys.insert(local_keys_.public_key);
+      }
+    }
+    opts_.on_tick = [this] {
+      if (local_)
+        local_->reap();
+    };
+    opts_.on_silent_worker = [this, host = host_name()](const std::string& worker_host,
+                                                        std::uint32_t pid) {
+      if (local_ && worker_host == host)
+        local_->kill_silent(static_cast<pid_t>(pid));
+    };
+    dispatcher_ = std::make_unique<master::Dispatcher>(opts_, compile_scenario(scenario));
+    if (workers_ > 0)
+      worker_binary_ = master::LocalWorkers::find_worker_binary();
+  }
+
+  master::Dispatcher& dispatcher() { return *dispatcher_; }
+
+  // Says where the master listens and starts the local workers, their logs
+  // (and CURVE keys) in `workers_dir`.
+  void start(const fs::path& workers_dir) {
+    const std::string& endpoint = dispatcher_->endpoint();
+    spdlog::info("master listening on {}", endpoint);
+    if (opts_.curve) {
+      spdlog::info("CURVE on: {} allowed worker key{}", opts_.curve_allowed_keys.size(),
+                   opts_.curve_allowed_keys.size() == 1 ? "" : "s");
+    } else if (!is_loopback(endpoint)) {
+      spdlog::warn(
+          "--insecure: bound beyond loopback ({}) without encryption: any host that reaches it "
+          "can join as a worker",
+          endpoint);
+    }
+    if (workers_ == 0) {
+      spdlog::info("waiting for workers: sinew-worker --connect {}", endpoint);
+      return;
+    }
+    std::vector<std::string> extra;
+    if (opts_.curve) {
+      fs::create_directories(workers_dir);
+      write_curve_keypair(workers_dir / "local", local_keys_);
+      write_curve_keypair(workers_dir / "master", {master_keys_.public_key, ""});
+      fs::remove(workers_dir / "master.key");  // only the public half is needed
+      extra = {"--curve-key", (workers_dir / "local.key").string(), "--master-key",
+               (workers_dir / "master.pub").string()};
+    }
+    local_ = std::make_unique<master::LocalWorkers>(worker_binary_, endpoint, workers_dir, extra);
+    local_->start(workers_);
+  }
+
+  // Tells the workers it is over, stops the local ones, logs what peers did.
+  void close(const std::string& reason) {
+    dispatcher_->say_goodbye(reason);
+    if (local_)
+      local_->stop();
+    const auto& st = dispatcher_->stats();
+    spdlog::info(
+        "dispatch: {} tasks sent, {} results, {} duplicates dropped, {} invalid, {} "
+        "malformed messages, {} requeued, {} failed, {} workers joined, {} dropped, {} backup "
+        "tasks, {} results verified, {} verification mismatches",
+        st.tasks_sent, st.results_accepted, st.results_duplicate, st.results_invalid,
+        st.messages_malformed, st.tasks_requeued, st.tasks_failed, st.workers_joined,
+        st.workers_dropped, st.backups_sent, st.results_verified, st.verify_mismatches);
+  }
+
+ private:
+  int workers_;
+  master::DispatcherOptions opts_;
+  CurveKeyPair master_keys_;
+  CurveKeyPair local_keys_;
+  std::unique_ptr<master::Dispatcher> dispatcher_;
+  fs::path worker_binary_;
+  std::unique_ptr<master::LocalWorkers> local_;
+};
+
+// TEMPORARY until the Dispatcher is a TaskPool: batches evaluated one at a time.
+class SerialPool final : public master::TaskPool {
+ public:
+  explicit SerialPool(master::BatchEvaluator& e) : e_(e) {}
+  std::uint64_t add_scenario(const v1::ScenarioConfig& c) override { return scenario_hash(c); }
+  BatchId submit(std::vector<v1::Task> tasks, std::uint64_t priority) override {
+    batches_[next_] = {priority, std::move(tasks), {}};
+    return next_++;
+  }
+  std::vector<BatchId> wait(std::chrono::milliseconds) override {
+    auto best = batches_.end();
+    for (auto it = batches_.begin(); it != batches_.end(); ++it)
+      if (it->second.results.empty() &&
+          (best == batches_.end() || it->second.priority < best->second.priority))
+        best = it;
+    if (best != batches_.end()) {
+      for (auto& t : best->second.tasks)
+        t.clear_scenario_hash();
+      best->second.results = e_.evaluate(best->second.tasks);
+    }
+    std::vector<BatchId> out;
+    for (auto& [id, b] : batches_)
+      if (!b.results.empty())
+        out.push_back(id);
+    return out;
+  }
+  std::vector<v1::Result> take(BatchId b) override {
+    auto r = std::move(batches_[b].results);
+    batches_.erase(b);
+    return r;
+  }
+  int workers() const override { return e_.workers(); }
+
+ private:
+  struct B {
+    std::uint64_t priority;
+    std::vector<v1::Task> tasks;
+    std::vector<v1::Result> results;
+  };
+  master::BatchEvaluator& e_;
+  std::map<BatchId, B> batches_;
+  BatchId next_ = 1;
+};
+
+std::string hms(double seconds) {
+  const auto left = static_cast<long>(seconds + 0.5);
+  return fmt::format("{}:{:02}:{:02}", left / 3600, left / 60 % 60, left % 60);
+}
+
 // Runs one experiment into `dir` (a new run, or resumes the one there) with
 // the master, the dispatcher and local workers set up as `a` says. Returns
 // the exit code: 0 done, 130 interrupted.
 int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool resuming,
-                const RunArgs& a, master::RunSummary* summary_out = nullptr) {
-  const int workers = a.workers >= 0
-                          ? a.workers
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  install_signal_handlers();
-
-  std::unique_ptr<master::LocalWorkers> local;
-  master::DispatcherOptions opts;
-  opts.bind = a.bind;
-  opts.config = config.dispatch();
-  opts.run_id = dir.filename().string();
-  opts.stop = &g_stop;
-  CurveKeyPair master_keys;
-  CurveKeyPair local_keys;
-  if (!a.curve_key.empty()) {
-    master_keys = read_curve_secret(a.curve_key);
-    opts.curve = true;
-    opts.curve_secret_key = master_keys.secret_key;
-    opts.curve_allowed_keys = read_curve_allowlist(a.allow_workers);
-    if (workers > 0) {
-      // Local workers get a key pair of their own for this run.
-      local_keys = generate_curve_keypair();
-      opts.curve_allowed_keys.insert(local_keys.public_key);
-    }
-  }
-  opts.on_tick = [&local] {
-    if (local)
-      local->reap();
-  };
-  opts.on_silent_worker = [&local, host = host_name()](const std::string& worker_host,
-                                                       std::uint32_t pid) {
-    if (local && worker_host == host)
-      local->kill_silent(static_cast<pid_t>(pid));
-  };
-  // Bind before writing anything, so a bad address leaves no empty run.
-  master::Dispatcher dispatcher(opts, compile_scenario(config.scenario()));
-  fs::path worker_binary;
-  if (workers > 0)
-    worker_binary = master::LocalWorkers::find_worker_binary();
-
-  if (!resuming) {
+                const RunArgs& a) {
+  MasterPool pool(a, config.dispatch(), config.scenario(), dir.filename().string());
+  if (!resuming)
     master::prepare_run_directory(dir, config);
-  }
   setup_logging("sinew", parse_log_level(a.log_level), dir / "log.txt");
   spdlog::info("run {}: {} generations of {} ({}, {}), seed {}", dir.string(), config.generations(),
                config.has_neat() ? config.neat().population() : config.ga().population(),
                config.name(), config.has_neat() ? "NEAT" : "GA", config.seed());
-  spdlog::info("master listening on {}", dispatcher.endpoint());
-  if (opts.curve) {
-    spdlog::info("CURVE on: {} allowed worker key{}", opts.curve_allowed_keys.size(),
-                 opts.curve_allowed_keys.size() == 1 ? "" : "s");
-  } else if (!is_loopback(dispatcher.endpoint())) {
-    spdlog::warn(
-        "--insecure: bound beyond loopback ({}) without encryption: any host that reaches it "
-        "can join as a worker",
-        dispatcher.endpoint());
-  }
-  if (workers > 0) {
-    std::vector<std::string> extra;
-    if (opts.curve) {
-      fs::create_directories(dir / "workers");
-      write_curve_keypair(dir / "workers" / "local", local_keys);
-      write_curve_keypair(dir / "workers" / "master", {master_keys.public_key, ""});
-      fs::remove(dir / "workers" / "master.key");  // only the public half is needed
-      extra = {"--curve-key", (dir / "workers" / "local.key").string(), "--master-key",
-               (dir / "workers" / "master.pub").string()};
-    }
-    local = std::make_unique<master::LocalWorkers>(worker_binary, dispatcher.endpoint(),
-                                                   dir / "workers", extra);
-    local->start(workers);
-  } else {
-    spdlog::info("waiting for workers: sinew-worker --connect {}", dispatcher.endpoint());
-  }
+  pool.start(dir / "workers");
 
   master::RunOptions run_opts;
   run_opts.out_dir = dir;
@@ -217,34 +302,20 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
   if (!a.quiet) {
     const bool network = config.has_neat();
     run_opts.on_generation = [network](const master::GenerationReport& r) {
-      const auto left = static_cast<long>(r.remaining_seconds + 0.5);
       const std::string shape =
           network ? fmt::format("  ({} links, {} hidden, {} species{})", r.connections,
                                 r.hidden_nodes, r.species, r.solved > 0 ? ", solved" : "")
                   : std::string();
       spdlog::info(
           "gen {:>{}} ({}/{})  best {:.5g}{}  mean {:.5g}  {:.1f} evals/s  {} worker{}  "
-          "{}:{:02}:{:02} left",
+          "{} left",
           r.generation, std::to_string(r.generations - 1).size(), r.generation + 1, r.generations,
           r.best, shape, r.mean, r.evaluations_per_second, r.workers, r.workers == 1 ? "" : "s",
-          left / 3600, left / 60 % 60, left % 60);
+          hms(r.remaining_seconds));
     };
   }
-  const master::RunSummary summary = master::run_experiment(config, dispatcher, run_opts);
-  if (summary_out != nullptr)
-    *summary_out = summary;
-  dispatcher.say_goodbye(summary.interrupted ? "run interrupted" : "run finished");
-  if (local)
-    local->stop();
-
-  const auto& st = dispatcher.stats();
-  spdlog::info(
-      "dispatch: {} tasks sent, {} results, {} duplicates dropped, {} invalid, {} "
-      "malformed messages, {} requeued, {} failed, {} workers joined, {} dropped, {} backup "
-      "tasks, {} results verified, {} verification mismatches",
-      st.tasks_sent, st.results_accepted, st.results_duplicate, st.results_invalid,
-      st.messages_malformed, st.tasks_requeued, st.tasks_failed, st.workers_joined,
-      st.workers_dropped, st.backups_sent, st.results_verified, st.verify_mismatches);
+  const master::RunSummary summary = master::run_experiment(config, pool.dispatcher(), run_opts);
+  pool.close(summary.interrupted ? "run interrupted" : "run finished");
   if (summary.interrupted) {
     // Generations are numbered from 0, in the log as in the files.
     spdlog::warn("interrupted {}; results so far are in {}; continue with: sinew run --resume {}",
@@ -287,13 +358,70 @@ int command_run(const RunArgs& a) {
 struct StudyArgs {
   RunArgs run;  // workers, bind, sets, generations, log level, quiet
   int replicates = 0;
+  std::optional<int> concurrent_runs;
   bool summary_only = false;
 };
 
-// Runs every treatment x replicate of a plan, one run after another, each
-// in OUT/TREATMENT/seed_N; finished runs are skipped and unfinished ones
-// resumed, so the same command continues an interrupted study. Then writes
-// the summaries.
+// The runs of a study share one pool; its dispatch settings are the first
+// run's, and every treatment must agree on them.
+const v1::DispatchConfig& study_dispatch(const std::vector<master::StudyRun>& runs) {
+  const v1::DispatchConfig& first = runs.front().config.dispatch();
+  for (const auto& r : runs) {
+    if (r.config.dispatch().SerializeAsString() != first.SerializeAsString()) {
+      throw ConfigError("treatment " + r.treatment +
+                        ": its dispatch.* keys differ from treatment " + runs.front().treatment +
+                        "'s, but a study's runs share one worker pool: give every treatment the "
+                        "same dispatch settings");
+    }
+  }
+  return first;
+}
+
+// Runs every treatment x replicate of a plan not finished yet, several at
+// once on one worker pool, each in OUT/TREATMENT/seed_N; finished runs are
+// skipped and unfinished ones resumed, so the same command continues an
+// interrupted study. Then writes the summaries.
+int run_study_runs(const std::vector<master::StudyRun>& runs, const v1::ExperimentPlan& plan,
+                   const fs::path& out, const StudyArgs& a) {
+  MasterPool pool(a.run, study_dispatch(runs), runs.front().config.scenario(), plan.name());
+  setup_logging("sinew", parse_log_level(a.run.log_level), out / "log.txt");
+  pool.start(out / "workers");
+  master::StudyRunOptions options;
+  options.concurrent_runs = a.concurrent_runs ? *a.concurrent_runs : plan.concurrent_runs();
+  const std::size_t width = std::to_string(runs.size()).size();
+  const auto name = [&runs](std::size_t i) {
+    return runs[i].treatment + " seed " + std::to_string(runs[i].config.seed());
+  };
+  options.on_run_done = [&](std::size_t i, const master::RunSummary& s) {
+    spdlog::info("[{:>{}}/{}] {} done: best {:.5g} (generation {})", i + 1, width, runs.size(),
+                 name(i), s.best_fitness, s.best_generation);
+  };
+  options.on_run_failed = [&](std::size_t i, const std::string& why) {
+    spdlog::error("[{:>{}}/{}] {} failed: {}", i + 1, width, runs.size(), name(i), why);
+  };
+  if (!a.run.quiet) {
+    options.on_progress = [](const master::StudyProgress& p) {
+      spdlog::info(
+          "study: {}/{} runs done, {} running, {:.1f} evals/s, {} worker{}, {:.0f}% busy, "
+          "{} left",
+          p.done, p.runs, p.running, p.evaluations_per_second, p.workers, p.workers == 1 ? "" : "s",
+          100 * p.utilisation, hms(p.remaining_seconds));
+    };
+  }
+  SerialPool serial(pool.dispatcher());
+  const master::StudyOutcome outcome = master::run_study(runs, serial, options);
+  pool.close(outcome.interrupted ? "study interrupted" : "study finished");
+  spdlog::info("pool: {:.1f} worker-seconds busy in {} ({:.1f}% utilisation), {} evaluations",
+               outcome.busy_seconds, hms(outcome.wall_seconds), 100 * outcome.utilisation,
+               outcome.evaluations);
+  master::append_study_session(out, outcome);
+  if (outcome.interrupted) {
+    std::cout << "study interrupted; run the same command again to continue\n";
+    return cli::kExitInterrupted;
+  }
+  return outcome.runs_failed > 0 ? 1 : 0;  // 1: failed while running
+}
+
 int command_experiment(const StudyArgs& a) {
   setup_logging("sinew", parse_log_level(a.run.log_level));
   check_protected_mode(a.run);
@@ -316,29 +444,17 @@ int command_experiment(const StudyArgs& a) {
   std::cout << "study " << out.string() << ": " << runs.size() << " runs ("
             << plan.treatments_size() << " treatment config"
             << (plan.treatments_size() == 1 ? "" : "s") << ", " << plan.replicates()
-            << " replicates), " << done << " done\n";
-  if (!a.summary_only) {
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const auto& r = runs[i];
-      if (states[i] == master::RunState::kDone)
-        continue;
-      const bool resuming = states[i] == master::RunState::kPartial;
-      std::cout << "[" << i + 1 << "/" << runs.size() << "] " << r.treatment << " seed "
-                << r.config.seed() << (resuming ? " (resuming)" : "") << std::endl;
-      if (!resuming && fs::exists(r.dir))
-        fs::remove_all(r.dir);  // a run that never recorded a generation starts again
-      master::RunSummary summary;
-      const int code = execute_run(r.config, r.dir, resuming, a.run, &summary);
-      if (code != 0) {
-        std::cout << "study interrupted; run the same command again to continue\n";
-        return code;
-      }
-    }
+            << " replicates), " << done << " done" << std::endl;
+  int code = 0;
+  if (!a.summary_only && done < static_cast<long>(runs.size())) {
+    code = run_study_runs(runs, plan, out, a);
+    if (code == cli::kExitInterrupted)
+      return code;
   }
   std::cout << master::write_study_summary(out, runs) << "\nwrote "
             << (out / "summary.csv").string() << ", " << (out / "curves.csv").string() << " and "
             << (out / "comparison.md").string() << "\n";
-  return 0;
+  return code;
 }
 
 // `sinew help [COMMAND]`: the help of the program or of one command.
@@ -428,6 +544,11 @@ int main(int argc, char** argv) {
       ->required();
   exp_cmd->add_option("-r,--replicates", study.replicates, "Override the replicates per treatment")
       ->check(sinew::cli::range_of_key(sinew::v1::ExperimentPlan::descriptor(), "replicates"));
+  exp_cmd
+      ->add_option("-j,--concurrent-runs", study.concurrent_runs,
+                   "Runs evolving at once on the worker pool (default: the plan's "
+                   "concurrent_runs; 0 or unset: enough to fill the pool twice over)")
+      ->check(sinew::cli::range_of_key(sinew::v1::ExperimentPlan::descriptor(), "concurrent_runs"));
   exp_cmd
       ->add_option("-g,--generations", study.run.generations,
                    "Override the generations of every run")

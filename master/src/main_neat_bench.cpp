@@ -32,6 +32,7 @@
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
 #include "sinew/common/neat/Network.hpp"
+#include "sinew/master/Stats.hpp"
 #include "sinew/master/neat/Champion.hpp"
 #include "sinew/master/neat/Neat.hpp"
 #include "sinew/worker/tasks/PoleBalancing.hpp"
@@ -325,33 +326,9 @@ RunResult run_one(const Study& study, std::uint64_t seed) {
 
 // --- Tables ------------------------------------------------------------------------
 
-struct Summary {
-  double mean = 0.0;
-  double sd = 0.0;
-  double median = 0.0;
-  double min = 0.0;
-  double max = 0.0;
-};
-
-Summary summarize(std::vector<double> xs) {
-  Summary s;
-  if (xs.empty())
-    return s;
-  std::sort(xs.begin(), xs.end());
-  double sum = 0.0;
-  for (double x : xs)
-    sum += x;
-  s.mean = sum / static_cast<double>(xs.size());
-  double ss = 0.0;
-  for (double x : xs)
-    ss += (x - s.mean) * (x - s.mean);
-  s.sd = xs.size() > 1 ? std::sqrt(ss / static_cast<double>(xs.size() - 1)) : 0.0;
-  const std::size_t m = xs.size() / 2;
-  s.median = xs.size() % 2 == 1 ? xs[m] : (xs[m - 1] + xs[m]) / 2.0;
-  s.min = xs.front();
-  s.max = xs.back();
-  return s;
-}
+// Mean, sd, median, min and max: the one summary the master computes (Stats.hpp).
+using stats::summarize;
+using stats::Summary;
 
 // The solved runs of results[begin, end) (seeds first_seed + begin, ...).
 struct Rows {

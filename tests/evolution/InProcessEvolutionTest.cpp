@@ -1,4 +1,4 @@
-// The evolutionary loop with an in-process batch evaluator (the worker's
+// The evolutionary loop with an in-process pool (the worker's
 // simulation linked in), against the same run over ZeroMQ with real worker
 // processes: the distributed evaluator is just one batch evaluator, and a
 // run's outputs do not depend on which one ran it.
@@ -8,10 +8,10 @@
 #include <span>
 #include <vector>
 
+#include "evolution/PhysicsPool.hpp"
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/master/Run.hpp"
-#include "sinew/worker/Simulation.hpp"
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"
 
@@ -19,31 +19,6 @@ namespace sinew {
 namespace {
 
 namespace fs = std::filesystem;
-
-class InProcessEvaluator final : public master::BatchEvaluator {
- public:
-  explicit InProcessEvaluator(const v1::ScenarioConfig& scenario) {
-    worker::init_physics();
-    scenario_ = worker::compile(compile_scenario(scenario));
-  }
-  std::vector<v1::Result> evaluate(std::span<const v1::Task> tasks) override {
-    std::vector<v1::Result> out;
-    // Backwards, to show that evaluation order does not matter.
-    for (auto it = tasks.rbegin(); it != tasks.rend(); ++it) {
-      worker::EvaluationOptions options;
-      options.solve_test = it->solve_test();  // as the worker loop passes it
-      v1::Result r = worker::evaluate(*scenario_, it->genome(), it->seed(), options);
-      *r.mutable_id() = it->id();
-      out.push_back(std::move(r));
-    }
-    std::reverse(out.begin(), out.end());
-    return out;
-  }
-  int workers() const override { return 1; }
-
- private:
-  std::shared_ptr<const worker::CompiledScenario> scenario_;
-};
 
 std::vector<ConfigOverride> short_run() {
   return {{"generations", "3"}, {"ga.population", "16"}};
@@ -54,9 +29,9 @@ TEST(InProcessEvolution, MatchesTheDistributedRunByteForByte) {
   const fs::path config_file = test::source_dir() / "configs" / "quickstart.yaml";
   const auto config = load_experiment(config_file, short_run());
 
-  InProcessEvaluator evaluator(config.scenario());
+  auto evaluator = test::physics_pool(config.scenario());
   master::prepare_run_directory(dir / "in-process", config);
-  const auto summary = master::run_experiment(config, evaluator, {dir / "in-process", {}});
+  const auto summary = master::run_experiment(config, evaluator, dir / "in-process");
   EXPECT_EQ(summary.generations_done, 3u);
   EXPECT_GT(summary.best_fitness, 0.0);
 
@@ -75,10 +50,10 @@ TEST(InProcessEvolution, SameSeedSameRunOtherSeedAnotherRun) {
   const auto a = load_experiment(config_file, overrides);
   overrides.push_back({"seed", "2"});
   const auto b = load_experiment(config_file, overrides);
-  InProcessEvaluator evaluator(a.scenario());
+  auto evaluator = test::physics_pool(a.scenario());
   for (const auto& [name, config] : {std::pair{"a1", a}, {"a2", a}, {"b", b}}) {
     master::prepare_run_directory(dir / name, config);
-    master::run_experiment(config, evaluator, {dir / name, {}});
+    master::run_experiment(config, evaluator, dir / name);
   }
   EXPECT_EQ(test::read_file(dir / "a1" / "generations.csv"),
             test::read_file(dir / "a2" / "generations.csv"));
@@ -90,7 +65,7 @@ TEST(InProcessEvolution, SameSeedSameRunOtherSeedAnotherRun) {
 class SolveTestSpy final : public master::BatchEvaluator {
  public:
   SolveTestSpy(const v1::ScenarioConfig& scenario, std::uint32_t solve_at)
-      : inner_(scenario), solve_at_(solve_at) {}
+      : inner_(test::physics_pool(scenario)), solve_at_(solve_at) {}
   std::vector<v1::Result> evaluate(std::span<const v1::Task> tasks) override {
     std::vector<v1::Result> out = inner_.evaluate(tasks);
     for (std::size_t i = 0; i < tasks.size(); ++i) {
@@ -113,7 +88,7 @@ class SolveTestSpy final : public master::BatchEvaluator {
   std::vector<std::size_t> batches;
 
  private:
-  InProcessEvaluator inner_;
+  master::InProcessPool inner_;
   std::uint32_t solve_at_;
 };
 
@@ -126,7 +101,7 @@ TEST(InProcessEvolution, DoublePoleWithoutVelocitiesSolveTestsOneChampionAGenera
       {{"generations", "5"}, {"neat.population", "30"}});
   SolveTestSpy spy(config.scenario(), 3);
   master::prepare_run_directory(dir / "run", config);
-  const auto summary = master::run_experiment(config, spy, {dir / "run", {}});
+  const auto summary = master::run_experiment(config, spy, dir / "run");
   EXPECT_TRUE(summary.solved);
   EXPECT_EQ(summary.generations_done, 4u);  // stop_when_solved after generation 3
   ASSERT_EQ(spy.tested.size(), 4u);

@@ -21,6 +21,11 @@ class BatchEvaluator {
 
   // Workers (or evaluation slots) currently serving, for the progress line.
   virtual int workers() const = 0;
+
+  // Slot-seconds workers have spent holding tasks (evaluation time summed
+  // over slots) since the evaluator started, for pool utilisation (busy
+  // worker time over wall time); 0 if it does not count them.
+  virtual double busy_seconds() const { return 0.0; }
 };
 
 // Thrown out of evaluate() when the run is asked to stop (SIGINT/SIGTERM).

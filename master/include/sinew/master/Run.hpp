@@ -4,12 +4,17 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "sinew/master/BatchEvaluator.hpp"
 #include "sinew/v1/checkpoint.pb.h"
 #include "sinew/v1/config.pb.h"
+
+namespace spdlog {
+class logger;
+}
 
 namespace sinew::master {
 
@@ -30,11 +35,18 @@ struct GenerationReport {
 };
 
 struct RunOptions {
+  RunOptions() = default;
+  // A run in `dir`, with no progress line (tests, tools).
+  RunOptions(std::filesystem::path dir) : out_dir(std::move(dir)) {}  // NOLINT: implicit on purpose
+
   std::filesystem::path out_dir;  // the run directory; created, must not hold results
   // Called after each generation (the progress line). May be empty.
   std::function<void(const GenerationReport&)> on_generation;
   // Continue the run in out_dir from its checkpoint instead of starting one.
   bool resume = false;
+  // Where the run's own log lines go (a study gives each run its log.txt);
+  // spdlog's default logger if empty.
+  std::shared_ptr<spdlog::logger> log;
 };
 
 struct RunSummary {

@@ -12,6 +12,8 @@ struct Summary {
   double sd = 0.0;    // sample standard deviation (n - 1)
   double ci95 = 0.0;  // half-width of the 95% confidence interval of the mean (Student's t)
   double median = 0.0;
+  double min = 0.0;
+  double max = 0.0;
 };
 Summary summarize(std::span<const double> values);
 

@@ -50,10 +50,7 @@ class TaskPool : public BatchEvaluator {
   // submitted; the pool forgets the batch.
   virtual std::vector<v1::Result> take(BatchId batch) = 0;
 
-  // Slot-seconds workers have spent holding tasks (evaluation time summed
-  // over slots) since the pool started, for pool utilisation (busy worker
-  // time over wall time).
-  virtual double busy_seconds() const = 0;
+  // busy_seconds() (BatchEvaluator): a pool counts them, for utilisation.
 
   // BatchEvaluator: submit at priority 0, wait until complete, take.
   std::vector<v1::Result> evaluate(std::span<const v1::Task> tasks) override;

@@ -1,0 +1,70 @@
+#include "sinew/master/InProcessPool.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/common/Scenario.hpp"
+
+namespace sinew::master {
+
+InProcessPool::InProcessPool(const v1::ScenarioConfig& scenario, Evaluate evaluate)
+    : evaluate_(std::move(evaluate)) {
+  default_hash_ = add_scenario(scenario);
+}
+
+std::uint64_t InProcessPool::add_scenario(const v1::ScenarioConfig& compiled) {
+  const std::uint64_t hash = scenario_hash(compiled);
+  scenarios_.emplace(hash, compiled);
+  return hash;
+}
+
+TaskPool::BatchId InProcessPool::submit(std::vector<v1::Task> tasks, std::uint64_t priority) {
+  for (const auto& t : tasks) {
+    if (t.has_scenario_hash() && !scenarios_.contains(t.scenario_hash()))
+      throw Error("a task of an unknown scenario " + std::to_string(t.scenario_hash()));
+  }
+  const BatchId id = next_++;
+  batches_[id] = Batch{priority, std::move(tasks), {}, false};
+  return id;
+}
+
+std::vector<TaskPool::BatchId> InProcessPool::wait(std::chrono::milliseconds) {
+  // The open batch a pool serves first: lowest priority, then oldest.
+  auto next = batches_.end();
+  for (auto it = batches_.begin(); it != batches_.end(); ++it) {
+    if (!it->second.done && (next == batches_.end() || it->second.priority < next->second.priority))
+      next = it;
+  }
+  if (next != batches_.end()) {
+    Batch& b = next->second;
+    const auto start = std::chrono::steady_clock::now();
+    b.results.reserve(b.tasks.size());
+    for (const auto& t : b.tasks) {
+      const std::uint64_t hash = t.has_scenario_hash() ? t.scenario_hash() : default_hash_;
+      v1::Result r = evaluate_(scenarios_.at(hash), t);
+      *r.mutable_id() = t.id();
+      b.results.push_back(std::move(r));
+    }
+    b.done = true;
+    busy_seconds_ +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  std::vector<BatchId> done;
+  for (const auto& [id, b] : batches_) {
+    if (b.done)
+      done.push_back(id);
+  }
+  return done;
+}
+
+std::vector<v1::Result> InProcessPool::take(BatchId batch) {
+  auto it = batches_.find(batch);
+  if (it == batches_.end() || !it->second.done)
+    throw Error("batch " + std::to_string(batch) + " is not complete");
+  std::vector<v1::Result> results = std::move(it->second.results);
+  batches_.erase(it);
+  return results;
+}
+
+}  // namespace sinew::master
