@@ -32,6 +32,7 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 
 add_subdirectory(proto)
 add_subdirectory(common)
+add_subdirectory(tasks)
 add_subdirectory(master)
 add_subdirectory(worker)
 

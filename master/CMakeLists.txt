@@ -1,13 +1,49 @@
-# Populations, evolutionary operators, the dispatcher and run management.
+# The master, in three layers (docs/architecture.md), each its own library
+# so the build keeps them apart:
+#   sinew_evolution  populations and their operators (GA, NEAT, hybrids):
+#                    pure functions of their state and an Rng
+#   sinew_run        the run loop and everything a run or study writes and
+#                    reads, over any TaskPool; statistics and reports
+#   sinew_transport  the ZeroMQ dispatcher (a TaskPool) and local workers
+# Neither of the first two links ZeroMQ; sinew-no-sockets (below) proves it.
 # The master never links ODE.
-file(GLOB SINEW_MASTER_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/ga/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/neat/*.cpp)
-list(REMOVE_ITEM SINEW_MASTER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main_master.cpp)
-list(REMOVE_ITEM SINEW_MASTER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main_neat_bench.cpp)
-add_library(sinew_master STATIC ${SINEW_MASTER_SOURCES})
-target_include_directories(sinew_master PUBLIC include PRIVATE src)
-target_link_libraries(sinew_master PUBLIC sinew_common sinew_curve PkgConfig::ZMQ Threads::Threads)
+set(src ${CMAKE_CURRENT_SOURCE_DIR}/src)
+file(GLOB SINEW_EVOLUTION_SOURCES CONFIGURE_DEPENDS ${src}/ga/*.cpp ${src}/neat/*.cpp)
+add_library(sinew_evolution STATIC ${src}/Evolver.cpp ${SINEW_EVOLUTION_SOURCES})
+target_include_directories(sinew_evolution PUBLIC include PRIVATE src)
+target_link_libraries(sinew_evolution PUBLIC sinew_common)
+
+add_library(sinew_run STATIC
+    ${src}/Csv.cpp
+    ${src}/InProcessPool.cpp
+    ${src}/Report.cpp
+    ${src}/Run.cpp
+    ${src}/RunLoop.cpp
+    ${src}/RunRecorder.cpp
+    ${src}/Stats.cpp
+    ${src}/Study.cpp
+    ${src}/StudyRunner.cpp
+    ${src}/TaskPool.cpp)
+target_include_directories(sinew_run PUBLIC include PRIVATE src)
+target_link_libraries(sinew_run PUBLIC sinew_evolution)
+
+add_library(sinew_transport STATIC ${src}/Dispatcher.cpp ${src}/LocalWorkers.cpp)
+target_include_directories(sinew_transport PUBLIC include PRIVATE src)
+target_link_libraries(sinew_transport PUBLIC sinew_run sinew_curve PkgConfig::ZMQ Threads::Threads)
+
+# All of the master, for its programs and tests.
+add_library(sinew_master INTERFACE)
+target_link_libraries(sinew_master INTERFACE sinew_transport)
+
+# The algorithms and the run loop never see a socket, and the build says so:
+# this program links every object of sinew_evolution and sinew_run (whole
+# archives, not only what main uses) without ZeroMQ or the transport, so
+# one call from them into libzmq or the Dispatcher fails the build.
+add_executable(sinew-no-sockets cmake/NoSockets.cpp)
+target_link_libraries(sinew-no-sockets PRIVATE
+    -Wl,--whole-archive $<TARGET_FILE:sinew_run> $<TARGET_FILE:sinew_evolution>
+    -Wl,--no-whole-archive sinew_common)
+add_dependencies(sinew-no-sockets sinew_run sinew_evolution)
 
 add_executable(sinew src/main_master.cpp)
 target_link_libraries(sinew PRIVATE sinew_master sinew_cli)
@@ -15,7 +51,7 @@ target_link_libraries(sinew PRIVATE sinew_master sinew_cli)
 # NEAT's benchmark studies, in process (docs/neat.md). The tasks are plain
 # C++ without ODE, so linking them here keeps the master free of physics.
 add_executable(sinew-neat-bench src/main_neat_bench.cpp)
-target_link_libraries(sinew-neat-bench PRIVATE sinew_master sinew_tasks sinew_cli)
+target_link_libraries(sinew-neat-bench PRIVATE sinew_run sinew_tasks sinew_cli)
 target_compile_definitions(sinew-neat-bench PRIVATE
     SINEW_BENCHMARK_CONFIGS="${PROJECT_SOURCE_DIR}/configs/benchmarks")
 
@@ -25,7 +61,7 @@ target_compile_definitions(sinew-neat-bench PRIVATE
 # is one file that opens offline, from a build folder or an installed copy.
 option(SINEW_REPORT "Build the report's page and browser libraries into sinew (needs web/node_modules)" ON)
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(sinew_master PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(sinew_run PRIVATE nlohmann_json::nlohmann_json)
 set(SINEW_WEB_DIR ${PROJECT_SOURCE_DIR}/web)
 set(report_assets "")
 set(report_files "")
@@ -60,4 +96,4 @@ add_custom_command(
   COMMENT "Embedding the report's page and libraries"
   VERBATIM)
 file(GLOB report_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cpp)
-target_sources(sinew_master PRIVATE ${report_sources} ${report_source})
+target_sources(sinew_run PRIVATE ${report_sources} ${report_source})

@@ -52,3 +52,7 @@ if(TARGET test_worker)
   target_include_directories(test_worker PRIVATE ${PROJECT_SOURCE_DIR}/worker/src)
   target_link_libraries(test_worker PRIVATE Eigen3::Eigen)
 endif()
+
+# The algorithms and the run loop link without ZeroMQ (master/CMakeLists.txt,
+# sinew-no-sockets): the program exists only if that holds.
+add_test(NAME NoSocketsInEvolutionOrRunLoop COMMAND sinew-no-sockets)

@@ -14,10 +14,3 @@ target_link_libraries(sinew-worker PRIVATE sinew_worker_loop sinew_cli)
 
 add_executable(sinew-eval src/main_eval.cpp)
 target_link_libraries(sinew-eval PRIVATE sinew_sim sinew_cli)
-
-# NEAT's benchmark tasks (XOR, pole balancing) in plain C++, no ODE, so the
-# master-side study command (sinew-neat-bench) may link them.
-file(GLOB SINEW_TASKS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/tasks/*.cpp)
-add_library(sinew_tasks STATIC ${SINEW_TASKS_SOURCES})
-target_include_directories(sinew_tasks PUBLIC include)
-target_link_libraries(sinew_tasks PUBLIC sinew_common)

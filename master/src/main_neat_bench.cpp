@@ -35,8 +35,8 @@
 #include "sinew/master/Stats.hpp"
 #include "sinew/master/neat/Champion.hpp"
 #include "sinew/master/neat/Neat.hpp"
-#include "sinew/worker/tasks/PoleBalancing.hpp"
-#include "sinew/worker/tasks/Task.hpp"
+#include "sinew/tasks/PoleBalancing.hpp"
+#include "sinew/tasks/Task.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include "sinew/common/Random.hpp"
 #include "sinew/common/neat/Genome.hpp"
 #include "sinew/common/neat/Network.hpp"
-#include "sinew/worker/tasks/PoleBalancing.hpp"
+#include "sinew/tasks/PoleBalancing.hpp"
 
 namespace sinew::tasks {
 namespace {

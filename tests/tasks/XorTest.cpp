@@ -3,7 +3,7 @@
 #include "sinew/common/Error.hpp"
 #include "sinew/common/neat/Genome.hpp"
 #include "sinew/common/neat/Network.hpp"
-#include "sinew/worker/tasks/Xor.hpp"
+#include "sinew/tasks/Xor.hpp"
 
 namespace sinew::tasks {
 namespace {

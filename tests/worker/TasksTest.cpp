@@ -12,7 +12,7 @@
 #include "sinew/common/neat/Genome.hpp"
 #include "sinew/common/neat/Network.hpp"
 #include "sinew/worker/Simulation.hpp"
-#include "sinew/worker/tasks/PoleBalancing.hpp"
+#include "sinew/tasks/PoleBalancing.hpp"
 #include "worker/Fixtures.hpp"
 
 namespace sinew::worker {

@@ -14,7 +14,7 @@
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/neat/Network.hpp"
 #include "sinew/worker/Simulation.hpp"
-#include "sinew/worker/tasks/Task.hpp"
+#include "sinew/tasks/Task.hpp"
 
 namespace sinew::worker {
 

@@ -5,7 +5,7 @@
 
 #include "sim/NetworkController.hpp"
 #include "sinew/common/Scenario.hpp"
-#include "sinew/worker/tasks/Task.hpp"
+#include "sinew/tasks/Task.hpp"
 
 namespace sinew::worker {
 

@@ -1,7 +1,7 @@
 #pragma once
 
 // Benchmark tasks (scenario.task) as evaluations: the network of genome.neat
-// runs NEAT's XOR or pole balancing (worker/include/sinew/worker/tasks), with
+// runs NEAT's XOR or pole balancing (tasks/include/sinew/tasks), with
 // the semantics of sinew-neat-bench (docs/neat.md, "Benchmarks"). No world.
 
 #include <cstdint>

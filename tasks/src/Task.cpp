@@ -1,8 +1,8 @@
-#include "sinew/worker/tasks/Task.hpp"
+#include "sinew/tasks/Task.hpp"
 
 #include "sinew/common/Random.hpp"
-#include "sinew/worker/tasks/PoleBalancing.hpp"
-#include "sinew/worker/tasks/Xor.hpp"
+#include "sinew/tasks/PoleBalancing.hpp"
+#include "sinew/tasks/Xor.hpp"
 
 namespace sinew::tasks {
 

@@ -1,4 +1,4 @@
-#include "sinew/worker/tasks/PoleBalancing.hpp"
+#include "sinew/tasks/PoleBalancing.hpp"
 
 #include <cmath>
 

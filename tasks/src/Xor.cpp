@@ -1,4 +1,4 @@
-#include "sinew/worker/tasks/Xor.hpp"
+#include "sinew/tasks/Xor.hpp"
 
 #include <cmath>
 
