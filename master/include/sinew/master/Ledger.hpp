@@ -1,0 +1,293 @@
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "sinew/v1/config.pb.h"
+#include "sinew/v1/wire.pb.h"
+
+namespace sinew::master {
+
+// Counters of what peers did, for the log and reliability tests.
+struct DispatcherStats {
+  std::uint64_t tasks_sent = 0;
+  std::uint64_t results_accepted = 0;
+  std::uint64_t results_duplicate = 0;   // late or repeated results, dropped
+  std::uint64_t results_invalid = 0;     // unknown task, wrong worker, non-finite fitness
+  std::uint64_t messages_malformed = 0;  // bad header, oversized, unparsable
+  std::uint64_t workers_joined = 0;
+  std::uint64_t workers_rejected = 0;
+  std::uint64_t workers_expired = 0;
+  std::uint64_t tasks_requeued = 0;
+  std::uint64_t tasks_failed = 0;       // gave up after max_attempts
+  std::uint64_t deadlines_missed = 0;   // tasks sent again because the first went unanswered
+  std::uint64_t workers_dropped = 0;    // sent invalid results: refused for the rest of the run
+  std::uint64_t worker_errors = 0;      // OUTCOME_INTERNAL_ERROR answers (charged to the worker)
+  std::uint64_t backups_sent = 0;       // copies of a straggler's task sent to an idle worker
+  std::uint64_t results_verified = 0;   // results evaluated again and found equal (verify_fraction)
+  std::uint64_t verify_mismatches = 0;  // two workers disagreed: a third decided
+  std::uint64_t verify_skipped = 0;     // no second worker was there to verify with
+  std::uint64_t results_redone = 0;     // accepted results of an outvoted worker, evaluated again
+  std::uint64_t scenarios_sent =
+      0;  // tasks that carried their scenario (once per session and hash)
+};
+
+// A task's identity among every open batch of a pool: its run, generation,
+// individual and trial (the attempt is not part of it).
+struct TaskKey {
+  std::uint32_t run = 0;
+  std::uint32_t generation = 0;
+  std::uint32_t individual = 0;
+  std::uint32_t trial = 0;
+  static TaskKey of(const v1::TaskId& id) {
+    return {id.run(), id.generation(), id.individual(), id.trial()};
+  }
+  bool operator==(const TaskKey&) const = default;
+};
+
+struct TaskKeyHash {
+  std::size_t operator()(const TaskKey& k) const noexcept;
+};
+
+struct LedgerOptions {
+  std::uint32_t max_attempts = 3;
+  std::uint32_t prefetch = 1;  // tasks a proven worker holds beyond its slots
+  double verify_fraction = 0.0;
+  // How long a worker may stay silent (heartbeat interval x liveness): a
+  // task a stranger alone failed waits this long for another worker.
+  std::chrono::milliseconds liveness_window{10000};
+  std::chrono::milliseconds min_task_deadline{30000};
+  // A task's deadline before any result has been seen (then ten times the
+  // mean turnaround): one wall second per simulated second.
+  double first_deadline_s = 1.0;
+
+  static LedgerOptions from(const v1::DispatchConfig& config, double first_deadline_s);
+};
+
+// The dispatcher's fault ledger: every decision about tasks and the
+// sessions holding them, apart from the transport that carries them. It
+// knows no sockets and reads no clock: the transport reports what peers did
+// (a session opened, a heartbeat, a result, a session ended) with the time
+// it happened, and asks which task goes to which session next.
+//
+// The rules (docs/reliability.md):
+// - Tasks go out lowest priority first, then in submission order; a task
+//   put back keeps its place at the front of its priority.
+// - A session holds at most slots + prefetch tasks, one while on probation
+//   (before its first valid result).
+// - Holders are sessions: only a session that was sent a task may answer
+//   it, and an ended session's claims end with it.
+// - A session ending while it holds one task charges that task an attempt
+//   (an unproven session's first loss of a task is forgiven); one holding
+//   several charges none and makes each a suspect, which from then on goes
+//   out alone. A task out of attempts is scored failed.
+// - A task lost once by an unproven worker waits for a proven one while one
+//   is there.
+// - An invalid result drops its worker for the rest of the run, uncharged
+//   to the task. OUTCOME_INTERNAL_ERROR charges the worker: the task goes to
+//   a worker that has not failed it while one is there; a worker that
+//   failed a task another evaluated is dropped.
+// - A task unanswered past its deadline goes out again; when the queue is
+//   empty, a task whose holder heartbeats instead of evaluating is copied
+//   to an idle worker (a backup). The first valid result wins.
+// - verify_fraction: a chosen share of tasks is evaluated by two sessions
+//   (the second a proven one while one may still give its opinion); a
+//   disagreement goes to a third; the outvoted worker is dropped and every
+//   result it gave in the open batches is evaluated again.
+//
+// Each event costs O(log n) in the tasks and sessions it touches, not in
+// the tasks or sessions there are.
+class Ledger {
+ public:
+  using Clock = std::chrono::steady_clock;
+  using TimePoint = Clock::time_point;
+  using Serial = std::uint64_t;  // a session, unique for the pool's life
+  using BatchId = std::uint64_t;
+
+  // Why a session ended: a goodbye or a drop blames none of its tasks.
+  enum class Ending { kGoodbye, kDropped, kHelloAgain, kSilent, kUnreachable };
+  static const char* to_string(Ending why);
+
+  // What a result did.
+  enum class Verdict {
+    kAccepted,     // the task's result
+    kPending,      // a vote on a verified task: another worker evaluates it too
+    kDuplicate,    // the task already had its result, or this session voted
+    kStale,        // no open task has this id (a taken batch's, or never issued)
+    kNotHolder,    // this session was never sent the task: refused
+    kInvalid,      // unusable: the worker is dropped
+    kWorkerError,  // OUTCOME_INTERNAL_ERROR: charged to the worker
+  };
+
+  // A worker the ledger dropped for its results (its session has ended): the
+  // transport refuses its socket and tells it why.
+  struct Drop {
+    Serial session = 0;
+    std::string why;
+  };
+
+  // Sends `task` (with this attempt number) to a session; false if it could
+  // not be sent, and the ledger ends the session as unreachable.
+  using Send =
+      std::function<bool(Serial session, const v1::Task& task, std::uint32_t attempt, bool backup)>;
+
+  explicit Ledger(LedgerOptions options);
+
+  void set_first_deadline(double seconds) { options_.first_deadline_s = seconds; }
+
+  // Sessions, as the transport sees them come and go.
+  void open(Serial session, std::uint32_t slots, std::string worker_id, TimePoint now);
+  void heartbeat(Serial session);
+  void end(Serial session, Ending why, TimePoint now);
+  bool has_session(Serial session) const { return sessions_.contains(session); }
+  int sessions() const { return static_cast<int>(sessions_.size()); }
+
+  // Queues a batch (ids unique among the open batches, else sinew::Error).
+  BatchId submit(std::vector<v1::Task> tasks, std::uint64_t priority);
+  // A result a session sent. Never throws because of what it holds.
+  Verdict result(Serial session, const v1::Result& result, TimePoint now);
+  // Gives queued tasks (then backups) to sessions with credit left.
+  void assign(TimePoint now, const Send& send);
+  // Puts back tasks unanswered past their deadline.
+  void check_deadlines(TimePoint now);
+
+  // Complete batches not yet taken, in submission order.
+  std::vector<BatchId> complete() const { return {complete_.begin(), complete_.end()}; }
+  bool any_complete() const { return !complete_.empty(); }
+  // The results of a complete batch, in task order; forgets the batch.
+  // Throws sinew::Error for a batch that is not complete.
+  std::vector<v1::Result> take(BatchId batch, TimePoint now);
+  // Workers dropped since the last call.
+  std::vector<Drop> take_drops();
+
+  DispatcherStats& stats() { return stats_; }
+  const DispatcherStats& stats() const { return stats_; }
+  // Slot-seconds sessions have spent holding tasks (at most their slots each).
+  double busy_seconds(TimePoint now) const;
+  std::size_t queued() const { return queue_.size(); }
+  std::size_t held(Serial session) const;
+  // The current deadline for a task's holders.
+  Clock::duration task_deadline() const;
+
+  // What makes a result unusable ("" if nothing): no honest worker sends it.
+  static std::string invalid_reason(const v1::Result& result);
+
+ private:
+  struct Ref {
+    BatchId batch = 0;
+    std::uint32_t index = 0;
+    auto operator<=>(const Ref&) const = default;
+  };
+  using QueuePos = std::pair<std::uint64_t, std::int64_t>;  // priority, sequence
+
+  struct Holder {
+    Serial session = 0;
+    TimePoint sent_at;
+    std::uint64_t heartbeats_before = 0;  // the session's heartbeats when it was sent the task
+  };
+  struct Vote {
+    Serial session = 0;
+    std::string worker_id;
+    v1::Result result;
+  };
+
+  // Everything the ledger knows about one task.
+  struct TaskState {
+    std::uint32_t attempts = 0;     // attempts started
+    std::vector<Holder> active;     // sessions holding it now
+    std::vector<Serial> holders;    // every session sent it
+    std::vector<Serial> failed_by;  // sessions that answered it with an error
+    TimePoint first_failure{};      // when a worker first failed it
+    std::uint32_t unproven_losses = 0;
+    bool suspect = false;  // lost with other tasks by a worker that died: goes out alone
+    bool verify = false;   // chosen for verification
+    std::vector<Vote> votes;
+    Serial answered_by = 0;  // the session whose result was accepted
+    std::optional<QueuePos> queued;
+    std::optional<TimePoint> in_flight;  // the latest send, while held (the deadline index)
+  };
+
+  struct Batch {
+    std::vector<v1::Task> tasks;
+    std::vector<TaskState> state;
+    std::vector<std::optional<v1::Result>> results;
+    std::uint64_t priority = 0;
+    std::size_t done = 0;
+    // The tasks each session was sent, to redo an outvoted worker's results.
+    std::unordered_map<Serial, std::vector<std::uint32_t>> sent_to;
+  };
+
+  struct Session {
+    std::uint32_t slots = 1;
+    std::string worker_id;
+    std::uint64_t results_ok = 0;  // valid results delivered; 0 means on probation
+    std::uint64_t heartbeats = 0;  // received: a worker is silent while it evaluates
+    std::set<Ref> outstanding;     // tasks it holds
+    std::size_t busy = 0;          // slots in use: min(outstanding, slots)
+  };
+
+  Batch* batch_of(Ref ref);
+  TaskState* state_of(Ref ref);
+  std::string describe(Ref ref);
+  std::size_t credit(const Session& s) const;
+  void refresh(Serial serial, Session& s, TimePoint now);  // busy time, hungry set
+  void hold(Serial serial, Session& s, Ref ref, TimePoint now);
+  void unhold(Serial serial, Session& s, Ref ref, TimePoint now);
+  void release(Ref ref, Serial serial);  // the session no longer holds it
+  void reindex(Ref ref);                 // after a change to its holders
+  void enqueue(Ref ref, bool front);
+  void dequeue(Ref ref);
+  void requeue(Ref ref, const std::string& why, bool charge = true);
+  bool charges(const Session& s, Ref ref, Ending why);
+  bool ready_proven(Serial serial) const;
+  bool someone_else_ready(const std::vector<Serial>& excluded) const;
+  bool error_charges(Ref ref, const Session& s, TimePoint now);
+  bool may_give(Ref ref, Serial serial, const Session& s, TimePoint now);
+  bool voted(Ref ref, Serial serial);
+  bool proven_for(Ref ref, TimePoint now);
+  bool holds_suspect(const Session& s);
+  bool eligible(Ref ref, Serial serial, const Session& s, TimePoint now);
+  bool give(Serial serial, Session& s, Ref ref, bool backup, TimePoint now, const Send& send);
+  void assign_backups(TimePoint now, const Send& send);
+  void accept(Ref ref, Serial serial, Session& s, v1::Result result, TimePoint now);
+  void on_worker_error(Ref ref, Serial serial, Session& s, const v1::Result& result, TimePoint now);
+  bool settle_vote(Ref ref, Serial serial, const Session& s, v1::Result& result, TimePoint now);
+  void punish_liar(Serial serial, const std::string& worker_id, Ref ref, TimePoint now);
+  void drop(Serial serial, const std::string& why, TimePoint now);
+  void warn_if_near_liveness(const Session& s, double wall_seconds);
+  void finish(Ref ref);  // a task got its result (or was scored failed)
+  bool log_budget(TimePoint now);
+
+  LedgerOptions options_;
+  std::map<BatchId, Batch> batches_;
+  std::unordered_map<TaskKey, Ref, TaskKeyHash> keys_;
+  std::map<QueuePos, Ref> queue_;
+  std::int64_t next_back_ = 0;
+  std::int64_t next_front_ = -1;
+  std::set<std::pair<TimePoint, Ref>> in_flight_;  // held tasks by their latest send
+  std::map<Serial, Session> sessions_;
+  std::set<Serial> hungry_;  // sessions with credit left
+  std::size_t proven_ = 0;   // sessions with a valid result behind them
+  std::set<BatchId> complete_;
+  std::vector<Drop> drops_;
+  BatchId next_batch_ = 1;
+  DispatcherStats stats_;
+  double mean_turnaround_s_ = 0.0;  // running mean of send-to-result time
+  std::uint64_t turnarounds_ = 0;
+  bool warned_near_liveness_ = false;
+  // Busy slot-seconds: integrated at every change of the slots in use.
+  double busy_s_ = 0.0;
+  std::size_t busy_slots_ = 0;
+  TimePoint busy_since_{};
+  TimePoint log_window_{};
+  int logs_in_window_ = 0;
+};
+
+}  // namespace sinew::master

@@ -1,0 +1,580 @@
+// The fault ledger's rules, without sockets and without sleeping: the
+// clock is a time point the test moves, and "sending" records what the
+// ledger decided. The socket-level tests are in DispatcherTest.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <deque>
+#include <functional>
+#include <limits>
+#include <map>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/master/Ledger.hpp"
+
+namespace sinew::master {
+namespace {
+
+using namespace std::chrono_literals;
+using Serial = Ledger::Serial;
+
+LedgerOptions options(double verify_fraction = 0.0) {
+  LedgerOptions o;
+  o.max_attempts = 3;
+  o.prefetch = 1;
+  o.verify_fraction = verify_fraction;
+  o.liveness_window = 1000ms;
+  o.min_task_deadline = 500ms;
+  o.first_deadline_s = 1.0;
+  return o;
+}
+
+std::vector<v1::Task> tasks(std::uint32_t run, std::uint32_t generation, int n) {
+  std::vector<v1::Task> out(n);
+  for (int i = 0; i < n; ++i) {
+    out[i].mutable_id()->set_run(run);
+    out[i].mutable_id()->set_generation(generation);
+    out[i].mutable_id()->set_individual(static_cast<std::uint32_t>(i));
+    out[i].set_seed(1000 + i);
+    out[i].mutable_genome()->add_genes(100.0 * run + i);
+  }
+  return out;
+}
+
+// The right answer to a task: twice its gene.
+double truth(const v1::Task& t) {
+  return 2.0 * t.genome().genes(0);
+}
+
+v1::Result answer(const v1::Task& t, double fitness) {
+  v1::Result r;
+  *r.mutable_id() = t.id();
+  r.set_outcome(v1::OUTCOME_OK);
+  r.set_fitness(fitness);
+  auto* m = r.add_metrics();
+  m->set_name("distance");
+  m->set_value(fitness);
+  return r;
+}
+
+struct Sent {
+  Serial session = 0;
+  v1::Task task;
+  std::uint32_t attempt = 0;
+  bool backup = false;
+};
+
+// A ledger, a fake clock and a record of what it sent to whom.
+struct Pool {
+  explicit Pool(LedgerOptions o = options()) : ledger(o) {}
+
+  Ledger ledger;
+  Ledger::TimePoint now = Ledger::TimePoint{} + 1h;
+  std::deque<Sent> sent;
+  std::set<Serial> unreachable;
+
+  void open(Serial s, std::uint32_t slots = 1) {
+    ledger.open(s, slots, "w" + std::to_string(s), now);
+  }
+  void assign() {
+    ledger.assign(now, [this](Serial s, const v1::Task& t, std::uint32_t attempt, bool backup) {
+      if (unreachable.contains(s))
+        return false;
+      sent.push_back({s, t, attempt, backup});
+      return true;
+    });
+  }
+  // The tasks sent to session `s` so far, in order, taken off the record.
+  std::vector<Sent> sent_to(Serial s) {
+    std::vector<Sent> out;
+    for (auto it = sent.begin(); it != sent.end();) {
+      if (it->session == s) {
+        out.push_back(*it);
+        it = sent.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    return out;
+  }
+  Ledger::Verdict reply(Serial s, const v1::Task& t, double fitness) {
+    return ledger.result(s, answer(t, fitness), now);
+  }
+  // Every session answers everything it was sent with `fitness_of`, until
+  // nothing is left to send; returns the number of rounds.
+  int serve(const std::function<double(Serial, const v1::Task&)>& fitness_of, int rounds = 100) {
+    for (int round = 0; round < rounds; ++round) {
+      assign();
+      if (sent.empty())
+        return round;
+      std::deque<Sent> batch;
+      batch.swap(sent);
+      for (const Sent& s : batch) {
+        if (ledger.has_session(s.session))
+          reply(s.session, s.task, fitness_of(s.session, s.task));
+      }
+      now += 10ms;
+    }
+    return rounds;
+  }
+  // Makes a new session proven: it evaluates a one-task batch of its own
+  // run, ahead of every other batch (priority 0; the tests' batches that
+  // wait meanwhile have priority 1 and up).
+  void prove(Serial s, std::uint32_t run) {
+    const auto batch = ledger.submit(tasks(run, 999 + proofs++, 1), 0);
+    assign();
+    const auto to_s = sent_to(s);
+    ASSERT_EQ(to_s.size(), 1u);
+    reply(s, to_s[0].task, truth(to_s[0].task));
+    ASSERT_EQ(ledger.complete(), std::vector<Ledger::BatchId>{batch});
+    ledger.take(batch, now);
+  }
+  std::uint32_t proofs = 0;
+};
+
+std::vector<std::uint32_t> individuals(const std::vector<Sent>& sent) {
+  std::vector<std::uint32_t> out;
+  for (const Sent& s : sent)
+    out.push_back(s.task.id().individual());
+  return out;
+}
+
+TEST(Ledger, TasksGoLowestPriorityFirstThenInSubmissionOrder) {
+  Pool p;
+  const auto late = p.ledger.submit(tasks(0, 7, 2), 7);
+  const auto first = p.ledger.submit(tasks(1, 2, 2), 2);
+  const auto second = p.ledger.submit(tasks(2, 2, 2), 2);
+  p.open(1);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> order;  // run, individual
+  p.serve([&](Serial, const v1::Task& t) {
+    order.emplace_back(t.id().run(), t.id().individual());
+    return truth(t);
+  });
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>> expected = {{1, 0}, {1, 1}, {2, 0},
+                                                                         {2, 1}, {0, 0}, {0, 1}};
+  EXPECT_EQ(order, expected);
+  EXPECT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{late, first, second}));
+}
+
+TEST(Ledger, ATaskPutBackKeepsItsPlaceAtTheFrontOfItsPriority) {
+  Pool p;
+  p.ledger.submit(tasks(0, 0, 3), 1);
+  p.open(1);
+  p.assign();
+  ASSERT_EQ(individuals(p.sent_to(1)), (std::vector<std::uint32_t>{0}));
+  p.ledger.submit(tasks(1, 0, 2), 0);  // a run further behind
+  p.ledger.end(1, Ledger::Ending::kSilent, p.now);
+  p.open(2);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> order;
+  p.serve([&](Serial, const v1::Task& t) {
+    order.emplace_back(t.id().run(), t.id().individual());
+    return truth(t);
+  });
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>> expected = {
+      {1, 0}, {1, 1}, {0, 0}, {0, 1}, {0, 2}};
+  EXPECT_EQ(order, expected);
+}
+
+TEST(Ledger, TwoRunsBatchesInterleaveAndEachCompletesOnItsOwn) {
+  Pool p;
+  const auto run0 = p.ledger.submit(tasks(0, 4, 3), 0);
+  const auto run1 = p.ledger.submit(tasks(1, 2, 3), 0);
+  p.open(1);
+  p.open(2);
+  // Session 1 keeps the first task it gets (run 0's individual 0) and
+  // answers nothing; session 2 does every other task, of both runs.
+  p.assign();
+  const auto kept = p.sent_to(1);
+  ASSERT_EQ(kept.size(), 1u);
+  ASSERT_EQ(kept[0].task.id().run(), 0u);
+  std::set<std::uint32_t> runs_served;
+  for (int round = 0; round < 10; ++round) {
+    p.assign();
+    for (const Sent& s : p.sent_to(2)) {
+      runs_served.insert(s.task.id().run());
+      p.reply(2, s.task, truth(s.task));
+    }
+  }
+  EXPECT_EQ(runs_served, (std::set<std::uint32_t>{0, 1}));
+  ASSERT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{run1}));
+  const auto r1 = p.ledger.take(run1, p.now);
+  p.reply(1, kept[0].task, truth(kept[0].task));
+  ASSERT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{run0}));
+  const auto r0 = p.ledger.take(run0, p.now);
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(r1[i].id().run(), 1u);
+    EXPECT_EQ(r1[i].id().individual(), i);
+    EXPECT_EQ(r1[i].fitness(), 2.0 * (100 + i));
+    EXPECT_EQ(r0[i].id().run(), 0u);
+    EXPECT_EQ(r0[i].id().generation(), 4u);
+    EXPECT_EQ(r0[i].fitness(), 2.0 * i);
+  }
+}
+
+TEST(Ledger, ABatchOfRunOneCompletesWhileRunZerosIsStillOut) {
+  Pool p;
+  p.open(1, 4);
+  p.prove(1, 9);
+  const auto run0 = p.ledger.submit(tasks(0, 0, 2), 0);
+  const auto run1 = p.ledger.submit(tasks(1, 0, 2), 0);
+  p.assign();
+  std::map<std::pair<std::uint32_t, std::uint32_t>, v1::Task> out;
+  for (const Sent& s : p.sent_to(1))
+    out[{s.task.id().run(), s.task.id().individual()}] = s.task;
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_EQ(p.reply(1, out[{1, 1}], 1.0), Ledger::Verdict::kAccepted);
+  EXPECT_EQ(p.reply(1, out[{1, 0}], 2.0), Ledger::Verdict::kAccepted);
+  EXPECT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{run1}));
+  const auto results = p.ledger.take(run1, p.now);
+  EXPECT_EQ(results[0].fitness(), 2.0);
+  EXPECT_EQ(results[1].fitness(), 1.0);
+  EXPECT_TRUE(p.ledger.complete().empty());
+  // Run 1's next generation may reuse nothing of run 0's: its ids differ by run.
+  EXPECT_EQ(p.reply(1, out[{0, 0}], 3.0), Ledger::Verdict::kAccepted);
+  EXPECT_TRUE(p.ledger.complete().empty());
+  EXPECT_EQ(p.reply(1, out[{0, 1}], 4.0), Ledger::Verdict::kAccepted);
+  EXPECT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{run0}));
+}
+
+TEST(Ledger, AResultIsMatchedToTheRunItNames) {
+  Pool p;
+  p.open(1, 2);
+  p.prove(1, 9);
+  const auto run0 = p.ledger.submit(tasks(0, 3, 1), 0);
+  const auto run1 = p.ledger.submit(tasks(1, 3, 1), 0);  // same generation, individual, trial
+  p.assign();
+  const auto sent = p.sent_to(1);
+  ASSERT_EQ(sent.size(), 2u);
+  const v1::Task& of_run1 = sent[0].task.id().run() == 1 ? sent[0].task : sent[1].task;
+  EXPECT_EQ(p.reply(1, of_run1, 42.0), Ledger::Verdict::kAccepted);
+  EXPECT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{run1}));
+  EXPECT_EQ(p.ledger.take(run1, p.now)[0].fitness(), 42.0);
+  // Run 1's answer again is stale now, and did not complete run 0.
+  EXPECT_EQ(p.reply(1, of_run1, 42.0), Ledger::Verdict::kStale);
+  EXPECT_TRUE(p.ledger.complete().empty());
+  (void)run0;
+}
+
+TEST(Ledger, ATaskIdTwiceAmongOpenBatchesIsAnError) {
+  Pool p;
+  const auto first = p.ledger.submit(tasks(0, 0, 2), 0);
+  auto again = tasks(1, 0, 2);
+  again[1].mutable_id()->set_run(0);  // run 0 individual 1 is open already
+  EXPECT_THROW(p.ledger.submit(again, 0), Error);
+  EXPECT_EQ(p.ledger.queued(), 2u);  // nothing of the refused batch stays
+  p.open(1);
+  p.serve([](Serial, const v1::Task& t) { return truth(t); });
+  p.ledger.take(first, p.now);
+  EXPECT_NO_THROW(p.ledger.submit(tasks(0, 0, 2), 0));  // taken: its ids are free again
+}
+
+TEST(Ledger, ANewWorkerIsOnProbationUntilItsFirstValidResult) {
+  Pool p;
+  p.ledger.submit(tasks(0, 0, 10), 0);
+  p.open(1, 4);
+  p.assign();
+  auto first = p.sent_to(1);
+  ASSERT_EQ(first.size(), 1u);
+  p.assign();
+  EXPECT_TRUE(p.sent.empty()) << "a worker on probation holds one task";
+  p.reply(1, first[0].task, truth(first[0].task));
+  p.assign();
+  EXPECT_EQ(p.sent_to(1).size(), 5u);  // 4 slots + prefetch 1
+}
+
+TEST(Ledger, APassedDeadlineSendsTheTaskAgainAndTheFirstResultWins) {
+  Pool p;
+  const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
+  p.open(1);
+  p.open(2);
+  p.assign();
+  const auto to1 = p.sent_to(1);
+  ASSERT_EQ(to1.size(), 1u);
+  p.now += 900ms;  // the deadline before any result: max(500 ms, 1 s)
+  p.ledger.check_deadlines(p.now);
+  EXPECT_EQ(p.ledger.stats().deadlines_missed, 0u);
+  p.now += 200ms;
+  p.ledger.check_deadlines(p.now);
+  EXPECT_EQ(p.ledger.stats().deadlines_missed, 1u);
+  p.assign();
+  ASSERT_EQ(p.sent.size(), 1u);
+  const Sent again = p.sent.front();
+  EXPECT_EQ(again.attempt, 1u);
+  // The first worker was late, not lost: its answer still counts.
+  EXPECT_EQ(p.reply(1, to1[0].task, 5.0), Ledger::Verdict::kAccepted);
+  EXPECT_EQ(p.reply(again.session, again.task, 5.0), Ledger::Verdict::kDuplicate);
+  EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 5.0);
+}
+
+TEST(Ledger, ATaskWhoseHolderHeartbeatsInsteadOfAnsweringGetsABackup) {
+  Pool p;
+  const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
+  p.open(1);
+  p.assign();
+  const auto to1 = p.sent_to(1);
+  ASSERT_EQ(to1.size(), 1u);
+  p.open(2);
+  p.assign();
+  EXPECT_TRUE(p.sent.empty()) << "a silent holder is presumed to be evaluating";
+  p.ledger.heartbeat(1);
+  p.ledger.heartbeat(1);
+  p.now += 100ms;  // well before the deadline
+  p.assign();
+  const auto to2 = p.sent_to(2);
+  ASSERT_EQ(to2.size(), 1u);
+  EXPECT_TRUE(to2[0].backup);
+  EXPECT_EQ(to2[0].attempt, 0u);
+  EXPECT_EQ(p.ledger.stats().backups_sent, 1u);
+  EXPECT_EQ(p.reply(2, to2[0].task, 8.0), Ledger::Verdict::kAccepted);
+  EXPECT_EQ(p.reply(1, to1[0].task, 9.0), Ledger::Verdict::kDuplicate);
+  EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 8.0);
+}
+
+TEST(Ledger, TasksLostTogetherGoOutAloneAndOnlyTheKillerIsCharged) {
+  Pool p;
+  p.open(1, 2);
+  p.prove(1, 9);
+  const auto batch = p.ledger.submit(tasks(0, 0, 3), 1);
+  p.assign();
+  ASSERT_EQ(p.sent_to(1).size(), 3u);  // 2 slots + prefetch 1
+  p.ledger.end(1, Ledger::Ending::kSilent, p.now);
+  EXPECT_EQ(p.ledger.stats().tasks_requeued, 3u);
+  p.open(2, 2);
+  p.prove(2, 9);
+  // Individual 1 kills every worker that runs it.
+  int killed = 0;
+  Serial next = 3;
+  for (int round = 0; round < 20 && p.ledger.complete().empty(); ++round) {
+    p.assign();
+    std::deque<Sent> out;
+    out.swap(p.sent);
+    std::map<Serial, int> held;
+    for (const Sent& s : out)
+      ++held[s.session];
+    for (const auto& [serial, n] : held)
+      EXPECT_EQ(n, 1) << "a suspect went out with another task";
+    for (const Sent& s : out) {
+      if (s.task.id().individual() == 1) {
+        p.ledger.end(s.session, Ledger::Ending::kSilent, p.now);
+        ++killed;
+        p.open(next, 2);
+        p.prove(next, 9);
+        ++next;
+      } else {
+        p.reply(s.session, s.task, truth(s.task));
+      }
+    }
+  }
+  ASSERT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{batch}));
+  EXPECT_EQ(killed, 3);  // charged each time it went out alone
+  const auto results = p.ledger.take(batch, p.now);
+  EXPECT_EQ(results[0].outcome(), v1::OUTCOME_OK);
+  EXPECT_EQ(results[1].outcome(), v1::OUTCOME_FAILED);
+  EXPECT_NE(results[1].error().find("gave up after 3 attempts; last: silent past its liveness"),
+            std::string::npos)
+      << results[1].error();
+  EXPECT_EQ(results[2].outcome(), v1::OUTCOME_OK);
+}
+
+TEST(Ledger, AStrangersLossIsForgivenOnceAndTheTaskThenWaitsForAProvenWorker) {
+  Pool p;
+  p.open(1);
+  p.prove(1, 9);
+  p.ledger.submit(tasks(0, 0, 1), 1);
+  p.open(2);  // a stranger; the proven worker is busy below
+  p.ledger.submit(tasks(1, 0, 2), 1);
+  p.assign();
+  const auto to2 = p.sent_to(2);
+  ASSERT_EQ(to2.size(), 1u);
+  const v1::Task lost = to2[0].task;
+  p.ledger.end(2, Ledger::Ending::kSilent, p.now);
+  p.open(3);  // another stranger
+  p.assign();
+  for (const Sent& s : p.sent_to(3)) {
+    EXPECT_FALSE(s.task.id().run() == lost.id().run() &&
+                 s.task.id().individual() == lost.id().individual())
+        << "a task a stranger lost went to another stranger";
+  }
+  // It reaches the proven worker with its attempt uncharged.
+  bool reached = false;
+  for (int round = 0; round < 5 && !reached; ++round) {
+    for (const Sent& s : p.sent_to(1)) {
+      if (s.task.id().run() == lost.id().run() &&
+          s.task.id().individual() == lost.id().individual()) {
+        reached = true;
+        EXPECT_EQ(s.attempt, 0u);
+      }
+      p.reply(1, s.task, truth(s.task));
+    }
+    p.assign();
+  }
+  EXPECT_TRUE(reached);
+}
+
+TEST(Ledger, OnlyASessionSentATaskMayAnswerIt) {
+  Pool p;
+  const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
+  p.open(1);
+  p.open(2);
+  p.assign();
+  auto to1 = p.sent_to(1);
+  ASSERT_EQ(to1.size(), 1u);
+  EXPECT_EQ(p.reply(2, to1[0].task, 1e6), Ledger::Verdict::kNotHolder);
+  // The holder's session ends (it said hello again): its claim ends with it.
+  p.ledger.end(1, Ledger::Ending::kHelloAgain, p.now);
+  EXPECT_EQ(p.reply(1, to1[0].task, 1e6), Ledger::Verdict::kNotHolder);
+  EXPECT_EQ(p.ledger.stats().results_invalid, 2u);
+  p.serve([](Serial, const v1::Task& t) { return truth(t); });
+  EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 0.0);
+}
+
+TEST(Ledger, AnInvalidResultDropsTheWorkerAndCostsTheTaskNothing) {
+  Pool p;
+  const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
+  p.open(1);
+  p.assign();
+  const auto to1 = p.sent_to(1);
+  ASSERT_EQ(to1.size(), 1u);
+  EXPECT_EQ(p.reply(1, to1[0].task, std::numeric_limits<double>::infinity()),
+            Ledger::Verdict::kInvalid);
+  const auto drops = p.ledger.take_drops();
+  ASSERT_EQ(drops.size(), 1u);
+  EXPECT_EQ(drops[0].session, 1u);
+  EXPECT_NE(drops[0].why.find("a non-finite fitness for individual 0"), std::string::npos)
+      << drops[0].why;
+  EXPECT_FALSE(p.ledger.has_session(1));
+  p.open(2);
+  p.assign();
+  const auto to2 = p.sent_to(2);
+  ASSERT_EQ(to2.size(), 1u);
+  EXPECT_EQ(to2[0].attempt, 0u);
+  p.reply(2, to2[0].task, 3.0);
+  EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 3.0);
+}
+
+TEST(Ledger, AWorkerErrorGoesToAnotherWorkerAndTheFailingWorkerIsDropped) {
+  Pool p;
+  const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
+  p.open(1);
+  p.open(2);
+  p.assign();
+  const auto to1 = p.sent_to(1);
+  ASSERT_EQ(to1.size(), 1u);
+  v1::Result error = answer(to1[0].task, 0.0);
+  error.set_outcome(v1::OUTCOME_INTERNAL_ERROR);
+  error.clear_metrics();
+  error.set_error("out of memory");
+  EXPECT_EQ(p.ledger.result(1, error, p.now), Ledger::Verdict::kWorkerError);
+  p.assign();
+  EXPECT_TRUE(p.sent_to(1).empty()) << "a task went back to the worker that failed it";
+  const auto to2 = p.sent_to(2);
+  ASSERT_EQ(to2.size(), 1u);
+  EXPECT_EQ(to2[0].attempt, 0u);  // the worker was charged, not the task
+  EXPECT_EQ(p.reply(2, to2[0].task, 6.0), Ledger::Verdict::kAccepted);
+  const auto drops = p.ledger.take_drops();
+  ASSERT_EQ(drops.size(), 1u);
+  EXPECT_EQ(drops[0].session, 1u);
+  EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 6.0);
+}
+
+TEST(Ledger, ATaskEveryWorkerFailsIsScoredFailedAfterItsAttempts) {
+  Pool p;
+  p.open(1);
+  p.prove(1, 9);
+  const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
+  for (int i = 0; i < 3; ++i) {
+    p.assign();
+    const auto to1 = p.sent_to(1);
+    ASSERT_EQ(to1.size(), 1u) << "attempt " << i;
+    v1::Result error = answer(to1[0].task, 0.0);
+    error.set_outcome(v1::OUTCOME_INTERNAL_ERROR);
+    error.set_error("crashed");
+    p.ledger.result(1, error, p.now);
+  }
+  ASSERT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{batch}));
+  const auto r = p.ledger.take(batch, p.now);
+  EXPECT_EQ(r[0].outcome(), v1::OUTCOME_FAILED);
+  EXPECT_NE(r[0].error().find("last: worker error: crashed"), std::string::npos);
+}
+
+TEST(Ledger, ALiarIsOutvotedDroppedAndItsOtherResultsAreRedone) {
+  Pool p(options(1.0));  // every task verified
+  const auto run0 = p.ledger.submit(tasks(0, 0, 6), 0);
+  const auto run1 = p.ledger.submit(tasks(1, 0, 6), 1);
+  p.open(1);
+  p.open(2);
+  p.open(3);  // the liar: plausible values, off by one
+  p.serve([](Serial s, const v1::Task& t) { return truth(t) + (s == 3 ? 1.0 : 0.0); });
+  ASSERT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{run0, run1}));
+  EXPECT_FALSE(p.ledger.has_session(3));
+  EXPECT_GE(p.ledger.stats().verify_mismatches, 1u);
+  bool liar_dropped = false;
+  for (const auto& d : p.ledger.take_drops())
+    liar_dropped |=
+        d.session == 3 && d.why.find("two other workers contradict") != std::string::npos;
+  EXPECT_TRUE(liar_dropped);
+  for (const auto batch : {run0, run1}) {
+    const auto results = p.ledger.take(batch, p.now);
+    for (const auto& r : results)
+      EXPECT_EQ(r.fitness(), 2.0 * (100.0 * r.id().run() + r.id().individual()));
+  }
+}
+
+TEST(Ledger, AVerifiedTaskWhoseOnlyProvenWorkerHasVotedGoesToANewcomer) {
+  // The deadlock fixed in c9b71c9: a second opinion waits for a proven
+  // worker only while one that has not given its opinion is there.
+  Pool p(options(1.0));
+  p.open(1);
+  p.prove(1, 9);  // alone: its result is accepted unverified
+  EXPECT_EQ(p.ledger.stats().verify_skipped, 1u);
+  const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
+  p.open(2);  // a second worker makes verification possible
+  p.ledger.end(2, Ledger::Ending::kGoodbye, p.now);
+  p.assign();
+  auto to1 = p.sent_to(1);
+  ASSERT_EQ(to1.size(), 1u);
+  p.open(3);  // a newcomer, there when the proven worker votes
+  EXPECT_EQ(p.reply(1, to1[0].task, truth(to1[0].task)), Ledger::Verdict::kPending);
+  p.assign();
+  const auto to3 = p.sent_to(3);
+  ASSERT_EQ(to3.size(), 1u) << "the second opinion waited for a proven worker that had voted";
+  EXPECT_EQ(p.reply(3, to3[0].task, truth(to3[0].task)), Ledger::Verdict::kAccepted);
+  EXPECT_EQ(p.ledger.stats().results_verified, 1u);
+  EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 0.0);
+}
+
+TEST(Ledger, BusyTimeCountsHeldSlotsNotPrefetchedTasks) {
+  Pool p;
+  p.open(1, 1);
+  p.prove(1, 9);
+  const double before = p.ledger.busy_seconds(p.now);
+  p.ledger.submit(tasks(0, 0, 2), 0);
+  p.assign();
+  const auto to1 = p.sent_to(1);
+  ASSERT_EQ(to1.size(), 2u);  // one slot, one prefetched
+  p.now += 2s;
+  EXPECT_DOUBLE_EQ(p.ledger.busy_seconds(p.now) - before, 2.0);
+  p.reply(1, to1[0].task, 1.0);
+  p.now += 1s;
+  p.reply(1, to1[1].task, 1.0);
+  p.now += 5s;  // idle
+  EXPECT_DOUBLE_EQ(p.ledger.busy_seconds(p.now) - before, 3.0);
+}
+
+TEST(Ledger, AnUnreachableSessionEndsAndItsTaskGoesToAnother) {
+  Pool p;
+  const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
+  p.open(1);
+  p.open(2);
+  p.unreachable.insert(1);
+  p.assign();
+  EXPECT_FALSE(p.ledger.has_session(1));
+  const auto to2 = p.sent_to(2);
+  ASSERT_EQ(to2.size(), 1u);
+  EXPECT_EQ(to2[0].attempt, 0u);
+  p.reply(2, to2[0].task, 1.0);
+  EXPECT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{batch}));
+}
+
+}  // namespace
+}  // namespace sinew::master
