@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -108,6 +109,17 @@ class FakeWorker {
   int tasks_seen() const { return tasks_seen_; }
   int max_in_flight() const { return max_in_flight_; }
   bool saw_scenario_once() const { return scenarios_ == 1; }
+  // How many times each scenario (by hash) came with a task, and whether
+  // every one matched the hash its task named.
+  std::map<std::uint64_t, int> scenario_sends() const {
+    std::lock_guard lock(mu_);
+    return scenario_sends_;
+  }
+  bool scenarios_match() const { return scenarios_match_; }
+  std::set<std::uint32_t> runs_seen() const {
+    std::lock_guard lock(mu_);
+    return runs_;
+  }
   std::set<std::uint32_t> given() const {
     std::lock_guard lock(mu_);
     return given_;
@@ -137,6 +149,12 @@ class FakeWorker {
             std::lock_guard lock(mu_);
             given_ = mine;
             scenarios_ += env.task().has_scenario();
+            if (env.task().has_scenario()) {
+              ++scenario_sends_[env.task().scenario_hash()];
+              if (sinew::scenario_hash(env.task().scenario()) != env.task().scenario_hash())
+                scenarios_match_ = false;
+            }
+            runs_.insert(env.task().id().run());
             ++tasks_seen_;
             max_in_flight_ = std::max(max_in_flight_.load(), static_cast<int>(inbox.size()));
           } else if (env.has_reject()) {
@@ -182,6 +200,9 @@ class FakeWorker {
   mutable std::mutex mu_;
   std::optional<v1::Reject> reject_;
   std::set<std::uint32_t> given_;
+  std::map<std::uint64_t, int> scenario_sends_;
+  std::atomic<bool> scenarios_match_{true};
+  std::set<std::uint32_t> runs_;
   std::thread thread_;
 };
 
@@ -825,6 +846,105 @@ TEST(Dispatcher, VerificationWithOneWorkerAcceptsItsResults) {
   for (int i = 0; i < 5; ++i)
     EXPECT_EQ(results[i].fitness(), 2.0 * i);
   EXPECT_EQ(d.stats().verify_skipped, 5u);
+}
+
+// Run 1's tasks: the ids of make_tasks(n, generation), in run 1, of
+// another scenario, with genes offset so their answers differ from run 0's.
+std::vector<v1::Task> run_one_tasks(int n, std::uint32_t generation, std::uint64_t scenario) {
+  auto tasks = make_tasks(n, generation);
+  for (auto& t : tasks) {
+    t.mutable_id()->set_run(1);
+    t.set_scenario_hash(scenario);
+    t.mutable_genome()->set_genes(0, 1000 + t.genome().genes(0));
+  }
+  return tasks;
+}
+
+TEST(Dispatcher, BatchesOfTwoRunsAndTwoScenariosAreServedAtOnce) {
+  Dispatcher d(options(), scenario());
+  v1::ScenarioConfig other = scenario();
+  other.set_duration(other.duration() * 2);
+  const std::uint64_t other_hash = d.add_scenario(other);
+  ASSERT_NE(other_hash, d.scenario_hash());
+  FakeWorker a(d.endpoint(), echo(1ms));
+  FakeWorker b(d.endpoint(), echo(1ms));
+  for (int i = 0; i < 500 && d.workers() < 2; ++i)
+    d.serve_for(5ms);
+  // The same generation, individuals and trials in both runs: only the run
+  // tells them apart.
+  const auto run0 = d.submit(make_tasks(30, 4), 1);
+  const auto run1 = d.submit(run_one_tasks(30, 4, other_hash), 0);
+  std::map<TaskPool::BatchId, std::vector<v1::Result>> results;
+  for (int i = 0; i < 300 && results.size() < 2; ++i) {
+    for (const auto batch : d.wait(100ms))
+      results[batch] = d.take(batch);
+  }
+  ASSERT_EQ(results.size(), 2u);
+  for (int i = 0; i < 30; ++i) {
+    EXPECT_EQ(results[run0][i].id().run(), 0u);
+    EXPECT_EQ(results[run0][i].id().individual(), static_cast<std::uint32_t>(i));
+    EXPECT_EQ(results[run0][i].fitness(), 2.0 * i);
+    EXPECT_EQ(results[run1][i].id().run(), 1u);
+    EXPECT_EQ(results[run1][i].id().individual(), static_cast<std::uint32_t>(i));
+    EXPECT_EQ(results[run1][i].fitness(), 2.0 * (1000 + i));
+  }
+  // Each worker got each scenario it needed once, and only with the tasks
+  // that named it.
+  std::uint64_t sends = 0;
+  for (const FakeWorker* w : {&a, &b}) {
+    EXPECT_TRUE(w->scenarios_match());
+    for (const auto& [hash, n] : w->scenario_sends()) {
+      EXPECT_TRUE(hash == d.scenario_hash() || hash == other_hash) << hash;
+      EXPECT_EQ(n, 1) << "scenario " << hash << " sent " << n << " times to one worker";
+      sends += static_cast<std::uint64_t>(n);
+    }
+    EXPECT_EQ(w->scenario_sends().size(), w->runs_seen().size());
+  }
+  EXPECT_EQ(d.stats().scenarios_sent, sends);
+  EXPECT_EQ(a.tasks_seen() + b.tasks_seen(), 60);
+}
+
+TEST(Dispatcher, AWorkerServingTwoRunsGetsEachScenarioOnce) {
+  Dispatcher d(options(), scenario());
+  v1::ScenarioConfig other = scenario();
+  other.set_duration(other.duration() * 3);
+  const std::uint64_t other_hash = d.add_scenario(other);
+  FakeWorker w(d.endpoint(), echo());
+  // Three generations of two runs, each generation's batches open together.
+  for (std::uint32_t g = 0; g < 3; ++g) {
+    const auto b0 = d.submit(make_tasks(10, g), g);
+    const auto b1 = d.submit(run_one_tasks(10, g, other_hash), g);
+    std::set<TaskPool::BatchId> taken;
+    for (int i = 0; i < 300 && taken.size() < 2; ++i) {
+      for (const auto batch : d.wait(100ms)) {
+        const auto results = d.take(batch);
+        EXPECT_EQ(results.size(), 10u);
+        EXPECT_EQ(results[3].id().run(), batch == b0 ? 0u : 1u);
+        EXPECT_EQ(results[3].fitness(), batch == b0 ? 6.0 : 2006.0);
+        taken.insert(batch);
+      }
+    }
+    EXPECT_EQ(taken, (std::set<TaskPool::BatchId>{b0, b1}));
+  }
+  EXPECT_EQ(w.tasks_seen(), 60);
+  EXPECT_EQ(w.scenario_sends(),
+            (std::map<std::uint64_t, int>{{d.scenario_hash(), 1}, {other_hash, 1}}));
+  EXPECT_TRUE(w.scenarios_match());
+  EXPECT_EQ(d.stats().scenarios_sent, 2u);
+  EXPECT_GT(d.busy_seconds(), 0.0);
+}
+
+TEST(Dispatcher, SubmitRefusesAnUnknownScenarioAndAnIdAlreadyOpen) {
+  Dispatcher d(options(), scenario());
+  auto stray = make_tasks(2);
+  stray[1].set_scenario_hash(d.scenario_hash() + 1);
+  EXPECT_THROW(d.submit(stray, 0), Error);
+  d.submit(make_tasks(2), 0);
+  EXPECT_THROW(d.submit(make_tasks(2), 0), Error);  // run 0, generation 0 is open
+  auto run1 = make_tasks(2);
+  for (auto& t : run1)
+    t.mutable_id()->set_run(1);
+  EXPECT_NO_THROW(d.submit(run1, 0));
 }
 
 TEST(Dispatcher, BadBindAddressIsNamed) {
