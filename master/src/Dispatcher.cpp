@@ -430,7 +430,7 @@ void Dispatcher::handle_message(const std::string& identity, std::string_view he
   session.last_seen = Clock::now();
   switch (env.body_case()) {
     case v1::Envelope::kResult:
-      on_result(identity, session, env.result());
+      on_result(identity, session, std::move(*env.mutable_result()));
       break;
     case v1::Envelope::kHeartbeat:
       ledger_.heartbeat(session.serial);
@@ -494,9 +494,8 @@ void Dispatcher::on_hello(const std::string& identity, const v1::Hello& hello) {
   send(identity, env);
 }
 
-void Dispatcher::on_result(const std::string& identity, Session& session,
-                           const v1::Result& result) {
-  const Ledger::Verdict verdict = ledger_.result(session.serial, result, Clock::now());
+void Dispatcher::on_result(const std::string& identity, Session& session, v1::Result result) {
+  const Ledger::Verdict verdict = ledger_.result(session.serial, std::move(result), Clock::now());
   if (verdict == Ledger::Verdict::kNotHolder)
     log_peer_problem(identity, "result for a task it was never sent, dropped");
   act_on_drops();  // the session may be gone now

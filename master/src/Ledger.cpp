@@ -565,7 +565,7 @@ Ledger::Clock::duration Ledger::task_deadline() const {
 
 // --- Results ---------------------------------------------------------------
 
-Ledger::Verdict Ledger::result(Serial serial, const v1::Result& result, TimePoint now) {
+Ledger::Verdict Ledger::result(Serial serial, v1::Result result, TimePoint now) {
   auto sit = sessions_.find(serial);
   if (sit == sessions_.end()) {
     ++stats_.results_invalid;
@@ -612,13 +612,12 @@ Ledger::Verdict Ledger::result(Serial serial, const v1::Result& result, TimePoin
     mean_turnaround_s_ += (turnaround - mean_turnaround_s_) / static_cast<double>(turnarounds_);
   }
   warn_if_near_liveness(s, result.wall_seconds());
-  v1::Result accepted = result;
   if (t.verify) {
     const bool again = voted(ref, serial);
-    if (!settle_vote(ref, serial, s, accepted, now))
+    if (!settle_vote(ref, serial, s, result, now))
       return again ? Verdict::kDuplicate : Verdict::kPending;
   }
-  accept(ref, serial, s, std::move(accepted), now);
+  accept(ref, serial, s, std::move(result), now);
   // An evaluation is a function of the task: a worker that failed this
   // one, which another worker evaluated, is at fault, not the task.
   const std::vector<Serial> failed = t.failed_by;

@@ -105,7 +105,7 @@ class Dispatcher final : public TaskPool {
   void poll_once(std::chrono::milliseconds timeout);
   void handle_message(const std::string& identity, std::string_view header, std::string_view body);
   void on_hello(const std::string& identity, const v1::Hello& hello);
-  void on_result(const std::string& identity, Session& session, const v1::Result& result);
+  void on_result(const std::string& identity, Session& session, v1::Result result);
   // Sends a task the ledger gave a session, with its scenario the first
   // time that session sees it.
   bool send_task(std::uint64_t serial, const v1::Task& task, std::uint32_t attempt);

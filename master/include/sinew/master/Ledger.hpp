@@ -151,8 +151,9 @@ class Ledger {
 
   // Queues a batch (ids unique among the open batches, else sinew::Error).
   BatchId submit(std::vector<v1::Task> tasks, std::uint64_t priority);
-  // A result a session sent. Never throws because of what it holds.
-  Verdict result(Serial session, const v1::Result& result, TimePoint now);
+  // A result a session sent (moved in: the accepted one is kept). Never
+  // throws because of what it holds.
+  Verdict result(Serial session, v1::Result result, TimePoint now);
   // Gives queued tasks (then backups) to sessions with credit left.
   void assign(TimePoint now, const Send& send);
   // Puts back tasks unanswered past their deadline.
