@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
-#include <map>
 #include <optional>
 #include <thread>
 
@@ -233,50 +232,6 @@ class MasterPool {
   std::unique_ptr<master::LocalWorkers> local_;
 };
 
-// TEMPORARY until the Dispatcher is a TaskPool: batches evaluated one at a time.
-class SerialPool final : public master::TaskPool {
- public:
-  explicit SerialPool(master::BatchEvaluator& e) : e_(e) {}
-  std::uint64_t add_scenario(const v1::ScenarioConfig& c) override { return scenario_hash(c); }
-  BatchId submit(std::vector<v1::Task> tasks, std::uint64_t priority) override {
-    batches_[next_] = {priority, std::move(tasks), {}};
-    return next_++;
-  }
-  std::vector<BatchId> wait(std::chrono::milliseconds) override {
-    auto best = batches_.end();
-    for (auto it = batches_.begin(); it != batches_.end(); ++it)
-      if (it->second.results.empty() &&
-          (best == batches_.end() || it->second.priority < best->second.priority))
-        best = it;
-    if (best != batches_.end()) {
-      for (auto& t : best->second.tasks)
-        t.clear_scenario_hash();
-      best->second.results = e_.evaluate(best->second.tasks);
-    }
-    std::vector<BatchId> out;
-    for (auto& [id, b] : batches_)
-      if (!b.results.empty())
-        out.push_back(id);
-    return out;
-  }
-  std::vector<v1::Result> take(BatchId b) override {
-    auto r = std::move(batches_[b].results);
-    batches_.erase(b);
-    return r;
-  }
-  int workers() const override { return e_.workers(); }
-
- private:
-  struct B {
-    std::uint64_t priority;
-    std::vector<v1::Task> tasks;
-    std::vector<v1::Result> results;
-  };
-  master::BatchEvaluator& e_;
-  std::map<BatchId, B> batches_;
-  BatchId next_ = 1;
-};
-
 std::string hms(double seconds) {
   const auto left = static_cast<long>(seconds + 0.5);
   return fmt::format("{}:{:02}:{:02}", left / 3600, left / 60 % 60, left % 60);
@@ -408,8 +363,7 @@ int run_study_runs(const std::vector<master::StudyRun>& runs, const v1::Experime
           100 * p.utilisation, hms(p.remaining_seconds));
     };
   }
-  SerialPool serial(pool.dispatcher());
-  const master::StudyOutcome outcome = master::run_study(runs, serial, options);
+  const master::StudyOutcome outcome = master::run_study(runs, pool.dispatcher(), options);
   pool.close(outcome.interrupted ? "study interrupted" : "study finished");
   spdlog::info("pool: {:.1f} worker-seconds busy in {} ({:.1f}% utilisation), {} evaluations",
                outcome.busy_seconds, hms(outcome.wall_seconds), 100 * outcome.utilisation,
