@@ -15,3 +15,22 @@ target_link_libraries(sinew_survey PRIVATE sinew_sim CLI11::CLI11)
 # network activation (docs/performance.md, "NEAT").
 add_executable(sinew_bench_neat neat_bench.cpp)
 target_link_libraries(sinew_bench_neat PRIVATE sinew_master benchmark::benchmark)
+
+# What one master can feed: the real Dispatcher against many fake workers
+# that answer at once, in a child process; and the wire size of each
+# message (docs/scaling.md, docs/performance.md "Dispatch throughput").
+add_executable(sinew-dispatch-bench dispatch_bench.cpp fake_workers.cpp bench_support.cpp)
+target_include_directories(sinew-dispatch-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sinew-dispatch-bench PRIVATE sinew_master sinew_cli CLI11::CLI11)
+target_compile_definitions(sinew-dispatch-bench PRIVATE
+    SINEW_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+if(SINEW_BUILD_TESTS)
+  # The short mode, as a test: every result of every batch must arrive, for
+  # its own task, with no peer counted bad on either side (a few seconds).
+  add_test(NAME DispatchBenchShort COMMAND sinew-dispatch-bench --short)
+  add_test(NAME DispatchBenchWireSizes COMMAND sinew-dispatch-bench --wire-sizes)
+  set_tests_properties(DispatchBenchWireSizes PROPERTIES
+      PASS_REGULAR_EXPRESSION "NEAT task \\(hexapod SC, 1,000 links\\) +[0-9]+ B envelope")
+  set_tests_properties(DispatchBenchShort DispatchBenchWireSizes PROPERTIES
+      LABELS "bench;quick" TIMEOUT 120)
+endif()

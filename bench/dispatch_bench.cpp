@@ -1,0 +1,556 @@
+// sinew-dispatch-bench: what one master can feed (docs/scaling.md).
+//
+// The master here is the real Dispatcher, in this process. The workers are
+// fake: a child process (forked before this process makes any ZeroMQ
+// context) holds many DEALER sockets that speak the real protocol and answer
+// every task at once (fake_workers.hpp). So the master's cost per result is
+// measured apart from the workers': its thread's CPU clock, this process's
+// CPU time (the master thread and its ZeroMQ I/O thread) and its resident
+// memory per connected worker.
+
+#include <fmt/core.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench_support.hpp"
+#include "fake_workers.hpp"
+#include "sinew/common/Cli.hpp"
+#include "sinew/common/Error.hpp"
+#include "sinew/common/Protocol.hpp"
+#include "sinew/common/Scenario.hpp"
+#include "sinew/common/Seeds.hpp"
+#include "sinew/master/Dispatcher.hpp"
+
+namespace sinew::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_signal(int) {
+  g_stop.store(true);
+}
+
+struct Options {
+  std::vector<int> connections = {10, 100, 1000};
+  double seconds = 3.0;  // timed per run, after one warm-up batch
+  int repeats = 3;
+  int batch = 10000;  // tasks per evaluate() (a generation)
+  std::string genome = "ga";
+  int threads = 1;  // of the fake workers
+  std::uint32_t slots = 1;
+  int prefetch = 1;
+  bool wire_sizes = false;
+  bool quiet = false;
+};
+
+// What one run measured.
+struct Measurement {
+  int connections = 0;
+  std::uint64_t results = 0;
+  double wall_s = 0;
+  double thread_cpu_s = 0;   // the thread calling evaluate()
+  double process_cpu_s = 0;  // this process: that thread and ZeroMQ's I/O thread
+  double rss_idle = 0;       // bytes, dispatcher bound, nobody connected
+  double rss_joined = 0;     // every fake worker welcomed
+  double rss_after = 0;      // after the timed batches
+  double per_result_us(double cpu_s) const { return cpu_s * 1e6 / static_cast<double>(results); }
+};
+
+// --- workloads ------------------------------------------------------------
+
+struct Workload {
+  std::string name;
+  v1::ScenarioConfig scenario;
+  std::vector<v1::Task> tasks;
+};
+
+// Tasks as the run loop makes them (master/src/Run.cpp): id, genome, seed.
+v1::Task make_task(std::uint32_t generation, std::uint32_t individual, const v1::Genome& genome) {
+  v1::Task t;
+  t.mutable_id()->set_generation(generation);
+  t.mutable_id()->set_individual(individual);
+  t.mutable_id()->set_trial(0);
+  *t.mutable_genome() = genome;
+  t.mutable_genome()->set_id((static_cast<std::uint64_t>(generation) << 32) | individual);
+  t.set_seed(evaluation_seed(1, generation, individual, 0));
+  return t;
+}
+
+// The chapter 6 quadruped under the DMM (configs/quickstart.yaml), GA genomes.
+Workload ga_workload(int tasks) {
+  Workload w{"GA, chapter 6 quadruped (configs/quickstart.yaml)",
+             scenario_from_file(SINEW_CONFIGS_DIR "/quickstart.yaml"),
+             {}};
+  for (int i = 0; i < tasks; ++i) {
+    w.tasks.push_back(make_task(0, static_cast<std::uint32_t>(i),
+                                random_genome(w.scenario, static_cast<std::uint64_t>(i) + 1)));
+  }
+  return w;
+}
+
+// The chapter 7 hexapod under SC with genomes of 1,000 links and 100 hidden
+// neurons (the size of its champions; docs/performance.md). Building such a
+// genome takes a while, so the tasks share 16 of them.
+Workload neat_workload(int tasks) {
+  Workload w{"NEAT, chapter 7 hexapod SC, 1,000 links (configs/chapter7/hexapod_sc.yaml)",
+             scenario_from_file(SINEW_CONFIGS_DIR "/chapter7/hexapod_sc.yaml"),
+             {}};
+  std::vector<v1::Genome> genomes;
+  for (std::uint64_t s = 1; s <= 16; ++s)
+    genomes.push_back(random_network_genome(w.scenario, 100, 1000, 3.0, s));
+  for (int i = 0; i < tasks; ++i) {
+    w.tasks.push_back(
+        make_task(0, static_cast<std::uint32_t>(i), genomes[static_cast<std::size_t>(i) % 16]));
+  }
+  return w;
+}
+
+// --- wire size --------------------------------------------------------------
+
+// Bytes on a TCP connection for one message: ZMTP 3 frames its two frames
+// with a flags byte and a 1-byte size (up to 255 bytes) or an 8-byte one.
+std::size_t zmtp_bytes(std::size_t body) {
+  const auto frame = [](std::size_t n) { return n + (n <= 255 ? 2 : 9); };
+  return frame(kProtocolHeader.size()) + frame(body);
+}
+
+// A task as the dispatcher sends it (its give(): attempt and scenario hash set,
+// the whole scenario the first time a worker sees it).
+std::size_t task_bytes(const Workload& w, bool with_scenario) {
+  v1::Envelope env;
+  *env.mutable_task() = w.tasks[std::min<std::size_t>(57, w.tasks.size() - 1)];
+  env.mutable_task()->mutable_id()->set_generation(1234);
+  env.mutable_task()->mutable_id()->set_attempt(0);
+  env.mutable_task()->set_scenario_hash(scenario_hash(w.scenario));
+  if (with_scenario)
+    *env.mutable_task()->mutable_scenario() = w.scenario;
+  return env.ByteSizeLong();
+}
+
+void print_size(const char* what, std::size_t body) {
+  fmt::print("  {:<44} {:>8} B envelope, {:>8} B on the wire\n", what, body, zmtp_bytes(body));
+}
+
+void print_wire_sizes(const Workload& ga, const Workload& neat) {
+  v1::TaskId id;
+  id.set_generation(1234);
+  id.set_individual(57);
+  v1::Envelope result;
+  *result.mutable_result() = null_result(id);
+  v1::Envelope beat;
+  beat.mutable_heartbeat();
+  fmt::print("Wire size per message (header frame '{}' + serialised Envelope):\n", kProtocolHeader);
+  fmt::print("  GA genome: {} genes; NEAT genome: {} links, {} neurons\n",
+             ga.tasks[0].genome().genes_size(), neat.tasks[0].genome().neat().links_size(),
+             neat.tasks[0].genome().neat().neurons_size());
+  print_size("GA task (quadruped)", task_bytes(ga, false));
+  print_size("GA task, first to a worker (with scenario)", task_bytes(ga, true));
+  print_size("NEAT task (hexapod SC, 1,000 links)", task_bytes(neat, false));
+  print_size("NEAT task, first to a worker", task_bytes(neat, true));
+  print_size("result (6 metrics)", result.ByteSizeLong());
+  print_size("heartbeat", beat.ByteSizeLong());
+  const double rate = 100000.0;  // 4,000 cores x 25 evaluations/s
+  for (const auto* w : {&ga, &neat}) {
+    const double down = static_cast<double>(zmtp_bytes(task_bytes(*w, false))) * rate;
+    const double up = static_cast<double>(zmtp_bytes(result.ByteSizeLong())) * rate;
+    fmt::print("  at {:.0f} tasks/s, {}: {:.1f} MB/s ({:.2f} Gbit/s) out, {:.1f} MB/s in\n", rate,
+               w == &ga ? "GA" : "NEAT", down / 1e6, down * 8 / 1e9, up / 1e6);
+  }
+}
+
+// --- measurement --------------------------------------------------------------
+
+double thread_cpu_seconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
+double process_cpu_seconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  const auto s = [](const timeval& v) {
+    return static_cast<double>(v.tv_sec) + static_cast<double>(v.tv_usec) * 1e-6;
+  };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
+
+double resident_bytes() {
+  long pages = 0, resident = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2)
+      resident = 0;
+    std::fclose(f);
+  }
+  return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+}
+
+// Each connection costs a socket in both processes, and ZeroMQ a few more
+// descriptors: raise the soft limit towards the hard one if needed.
+void ensure_descriptors(int connections) {
+  const rlim_t needed = static_cast<rlim_t>(connections) * 3 + 256;
+  rlimit lim{};
+  ::getrlimit(RLIMIT_NOFILE, &lim);
+  if (lim.rlim_cur >= needed)
+    return;
+  if (lim.rlim_max != RLIM_INFINITY && lim.rlim_max < needed) {
+    throw Error(
+        fmt::format("--connections {} needs about {} file descriptors; the hard limit "
+                    "(ulimit -Hn) is {}",
+                    connections, needed, lim.rlim_max));
+  }
+  lim.rlim_cur = needed;
+  if (::setrlimit(RLIMIT_NOFILE, &lim) != 0)
+    throw Error(std::string("cannot raise the descriptor limit: ") + std::strerror(errno));
+}
+
+// The fake workers' process. Forked before this process makes any ZeroMQ
+// context; it waits for the endpoint on a pipe (end of file: nothing to do).
+pid_t start_fake_workers(const Options& o, int connections, int& endpoint_pipe) {
+  int fds[2];
+  if (::pipe(fds) != 0)
+    throw Error(std::string("pipe: ") + std::strerror(errno));
+  const pid_t pid = ::fork();
+  if (pid < 0)
+    throw Error(std::string("fork: ") + std::strerror(errno));
+  if (pid > 0) {
+    ::close(fds[0]);
+    endpoint_pipe = fds[1];
+    return pid;
+  }
+  ::signal(SIGINT, SIG_DFL);
+  ::signal(SIGTERM, SIG_DFL);
+  ::close(fds[1]);
+  std::string endpoint;
+  char c = 0;
+  while (::read(fds[0], &c, 1) == 1 && c != '\n')
+    endpoint += c;
+  if (endpoint.empty())
+    ::_exit(0);
+  FakeWorkerOptions f;
+  f.endpoint = endpoint;
+  f.connections = connections;
+  f.threads = o.threads;
+  f.slots = o.slots;
+  try {
+    const FakeWorkerCounts n = run_fake_workers(f);
+    const bool ok = n.rejects == 0 && n.malformed == 0 && !n.timed_out &&
+                    n.welcomes == static_cast<std::uint64_t>(connections) &&
+                    n.goodbyes == static_cast<std::uint64_t>(connections);
+    if (!ok) {
+      std::fprintf(
+          stderr,
+          "sinew-dispatch-bench: fake workers: %llu welcomes, %llu goodbyes, %llu "
+          "rejects, %llu malformed messages%s (expected %d welcomes and goodbyes)\n",
+          static_cast<unsigned long long>(n.welcomes), static_cast<unsigned long long>(n.goodbyes),
+          static_cast<unsigned long long>(n.rejects), static_cast<unsigned long long>(n.malformed),
+          n.timed_out ? ", timed out" : "", connections);
+    }
+    ::_exit(ok ? 0 : 1);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sinew-dispatch-bench: fake workers: %s\n", e.what());
+    ::_exit(1);
+  }
+}
+
+// Waits up to 30 s for the fake workers to end; kills them after that.
+void end_fake_workers(pid_t pid, bool expect_clean) {
+  int status = 0;
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    if (!expect_clean || Clock::now() > deadline) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      if (expect_clean)
+        throw Error("the fake workers did not end within 30 s of the master's goodbye");
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (expect_clean && !(WIFEXITED(status) && WEXITSTATUS(status) == 0))
+    throw Error("the fake workers' process failed (its message is above)");
+}
+
+void wait_for_workers(master::Dispatcher& d, int connections) {
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  while (d.workers() < connections) {
+    if (Clock::now() > deadline) {
+      throw Error(
+          fmt::format("only {} of {} fake workers joined within 60 s", d.workers(), connections));
+    }
+    d.serve_for(std::chrono::milliseconds(10));
+  }
+}
+
+// Every result is there, in task order, for its own task, as sent.
+void check_results(const std::vector<v1::Task>& tasks, const std::vector<v1::Result>& results) {
+  if (results.size() != tasks.size())
+    throw Error(fmt::format("{} results for {} tasks", results.size(), tasks.size()));
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const auto& a = tasks[i].id();
+    const auto& r = results[i];
+    if (r.id().generation() != a.generation() || r.id().individual() != a.individual() ||
+        r.outcome() != v1::OUTCOME_OK || r.fitness() != null_fitness(a)) {
+      throw Error(
+          fmt::format("task {} of generation {}: got the result of individual {} of "
+                      "generation {}, outcome {}, fitness {}",
+                      a.individual(), a.generation(), r.id().individual(), r.id().generation(),
+                      static_cast<int>(r.outcome()), r.fitness()));
+    }
+  }
+}
+
+void check_stats(const master::DispatcherStats& s, int connections) {
+  if (s.results_invalid != 0 || s.messages_malformed != 0 || s.workers_dropped != 0 ||
+      s.tasks_failed != 0 || s.workers_expired != 0 ||
+      s.workers_joined != static_cast<std::uint64_t>(connections)) {
+    throw Error(
+        fmt::format("the master counted {} invalid results, {} malformed messages, {} "
+                    "dropped and {} expired workers, {} failed tasks, {} of {} joined",
+                    s.results_invalid, s.messages_malformed, s.workers_dropped, s.workers_expired,
+                    s.tasks_failed, s.workers_joined, connections));
+  }
+}
+
+// One generation after another until `seconds` have passed.
+void timed_batches(master::Dispatcher& d, std::vector<v1::Task>& tasks, const Options& o,
+                   Measurement& m) {
+  const double cpu0 = thread_cpu_seconds();
+  const double proc0 = process_cpu_seconds();
+  const auto start = Clock::now();
+  std::uint32_t generation = 1;
+  do {
+    for (auto& t : tasks)
+      t.mutable_id()->set_generation(generation);
+    const auto results = d.evaluate(tasks);
+    check_results(tasks, results);
+    m.results += results.size();
+    ++generation;
+  } while (std::chrono::duration<double>(Clock::now() - start).count() < o.seconds);
+  m.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  m.thread_cpu_s = thread_cpu_seconds() - cpu0;
+  m.process_cpu_s = process_cpu_seconds() - proc0;
+}
+
+Measurement measure_with(master::Dispatcher& d, int pipe_fd, int connections, Workload& w,
+                         const Options& o) {
+  Measurement m;
+  m.connections = connections;
+  m.rss_idle = resident_bytes();
+  const std::string line = d.endpoint() + "\n";
+  if (::write(pipe_fd, line.data(), line.size()) != static_cast<ssize_t>(line.size()))
+    throw Error("cannot tell the fake workers the endpoint");
+  ::close(pipe_fd);
+  wait_for_workers(d, connections);
+  m.rss_joined = resident_bytes();
+  // Warm-up: every session gets the scenario and ends its probation.
+  for (auto& t : w.tasks)
+    t.mutable_id()->set_generation(0);
+  check_results(w.tasks, d.evaluate(w.tasks));
+  timed_batches(d, w.tasks, o, m);
+  m.rss_after = resident_bytes();
+  check_stats(d.stats(), connections);
+  d.say_goodbye("benchmark over");
+  return m;
+}
+
+Measurement measure(int connections, Workload& w, const Options& o) {
+  ensure_descriptors(connections);
+  int pipe_fd = -1;
+  const pid_t child = start_fake_workers(o, connections, pipe_fd);
+  try {
+    master::DispatcherOptions d_opts;
+    d_opts.bind = "tcp://127.0.0.1:*";
+    d_opts.run_id = "dispatch-bench";
+    d_opts.stop = &g_stop;
+    d_opts.config.set_prefetch(o.prefetch);
+    Measurement m;
+    {
+      master::Dispatcher d(d_opts, w.scenario);
+      m = measure_with(d, pipe_fd, connections, w, o);
+    }
+    end_fake_workers(child, true);
+    return m;
+  } catch (...) {
+    end_fake_workers(child, false);
+    throw;
+  }
+}
+
+// --- report ------------------------------------------------------------------
+
+// One line of the table: per-result figures of a run, or medians of runs.
+struct Row {
+  int connections = 0;
+  std::string results;  // count, or "-" for a median row
+  double wall_s = 0;
+  double results_per_s = 0;
+  double thread_us = 0;   // per result
+  double process_us = 0;  // per result
+  double kb_joined = 0;   // per connection
+  double kb_after = 0;
+};
+
+Row row_of(const Measurement& m) {
+  const double n = static_cast<double>(m.connections);
+  return {m.connections,
+          std::to_string(m.results),
+          m.wall_s,
+          static_cast<double>(m.results) / m.wall_s,
+          m.per_result_us(m.thread_cpu_s),
+          m.per_result_us(m.process_cpu_s),
+          (m.rss_joined - m.rss_idle) / n / 1024,
+          (m.rss_after - m.rss_idle) / n / 1024};
+}
+
+void print_header() {
+  fmt::print("{:>11} {:>4} {:>9} {:>7} {:>10} {:>12} {:>12} {:>12} {:>9} {:>9}\n", "connections",
+             "run", "results", "wall s", "results/s", "thread us/r", "process us/r", "headroom/s",
+             "kB/conn", "kB/conn'");
+}
+
+void print_row(const Row& r, const std::string& run) {
+  fmt::print(
+      "{:>11} {:>4} {:>9} {:>7.2f} {:>10.0f} {:>12.2f} {:>12.2f} {:>12.0f} {:>9.1f} "
+      "{:>9.1f}\n",
+      r.connections, run, r.results, r.wall_s, r.results_per_s, r.thread_us, r.process_us,
+      1e6 / r.thread_us, r.kb_joined, r.kb_after);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t h = v.size() / 2;
+  return v.size() % 2 == 1 ? v[h] : (v[h - 1] + v[h]) / 2;
+}
+
+// The median of each column over the runs (each column on its own).
+Row median_of(const std::vector<Row>& rows) {
+  const auto med = [&](double Row::*field) {
+    std::vector<double> v;
+    for (const auto& r : rows)
+      v.push_back(r.*field);
+    return median(v);
+  };
+  return {rows[0].connections,  "-",
+          med(&Row::wall_s),    med(&Row::results_per_s),
+          med(&Row::thread_us), med(&Row::process_us),
+          med(&Row::kb_joined), med(&Row::kb_after)};
+}
+
+int run(Options& o) {
+  Workload w = o.genome == "neat" ? neat_workload(o.batch) : ga_workload(o.batch);
+  if (o.wire_sizes) {
+    print_wire_sizes(o.genome == "neat" ? ga_workload(64) : w,
+                     o.genome == "neat" ? w : neat_workload(64));
+    return 0;
+  }
+  fmt::print(
+      "{}; {} tasks per batch, {} s per run, fake workers: {} thread(s), {} slot(s), "
+      "prefetch {}\n",
+      w.name, o.batch, o.seconds, o.threads, o.slots, o.prefetch);
+  fmt::print(
+      "thread us/r: CPU of the thread calling evaluate() per result; process: with "
+      "ZeroMQ's I/O thread; headroom: 1e6 / thread us/r; kB/conn: resident memory per "
+      "connected worker, joined (') and after the batches\n");
+  print_header();
+  std::uint64_t total = 0;
+  for (int n : o.connections) {
+    std::vector<Row> runs;
+    for (int r = 0; r < o.repeats; ++r) {
+      const Measurement m = measure(n, w, o);
+      total += m.results;
+      runs.push_back(row_of(m));
+      print_row(runs.back(), std::to_string(r + 1));
+      std::fflush(stdout);
+    }
+    if (runs.size() > 1)
+      print_row(median_of(runs), "med");
+  }
+  fmt::print("all {} results arrived, each for its own task\n", total);
+  return 0;
+}
+
+}  // namespace
+}  // namespace sinew::bench
+
+int main(int argc, char** argv) {
+  using namespace sinew;
+  bench::Options o;
+  bool short_mode = false;
+  CLI::App app{
+      "Measures what one master can feed: the real Dispatcher in this process, fake workers that "
+      "answer every task at once in a child process (docs/scaling.md). Prints results per "
+      "second, the master's CPU time per result and its memory per connected worker."};
+  cli::add_version(app, "sinew-dispatch-bench");
+  app.add_option("--connections", o.connections,
+                 "fake workers (one socket each), one case per value")
+      ->check(cli::integer_range(1, 5000))
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--seconds", o.seconds, "timed seconds per run, after one warm-up batch")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  app.add_option("--repeats", o.repeats, "runs per case; a median row follows")
+      ->check(cli::integer_range(1, 100))
+      ->capture_default_str();
+  app.add_option("--batch", o.batch, "tasks per evaluate() call (one generation)")
+      ->check(cli::integer_range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--genome", o.genome, "ga: the chapter 6 quadruped's; neat: 1,000 links")
+      ->check(CLI::IsMember({"ga", "neat"}))
+      ->capture_default_str();
+  app.add_option("--threads", o.threads, "threads of the fake workers' process")
+      ->check(cli::integer_range(1, 64))
+      ->capture_default_str();
+  app.add_option("--slots", o.slots, "slots each fake worker declares in its hello")
+      ->check(cli::unsigned_range(1, 64))
+      ->capture_default_str();
+  app.add_option("--prefetch", o.prefetch, "dispatch.prefetch: tasks queued beyond the slots")
+      ->check(cli::range_of_key(v1::ExperimentConfig::descriptor(), "dispatch.prefetch"))
+      ->capture_default_str();
+  app.add_flag("--wire-sizes", o.wire_sizes, "print the size of each message on the wire and exit");
+  app.add_flag("--short", short_mode,
+               "a check that runs in seconds: 10 and 100 connections, 0.2 s, one run each");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli::parse_error_exit(app, e, "sinew-dispatch-bench");
+  }
+  if (short_mode) {
+    o.connections = {10, 100};
+    o.seconds = 0.2;
+    o.repeats = 1;
+    o.batch = std::min(o.batch, 1000);
+  }
+  ::signal(SIGINT, bench::on_signal);
+  ::signal(SIGTERM, bench::on_signal);
+  spdlog::set_level(spdlog::level::warn);
+  try {
+    return bench::run(o);
+  } catch (const master::Interrupted&) {
+    std::fprintf(stderr, "sinew-dispatch-bench: interrupted\n");
+    return cli::kExitInterrupted;
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "sinew-dispatch-bench: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sinew-dispatch-bench: %s\n", e.what());
+    return 1;
+  }
+}
