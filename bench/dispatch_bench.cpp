@@ -318,13 +318,13 @@ void check_results(const std::vector<v1::Task>& tasks, const std::vector<v1::Res
 
 void check_stats(const master::DispatcherStats& s, int connections) {
   if (s.results_invalid != 0 || s.messages_malformed != 0 || s.workers_dropped != 0 ||
-      s.tasks_failed != 0 || s.workers_expired != 0 ||
-      s.workers_joined != static_cast<std::uint64_t>(connections)) {
-    throw Error(
-        fmt::format("the master counted {} invalid results, {} malformed messages, {} "
-                    "dropped and {} expired workers, {} failed tasks, {} of {} joined",
-                    s.results_invalid, s.messages_malformed, s.workers_dropped, s.workers_expired,
-                    s.tasks_failed, s.workers_joined, connections));
+      s.tasks_failed != 0 || s.workers_expired != 0 || s.deadlines_missed != 0 ||
+      s.tasks_requeued != 0 || s.workers_joined != static_cast<std::uint64_t>(connections)) {
+    throw Error(fmt::format(
+        "the master counted {} invalid results, {} malformed messages, {} dropped and {} "
+        "expired workers, {} failed, {} requeued and {} overdue tasks, {} of {} joined",
+        s.results_invalid, s.messages_malformed, s.workers_dropped, s.workers_expired,
+        s.tasks_failed, s.tasks_requeued, s.deadlines_missed, s.workers_joined, connections));
   }
 }
 
@@ -401,36 +401,36 @@ struct Row {
   std::string results;  // count, or "-" for a median row
   double wall_s = 0;
   double results_per_s = 0;
-  double thread_us = 0;   // per result
-  double process_us = 0;  // per result
-  double kb_joined = 0;   // per connection
-  double kb_after = 0;
+  double main_us = 0;    // per result, the thread calling evaluate()
+  double io_us = 0;      // per result, the rest of this process: ZeroMQ's I/O thread
+  double kb_joined = 0;  // resident memory per connected worker
+  double mb_after = 0;   // growth after the batches (their bookkeeping, not per connection)
 };
 
 Row row_of(const Measurement& m) {
-  const double n = static_cast<double>(m.connections);
+  const double main_us = m.per_result_us(m.thread_cpu_s);
   return {m.connections,
           std::to_string(m.results),
           m.wall_s,
           static_cast<double>(m.results) / m.wall_s,
-          m.per_result_us(m.thread_cpu_s),
-          m.per_result_us(m.process_cpu_s),
-          (m.rss_joined - m.rss_idle) / n / 1024,
-          (m.rss_after - m.rss_idle) / n / 1024};
+          main_us,
+          m.per_result_us(m.process_cpu_s) - main_us,
+          (m.rss_joined - m.rss_idle) / static_cast<double>(m.connections) / 1024,
+          (m.rss_after - m.rss_idle) / (1024.0 * 1024.0)};
 }
 
 void print_header() {
-  fmt::print("{:>11} {:>4} {:>9} {:>7} {:>10} {:>12} {:>12} {:>12} {:>9} {:>9}\n", "connections",
-             "run", "results", "wall s", "results/s", "thread us/r", "process us/r", "headroom/s",
-             "kB/conn", "kB/conn'");
+  fmt::print("{:>11} {:>4} {:>9} {:>7} {:>10} {:>10} {:>9} {:>10} {:>11} {:>8} {:>9}\n",
+             "connections", "run", "results", "wall s", "results/s", "main us/r", "io us/r",
+             "1 core/s", "2 cores/s", "kB/conn", "MB after");
 }
 
 void print_row(const Row& r, const std::string& run) {
   fmt::print(
-      "{:>11} {:>4} {:>9} {:>7.2f} {:>10.0f} {:>12.2f} {:>12.2f} {:>12.0f} {:>9.1f} "
-      "{:>9.1f}\n",
-      r.connections, run, r.results, r.wall_s, r.results_per_s, r.thread_us, r.process_us,
-      1e6 / r.thread_us, r.kb_joined, r.kb_after);
+      "{:>11} {:>4} {:>9} {:>7.2f} {:>10.0f} {:>10.2f} {:>9.2f} {:>10.0f} {:>11.0f} "
+      "{:>8.1f} {:>9.1f}\n",
+      r.connections, run, r.results, r.wall_s, r.results_per_s, r.main_us, r.io_us,
+      1e6 / (r.main_us + r.io_us), 1e6 / std::max(r.main_us, r.io_us), r.kb_joined, r.mb_after);
 }
 
 double median(std::vector<double> v) {
@@ -449,8 +449,8 @@ Row median_of(const std::vector<Row>& rows) {
   };
   return {rows[0].connections,  "-",
           med(&Row::wall_s),    med(&Row::results_per_s),
-          med(&Row::thread_us), med(&Row::process_us),
-          med(&Row::kb_joined), med(&Row::kb_after)};
+          med(&Row::main_us),   med(&Row::io_us),
+          med(&Row::kb_joined), med(&Row::mb_after)};
 }
 
 int run(Options& o) {
@@ -465,9 +465,10 @@ int run(Options& o) {
       "prefetch {}\n",
       w.name, o.batch, o.seconds, o.threads, o.slots, o.prefetch);
   fmt::print(
-      "thread us/r: CPU of the thread calling evaluate() per result; process: with "
-      "ZeroMQ's I/O thread; headroom: 1e6 / thread us/r; kB/conn: resident memory per "
-      "connected worker, joined (') and after the batches\n");
+      "main us/r: CPU time of the thread calling evaluate() per result; io us/r: the rest of "
+      "the master's process (ZeroMQ's I/O thread); 1 core/s: results a second the master could "
+      "take on one core of its own (1e6 / both), 2 cores/s: on two (1e6 / the larger); kB/conn: "
+      "resident memory per connected worker; MB after: growth after the batches\n");
   print_header();
   std::uint64_t total = 0;
   for (int n : o.connections) {
