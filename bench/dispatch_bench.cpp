@@ -9,6 +9,7 @@
 // memory per connected worker.
 
 #include <fmt/core.h>
+#include <malloc.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
@@ -352,6 +353,7 @@ Measurement measure_with(master::Dispatcher& d, int pipe_fd, int connections, Wo
                          const Options& o) {
   Measurement m;
   m.connections = connections;
+  ::malloc_trim(0);  // what earlier runs freed is not counted as this one's
   m.rss_idle = resident_bytes();
   const std::string line = d.endpoint() + "\n";
   if (::write(pipe_fd, line.data(), line.size()) != static_cast<ssize_t>(line.size()))
