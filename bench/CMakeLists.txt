@@ -30,7 +30,7 @@ if(SINEW_BUILD_TESTS)
   add_test(NAME DispatchBenchShort COMMAND sinew-dispatch-bench --short)
   add_test(NAME DispatchBenchWireSizes COMMAND sinew-dispatch-bench --wire-sizes)
   set_tests_properties(DispatchBenchWireSizes PROPERTIES
-      PASS_REGULAR_EXPRESSION "NEAT task \\(hexapod SC, 1,000 links\\) +[0-9]+ B envelope")
+      PASS_REGULAR_EXPRESSION "hexapod_sc.yaml \\(NEAT genomes of 1000 links[^\n]*\n +task [0-9]+ B")
   set_tests_properties(DispatchBenchShort DispatchBenchWireSizes PROPERTIES
       LABELS "bench;quick" TIMEOUT 120)
 endif()

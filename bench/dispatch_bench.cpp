@@ -52,7 +52,9 @@ struct Options {
   double seconds = 3.0;  // timed per run, after one warm-up batch
   int repeats = 3;
   int batch = 10000;  // tasks per evaluate() (a generation)
-  std::string genome = "ga";
+  std::string config = SINEW_CONFIGS_DIR "/quickstart.yaml";
+  int links = 1000;  // of network genomes
+  int hidden = 100;
   int threads = 1;  // of the fake workers
   std::uint32_t slots = 1;
   int prefetch = 1;
@@ -93,32 +95,28 @@ v1::Task make_task(std::uint32_t generation, std::uint32_t individual, const v1:
   return t;
 }
 
-// The chapter 6 quadruped under the DMM (configs/quickstart.yaml), GA genomes.
-Workload ga_workload(int tasks) {
-  Workload w{"GA, chapter 6 quadruped (configs/quickstart.yaml)",
-             scenario_from_file(SINEW_CONFIGS_DIR "/quickstart.yaml"),
-             {}};
-  for (int i = 0; i < tasks; ++i) {
-    w.tasks.push_back(make_task(0, static_cast<std::uint32_t>(i),
-                                random_genome(w.scenario, static_cast<std::uint64_t>(i) + 1)));
-  }
-  return w;
-}
-
-// The chapter 7 hexapod under SC with genomes of 1,000 links and 100 hidden
-// neurons (the size of its champions; docs/performance.md). Building such a
-// genome takes a while, so the tasks share 16 of them.
-Workload neat_workload(int tasks) {
-  Workload w{"NEAT, chapter 7 hexapod SC, 1,000 links (configs/chapter7/hexapod_sc.yaml)",
-             scenario_from_file(SINEW_CONFIGS_DIR "/chapter7/hexapod_sc.yaml"),
-             {}};
+// The tasks of a config: GA genomes as the first generation draws them, or
+// for a network controller NEAT genomes of `links` links and `hidden`
+// hidden neurons (bench::random_network_genome). Building a large network
+// genome takes a while, so those tasks share 16 of them.
+Workload workload(const std::string& config, int links, int hidden, int tasks) {
+  Workload w{"", scenario_from_file(config), {}};
+  const bool network = w.scenario.controller().has_network();
   std::vector<v1::Genome> genomes;
-  for (std::uint64_t s = 1; s <= 16; ++s)
-    genomes.push_back(random_network_genome(w.scenario, 100, 1000, 3.0, s));
+  for (std::uint64_t s = 1; network && s <= 16; ++s)
+    genomes.push_back(random_network_genome(w.scenario, hidden, links, 3.0, s));
   for (int i = 0; i < tasks; ++i) {
+    const auto n = static_cast<std::uint32_t>(i);
     w.tasks.push_back(
-        make_task(0, static_cast<std::uint32_t>(i), genomes[static_cast<std::size_t>(i) % 16]));
+        make_task(0, n, network ? genomes[n % 16] : random_genome(w.scenario, n + 1)));
   }
+  const v1::Genome& g = w.tasks[0].genome();
+  const std::string dir = SINEW_CONFIGS_DIR;
+  const std::string shown =
+      config.starts_with(dir) ? "configs" + config.substr(dir.size()) : config;
+  w.name = network ? fmt::format("{} (NEAT genomes of {} links, {} neurons, {} genes)", shown,
+                                 g.neat().links_size(), g.neat().neurons_size(), g.genes_size())
+                   : fmt::format("{} (GA genomes of {} genes)", shown, g.genes_size());
   return w;
 }
 
@@ -131,8 +129,8 @@ std::size_t zmtp_bytes(std::size_t body) {
   return frame(kProtocolHeader.size()) + frame(body);
 }
 
-// A task as the dispatcher sends it (its give(): attempt and scenario hash set,
-// the whole scenario the first time a worker sees it).
+// A task as the dispatcher sends it (its give(): attempt and scenario hash
+// set; the whole scenario the first time a worker sees it).
 std::size_t task_bytes(const Workload& w, bool with_scenario) {
   v1::Envelope env;
   *env.mutable_task() = w.tasks[std::min<std::size_t>(57, w.tasks.size() - 1)];
@@ -144,11 +142,21 @@ std::size_t task_bytes(const Workload& w, bool with_scenario) {
   return env.ByteSizeLong();
 }
 
-void print_size(const char* what, std::size_t body) {
-  fmt::print("  {:<44} {:>8} B envelope, {:>8} B on the wire\n", what, body, zmtp_bytes(body));
-}
+// The robots of docs/scaling.md, with the genome sizes their runs reach.
+struct WireCase {
+  const char* config;  // under configs/
+  int links;
+  int hidden;
+};
+constexpr WireCase kWireCases[] = {
+    {"quickstart.yaml", 0, 0},
+    {"chapter5/hopper_evolved_tail.yaml", 0, 0},
+    {"chapter3/trial1_front.yaml", 60, 10},
+    {"chapter7/hexapod_sc.yaml", 1000, 100},
+    {"chapter8/worm_sc.yaml", 1000, 100},
+};
 
-void print_wire_sizes(const Workload& ga, const Workload& neat) {
+void print_wire_sizes() {
   v1::TaskId id;
   id.set_generation(1234);
   id.set_individual(57);
@@ -156,22 +164,22 @@ void print_wire_sizes(const Workload& ga, const Workload& neat) {
   *result.mutable_result() = null_result(id);
   v1::Envelope beat;
   beat.mutable_heartbeat();
-  fmt::print("Wire size per message (header frame '{}' + serialised Envelope):\n", kProtocolHeader);
-  fmt::print("  GA genome: {} genes; NEAT genome: {} links, {} neurons\n",
-             ga.tasks[0].genome().genes_size(), neat.tasks[0].genome().neat().links_size(),
-             neat.tasks[0].genome().neat().neurons_size());
-  print_size("GA task (quadruped)", task_bytes(ga, false));
-  print_size("GA task, first to a worker (with scenario)", task_bytes(ga, true));
-  print_size("NEAT task (hexapod SC, 1,000 links)", task_bytes(neat, false));
-  print_size("NEAT task, first to a worker", task_bytes(neat, true));
-  print_size("result (6 metrics)", result.ByteSizeLong());
-  print_size("heartbeat", beat.ByteSizeLong());
-  const double rate = 100000.0;  // 4,000 cores x 25 evaluations/s
-  for (const auto* w : {&ga, &neat}) {
-    const double down = static_cast<double>(zmtp_bytes(task_bytes(*w, false))) * rate;
-    const double up = static_cast<double>(zmtp_bytes(result.ByteSizeLong())) * rate;
-    fmt::print("  at {:.0f} tasks/s, {}: {:.1f} MB/s ({:.2f} Gbit/s) out, {:.1f} MB/s in\n", rate,
-               w == &ga ? "GA" : "NEAT", down / 1e6, down * 8 / 1e9, up / 1e6);
+  const std::size_t result_wire = zmtp_bytes(result.ByteSizeLong());
+  fmt::print(
+      "Bytes on the wire per message (header frame '{}' + serialised Envelope, ZMTP "
+      "framing; TCP/IP headers not counted):\n",
+      kProtocolHeader);
+  fmt::print("  result (6 metrics): {} B; heartbeat: {} B\n", result_wire,
+             zmtp_bytes(beat.ByteSizeLong()));
+  for (const WireCase& c : kWireCases) {
+    const Workload w =
+        workload(std::string(SINEW_CONFIGS_DIR "/") + c.config, c.links, c.hidden, 64);
+    const std::size_t task = zmtp_bytes(task_bytes(w, false));
+    fmt::print(
+        "  {}\n    task {} B, first task to a worker (with the scenario) {} B; per 1,000 "
+        "tasks/s: {:.2f} MB/s out, {:.2f} MB/s in\n",
+        w.name, task, zmtp_bytes(task_bytes(w, true)), static_cast<double>(task) / 1e3,
+        static_cast<double>(result_wire) / 1e3);
   }
 }
 
@@ -456,12 +464,11 @@ Row median_of(const std::vector<Row>& rows) {
 }
 
 int run(Options& o) {
-  Workload w = o.genome == "neat" ? neat_workload(o.batch) : ga_workload(o.batch);
   if (o.wire_sizes) {
-    print_wire_sizes(o.genome == "neat" ? ga_workload(64) : w,
-                     o.genome == "neat" ? w : neat_workload(64));
+    print_wire_sizes();
     return 0;
   }
+  Workload w = workload(o.config, o.links, o.hidden, o.batch);
   fmt::print(
       "{}; {} tasks per batch, {} s per run, fake workers: {} thread(s), {} slot(s), "
       "prefetch {}\n",
@@ -515,8 +522,16 @@ int main(int argc, char** argv) {
   app.add_option("--batch", o.batch, "tasks per evaluate() call (one generation)")
       ->check(cli::integer_range(1, 1000000))
       ->capture_default_str();
-  app.add_option("--genome", o.genome, "ga: the chapter 6 quadruped's; neat: 1,000 links")
-      ->check(CLI::IsMember({"ga", "neat"}))
+  app.add_option("--config", o.config,
+                 "experiment config whose scenario and genomes the tasks carry (its controller "
+                 "decides: GA genes, or a network genome of --links links)")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  app.add_option("--links", o.links, "links of each network genome (network controllers)")
+      ->check(cli::integer_range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--hidden", o.hidden, "hidden neurons of each network genome")
+      ->check(cli::integer_range(0, 10000))
       ->capture_default_str();
   app.add_option("--threads", o.threads, "threads of the fake workers' process")
       ->check(cli::integer_range(1, 64))
