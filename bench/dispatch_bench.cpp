@@ -59,7 +59,7 @@ struct Options {
   std::uint32_t slots = 1;
   int prefetch = 1;
   bool wire_sizes = false;
-  bool quiet = false;
+  bool short_mode = false;
 };
 
 // What one run measured.
@@ -499,14 +499,10 @@ int run(Options& o) {
 }  // namespace
 }  // namespace sinew::bench
 
-int main(int argc, char** argv) {
-  using namespace sinew;
-  bench::Options o;
-  bool short_mode = false;
-  CLI::App app{
-      "Measures what one master can feed: the real Dispatcher in this process, fake workers that "
-      "answer every task at once in a child process (docs/scaling.md). Prints results per "
-      "second, the master's CPU time per result and its memory per connected worker."};
+namespace sinew::bench {
+namespace {
+
+void add_options(CLI::App& app, Options& o) {
   cli::add_version(app, "sinew-dispatch-bench");
   app.add_option("--connections", o.connections,
                  "fake workers (one socket each), one case per value")
@@ -543,14 +539,29 @@ int main(int argc, char** argv) {
       ->check(cli::range_of_key(v1::ExperimentConfig::descriptor(), "dispatch.prefetch"))
       ->capture_default_str();
   app.add_flag("--wire-sizes", o.wire_sizes, "print the size of each message on the wire and exit");
-  app.add_flag("--short", short_mode,
+  app.add_flag("--short", o.short_mode,
                "a check that runs in seconds: 10 and 100 connections, 0.2 s, one run each");
+}
+
+}  // namespace
+}  // namespace sinew::bench
+
+int main(int argc, char** argv) {
+  using namespace sinew;
+  bench::Options o;
+  CLI::App app{
+      "Measures what one master can feed: the real Dispatcher in this process, fake workers that "
+      "answer every task at once in a child process (docs/scaling.md). Prints results per "
+      "second, the master's CPU time per result and its memory per connected worker.\nExit "
+      "status: 0 when every result arrived for its own task, 1 when one did not or either side "
+      "counted a bad message, 2 for a bad flag or config, 130 when interrupted."};
+  bench::add_options(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return cli::parse_error_exit(app, e, "sinew-dispatch-bench");
   }
-  if (short_mode) {
+  if (o.short_mode) {
     o.connections = {10, 100};
     o.seconds = 0.2;
     o.repeats = 1;
