@@ -122,6 +122,12 @@ Workload workload(const std::string& config, int links, int hidden, int tasks) {
 
 // --- wire size --------------------------------------------------------------
 
+double thread_cpu_seconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
 // Bytes on a TCP connection for one message: ZMTP 3 frames its two frames
 // with a flags byte and a 1-byte size (up to 255 bytes) or an 8-byte one.
 std::size_t zmtp_bytes(std::size_t body) {
@@ -156,6 +162,40 @@ constexpr WireCase kWireCases[] = {
     {"chapter8/worm_sc.yaml", 1000, 100},
 };
 
+// CPU microseconds a master spends per task to put it on the wire as the
+// dispatcher does (copy the Task into an Envelope, set its attempt and
+// scenario hash, serialise, free), and to copy the same bytes already
+// serialised: what keeping each task serialised would leave.
+struct SendCost {
+  double copy_us = 0;
+  double bytes_us = 0;
+  std::size_t checksum = 0;  // of bytes read from the copies, so that they are made
+};
+
+SendCost send_cost(const Workload& w) {
+  const std::uint64_t hash = scenario_hash(w.scenario);
+  const int rounds = w.tasks[0].ByteSizeLong() > 10000 ? 200 : 2000;
+  std::string body;
+  double t0 = thread_cpu_seconds();
+  for (int i = 0; i < rounds; ++i) {
+    v1::Envelope env;
+    *env.mutable_task() = w.tasks[static_cast<std::size_t>(i) % w.tasks.size()];
+    env.mutable_task()->mutable_id()->set_attempt(0);
+    env.mutable_task()->set_scenario_hash(hash);
+    env.SerializeToString(&body);
+  }
+  SendCost c;
+  c.copy_us = (thread_cpu_seconds() - t0) * 1e6 / rounds;
+  const std::string ready = body;
+  t0 = thread_cpu_seconds();
+  for (int i = 0; i < rounds; ++i) {
+    const std::string copy = ready;  // a frame of the message ZeroMQ sends
+    c.checksum += static_cast<unsigned char>(copy[static_cast<std::size_t>(i) % copy.size()]);
+  }
+  c.bytes_us = (thread_cpu_seconds() - t0) * 1e6 / rounds;
+  return c;
+}
+
 void print_wire_sizes() {
   v1::TaskId id;
   id.set_generation(1234);
@@ -175,21 +215,17 @@ void print_wire_sizes() {
     const Workload w =
         workload(std::string(SINEW_CONFIGS_DIR "/") + c.config, c.links, c.hidden, 64);
     const std::size_t task = zmtp_bytes(task_bytes(w, false));
+    const SendCost cost = send_cost(w);
     fmt::print(
         "  {}\n    task {} B, first task to a worker (with the scenario) {} B; per 1,000 "
-        "tasks/s: {:.2f} MB/s out, {:.2f} MB/s in\n",
+        "tasks/s: {:.2f} MB/s out, {:.2f} MB/s in\n    master CPU per task sent: {:.2f} us "
+        "to copy and serialise it, {:.2f} us to copy it serialised\n",
         w.name, task, zmtp_bytes(task_bytes(w, true)), static_cast<double>(task) / 1e3,
-        static_cast<double>(result_wire) / 1e3);
+        static_cast<double>(result_wire) / 1e3, cost.copy_us, cost.bytes_us);
   }
 }
 
 // --- measurement --------------------------------------------------------------
-
-double thread_cpu_seconds() {
-  timespec t{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
-}
 
 double process_cpu_seconds() {
   rusage u{};
