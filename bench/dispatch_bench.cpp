@@ -315,7 +315,9 @@ pid_t start_fake_workers(const Options& o, int connections, int& endpoint_pipe) 
 }
 
 // Waits up to 30 s for the fake workers to end; kills them after that.
-void end_fake_workers(pid_t pid, bool expect_clean) {
+// `master`, if given, serves meanwhile: it is alive until they have read its
+// goodbyes (its socket drops unsent messages when it closes).
+void end_fake_workers(pid_t pid, bool expect_clean, master::Dispatcher* master = nullptr) {
   int status = 0;
   const auto deadline = Clock::now() + std::chrono::seconds(30);
   while (::waitpid(pid, &status, WNOHANG) == 0) {
@@ -326,7 +328,10 @@ void end_fake_workers(pid_t pid, bool expect_clean) {
         throw Error("the fake workers did not end within 30 s of the master's goodbye");
       return;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (master != nullptr)
+      master->serve_for(std::chrono::milliseconds(5));
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   if (expect_clean && !(WIFEXITED(status) && WEXITSTATUS(status) == 0))
     throw Error("the fake workers' process failed (its message is above)");
@@ -426,12 +431,9 @@ Measurement measure(int connections, Workload& w, const Options& o) {
     d_opts.run_id = "dispatch-bench";
     d_opts.stop = &g_stop;
     d_opts.config.set_prefetch(o.prefetch);
-    Measurement m;
-    {
-      master::Dispatcher d(d_opts, w.scenario);
-      m = measure_with(d, pipe_fd, connections, w, o);
-    }
-    end_fake_workers(child, true);
+    master::Dispatcher d(d_opts, w.scenario);
+    const Measurement m = measure_with(d, pipe_fd, connections, w, o);
+    end_fake_workers(child, true, &d);
     return m;
   } catch (...) {
     end_fake_workers(child, false);
