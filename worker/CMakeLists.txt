@@ -3,7 +3,7 @@
 file(GLOB SINEW_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/*.cpp)
 add_library(sinew_sim STATIC ${SINEW_SIM_SOURCES})
 target_include_directories(sinew_sim PUBLIC include PRIVATE src)
-target_link_libraries(sinew_sim PUBLIC sinew_common PRIVATE sinew_tasks PkgConfig::ODE Eigen3::Eigen)
+target_link_libraries(sinew_sim PUBLIC sinew_common sinew_tasks PRIVATE PkgConfig::ODE Eigen3::Eigen)
 
 add_library(sinew_worker_loop STATIC src/WorkerLoop.cpp)
 target_include_directories(sinew_worker_loop PUBLIC include PRIVATE src)

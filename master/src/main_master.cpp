@@ -2,6 +2,7 @@
 // default, one local worker process per core, and writes a run directory.
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -339,6 +340,13 @@ const v1::DispatchConfig& study_dispatch(const std::vector<master::StudyRun>& ru
 int run_study_runs(const std::vector<master::StudyRun>& runs, const v1::ExperimentPlan& plan,
                    const fs::path& out, const StudyArgs& a) {
   MasterPool pool(a.run, study_dispatch(runs), runs.front().config.scenario(), plan.name());
+  // Each open run keeps its log and CSV files open (5 descriptors), beside
+  // one socket per worker: take what the hard limit allows.
+  rlimit files{};
+  if (::getrlimit(RLIMIT_NOFILE, &files) == 0 && files.rlim_cur < files.rlim_max) {
+    files.rlim_cur = files.rlim_max;
+    ::setrlimit(RLIMIT_NOFILE, &files);
+  }
   setup_logging("sinew", parse_log_level(a.run.log_level), out / "log.txt");
   pool.start(out / "workers");
   master::StudyRunOptions options;
