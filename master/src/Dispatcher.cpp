@@ -495,6 +495,10 @@ void Dispatcher::on_hello(const std::string& identity, const v1::Hello& hello) {
 }
 
 void Dispatcher::on_result(const std::string& identity, Session& session, v1::Result result) {
+  // A worker's error text goes into the log and failures.csv: printable
+  // and bounded (a failed task is never accepted, so this changes no result).
+  if (result.outcome() == v1::OUTCOME_INTERNAL_ERROR)
+    result.set_error(sanitized(result.error(), 200));
   const Ledger::Verdict verdict = ledger_.result(session.serial, std::move(result), Clock::now());
   if (verdict == Ledger::Verdict::kNotHolder)
     log_peer_problem(identity, "result for a task it was never sent, dropped");

@@ -54,15 +54,6 @@ std::vector<std::uint64_t> distinct(std::vector<std::uint64_t> serials) {
   return serials;
 }
 
-// A worker's error text, fit for one log line.
-std::string sanitized(const std::string& text, std::size_t limit) {
-  std::string out;
-  for (char c : text.substr(0, limit)) {
-    out += (c >= 0x20 && c < 0x7f) ? c : '?';
-  }
-  return out;
-}
-
 }  // namespace
 
 std::size_t TaskKeyHash::operator()(const TaskKey& k) const noexcept {
@@ -663,7 +654,7 @@ void Ledger::on_worker_error(Ref ref, Serial serial, Session& s, const v1::Resul
                              TimePoint now) {
   TaskState& t = *state_of(ref);
   ++stats_.worker_errors;
-  const std::string error = sanitized(result.error(), 200);
+  const std::string& error = result.error();  // sanitised by the transport
   if (log_budget(now))
     spdlog::warn("worker {} failed {}: {}", s.worker_id, describe(ref), error);
   release(ref, serial);

@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <stdexcept>
 
 #include "sinew/common/Error.hpp"
 #include "sinew/master/Ledger.hpp"
@@ -83,6 +84,15 @@ struct Pool {
       sent.push_back({s, t, attempt, backup});
       return true;
     });
+  }
+  // Gives out work and returns the one task session `s` was sent.
+  Sent one_to(Serial s) {
+    assign();
+    const auto out = sent_to(s);
+    if (out.size() != 1)
+      throw std::runtime_error("session " + std::to_string(s) + " was sent " +
+                               std::to_string(out.size()) + " tasks, not 1");
+    return out[0];
   }
   // The tasks sent to session `s` so far, in order, taken off the record.
   std::vector<Sent> sent_to(Serial s) {
@@ -183,10 +193,8 @@ TEST(Ledger, TwoRunsBatchesInterleaveAndEachCompletesOnItsOwn) {
   p.open(2);
   // Session 1 keeps the first task it gets (run 0's individual 0) and
   // answers nothing; session 2 does every other task, of both runs.
-  p.assign();
-  const auto kept = p.sent_to(1);
-  ASSERT_EQ(kept.size(), 1u);
-  ASSERT_EQ(kept[0].task.id().run(), 0u);
+  const Sent kept = p.one_to(1);
+  ASSERT_EQ(kept.task.id().run(), 0u);
   std::set<std::uint32_t> runs_served;
   for (int round = 0; round < 10; ++round) {
     p.assign();
@@ -198,7 +206,7 @@ TEST(Ledger, TwoRunsBatchesInterleaveAndEachCompletesOnItsOwn) {
   EXPECT_EQ(runs_served, (std::set<std::uint32_t>{0, 1}));
   ASSERT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{run1}));
   const auto r1 = p.ledger.take(run1, p.now);
-  p.reply(1, kept[0].task, truth(kept[0].task));
+  p.reply(1, kept.task, truth(kept.task));
   ASSERT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{run0}));
   const auto r0 = p.ledger.take(run0, p.now);
   for (std::uint32_t i = 0; i < 3; ++i) {
@@ -272,12 +280,10 @@ TEST(Ledger, ANewWorkerIsOnProbationUntilItsFirstValidResult) {
   Pool p;
   p.ledger.submit(tasks(0, 0, 10), 0);
   p.open(1, 4);
-  p.assign();
-  auto first = p.sent_to(1);
-  ASSERT_EQ(first.size(), 1u);
+  const Sent first = p.one_to(1);
   p.assign();
   EXPECT_TRUE(p.sent.empty()) << "a worker on probation holds one task";
-  p.reply(1, first[0].task, truth(first[0].task));
+  p.reply(1, first.task, truth(first.task));
   p.assign();
   EXPECT_EQ(p.sent_to(1).size(), 5u);  // 4 slots + prefetch 1
 }
@@ -287,9 +293,7 @@ TEST(Ledger, APassedDeadlineSendsTheTaskAgainAndTheFirstResultWins) {
   const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
   p.open(1);
   p.open(2);
-  p.assign();
-  const auto to1 = p.sent_to(1);
-  ASSERT_EQ(to1.size(), 1u);
+  const Sent to1 = p.one_to(1);
   p.now += 900ms;  // the deadline before any result: max(500 ms, 1 s)
   p.ledger.check_deadlines(p.now);
   EXPECT_EQ(p.ledger.stats().deadlines_missed, 0u);
@@ -301,7 +305,7 @@ TEST(Ledger, APassedDeadlineSendsTheTaskAgainAndTheFirstResultWins) {
   const Sent again = p.sent.front();
   EXPECT_EQ(again.attempt, 1u);
   // The first worker was late, not lost: its answer still counts.
-  EXPECT_EQ(p.reply(1, to1[0].task, 5.0), Ledger::Verdict::kAccepted);
+  EXPECT_EQ(p.reply(1, to1.task, 5.0), Ledger::Verdict::kAccepted);
   EXPECT_EQ(p.reply(again.session, again.task, 5.0), Ledger::Verdict::kDuplicate);
   EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 5.0);
 }
@@ -310,23 +314,19 @@ TEST(Ledger, ATaskWhoseHolderHeartbeatsInsteadOfAnsweringGetsABackup) {
   Pool p;
   const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
   p.open(1);
-  p.assign();
-  const auto to1 = p.sent_to(1);
-  ASSERT_EQ(to1.size(), 1u);
+  const Sent to1 = p.one_to(1);
   p.open(2);
   p.assign();
   EXPECT_TRUE(p.sent.empty()) << "a silent holder is presumed to be evaluating";
   p.ledger.heartbeat(1);
   p.ledger.heartbeat(1);
   p.now += 100ms;  // well before the deadline
-  p.assign();
-  const auto to2 = p.sent_to(2);
-  ASSERT_EQ(to2.size(), 1u);
-  EXPECT_TRUE(to2[0].backup);
-  EXPECT_EQ(to2[0].attempt, 0u);
+  const Sent to2 = p.one_to(2);
+  EXPECT_TRUE(to2.backup);
+  EXPECT_EQ(to2.attempt, 0u);
   EXPECT_EQ(p.ledger.stats().backups_sent, 1u);
-  EXPECT_EQ(p.reply(2, to2[0].task, 8.0), Ledger::Verdict::kAccepted);
-  EXPECT_EQ(p.reply(1, to1[0].task, 9.0), Ledger::Verdict::kDuplicate);
+  EXPECT_EQ(p.reply(2, to2.task, 8.0), Ledger::Verdict::kAccepted);
+  EXPECT_EQ(p.reply(1, to1.task, 9.0), Ledger::Verdict::kDuplicate);
   EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 8.0);
 }
 
@@ -383,10 +383,8 @@ TEST(Ledger, AStrangersLossIsForgivenOnceAndTheTaskThenWaitsForAProvenWorker) {
   p.ledger.submit(tasks(0, 0, 1), 1);
   p.open(2);  // a stranger; the proven worker is busy below
   p.ledger.submit(tasks(1, 0, 2), 1);
-  p.assign();
-  const auto to2 = p.sent_to(2);
-  ASSERT_EQ(to2.size(), 1u);
-  const v1::Task lost = to2[0].task;
+  const Sent to2 = p.one_to(2);
+  const v1::Task lost = to2.task;
   p.ledger.end(2, Ledger::Ending::kSilent, p.now);
   p.open(3);  // another stranger
   p.assign();
@@ -416,13 +414,11 @@ TEST(Ledger, OnlyASessionSentATaskMayAnswerIt) {
   const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
   p.open(1);
   p.open(2);
-  p.assign();
-  auto to1 = p.sent_to(1);
-  ASSERT_EQ(to1.size(), 1u);
-  EXPECT_EQ(p.reply(2, to1[0].task, 1e6), Ledger::Verdict::kNotHolder);
+  const Sent to1 = p.one_to(1);
+  EXPECT_EQ(p.reply(2, to1.task, 1e6), Ledger::Verdict::kNotHolder);
   // The holder's session ends (it said hello again): its claim ends with it.
   p.ledger.end(1, Ledger::Ending::kHelloAgain, p.now);
-  EXPECT_EQ(p.reply(1, to1[0].task, 1e6), Ledger::Verdict::kNotHolder);
+  EXPECT_EQ(p.reply(1, to1.task, 1e6), Ledger::Verdict::kNotHolder);
   EXPECT_EQ(p.ledger.stats().results_invalid, 2u);
   p.serve([](Serial, const v1::Task& t) { return truth(t); });
   EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 0.0);
@@ -432,10 +428,8 @@ TEST(Ledger, AnInvalidResultDropsTheWorkerAndCostsTheTaskNothing) {
   Pool p;
   const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
   p.open(1);
-  p.assign();
-  const auto to1 = p.sent_to(1);
-  ASSERT_EQ(to1.size(), 1u);
-  EXPECT_EQ(p.reply(1, to1[0].task, std::numeric_limits<double>::infinity()),
+  const Sent to1 = p.one_to(1);
+  EXPECT_EQ(p.reply(1, to1.task, std::numeric_limits<double>::infinity()),
             Ledger::Verdict::kInvalid);
   const auto drops = p.ledger.take_drops();
   ASSERT_EQ(drops.size(), 1u);
@@ -444,11 +438,9 @@ TEST(Ledger, AnInvalidResultDropsTheWorkerAndCostsTheTaskNothing) {
       << drops[0].why;
   EXPECT_FALSE(p.ledger.has_session(1));
   p.open(2);
-  p.assign();
-  const auto to2 = p.sent_to(2);
-  ASSERT_EQ(to2.size(), 1u);
-  EXPECT_EQ(to2[0].attempt, 0u);
-  p.reply(2, to2[0].task, 3.0);
+  const Sent to2 = p.one_to(2);
+  EXPECT_EQ(to2.attempt, 0u);
+  p.reply(2, to2.task, 3.0);
   EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 3.0);
 }
 
@@ -457,20 +449,19 @@ TEST(Ledger, AWorkerErrorGoesToAnotherWorkerAndTheFailingWorkerIsDropped) {
   const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
   p.open(1);
   p.open(2);
-  p.assign();
-  const auto to1 = p.sent_to(1);
-  ASSERT_EQ(to1.size(), 1u);
-  v1::Result error = answer(to1[0].task, 0.0);
+  const Sent to1 = p.one_to(1);
+  v1::Result error = answer(to1.task, 0.0);
   error.set_outcome(v1::OUTCOME_INTERNAL_ERROR);
   error.clear_metrics();
   error.set_error("out of memory");
   EXPECT_EQ(p.ledger.result(1, error, p.now), Ledger::Verdict::kWorkerError);
   p.assign();
   EXPECT_TRUE(p.sent_to(1).empty()) << "a task went back to the worker that failed it";
-  const auto to2 = p.sent_to(2);
-  ASSERT_EQ(to2.size(), 1u);
-  EXPECT_EQ(to2[0].attempt, 0u);  // the worker was charged, not the task
-  EXPECT_EQ(p.reply(2, to2[0].task, 6.0), Ledger::Verdict::kAccepted);
+  const auto sent2 = p.sent_to(2);
+  ASSERT_EQ(sent2.size(), 1u);
+  const Sent& to2 = sent2[0];
+  EXPECT_EQ(to2.attempt, 0u);  // the worker was charged, not the task
+  EXPECT_EQ(p.reply(2, to2.task, 6.0), Ledger::Verdict::kAccepted);
   const auto drops = p.ledger.take_drops();
   ASSERT_EQ(drops.size(), 1u);
   EXPECT_EQ(drops[0].session, 1u);
@@ -483,10 +474,8 @@ TEST(Ledger, ATaskEveryWorkerFailsIsScoredFailedAfterItsAttempts) {
   p.prove(1, 9);
   const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
   for (int i = 0; i < 3; ++i) {
-    p.assign();
-    const auto to1 = p.sent_to(1);
-    ASSERT_EQ(to1.size(), 1u) << "attempt " << i;
-    v1::Result error = answer(to1[0].task, 0.0);
+    const Sent to1 = p.one_to(1);
+    v1::Result error = answer(to1.task, 0.0);
     error.set_outcome(v1::OUTCOME_INTERNAL_ERROR);
     error.set_error("crashed");
     p.ledger.result(1, error, p.now);
@@ -530,15 +519,11 @@ TEST(Ledger, AVerifiedTaskWhoseOnlyProvenWorkerHasVotedGoesToANewcomer) {
   const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
   p.open(2);  // a second worker makes verification possible
   p.ledger.end(2, Ledger::Ending::kGoodbye, p.now);
-  p.assign();
-  auto to1 = p.sent_to(1);
-  ASSERT_EQ(to1.size(), 1u);
+  const Sent to1 = p.one_to(1);
   p.open(3);  // a newcomer, there when the proven worker votes
-  EXPECT_EQ(p.reply(1, to1[0].task, truth(to1[0].task)), Ledger::Verdict::kPending);
-  p.assign();
-  const auto to3 = p.sent_to(3);
-  ASSERT_EQ(to3.size(), 1u) << "the second opinion waited for a proven worker that had voted";
-  EXPECT_EQ(p.reply(3, to3[0].task, truth(to3[0].task)), Ledger::Verdict::kAccepted);
+  EXPECT_EQ(p.reply(1, to1.task, truth(to1.task)), Ledger::Verdict::kPending);
+  const Sent to3 = p.one_to(3);
+  EXPECT_EQ(p.reply(3, to3.task, truth(to3.task)), Ledger::Verdict::kAccepted);
   EXPECT_EQ(p.ledger.stats().results_verified, 1u);
   EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 0.0);
 }
@@ -569,10 +554,11 @@ TEST(Ledger, AnUnreachableSessionEndsAndItsTaskGoesToAnother) {
   p.unreachable.insert(1);
   p.assign();
   EXPECT_FALSE(p.ledger.has_session(1));
-  const auto to2 = p.sent_to(2);
-  ASSERT_EQ(to2.size(), 1u);
-  EXPECT_EQ(to2[0].attempt, 0u);
-  p.reply(2, to2[0].task, 1.0);
+  const auto sent2 = p.sent_to(2);
+  ASSERT_EQ(sent2.size(), 1u);
+  const Sent& to2 = sent2[0];
+  EXPECT_EQ(to2.attempt, 0u);
+  p.reply(2, to2.task, 1.0);
   EXPECT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{batch}));
 }
 

@@ -152,7 +152,8 @@ class Ledger {
   // Queues a batch (ids unique among the open batches, else sinew::Error).
   BatchId submit(std::vector<v1::Task> tasks, std::uint64_t priority);
   // A result a session sent (moved in: the accepted one is kept). Never
-  // throws because of what it holds.
+  // throws because of what it holds. An error text goes into log lines and
+  // failure reasons as it is: the transport makes it printable first.
   Verdict result(Serial session, v1::Result result, TimePoint now);
   // Gives queued tasks (then backups) to sessions with credit left.
   void assign(TimePoint now, const Send& send);
