@@ -1,3 +1,12 @@
+// The Dispatcher over real sockets, with scripted workers on threads: the
+// transport (hello/welcome/reject, sessions by socket, heartbeats and
+// liveness, parsing, scenarios sent once) and the ledger's rules through it.
+// Each rule is also tested alone, with a fake clock and without sleeping,
+// in LedgerTest.cpp: max attempts (Ledger.ATaskEveryWorkerFails...), the
+// worker dying with several tasks (Ledger.TasksLostTogether...), holders
+// (Ledger.OnlyASessionSentATaskMayAnswerIt), invalid results and internal
+// errors (Ledger.AnInvalidResult..., Ledger.AWorkerError...), backups
+// (Ledger.ATaskWhoseHolderHeartbeats...), deadlines and verification.
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
