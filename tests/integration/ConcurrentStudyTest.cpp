@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -93,6 +94,20 @@ std::vector<pid_t> children_of(pid_t parent) {
   return out;
 }
 
+// Rows of every run's generations.csv in a study directory.
+int generations_recorded(const fs::path& study) {
+  int rows = 0;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(study, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->path().filename() != "generations.csv")
+      continue;
+    const std::string csv = read_file(it->path());
+    rows += static_cast<int>(std::count(csv.begin(), csv.end(), '\n')) - 1;
+  }
+  return rows;
+}
+
 TEST(StudyOnOnePool, EveryRunEqualsTheRunAloneThroughWorkerAndMasterKills) {
   const fs::path dir = scratch_dir("study-pool");
   const fs::path plan = write_plan(dir);
@@ -104,10 +119,10 @@ TEST(StudyOnOnePool, EveryRunEqualsTheRunAloneThroughWorkerAndMasterKills) {
   // runs the study to its end with workers killed meanwhile.
   for (int attempt = 0; attempt < 2; ++attempt) {
     Background study(study_args(plan, out), dir / ("attempt" + std::to_string(attempt) + ".log"));
-    const auto kill_master_at = std::chrono::steady_clock::now() + 2500ms;
     int code = -1;
-    while ((code = study.wait(std::chrono::milliseconds(150 + rng() % 300))) == -1) {
-      if (attempt == 0 && std::chrono::steady_clock::now() > kill_master_at) {
+    while ((code = study.wait(std::chrono::milliseconds(100 + rng() % 200))) == -1) {
+      // The master dies in the middle: a sixth of the study's generations recorded.
+      if (attempt == 0 && generations_recorded(out) >= 8) {
         study.signal(SIGKILL);
         code = study.wait(20s);
         ++master_kills;
