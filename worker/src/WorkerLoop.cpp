@@ -6,17 +6,19 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <limits>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <unordered_map>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
 
@@ -39,28 +41,51 @@ double crash_value(const v1::Genome& genome) {
   return genome.genes_size() > 0 ? genome.genes(0) : -std::numeric_limits<double>::infinity();
 }
 
-// Compiled scenarios by hash. A worker seldom sees more than one; the bound
-// keeps a long-lived worker that serves many runs from growing.
+// Compiled scenarios by hash. The master sends a scenario to a session only
+// with the first task of it that the session gets, so the worker must keep
+// every scenario of the current session: a study's runs share one pool, and
+// their tasks arrive interleaved. Entries outlive their session (the next
+// session's first task of a scenario skips the compile), but only those of
+// the current session are sure to be needed: when the cache is full, the
+// others go; when all of them belong to the current session, a new one is
+// refused (an internal error the master charges to this worker).
 struct CachedScenario {
   std::shared_ptr<const CompiledScenario> compiled;
   v1::FaultInjectionConfig faults;  // test-only switches of that scenario
+  std::uint64_t session = 0;        // the last session that used it
 };
 
 class ScenarioCache {
  public:
-  const CachedScenario* find(std::uint64_t hash) const {
+  void begin_session() { ++session_; }
+
+  const CachedScenario* find(std::uint64_t hash) {
     auto it = entries_.find(hash);
-    return it == entries_.end() ? nullptr : &it->second;
+    if (it == entries_.end())
+      return nullptr;
+    it->second.session = session_;
+    return &it->second;
   }
+
+  // Throws Error when kMaxWorkerScenarios of this session are held already.
   const CachedScenario* put(std::uint64_t hash, CachedScenario s) {
-    if (entries_.size() >= 8) {
-      entries_.clear();
+    if (entries_.size() >= kMaxWorkerScenarios) {
+      std::erase_if(entries_, [&](const auto& entry) { return entry.second.session != session_; });
     }
+    if (entries_.size() >= kMaxWorkerScenarios) {
+      const std::string why = "this worker already holds " + std::to_string(entries_.size()) +
+                              " scenarios for this master session (its limit); scenario " +
+                              std::to_string(hash) + " refused";
+      spdlog::error("{}", why);
+      throw Error(why);
+    }
+    s.session = session_;
     return &(entries_[hash] = std::move(s));
   }
 
  private:
-  std::map<std::uint64_t, CachedScenario> entries_;
+  std::unordered_map<std::uint64_t, CachedScenario> entries_;
+  std::uint64_t session_ = 0;
 };
 
 // CPU time used so far by the thread behind `clock` (pthread_getcpuclockid).
@@ -79,6 +104,13 @@ std::chrono::nanoseconds cpu_time(clockid_t clock) {
 // task an attempt, as it does a genome that crashes its worker. CPU time,
 // not wall time: a loaded machine, or a worker stopped (SIGSTOP) and
 // continued, does not make a sound evaluation look hung.
+//
+// The evaluating thread only notes each evaluation's start and end, under an
+// uncontended lock: no system call and no wake-up per task, which a worker
+// of one-step tasks does tens of thousands of times a second. The watchdog
+// looks every limit / 8 (at least 10 ms) and measures an evaluation's CPU time
+// from the first look that saw it running: it never stops an evaluation
+// before the limit, and stops a hung one within 1.25 x the limit.
 class Watchdog {
  public:
   // Watches evaluations run by the thread that constructs it.
@@ -100,55 +132,61 @@ class Watchdog {
   Watchdog& operator=(const Watchdog&) = delete;
 
   void begin(const v1::TaskId& id, std::chrono::milliseconds limit) {
-    const auto now = cpu_time(clock_);
-    {
-      std::lock_guard lock(mu_);
-      id_ = id;
-      limit_ = limit;
-      started_ = now;
-    }
-    wake_.notify_all();
+    std::lock_guard lock(mu_);
+    id_ = id;
+    limit_ = limit;
+    ++evaluations_;
+    running_ = true;
   }
   void end() {
     std::lock_guard lock(mu_);
-    started_.reset();
+    running_ = false;
   }
 
  private:
   void watch() {
     std::unique_lock lock(mu_);
+    std::uint64_t seen = 0;              // the evaluation the last look saw running
+    std::chrono::nanoseconds seen_at{};  // this thread's CPU time at the first look that saw it
     while (!done_) {
-      if (!started_) {
-        wake_.wait(lock);
-        continue;
+      if (running_) {
+        const auto now = cpu_time(clock_);
+        if (evaluations_ != seen) {
+          seen = evaluations_;
+          seen_at = now;
+        } else if (now - seen_at > limit_) {
+          stop(now - seen_at);
+        }
       }
-      const auto used = cpu_time(clock_) - *started_;
-      if (used <= limit_) {
-        // A CPU clock cannot be waited on: look again when the rest could be used.
-        wake_.wait_for(
-            lock, std::max<std::chrono::nanoseconds>(limit_ - used, std::chrono::milliseconds(10)));
-        continue;
-      }
-      spdlog::error(
-          "the evaluation of generation {} individual {} trial {} used {} ms of CPU time, longer "
-          "than the master waits for a silent worker ({} ms); this process stops so that a "
-          "fresh one takes its place",
-          id_.generation(), id_.individual(), id_.trial(),
-          std::chrono::duration_cast<std::chrono::milliseconds>(used).count(), limit_.count());
-      spdlog::default_logger()->flush();
-      std::_Exit(kExitEvaluationHung);
+      wake_.wait_for(
+          lock, std::max<std::chrono::milliseconds>(limit_ / 8, std::chrono::milliseconds(10)));
     }
+  }
+
+  [[noreturn]] void stop(std::chrono::nanoseconds used) const {
+    spdlog::error(
+        "the evaluation of generation {} individual {} trial {} used over {} ms of CPU time, "
+        "longer than the master waits for a silent worker ({} ms); this process stops so that a "
+        "fresh one takes its place",
+        id_.generation(), id_.individual(), id_.trial(),
+        std::chrono::duration_cast<std::chrono::milliseconds>(used).count(), limit_.count());
+    spdlog::default_logger()->flush();
+    std::_Exit(kExitEvaluationHung);
   }
 
   clockid_t clock_{};
   std::mutex mu_;
   std::condition_variable wake_;
   bool done_ = false;
-  std::optional<std::chrono::nanoseconds> started_;  // CPU time at the evaluation's start
-  std::chrono::milliseconds limit_{};
+  bool running_ = false;           // an evaluation is under way
+  std::uint64_t evaluations_ = 0;  // begun so far
+  std::chrono::milliseconds limit_{1000};
   v1::TaskId id_;
   std::thread thread_;
 };
+
+// How long a result may wait for others to go with it (Session::evaluate_next).
+constexpr std::chrono::milliseconds kHoldResults{1};
 
 enum class SessionEnd { kStopped, kReconnect, kRejected };
 
@@ -218,31 +256,26 @@ class Session {
   ~Session() { zmq_socket_monitor(socket_.handle(), nullptr, 0); }
 
   SessionEnd run() {
+    cache_.begin_session();  // the master sends every scenario afresh to a new session
     send_hello();
     last_heard_ = Clock::now();
     while (!stopped()) {
-      std::vector<zmq::pollitem_t> items = {{socket_.handle(), 0, ZMQ_POLLIN, 0},
-                                            {monitor_.handle(), 0, ZMQ_POLLIN, 0}};
-      try {
-        zmq::poll(items, std::min(interval_ / 4, std::chrono::milliseconds(100)));
-      } catch (const zmq::error_t& e) {
-        if (e.num() != EINTR)
-          throw;
-        continue;  // a signal: the loop condition checks the stop flag
-      }
-      if (auto end = check_handshakes())
-        return *end;
-      std::vector<zmq::message_t> frames;
-      while (zmq::recv_multipart(socket_, std::back_inserter(frames), zmq::recv_flags::dontwait)) {
-        last_heard_ = Clock::now();
-        if (auto end = handle(frames))
+      if (tasks_.empty()) {
+        flush();
+        if (!wait_for_master())
+          continue;  // a signal: the loop condition checks the stop flag
+        if (auto end = check_handshakes())
           return *end;
-        frames.clear();
-        if (stopped())
-          break;
       }
+      if (auto end = receive())
+        return *end;
+      if (!tasks_.empty() && !stopped())
+        evaluate_next();
       const auto now = Clock::now();
-      if (now - last_heard_ > interval_ * liveness_) {
+      // Silence counts only while this worker waits for the master: tasks
+      // it holds are answered first (the master does not speak while the
+      // worker holds all the tasks it may).
+      if (tasks_.empty() && now - last_heard_ > interval_ * liveness_) {
         spdlog::warn(
             "master {} silent for {} ms; reconnecting", opts_.endpoint,
             std::chrono::duration_cast<std::chrono::milliseconds>(now - last_heard_).count());
@@ -253,12 +286,13 @@ class Session {
       // afresh there: a worker started before its master joined, left and
       // joined again. A master that never answers ends the session above,
       // and the next one (a new socket) says hello again.
-      if (welcomed_ && now - last_sent_ >= interval_) {
+      if (welcomed_ && pending_.empty() && now - last_sent_ >= interval_) {
         v1::Envelope env;
         env.mutable_heartbeat();
         send(env);
       }
     }
+    flush();
     if (welcomed_) {
       v1::Envelope bye;
       bye.mutable_goodbye()->set_reason("worker stopping");
@@ -269,6 +303,60 @@ class Session {
 
  private:
   bool stopped() const { return opts_.stop != nullptr && opts_.stop->load(); }
+
+  // Waits up to a quarter heartbeat (at most 100 ms) for the master or the
+  // socket monitor; false if a signal cut the wait short.
+  bool wait_for_master() {
+    std::array<zmq::pollitem_t, 2> items = {zmq::pollitem_t{socket_.handle(), 0, ZMQ_POLLIN, 0},
+                                            zmq::pollitem_t{monitor_.handle(), 0, ZMQ_POLLIN, 0}};
+    try {
+      zmq::poll(items.data(), items.size(),
+                std::min(interval_ / 4, std::chrono::milliseconds(100)));
+    } catch (const zmq::error_t& e) {
+      if (e.num() != EINTR)
+        throw;
+      return false;
+    }
+    return true;
+  }
+
+  // Takes every message the socket holds: tasks join the queue, the rest is
+  // handled at once (a goodbye or a rejection ends the session).
+  std::optional<SessionEnd> receive() {
+    while (zmq::recv_multipart(socket_, std::back_inserter(frames_), zmq::recv_flags::dontwait)) {
+      last_heard_ = Clock::now();
+      auto end = handle(frames_);
+      frames_.clear();
+      if (end)
+        return end;
+      if (stopped())
+        break;
+    }
+    return std::nullopt;
+  }
+
+  // Evaluates the oldest queued task. Its result waits with the others for
+  // one burst of sends (one wake-up of the sockets' threads here and at the
+  // master, instead of one per result), until as many results wait as tasks
+  // remain queued (so the master refills the queue before it runs dry), or
+  // the queue is empty, or the oldest waiting result's evaluation started
+  // kHoldResults ago (so a result of an evaluation that long goes at once).
+  void evaluate_next() {
+    const v1::Task task = std::move(tasks_.front());
+    tasks_.pop_front();
+    const auto start = Clock::now();
+    if (pending_.empty())
+      held_since_ = start;
+    on_task(task, start);
+    if (pending_.size() >= tasks_.size() || Clock::now() - held_since_ >= kHoldResults)
+      flush();
+  }
+
+  void flush() {
+    for (const std::string& body : pending_)
+      send_body(body);
+    pending_.clear();
+  }
 
   // Reads the socket monitor's events: each failed handshake is logged with
   // its meaning; kMaxRefusedHandshakes in a row (over sessions) end the worker.
@@ -317,8 +405,9 @@ class Session {
     send(env);
   }
 
-  void send(const v1::Envelope& env) {
-    const std::string body = encode_envelope(env);
+  void send(const v1::Envelope& env) { send_body(encode_envelope(env)); }
+
+  void send_body(const std::string& body) {
     std::array<zmq::const_buffer, 2> frames = {zmq::buffer(header_), zmq::buffer(body)};
     // DEALER queues while disconnected; dontwait so a full queue never blocks us.
     (void)zmq::send_multipart(socket_, frames, zmq::send_flags::dontwait);
@@ -356,7 +445,7 @@ class Session {
         spdlog::error("rejected by the master {}: {}", opts_.endpoint, env.reject().reason());
         return SessionEnd::kRejected;
       case v1::Envelope::kTask:
-        on_task(env.task());
+        tasks_.push_back(std::move(*env.mutable_task()));
         return std::nullopt;
       case v1::Envelope::kHeartbeat:
         return std::nullopt;
@@ -369,8 +458,8 @@ class Session {
     }
   }
 
-  void on_task(const v1::Task& task) {
-    const auto start = Clock::now();
+  // Evaluates one task; its result joins pending_.
+  void on_task(const v1::Task& task, Clock::time_point start) {
     // The master hears nothing from this worker until the result: past its
     // liveness window (plus one interval for the messages in flight) it has
     // given the task to another.
@@ -412,7 +501,7 @@ class Session {
     watchdog_.end();
     *result->mutable_id() = task.id();
     result->set_wall_seconds(std::chrono::duration<double>(Clock::now() - start).count());
-    send(env);
+    pending_.push_back(encode_envelope(env));
   }
 
   const WorkerOptions& opts_;
@@ -427,6 +516,10 @@ class Session {
   bool welcomed_ = false;
   Clock::time_point last_heard_;
   Clock::time_point last_sent_;
+  std::vector<zmq::message_t> frames_;  // of the message being received
+  std::deque<v1::Task> tasks_;          // received, not yet evaluated
+  std::vector<std::string> pending_;    // encoded results not yet sent
+  Clock::time_point held_since_;        // when the first of pending_ began its evaluation
 };
 
 void sleep_unless_stopped(std::chrono::milliseconds d, const std::atomic<bool>* stop) {

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -30,6 +31,12 @@ struct WorkerOptions {
 // The exit status of a worker process whose evaluation ran past the master's
 // liveness window (a simulation that hangs): its supervisor starts another.
 inline constexpr int kExitEvaluationHung = 3;
+
+// Scenarios a worker keeps for one master session (docs/protocol.md). The
+// master sends each scenario once per session, so the worker keeps them all:
+// a study's concurrent runs each have their own. Past this many, a task of a
+// new scenario is answered `internal error` and the refusal logged.
+inline constexpr std::size_t kMaxWorkerScenarios = 1024;
 
 // Failed security handshakes in a row after which a worker gives up.
 inline constexpr int kMaxRefusedHandshakes = 3;
