@@ -42,7 +42,8 @@ inline constexpr std::size_t kMaxWorkerScenarios = 1024;
 inline constexpr int kMaxRefusedHandshakes = 3;
 
 // The worker's life (docs/protocol.md): connect, hello, then evaluate tasks
-// and return results, one at a time, sending heartbeats while idle. A master
+// and return results (evaluated one at a time, short ones sent in bursts;
+// docs/protocol.md), sending heartbeats while idle. A master
 // silent past its liveness, or gone, means a fresh socket and hello again
 // after an exponential backoff. Returns 0 when stopped, 1 when the master
 // rejects the worker for good, or when kMaxRefusedHandshakes handshakes in a
