@@ -15,3 +15,10 @@ target_link_libraries(sinew_survey PRIVATE sinew_sim CLI11::CLI11)
 # network activation (docs/performance.md, "NEAT").
 add_executable(sinew_bench_neat neat_bench.cpp)
 target_link_libraries(sinew_bench_neat PRIVATE sinew_master benchmark::benchmark)
+
+# Per-task overhead of a worker: one-step tasks through a real worker loop
+# against a scripted master over loopback, and the evaluation alone
+# (docs/performance.md, "Per-task overhead").
+add_executable(sinew_bench_worker worker_bench.cpp bench_support.cpp)
+target_include_directories(sinew_bench_worker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sinew_bench_worker PRIVATE sinew_worker_loop benchmark::benchmark)
