@@ -34,3 +34,10 @@ if(SINEW_BUILD_TESTS)
   set_tests_properties(DispatchBenchShort DispatchBenchWireSizes PROPERTIES
       LABELS "bench;quick" TIMEOUT 120)
 endif()
+
+# Per-task overhead of a worker: one-step tasks through a real worker loop
+# against a scripted master over loopback, and the evaluation alone
+# (docs/performance.md, "Per-task overhead").
+add_executable(sinew_bench_worker worker_bench.cpp bench_support.cpp)
+target_include_directories(sinew_bench_worker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sinew_bench_worker PRIVATE sinew_worker_loop benchmark::benchmark)

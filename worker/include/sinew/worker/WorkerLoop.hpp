@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -31,11 +32,18 @@ struct WorkerOptions {
 // liveness window (a simulation that hangs): its supervisor starts another.
 inline constexpr int kExitEvaluationHung = 3;
 
+// Scenarios a worker keeps for one master session (docs/protocol.md). The
+// master sends each scenario once per session, so the worker keeps them all:
+// a study's concurrent runs each have their own. Past this many, a task of a
+// new scenario is answered `internal error` and the refusal logged.
+inline constexpr std::size_t kMaxWorkerScenarios = 1024;
+
 // Failed security handshakes in a row after which a worker gives up.
 inline constexpr int kMaxRefusedHandshakes = 3;
 
 // The worker's life (docs/protocol.md): connect, hello, then evaluate tasks
-// and return results, one at a time, sending heartbeats while idle. A master
+// and return results (evaluated one at a time, short ones sent in bursts;
+// docs/protocol.md), sending heartbeats while idle. A master
 // silent past its liveness, or gone, means a fresh socket and hello again
 // after an exponential backoff. Returns 0 when stopped, 1 when the master
 // rejects the worker for good, or when kMaxRefusedHandshakes handshakes in a
