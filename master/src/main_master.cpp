@@ -2,8 +2,8 @@
 // default, one local worker process per core, and writes a run directory.
 
 #include <signal.h>
-#include <sys/resource.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>

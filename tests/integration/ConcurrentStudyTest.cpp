@@ -3,7 +3,6 @@
 // with workers killed at random moments and the master killed in the
 // middle and started again.
 
-#include <dirent.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -66,32 +65,6 @@ void run_alone(const fs::path& out, const std::string& treatment, const std::str
   }
   const auto r = run_program(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-}
-
-std::vector<pid_t> children_of(pid_t parent) {
-  std::vector<pid_t> out;
-  DIR* proc = ::opendir("/proc");
-  if (proc == nullptr)
-    return out;
-  while (dirent* e = ::readdir(proc)) {
-    const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
-    if (pid <= 0)
-      continue;
-    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-    std::string line;
-    std::getline(stat, line);
-    const auto close = line.rfind(')');
-    if (close == std::string::npos)
-      continue;
-    std::istringstream rest(line.substr(close + 2));
-    char state = 0;
-    pid_t ppid = 0;
-    rest >> state >> ppid;
-    if (ppid == parent && state != 'Z')
-      out.push_back(pid);
-  }
-  ::closedir(proc);
-  return out;
 }
 
 // Rows of every run's generations.csv in a study directory.

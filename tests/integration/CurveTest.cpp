@@ -149,7 +149,9 @@ TEST_F(Curve, AStudyRunsEncrypted) {
   args[std::find(args.begin(), args.end(), "--out") - args.begin() + 1] = (dir_ / "study").string();
   const auto r = run_program(args);
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
-  EXPECT_THAT(read_file(dir_ / "study" / "q" / "seed_1" / "log.txt"), HasSubstr("CURVE on"));
+  // The study's master says so in the study's log; its run has a log of its own.
+  EXPECT_THAT(read_file(dir_ / "study" / "log.txt"), HasSubstr("CURVE on"));
+  EXPECT_THAT(read_file(dir_ / "study" / "q" / "seed_1" / "log.txt"), HasSubstr("gen 1 (2/2)"));
 }
 
 TEST_F(Curve, LocalWorkersGetKeysOfTheirOwnAndResultsMatchPlaintext) {

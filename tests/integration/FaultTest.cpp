@@ -2,7 +2,6 @@
 // moments, frozen mid-task, and genomes that crash or hang their worker every time.
 // A run's outputs must not change, and no evaluation may be lost.
 
-#include <dirent.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -72,32 +71,6 @@ std::pair<std::unique_ptr<Background>, std::unique_ptr<Background>> master_and_s
                                std::to_string(processes), "--id", "box"},
       dir / "supervisor.log");
   return {std::move(master), std::move(supervisor)};
-}
-
-std::vector<pid_t> children_of(pid_t parent) {
-  std::vector<pid_t> out;
-  DIR* proc = ::opendir("/proc");
-  if (proc == nullptr)
-    return out;
-  while (dirent* e = ::readdir(proc)) {
-    const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
-    if (pid <= 0)
-      continue;
-    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-    std::string line;
-    std::getline(stat, line);
-    const auto close = line.rfind(')');
-    if (close == std::string::npos)
-      continue;
-    std::istringstream rest(line.substr(close + 2));
-    char state = 0;
-    pid_t ppid = 0;
-    rest >> state >> ppid;
-    if (ppid == parent && state != 'Z')
-      out.push_back(pid);
-  }
-  ::closedir(proc);
-  return out;
 }
 
 int column_sum(const fs::path& csv, const std::string& column) {

@@ -467,9 +467,9 @@ TEST(Study, ContinuesWhereItStoppedAndSkipsFinishedRuns) {
   EXPECT_THAT(refused.err, HasSubstr("another config"));
 }
 
-// External workers serve a whole study: each run binds the same endpoint
-// again and the workers, told goodbye, join the next one.
-TEST(Study, ExternalWorkersStayForEveryRun) {
+// External workers serve a whole study: one master, bound once, runs every
+// run of it (the three treatments' scenarios interleaved) on one session.
+TEST(Study, ExternalWorkersServeTheWholeStudyInOneSession) {
   const fs::path dir = scratch_dir("study-external");
   const std::string endpoint = loopback_endpoint(__LINE__);
   Background w({worker(), "--connect", endpoint, "--id", "study-ext"}, dir / "worker.log");
@@ -488,7 +488,7 @@ TEST(Study, ExternalWorkersStayForEveryRun) {
        at = log.find("welcomed by", at + 1)) {
     ++welcomes;
   }
-  EXPECT_EQ(welcomes, 6u) << log;
+  EXPECT_EQ(welcomes, 1u) << log;
 }
 
 }  // namespace

@@ -40,6 +40,9 @@ class Background {
 
 std::string read_file(const std::filesystem::path& path);
 
+// The live (not zombie) child processes of `parent`, from /proc.
+std::vector<pid_t> children_of(pid_t parent);
+
 // Fails the calling test (ADD_FAILURE) for every difference between two run
 // directories' deterministic outputs; returns the number of files compared.
 int expect_same_outputs(const std::filesystem::path& a, const std::filesystem::path& b);

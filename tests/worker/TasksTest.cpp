@@ -11,8 +11,8 @@
 #include "sinew/common/Random.hpp"
 #include "sinew/common/neat/Genome.hpp"
 #include "sinew/common/neat/Network.hpp"
-#include "sinew/worker/Simulation.hpp"
 #include "sinew/tasks/PoleBalancing.hpp"
+#include "sinew/worker/Simulation.hpp"
 #include "worker/Fixtures.hpp"
 
 namespace sinew::worker {

@@ -13,8 +13,8 @@
 #include "sim/Water.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/neat/Network.hpp"
-#include "sinew/worker/Simulation.hpp"
 #include "sinew/tasks/Task.hpp"
+#include "sinew/worker/Simulation.hpp"
 
 namespace sinew::worker {
 
