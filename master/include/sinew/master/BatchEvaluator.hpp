@@ -10,7 +10,8 @@ namespace sinew::master {
 // One seam between evolution and evaluation (STYLE.md, SharpNEAT's batch
 // evaluators): the evolutionary loop hands over a generation's tasks and gets
 // one result per task, in task order, however and wherever they were run. The
-// ZeroMQ dispatcher is one implementation; tests use an in-process one.
+// ZeroMQ dispatcher and InProcessPool are two (both TaskPools, which serve
+// several runs' batches at once).
 class BatchEvaluator {
  public:
   virtual ~BatchEvaluator() = default;

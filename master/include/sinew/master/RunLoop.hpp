@@ -38,7 +38,7 @@ struct PoolSample {
 // The loop never evaluates anything itself: it hands out a batch and waits
 // to be given its results, so one front end runs it alone
 // (run_experiment: evaluate, deliver, repeat) and another runs many at once
-// on one pool (run_study_runs). Results are applied in task order, so its
+// on one pool (run_study). Results are applied in task order, so its
 // outputs depend only on the config and its seed. Every decision draws from
 // the run's Rng; nothing depends on time.
 class RunLoop {
