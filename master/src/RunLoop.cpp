@@ -106,7 +106,8 @@ void RunLoop::breed() {
 // the seed evaluation_seed gives it.
 void RunLoop::make_tasks() {
   if (finished_) {
-    batch_.clear();
+    tasks_.clear();  // batch() is empty from now on
+    in_solve_test_ = false;
     return;
   }
   const auto start = Clock::now();
@@ -133,7 +134,6 @@ void RunLoop::make_tasks() {
       t.set_seed(evaluation_seed(config_.seed(), generation_, individual, k));
     }
   }
-  batch_ = tasks_;
   in_solve_test_ = false;
   master_seconds_ = seconds_since(start);
 }
@@ -148,14 +148,14 @@ void RunLoop::submitted(const PoolSample& pool) {
 void RunLoop::deliver(std::vector<v1::Result> results, const PoolSample& pool) {
   if (finished_)
     throw Error("a finished run was given results");
-  if (results.size() != batch_.size()) {
+  if (results.size() != batch().size()) {
     throw Error("generation " + std::to_string(generation_) + " got " +
-                std::to_string(results.size()) + " results for " + std::to_string(batch_.size()) +
+                std::to_string(results.size()) + " results for " + std::to_string(batch().size()) +
                 " tasks");
   }
   if (in_solve_test_) {
     v1::Result test = std::move(results[0]);
-    *test.mutable_id() = batch_[0].id();
+    *test.mutable_id() = solve_test_[0].id();
     record(test);
     return;
   }
@@ -211,7 +211,7 @@ void RunLoop::make_solve_test() {
   v1::Task test = tasks_[chosen * trials_];  // trial 0: its genome and seed
   test.mutable_id()->set_trial(trials_);
   test.set_solve_test(true);
-  batch_.assign(1, std::move(test));
+  solve_test_.assign(1, std::move(test));
   in_solve_test_ = true;
 }
 
@@ -338,7 +338,8 @@ void RunLoop::interrupt() {
   if (!finished_ && generation_ > 0)
     recorder_->checkpoint(recorded_);  // the last generation recorded
   finished_ = true;
-  batch_.clear();
+  tasks_.clear();
+  in_solve_test_ = false;
 }
 
 std::uint64_t RunLoop::evaluations_left() const {

@@ -37,12 +37,9 @@ std::string number(double v) {
   return std::string(buf, ptr);
 }
 
-// Rows of a CSV whose first column (generation) is below `generation`; -1
-// (start afresh) if there is no such file.
+// Rows of a CSV whose first column (generation) is below `generation`.
 long count_rows_before(const fs::path& path, std::uint32_t generation) {
   std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return -1;
   std::string line;
   std::getline(in, line);
   long n = 0;
@@ -127,16 +124,14 @@ RunRecorder::RunRecorder(const fs::path& dir, bool neat, std::optional<std::uint
   const auto keep = [&](const char* name, const char* header) -> long {
     if (!resume_from)
       return -1;
-    const fs::path path = dir / name;
     // A file of an older schema or none at all (a run from before it
-    // existed) starts afresh; generations.csv must be there and match.
-    if (std::string(name) != "generations.csv") {
-      std::ifstream in(path, std::ios::binary);
-      std::string line;
-      if (!in || !std::getline(in, line) || line != header)
-        return -1;
-    }
-    return static_cast<long>(std::max(0L, count_rows_before(path, *resume_from)));
+    // existed) starts afresh; generations.csv (below) must be there and match.
+    const fs::path path = dir / name;
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    if (!in || !std::getline(in, line) || line != header)
+      return -1;
+    return count_rows_before(path, *resume_from);
   };
   generations_.emplace(dir / "generations.csv", kGenerationsHeader,
                        resume_from ? static_cast<long>(*resume_from) : -1L);

@@ -48,11 +48,17 @@ class Scheduler {
         busy_at_start_(pool.busy_seconds()) {}
 
   StudyOutcome run() {
+    // Each run's state is read once (its checkpoint), before any starts.
     for (std::size_t i = 0; i < runs_.size(); ++i) {
-      if (run_state(runs_[i]) == RunState::kDone)
-        ++outcome_.runs_done;
-      else
-        left_.push_back(i);
+      try {
+        const RunState state = run_state(runs_[i]);
+        if (state == RunState::kDone)
+          ++outcome_.runs_done;
+        else
+          left_.push_back({i, state == RunState::kPartial});
+      } catch (const Error& e) {
+        fail(i, e.what());
+      }
     }
     try {
       for (open_runs(); !open_.empty(); open_runs()) {
@@ -82,28 +88,24 @@ class Scheduler {
   std::size_t cap() const {
     if (options_.concurrent_runs > 0)
       return static_cast<std::size_t>(options_.concurrent_runs);
-    const auto& c = runs_.front().config;
-    const auto population =
-        static_cast<std::size_t>(c.has_neat() ? c.neat().population() : c.ga().population());
-    return concurrent_runs_for(pool_.workers(), population * c.trials(), runs_.size());
+    return concurrent_runs_for(pool_.workers(), tasks_of(runs_.front()), runs_.size());
   }
 
   // Stage "open": starts runs (in plan order) while fewer than cap() are open.
   void open_runs() {
     while (!left_.empty() && open_.size() < cap()) {
-      const std::size_t i = left_.front();
+      const Left next = left_.front();
       left_.erase(left_.begin());
       try {
-        open_run(i);
+        open_run(next.run, next.resuming);
       } catch (const Error& e) {
-        fail(i, e.what());
+        fail(next.run, e.what());
       }
     }
   }
 
-  void open_run(std::size_t i) {
+  void open_run(std::size_t i, bool resuming) {
     const StudyRun& r = runs_[i];
-    const bool resuming = run_state(r) == RunState::kPartial;
     if (!resuming) {
       std::error_code ec;
       fs::remove_all(r.dir, ec);  // a run that never recorded a generation starts again
@@ -186,8 +188,9 @@ class Scheduler {
     std::uint64_t left = 0;
     for (const auto& [batch, open] : open_)
       left += open.loop->evaluations_left();
-    for (std::size_t i : left_)
-      left += static_cast<std::uint64_t>(runs_[i].config.generations()) * tasks_of(runs_[i]);
+    for (const Left& l : left_)
+      left +=
+          static_cast<std::uint64_t>(runs_[l.run].config.generations()) * tasks_of(runs_[l.run]);
     p.evaluations_per_second = wall > 0 ? static_cast<double>(outcome_.evaluations) / wall : 0.0;
     p.utilisation = p.workers > 0 && wall > 0 ? busy / (p.workers * wall) : 0.0;
     p.remaining_seconds =
@@ -215,7 +218,12 @@ class Scheduler {
   Clock::time_point start_;
   double busy_at_start_ = 0;
   Clock::time_point last_progress_{};
-  std::vector<std::size_t> left_;
+  // Runs not started yet, in plan order, and whether each resumes.
+  struct Left {
+    std::size_t run = 0;
+    bool resuming = false;
+  };
+  std::vector<Left> left_;
   std::map<TaskPool::BatchId, Open> open_;
   StudyOutcome outcome_;
 };

@@ -55,7 +55,7 @@ class RunLoop {
   bool finished() const { return finished_; }
   // The batch the run waits for: a generation's tasks (individual i's trial
   // k is task i x trials + k) or its champion's solve test. Empty once finished.
-  const std::vector<v1::Task>& batch() const { return batch_; }
+  const std::vector<v1::Task>& batch() const { return in_solve_test_ ? solve_test_ : tasks_; }
   // The generation the batch belongs to (a study serves the oldest first).
   std::uint32_t generation() const { return generation_; }
 
@@ -111,8 +111,8 @@ class RunLoop {
   RunSummary summary_;
   bool finished_ = false;
 
-  std::vector<v1::Task> tasks_;  // the generation's
-  std::vector<v1::Task> batch_;  // what the run waits for
+  std::vector<v1::Task> tasks_;       // the generation's
+  std::vector<v1::Task> solve_test_;  // its champion's solve test, when due
   bool in_solve_test_ = false;
   std::vector<v1::Result> results_;  // combined, individual order
   std::size_t trial_results_ = 0;    // evaluations of the generation
