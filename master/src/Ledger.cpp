@@ -66,6 +66,7 @@ LedgerOptions LedgerOptions::from(const v1::DispatchConfig& config, double first
   LedgerOptions o;
   o.max_attempts = static_cast<std::uint32_t>(config.max_attempts());
   o.prefetch = static_cast<std::uint32_t>(config.prefetch());
+  o.queue_s = config.queue_ms() / 1000.0;
   o.verify_fraction = config.verify_fraction();
   o.liveness_window = std::chrono::milliseconds(config.heartbeat_interval_ms()) * config.liveness();
   o.min_task_deadline = std::chrono::milliseconds(config.min_task_deadline_ms());
@@ -156,7 +157,22 @@ std::size_t Ledger::credit(const Session& s) const {
   // On probation until its first valid result: one task at a time.
   if (s.results_ok == 0)
     return 1;
-  return s.slots + options_.prefetch;
+  std::size_t extra = options_.prefetch;
+  if (options_.queue_s > 0 && extra > 1) {
+    // As many as its slots evaluate in queue_s; a worker that reports no
+    // time (or a liar reporting 0) gets the most.
+    const double per_task_s = std::max(s.evaluation_s, 1e-7) / s.slots;
+    const double wanted = std::ceil(options_.queue_s / per_task_s);
+    extra = static_cast<std::size_t>(std::clamp(wanted, 1.0, static_cast<double>(extra)));
+  }
+  return s.slots + extra;
+}
+
+void Ledger::note_evaluation_time(Session& s, double wall_seconds) {
+  if (!(wall_seconds >= 0.0) || !std::isfinite(wall_seconds))
+    return;  // timing only: a nonsense value changes nothing
+  s.evaluation_s =
+      s.results_ok == 0 ? wall_seconds : s.evaluation_s + 0.2 * (wall_seconds - s.evaluation_s);
 }
 
 void Ledger::refresh(Serial serial, Session& s, TimePoint now) {
@@ -463,22 +479,33 @@ bool Ledger::give(Serial serial, Session& s, Ref ref, bool backup, TimePoint now
 }
 
 void Ledger::assign(TimePoint now, const Send& send) {
-  // Only sessions with credit left are visited; each takes the first queued
-  // task it may have (almost always the queue's front).
-  for (auto it = hungry_.begin(); it != hungry_.end() && !queue_.empty();) {
-    const Serial serial = *it++;  // giving may take this session out of the set
-    Session& s = sessions_.at(serial);
-    while (!queue_.empty() && s.outstanding.size() < credit(s)) {
-      if (holds_suspect(s))
-        break;  // sent nothing more until it answers
-      auto pick = std::find_if(queue_.begin(), queue_.end(), [&](const auto& entry) {
-        return eligible(entry.second, serial, s, now);
-      });
-      if (pick == queue_.end() || !give(serial, s, pick->second, false, now, send))
-        break;
+  // Sessions with credit left take one task each in turn, so a short queue
+  // spreads over every worker; each takes the first queued task it may have
+  // (almost always the queue's front). One that can take nothing more is
+  // out of the turn.
+  turn_.assign(hungry_.begin(), hungry_.end());
+  while (!turn_.empty() && !queue_.empty()) {
+    std::size_t kept = 0;
+    for (const Serial serial : turn_) {
+      if (!queue_.empty() && take_one(serial, now, send))
+        turn_[kept++] = serial;
     }
+    turn_.resize(kept);
   }
   assign_backups(now, send);
+}
+
+bool Ledger::take_one(Serial serial, TimePoint now, const Send& send) {
+  auto it = sessions_.find(serial);
+  if (it == sessions_.end())
+    return false;
+  Session& s = it->second;
+  if (s.outstanding.size() >= credit(s) || holds_suspect(s))
+    return false;  // full, or sent nothing more until it answers
+  auto pick = std::find_if(queue_.begin(), queue_.end(), [&](const auto& entry) {
+    return eligible(entry.second, serial, s, now);
+  });
+  return pick != queue_.end() && give(serial, s, pick->second, false, now, send);
 }
 
 void Ledger::assign_backups(TimePoint now, const Send& send) {
@@ -577,6 +604,7 @@ Ledger::Verdict Ledger::result(Serial serial, v1::Result result, TimePoint now) 
     ++stats_.results_invalid;
     return Verdict::kNotHolder;
   }
+  note_evaluation_time(s, result.wall_seconds());
   unhold(serial, s, ref, now);
   if (b.results[ref.index]) {
     release(ref, serial);

@@ -288,6 +288,86 @@ TEST(Ledger, ANewWorkerIsOnProbationUntilItsFirstValidResult) {
   EXPECT_EQ(p.sent_to(1).size(), 5u);  // 4 slots + prefetch 1
 }
 
+// Answers the one task session `s` holds, reporting `seconds` of evaluation.
+void prove(Pool& p, Serial s, double seconds) {
+  const Sent task = p.one_to(s);
+  v1::Result r = answer(task.task, truth(task.task));
+  r.set_wall_seconds(seconds);
+  ASSERT_EQ(p.ledger.result(s, std::move(r), p.now), Ledger::Verdict::kAccepted);
+}
+
+TEST(Ledger, TasksAreDealtOnePerWorkerInTurnSoAShortQueueReachesEveryWorker) {
+  LedgerOptions o = options();
+  o.prefetch = 16;
+  Pool p(o);
+  p.ledger.submit(tasks(0, 0, 3), 0);
+  for (Serial s : {1, 2, 3})
+    p.open(s);
+  for (Serial s : {1, 2, 3})
+    prove(p, s, 0.001);
+  p.ledger.submit(tasks(0, 1, 12), 1);
+  p.assign();
+  // Each could hold 17; filling one worker's credit before the next's
+  // would give one of them all 12.
+  for (Serial s : {1, 2, 3})
+    EXPECT_EQ(p.sent_to(s).size(), 4u) << "session " << s;
+}
+
+TEST(Ledger, AWorkersQueueHoldsQueueSecondsOfItsEvaluationsWithinOneAndPrefetch) {
+  LedgerOptions o = options();
+  o.prefetch = 256;
+  o.queue_s = 0.020;
+  Pool p(o);
+  p.ledger.submit(tasks(0, 0, 4), 0);
+  p.open(1);     // 10 ms evaluations, one slot: 2 queued
+  p.open(2);     // 1 s evaluations: at least 1 queued
+  p.open(3, 2);  // 1 ms evaluations on 2 slots: 40 queued
+  p.open(4);     // reports no time at all: the most, prefetch
+  prove(p, 1, 0.010);
+  prove(p, 2, 1.0);
+  prove(p, 3, 0.001);
+  prove(p, 4, 0.0);
+  p.ledger.submit(tasks(0, 1, 2000), 1);
+  p.assign();
+  EXPECT_EQ(p.sent_to(1).size(), 3u);
+  EXPECT_EQ(p.sent_to(2).size(), 2u);
+  EXPECT_EQ(p.sent_to(3).size(), 42u);
+  EXPECT_EQ(p.sent_to(4).size(), 257u);
+}
+
+TEST(Ledger, EvaluationTimesThatMakeNoSenseChangeNoQueue) {
+  LedgerOptions o = options();
+  o.prefetch = 256;
+  o.queue_s = 0.020;
+  Pool p(o);
+  p.ledger.submit(tasks(0, 0, 1), 0);
+  p.open(1);
+  prove(p, 1, 0.010);  // 2 queued
+  for (double nonsense : {std::nan(""), -1.0, std::numeric_limits<double>::infinity()}) {
+    p.ledger.submit(tasks(0, static_cast<std::uint32_t>(1 + p.ledger.stats().tasks_sent), 1), 0);
+    const Sent t = p.one_to(1);
+    v1::Result r = answer(t.task, truth(t.task));
+    r.set_wall_seconds(nonsense);
+    p.ledger.result(1, std::move(r), p.now);
+  }
+  p.ledger.submit(tasks(0, 100, 50), 1);
+  p.assign();
+  EXPECT_EQ(p.sent_to(1).size(), 3u) << "1 slot and 20 ms of 10 ms evaluations";
+}
+
+TEST(Ledger, QueueSecondsZeroAlwaysQueuesPrefetch) {
+  LedgerOptions o = options();
+  o.prefetch = 8;
+  o.queue_s = 0.0;
+  Pool p(o);
+  p.ledger.submit(tasks(0, 0, 1), 0);
+  p.open(1);
+  prove(p, 1, 10.0);
+  p.ledger.submit(tasks(0, 1, 50), 1);
+  p.assign();
+  EXPECT_EQ(p.sent_to(1).size(), 9u);
+}
+
 TEST(Ledger, APassedDeadlineSendsTheTaskAgainAndTheFirstResultWins) {
   Pool p;
   const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);

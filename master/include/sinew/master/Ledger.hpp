@@ -58,7 +58,11 @@ struct TaskKeyHash {
 
 struct LedgerOptions {
   std::uint32_t max_attempts = 3;
-  std::uint32_t prefetch = 1;  // tasks a proven worker holds beyond its slots
+  // Tasks a proven worker holds beyond its slots: enough for queue_s of its
+  // evaluations (from the times it reports), at least 1 and at most
+  // prefetch; queue_s 0 means always prefetch.
+  std::uint32_t prefetch = 1;
+  double queue_s = 0.0;
   double verify_fraction = 0.0;
   // How long a worker may stay silent (heartbeat interval x liveness): a
   // task a stranger alone failed waits this long for another worker.
@@ -81,7 +85,9 @@ struct LedgerOptions {
 // - Tasks go out lowest priority first, then in submission order; a task
 //   put back keeps its place at the front of its priority.
 // - A session holds at most slots + prefetch tasks, one while on probation
-//   (before its first valid result).
+//   (before its first valid result); of the prefetch, only as many as its
+//   evaluations take queue_s to run. Tasks are dealt one per session in
+//   turn, so a short queue spreads over every worker.
 // - Holders are sessions: only a session that was sent a task may answer
 //   it, and an ended session's claims end with it.
 // - A session ending while it holds one task charges that task an attempt
@@ -233,12 +239,14 @@ class Ledger {
     std::uint64_t heartbeats = 0;  // received: a worker is silent while it evaluates
     std::set<Ref> outstanding;     // tasks it holds
     std::size_t busy = 0;          // slots in use: min(outstanding, slots)
+    double evaluation_s = 0.0;     // moving average of the evaluation times it reports
   };
 
   Batch* batch_of(Ref ref);
   TaskState* state_of(Ref ref);
   std::string describe(Ref ref);
   std::size_t credit(const Session& s) const;
+  static void note_evaluation_time(Session& s, double wall_seconds);
   void refresh(Serial serial, Session& s, TimePoint now);  // busy time, hungry set
   void hold(Serial serial, Session& s, Ref ref, TimePoint now);
   void unhold(Serial serial, Session& s, Ref ref, TimePoint now);
@@ -257,6 +265,7 @@ class Ledger {
   bool holds_suspect(const Session& s);
   bool eligible(Ref ref, Serial serial, const Session& s, TimePoint now);
   bool give(Serial serial, Session& s, Ref ref, bool backup, TimePoint now, const Send& send);
+  bool take_one(Serial serial, TimePoint now, const Send& send);  // false: out of the turn
   void assign_backups(TimePoint now, const Send& send);
   void accept(Ref ref, Serial serial, Session& s, v1::Result result, TimePoint now);
   void on_worker_error(Ref ref, Serial serial, Session& s, const v1::Result& result, TimePoint now);
@@ -275,8 +284,9 @@ class Ledger {
   std::int64_t next_front_ = -1;
   std::set<std::pair<TimePoint, Ref>> in_flight_;  // held tasks by their latest send
   std::map<Serial, Session> sessions_;
-  std::set<Serial> hungry_;  // sessions with credit left
-  std::size_t proven_ = 0;   // sessions with a valid result behind them
+  std::set<Serial> hungry_;   // sessions with credit left
+  std::vector<Serial> turn_;  // assign's sessions still taking (kept for its capacity)
+  std::size_t proven_ = 0;    // sessions with a valid result behind them
   std::set<BatchId> complete_;
   std::vector<Drop> drops_;
   BatchId next_batch_ = 1;

@@ -1,17 +1,14 @@
-#include "sim/Tasks.hpp"
-
 #include <cctype>
 #include <string>
 
-#include "sim/NetworkController.hpp"
-#include "sinew/common/Scenario.hpp"
+#include "sinew/common/Results.hpp"
+#include "sinew/common/neat/Decode.hpp"
 #include "sinew/tasks/Task.hpp"
 
-namespace sinew::worker {
+namespace sinew::tasks {
 
-v1::Result run_task(const CompiledScenario& model, const v1::Genome& genome, std::uint64_t seed,
+v1::Result run_task(const TaskModel& task, const v1::Genome& genome, std::uint64_t seed,
                     bool solve_test) {
-  const TaskModel& task = model.task;
   v1::Result result;
   std::string what = v1::BenchmarkTaskConfig::Kind_Name(task.rules.kind);
   for (char& ch : what)
@@ -26,9 +23,8 @@ v1::Result run_task(const CompiledScenario& model, const v1::Genome& genome, std
     return result;
   }
   neat::Network net(decoded, task.options);
-  const tasks::TaskScore s =
-      solve_test ? tasks::champion_test(task.rules, net, decoded.hidden_count(), seed)
-                 : tasks::score_task(task.rules, net, decoded.hidden_count(), seed);
+  const TaskScore s = solve_test ? champion_test(task.rules, net, decoded.hidden_count(), seed)
+                                 : score_task(task.rules, net, decoded.hidden_count(), seed);
   result.set_outcome(v1::OUTCOME_OK);
   result.set_fitness(s.fitness);
   add_metric(result, "solved", s.solved ? 1.0 : 0.0);
@@ -43,4 +39,4 @@ v1::Result run_task(const CompiledScenario& model, const v1::Genome& genome, std
   return result;
 }
 
-}  // namespace sinew::worker
+}  // namespace sinew::tasks
