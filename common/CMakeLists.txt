@@ -2,6 +2,7 @@ add_library(sinew_common STATIC
     src/Config.cpp
     src/Dmm.cpp
     src/Log.cpp
+    src/neat/Decode.cpp
     src/neat/Genome.cpp
     src/neat/Network.cpp
     src/neat/NetworkAvx2.cpp

@@ -19,11 +19,15 @@ std::uint64_t InProcessPool::add_scenario(const v1::ScenarioConfig& compiled) {
   return hash;
 }
 
-TaskPool::BatchId InProcessPool::submit(std::vector<v1::Task> tasks, std::uint64_t priority) {
+void InProcessPool::check_scenarios(std::span<const v1::Task> tasks) const {
   for (const auto& t : tasks) {
     if (t.has_scenario_hash() && !scenarios_.contains(t.scenario_hash()))
       throw Error("a task of an unknown scenario " + std::to_string(t.scenario_hash()));
   }
+}
+
+TaskPool::BatchId InProcessPool::submit(std::vector<v1::Task> tasks, std::uint64_t priority) {
+  check_scenarios(tasks);
   const BatchId id = next_++;
   batches_[id] = Batch{priority, std::move(tasks), {}, false};
   return id;
@@ -40,12 +44,8 @@ std::vector<TaskPool::BatchId> InProcessPool::wait(std::chrono::milliseconds) {
     Batch& b = next->second;
     const auto start = std::chrono::steady_clock::now();
     b.results.reserve(b.tasks.size());
-    for (const auto& t : b.tasks) {
-      const std::uint64_t hash = t.has_scenario_hash() ? t.scenario_hash() : default_hash_;
-      v1::Result r = evaluate_(scenarios_.at(hash), t);
-      *r.mutable_id() = t.id();
-      b.results.push_back(std::move(r));
-    }
+    for (const auto& t : b.tasks)
+      b.results.push_back(evaluate_one(t));
     b.done = true;
     busy_seconds_ +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -56,6 +56,24 @@ std::vector<TaskPool::BatchId> InProcessPool::wait(std::chrono::milliseconds) {
       done.push_back(id);
   }
   return done;
+}
+
+std::vector<v1::Result> InProcessPool::evaluate(std::span<const v1::Task> tasks) {
+  check_scenarios(tasks);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<v1::Result> results;
+  results.reserve(tasks.size());
+  for (const auto& t : tasks)
+    results.push_back(evaluate_one(t));
+  busy_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return results;
+}
+
+v1::Result InProcessPool::evaluate_one(const v1::Task& task) {
+  const std::uint64_t hash = task.has_scenario_hash() ? task.scenario_hash() : default_hash_;
+  v1::Result r = evaluate_(scenarios_.at(hash), task);
+  *r.mutable_id() = task.id();
+  return r;
 }
 
 std::vector<v1::Result> InProcessPool::take(BatchId batch) {

@@ -98,8 +98,10 @@ void RunLoop::start() {
 
 // Stage "breed": generation_'s population from the last one's fitness.
 void RunLoop::breed() {
+  const auto start = Clock::now();
   if (generation_ > 0)
     evolver_->breed(fitness_, rng_);
+  breed_seconds_ = seconds_since(start);
 }
 
 // Stage "make_tasks": individual i's trial k is task i x trials + k, with
@@ -286,16 +288,8 @@ void RunLoop::record(const std::optional<v1::Result>& solve_test) {
   summary_.solved = row.solved > 0;
   finished_ = gen + 1 == total_ || (config_.stop_when_solved() && summary_.solved);
 
-  recorded_.Clear();
-  recorded_.set_generation(gen);
-  evolver_->save(recorded_);
-  recorded_.mutable_fitness()->Assign(fitness_.begin(), fitness_.end());
-  recorded_.set_rng_state(rng_.state());
-  recorded_.set_evaluations(evaluations_);
-  *recorded_.mutable_best() = best_;
-  recorded_.set_config_hash(config_hash_);
-  if ((gen + 1) % static_cast<std::uint32_t>(config_.checkpoint_every()) == 0 || finished_)
-    recorder_->checkpoint(recorded_);
+  if (!options_.out_dir.empty())  // else there is nothing to checkpoint into
+    keep_state(gen);
 
   // Breeding and recording: the master's own share of the generation.
   master_seconds_ += seconds_since(start);
@@ -311,6 +305,10 @@ void RunLoop::record(const std::optional<v1::Result>& solve_test) {
                            ? batch_busy_seconds_ / (batch_workers_ * wall_seconds_)
                            : 0.0;
   recorder_->timing(timing);
+  if (options_.observe) {
+    options_.observe(GenerationView{gen, results_, solve_test ? &*solve_test : nullptr,
+                                    evolver_.get(), breed_seconds_});
+  }
   if (options_.on_generation) {
     const double per_generation = timing.elapsed_seconds / static_cast<double>(gen + 1 - first_);
     GenerationReport report{
@@ -331,6 +329,21 @@ void RunLoop::record(const std::optional<v1::Result>& solve_test) {
   }
   ++generation_;
   make_tasks();
+}
+
+// The state after generation `gen`, kept for a checkpoint now (every
+// checkpoint_every generations, and at the end) or at an interrupt.
+void RunLoop::keep_state(std::uint32_t gen) {
+  recorded_.Clear();
+  recorded_.set_generation(gen);
+  evolver_->save(recorded_);
+  recorded_.mutable_fitness()->Assign(fitness_.begin(), fitness_.end());
+  recorded_.set_rng_state(rng_.state());
+  recorded_.set_evaluations(evaluations_);
+  *recorded_.mutable_best() = best_;
+  recorded_.set_config_hash(config_hash_);
+  if ((gen + 1) % static_cast<std::uint32_t>(config_.checkpoint_every()) == 0 || finished_)
+    recorder_->checkpoint(recorded_);
 }
 
 void RunLoop::interrupt() {

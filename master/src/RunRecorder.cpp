@@ -120,6 +120,8 @@ void RunRecorder::Csv::row(const std::string& line) {
 
 RunRecorder::RunRecorder(const fs::path& dir, bool neat, std::optional<std::uint32_t> resume_from)
     : dir_(dir) {
+  if (dir.empty())
+    return;  // records nothing
   fs::create_directories(dir / "champions");
   const auto keep = [&](const char* name, const char* header) -> long {
     if (!resume_from)
@@ -142,6 +144,8 @@ RunRecorder::RunRecorder(const fs::path& dir, bool neat, std::optional<std::uint
 }
 
 void RunRecorder::generation(const GenerationRow& r) {
+  if (!generations_)
+    return;
   const std::string network = r.best_size ? std::to_string(r.best_size->connections) + "," +
                                                 std::to_string(r.best_size->hidden_nodes) + "," +
                                                 std::to_string(r.species)
@@ -156,6 +160,8 @@ void RunRecorder::generation(const GenerationRow& r) {
 }
 
 void RunRecorder::timing(const TimingRow& r) {
+  if (!timings_)
+    return;
   timings_->row(std::to_string(r.generation) + "," + number(r.wall_seconds) + "," +
                 number(r.evaluations_per_second) + "," + std::to_string(r.workers) + "," +
                 number(r.elapsed_seconds) + "," + number(r.master_seconds) + "," +
@@ -163,6 +169,8 @@ void RunRecorder::timing(const TimingRow& r) {
 }
 
 void RunRecorder::failure(std::uint32_t generation, std::uint32_t individual, std::string reason) {
+  if (!failures_)
+    return;
   std::replace(reason.begin(), reason.end(), ',', ';');
   std::replace(reason.begin(), reason.end(), '\n', ' ');
   failures_->row(std::to_string(generation) + "," + std::to_string(individual) + "," + reason);
@@ -177,6 +185,8 @@ void RunRecorder::species(std::uint32_t generation, const std::vector<SpeciesSiz
 }
 
 void RunRecorder::champion(const v1::ChampionRecord& record, bool best) {
+  if (dir_.empty())
+    return;
   char name[32];
   std::snprintf(name, sizeof name, "gen_%05u.json", record.generation());
   const std::string json = champion_json(record);
@@ -186,14 +196,20 @@ void RunRecorder::champion(const v1::ChampionRecord& record, bool best) {
 }
 
 void RunRecorder::best(const v1::ChampionRecord& record) {
+  if (dir_.empty())
+    return;
   write_file_atomically(dir_ / "champions" / "best.json", champion_json(record));
 }
 
 void RunRecorder::solver(const v1::ChampionRecord& record) {
+  if (dir_.empty())
+    return;
   write_file_atomically(dir_ / "champions" / "solver.json", champion_json(record));
 }
 
 void RunRecorder::checkpoint(const v1::RunCheckpoint& state) {
+  if (dir_.empty())
+    return;
   write_file_atomically(checkpoint_path(), state.SerializeAsString());
 }
 

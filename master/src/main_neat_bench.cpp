@@ -29,13 +29,14 @@
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Random.hpp"
+#include "sinew/common/Results.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
 #include "sinew/common/neat/Network.hpp"
+#include "sinew/master/Evolver.hpp"
+#include "sinew/master/InProcessPool.hpp"
+#include "sinew/master/Run.hpp"
 #include "sinew/master/Stats.hpp"
-#include "sinew/master/neat/Champion.hpp"
-#include "sinew/master/neat/Neat.hpp"
-#include "sinew/tasks/PoleBalancing.hpp"
 #include "sinew/tasks/Task.hpp"
 
 namespace {
@@ -60,17 +61,14 @@ struct StudySpec {
   std::uint32_t block = 0;        // > 0: also a row per block of this many seeds
 };
 
-// A study resolved from its files.
+// A study resolved from its files: the experiment each of its runs is
+// (seed aside) and the task its in-process pool evaluates.
 struct Study {
   std::string name;
   std::string description;
-  tasks::TaskRules rules;
-  std::uint32_t inputs = 0;
-  std::uint32_t outputs = 0;
-  v1::NeatConfig config;
-  neat::Network::Options network;
+  v1::ExperimentConfig experiment;
+  tasks::TaskModel task;
   std::uint32_t seeds = 100;
-  std::uint32_t generations = 100;  // a run not solved within this many is a failure
   std::string reference;
   std::uint32_t block = 0;
 };
@@ -182,18 +180,17 @@ Study resolve(const StudySpec& spec, const std::filesystem::path& dir) {
   Study s;
   s.name = spec.name;
   s.description = spec.description;
-  const v1::BenchmarkTaskConfig t = merged(task.scenario().task(), spec.task_overlay);
-  s.rules = tasks::task_rules(t);
-  v1::ScenarioConfig scenario = task.scenario();
-  *scenario.mutable_task() = t;
-  const NetworkShape shape = network_shape(scenario);
-  s.inputs = static_cast<std::uint32_t>(shape.inputs);
-  s.outputs = static_cast<std::uint32_t>(shape.outputs);
-  s.config = merged(params.neat(), spec.overlay);
-  s.network = {t.network().mode(), t.network().bias()};
+  s.experiment = task;
+  v1::BenchmarkTaskConfig& t = *s.experiment.mutable_scenario()->mutable_task();
+  t = merged(t, spec.task_overlay);
+  *s.experiment.mutable_neat() = merged(params.neat(), spec.overlay);
+  if (spec.generations > 0)
+    s.experiment.set_generations(static_cast<int>(spec.generations));
+  s.experiment.set_stop_when_solved(true);  // a run ends at its first solver
+  s.task.rules = tasks::task_rules(t);
+  s.task.options = {t.network().mode(), t.network().bias()};
+  s.task.shape = network_shape(s.experiment.scenario());
   s.seeds = spec.seeds;
-  s.generations =
-      spec.generations > 0 ? spec.generations : static_cast<std::uint32_t>(task.generations());
   s.reference = spec.reference;
   s.block = spec.block;
   return s;
@@ -242,85 +239,73 @@ std::uint64_t neat_winner_id(std::size_t i, const std::vector<std::uint32_t>& br
   return i - first;
 }
 
-RunResult run_one(const Study& study, std::uint64_t seed) {
-  const neat::Neat engine(study.config, study.inputs, study.outputs);
-  Rng rng(evolution_seed(seed));
-  neat::Population population = engine.initial_population(rng);
-  const bool tested = champion_tested(study.rules.kind);
-  RunResult result;
-  std::vector<double> fitness;
-  std::vector<neat::Parents> lineage;
-  std::vector<std::uint32_t> bred_by;  // species id that bred each genome (after generation 0)
-  for (std::uint32_t gen = 0; gen < study.generations; ++gen) {
-    const std::size_t n = population.genomes.size();
-    fitness.assign(n, 0.0);
-    std::ptrdiff_t first = -1;
-    std::ptrdiff_t last = -1;
+// What one generation of a run says about the run (RunLoop's record stage
+// calls it): its evaluations so far, and whether and how it solved the task.
+void observe(const Study& study, std::uint64_t seed, const master::GenerationView& g,
+             RunResult& r) {
+  const std::size_t n = g.results.size();
+  r.generations = g.generation + 1;
+  r.evaluations += n;
+  r.epoch_seconds += g.breed_seconds;
+  r.species = static_cast<std::size_t>(g.evolver->species());
+  std::ptrdiff_t first = -1;
+  std::ptrdiff_t last = -1;
+  std::ptrdiff_t champion = -1;
+  if (g.solve_test != nullptr) {  // one champion a generation, NEAT 1.2.1's rule
+    ++r.solve_tests;
+    if (metric(*g.solve_test, "solved", 0.0) == 1.0) {
+      first = last = champion = g.solve_test->id().individual();
+      r.generalization = static_cast<std::uint32_t>(metric(*g.solve_test, "generalization", 0.0));
+    }
+  } else {
     for (std::size_t i = 0; i < n; ++i) {
-      neat::Network net(population.genomes[i], study.network);
-      const tasks::TaskScore s =
-          tasks::score_task(study.rules, net, population.genomes[i].hidden_count(),
-                            evaluation_seed(seed, gen, static_cast<std::uint32_t>(i), 0));
-      fitness[i] = s.fitness;
-      if (s.solved) {
+      if (metric(g.results[i], "solved", 0.0) == 1.0) {
         first = first < 0 ? static_cast<std::ptrdiff_t>(i) : first;
         last = static_cast<std::ptrdiff_t>(i);
       }
     }
-    std::ptrdiff_t champion = -1;
-    if (tested) {  // as `sinew run`: one champion a generation, NEAT 1.2.1's rule
-      const std::uint32_t c = neat::champion_to_test(population, fitness);
-      neat::Network net(population.genomes[c], study.network);
-      const tasks::TaskScore s = tasks::champion_test(
-          study.rules, net, population.genomes[c].hidden_count(), evaluation_seed(seed, gen, c, 0));
-      ++result.solve_tests;
-      if (s.solved) {
-        first = last = champion = c;
-        result.generalization = s.generalization;
-      }
-    }
-    result.generations = gen + 1;
-    result.evaluations += n;
-    if (g_trace) {
-      double hidden = 0.0;
-      double links = 0.0;
-      for (const auto& g : population.genomes) {
-        hidden += static_cast<double>(g.hidden_count());
-        links += static_cast<double>(g.links.size());
-      }
-      std::printf(
-          "seed %llu gen %u: best %.4f, %zu species, threshold %.3f, mean hidden %.2f, "
-          "mean links %.2f\n",
-          static_cast<unsigned long long>(seed), gen,
-          *std::max_element(fitness.begin(), fitness.end()), population.species.size(),
-          population.compatibility_threshold, hidden / static_cast<double>(n),
-          links / static_cast<double>(n));
-    }
-    if (first >= 0) {
-      const auto& g = population.genomes[static_cast<std::size_t>(first)];
-      result.solved = true;
-      result.hidden = g.hidden_count();
-      result.links = static_cast<std::size_t>(std::count_if(
-          g.links.begin(), g.links.end(), [](const neat::LinkGene& l) { return l.enabled; }));
-      const auto winner =
-          static_cast<std::size_t>(neat_winner(study.rules.kind, champion, first, last));
-      result.neat_evaluations =
-          static_cast<std::uint64_t>(n) * gen + neat_winner_id(winner, bred_by);
-      break;
-    }
-    std::vector<std::uint32_t> species_id(n);
-    for (const neat::Species& sp : population.species) {
-      for (std::uint32_t m : sp.members)
-        species_id[m] = sp.id;
-    }
-    const auto t0 = Clock::now();
-    engine.epoch(population, fitness, rng, &lineage);
-    result.epoch_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-    bred_by.resize(lineage.size());
-    for (std::size_t i = 0; i < lineage.size(); ++i)
-      bred_by[i] = species_id[lineage[i].mom];
   }
-  result.species = population.species.size();
+  if (g_trace) {
+    double best = 0.0;
+    double hidden = 0.0;
+    double links = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      best = std::max(best, g.results[i].fitness());
+      const master::GenomeSize size = g.evolver->genome_size(i);
+      hidden += size.hidden_nodes;
+      links += size.connections;
+    }
+    std::printf(
+        "seed %llu gen %u: best %.4f, %d species, mean hidden %.2f, mean enabled links %.2f\n",
+        static_cast<unsigned long long>(seed), g.generation, best, g.evolver->species(),
+        hidden / static_cast<double>(n), links / static_cast<double>(n));
+  }
+  if (first < 0)
+    return;
+  const master::GenomeSize size = g.evolver->genome_size(static_cast<std::size_t>(first));
+  r.solved = true;
+  r.hidden = static_cast<std::size_t>(size.hidden_nodes);
+  r.links = static_cast<std::size_t>(size.connections);
+  const auto winner =
+      static_cast<std::size_t>(neat_winner(study.task.rules.kind, champion, first, last));
+  r.neat_evaluations =
+      static_cast<std::uint64_t>(n) * g.generation + neat_winner_id(winner, g.evolver->bred_by());
+}
+
+// One run of the study, through the run loop every front end uses
+// (master::run_experiment), on a pool that scores the task in this thread
+// and writes no files.
+RunResult run_one(const Study& study, std::uint64_t seed) {
+  v1::ExperimentConfig config = study.experiment;
+  config.set_seed(seed);
+  master::InProcessPool pool(
+      config.scenario(), [&study](const v1::ScenarioConfig&, const v1::Task& task) {
+        return tasks::run_task(study.task, task.genome(), task.seed(), task.solve_test());
+      });
+  RunResult result;
+  master::RunOptions options;  // no out_dir: no files
+  options.observe = [&](const master::GenerationView& g) { observe(study, seed, g, result); };
+  master::run_experiment(config, pool, options);
   return result;
 }
 
@@ -397,7 +382,7 @@ void run_study(const Study& study, std::uint64_t first_seed, unsigned jobs) {
   std::uint64_t solve_tests = 0;
   for (const RunResult& r : results) {
     epoch_seconds += r.epoch_seconds;
-    epochs += r.solved ? r.generations - 1 : r.generations;
+    epochs += r.generations - 1;  // the last generation is not bred from
     solve_tests += r.solve_tests;
   }
   const Rows all = collect(results, 0, results.size(), first_seed);
@@ -406,9 +391,9 @@ void run_study(const Study& study, std::uint64_t first_seed, unsigned jobs) {
       " hidden neurons mean (sd) | enabled links mean | NEAT 1.2.1 count mean | compare with |\n";
   const char* rule = "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::printf("\n%s: %s\n", study.name.c_str(), study.description.c_str());
-  std::printf("population %d, %u seeds from %llu, at most %u generations\n",
-              study.config.population(), study.seeds, static_cast<unsigned long long>(first_seed),
-              study.generations);
+  std::printf("population %d, %u seeds from %llu, at most %d generations\n",
+              study.experiment.neat().population(), study.seeds,
+              static_cast<unsigned long long>(first_seed), study.experiment.generations());
   std::printf("%s%s", header, rule);
   print_row("", all, study.reference);
   if (study.block > 0 && study.block < study.seeds) {
@@ -422,7 +407,7 @@ void run_study(const Study& study, std::uint64_t first_seed, unsigned jobs) {
   std::printf(
       "evaluations: every genome of every generation up to the solving one; NEAT 1.2.1's "
       "count: population x (generation - 1) + the winner's genome id\n");
-  if (champion_tested(study.rules.kind) && !all.generalization.empty()) {
+  if (champion_tested(study.task.rules.kind) && !all.generalization.empty()) {
     const Summary s = summarize(all.generalization);
     std::printf(
         "generalisation of the solvers (of 625): mean %.1f, min %.0f, max %.0f; %llu solve "
@@ -501,11 +486,11 @@ int main(int argc, char** argv) {
       if (seeds > 0)
         s.seeds = seeds;
       if (generations > 0)
-        s.generations = generations;
+        s.experiment.set_generations(static_cast<int>(generations));
       if (population > 0)
-        s.config.set_population(population);
+        s.experiment.mutable_neat()->set_population(population);
       for (const std::string& text : sets)
-        s.config = merged(s.config, text);
+        *s.experiment.mutable_neat() = merged(s.experiment.neat(), text);
       run_study(s, first_seed, jobs);
     }
   } catch (const ConfigError& e) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_set>
 
 #include "sinew/common/Error.hpp"
 
@@ -91,30 +90,40 @@ std::string validate(const Genome& g) {
   }
   std::vector<std::uint32_t> in_degree(g.neurons.size(), 0);
   std::vector<std::uint32_t> out_degree(g.neurons.size(), 0);
-  std::unordered_set<std::uint64_t> pairs;
-  pairs.reserve(g.links.size() * 2);
+  // No allocation per link: a genome is validated once per evaluation.
+  std::vector<std::uint64_t> pairs(g.links.size());
   for (std::size_t k = 0; k < g.links.size(); ++k) {
     const LinkGene& l = g.links[k];
-    const std::string which = "link " + std::to_string(l.innovation);
+    const auto which = [&l] { return "link " + std::to_string(l.innovation); };
     if (k > 0 && l.innovation <= g.links[k - 1].innovation)
-      return "link innovations not strictly increasing at " + which;
+      return "link innovations not strictly increasing at " + which();
     const std::ptrdiff_t from = g.neuron_index(l.from);
     const std::ptrdiff_t to = g.neuron_index(l.to);
     if (from < 0)
-      return which + " comes from missing neuron " + std::to_string(l.from);
+      return which() + " comes from missing neuron " + std::to_string(l.from);
     if (to < 0)
-      return which + " goes to missing neuron " + std::to_string(l.to);
+      return which() + " goes to missing neuron " + std::to_string(l.to);
     if (static_cast<std::size_t>(to) <= g.inputs)
-      return which + " ends on input or bias " + std::to_string(l.to);
+      return which() + " ends on input or bias " + std::to_string(l.to);
     if (!std::isfinite(l.weight))
-      return which + " has a non-finite weight";
-    if (!pairs.insert((static_cast<std::uint64_t>(l.from) << 32) | l.to).second) {
-      return which + " duplicates the link " + std::to_string(l.from) + " -> " +
-             std::to_string(l.to);
-    }
+      return which() + " has a non-finite weight";
+    pairs[k] = (static_cast<std::uint64_t>(l.from) << 32) | l.to;
     if (l.from != l.to) {
       ++out_degree[static_cast<std::size_t>(from)];
       ++in_degree[static_cast<std::size_t>(to)];
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  if (std::adjacent_find(pairs.begin(), pairs.end()) != pairs.end()) {
+    // The first link (in gene order) whose pair an earlier link has.
+    for (std::size_t k = 1; k < g.links.size(); ++k) {
+      const LinkGene& l = g.links[k];
+      for (std::size_t j = 0; j < k; ++j) {
+        if (g.links[j].from == l.from && g.links[j].to == l.to) {
+          return "link " + std::to_string(l.innovation) + " duplicates the link " +
+                 std::to_string(l.from) + " -> " + std::to_string(l.to);
+        }
+      }
     }
   }
   for (std::size_t i = fixed; i < g.neurons.size(); ++i) {

@@ -100,11 +100,7 @@ struct NetworkModel {
 };
 
 // A benchmark task instead of a robot (scenario.task): no world at all.
-struct TaskModel {
-  tasks::TaskRules rules;
-  neat::Network::Options options;
-  NetworkShape shape;
-};
+using TaskModel = tasks::TaskModel;
 
 // Fixed world settings that the config does not expose (docs/physics.md).
 inline constexpr double kSurfaceLayer = 0.001;          // m of allowed penetration

@@ -12,6 +12,7 @@
 
 #include "sim/DmmController.hpp"
 #include "sim/Model.hpp"
+#include "sinew/common/neat/Decode.hpp"
 #include "sinew/common/neat/Network.hpp"
 
 namespace sinew::worker {
@@ -20,13 +21,6 @@ namespace sinew::worker {
 // whose range is (0, 1) (sigmoid_steepened, sigmoid, gaussian, step), so the
 // range's middle commands the middle of the joint; else clamp(y, -1, 1).
 double output_to_command(neat::Activation activation, double y);
-
-// Decodes genome.neat for a network of `shape` (bias not counted in its
-// inputs): false with a one-line `error` naming the problem if it is
-// missing, invalid (neat::validate) or of another shape. `what` names the
-// consumer in the message ("the sc controller", "the xor task").
-bool decode_network(const v1::Genome& genome, const NetworkShape& shape, const std::string& what,
-                    neat::Genome& out, std::string& error);
 
 class NetworkController {
  public:

@@ -14,7 +14,6 @@
 #include "sim/Model.hpp"
 #include "sim/NetworkController.hpp"
 #include "sim/SinusoidController.hpp"
-#include "sim/Tasks.hpp"
 #include "sim/World.hpp"
 #include "sinew/common/Random.hpp"
 
@@ -300,7 +299,7 @@ v1::Result evaluate(const CompiledScenario& scenario, const v1::Genome& genome, 
                     const EvaluationOptions& options) {
   try {
     if (scenario.is_task)
-      return run_task(scenario, genome, seed, options.solve_test);
+      return tasks::run_task(scenario.task, genome, seed, options.solve_test);
     init_physics();
     return run(scenario, genome, seed, options);
   } catch (const std::exception& e) {

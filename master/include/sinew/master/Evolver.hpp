@@ -54,6 +54,10 @@ class Evolver {
   virtual std::size_t champion_to_test(std::span<const double> fitness) = 0;
   // The current generation's species by id and size (empty for the GA).
   virtual std::vector<SpeciesSize> species_sizes() const = 0;
+  // NEAT: the id of the species (of the generation before) whose offspring
+  // each individual of the current generation is, as NEAT breeds species by
+  // species. Empty in generation 0, after restore() and for the GA.
+  virtual std::vector<std::uint32_t> bred_by() const { return {}; }
 
   // The current generation's state into cp (population, and NEAT's
   // species and innovations); restore() reads it back.

@@ -28,6 +28,8 @@ class InProcessPool final : public TaskPool {
   BatchId submit(std::vector<v1::Task> tasks, std::uint64_t priority) override;
   std::vector<BatchId> wait(std::chrono::milliseconds timeout) override;
   std::vector<v1::Result> take(BatchId batch) override;
+  // One batch at once, evaluated where it is (no copy of its tasks).
+  std::vector<v1::Result> evaluate(std::span<const v1::Task> tasks) override;
   int workers() const override { return 1; }
   double busy_seconds() const override { return busy_seconds_; }
 
@@ -38,6 +40,9 @@ class InProcessPool final : public TaskPool {
     std::vector<v1::Result> results;
     bool done = false;
   };
+
+  void check_scenarios(std::span<const v1::Task> tasks) const;  // else sinew::Error
+  v1::Result evaluate_one(const v1::Task& task);
 
   Evaluate evaluate_;
   std::uint64_t default_hash_ = 0;

@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "sinew/master/BatchEvaluator.hpp"
@@ -34,14 +35,30 @@ struct GenerationReport {
   int solved = 0;  // evaluations that solved a benchmark task
 };
 
+class Evolver;
+
+// What the record stage saw of a generation, for a tool that studies runs
+// as they go (sinew-neat-bench); valid only during the call.
+struct GenerationView {
+  std::uint32_t generation = 0;
+  std::span<const v1::Result> results;     // one per individual, trials combined
+  const v1::Result* solve_test = nullptr;  // its champion's solve test, if one ran
+  const Evolver* evolver = nullptr;        // the generation evaluated, before breeding
+  double breed_seconds = 0;                // spent breeding it from the last one
+};
+
 struct RunOptions {
   RunOptions() = default;
   // A run in `dir`, with no progress line (tests, tools).
   RunOptions(std::filesystem::path dir) : out_dir(std::move(dir)) {}  // NOLINT: implicit on purpose
 
-  std::filesystem::path out_dir;  // the run directory; created, must not hold results
+  // The run directory; created, must not hold results. Empty: the run
+  // writes no files (its results reach `observe` alone).
+  std::filesystem::path out_dir;
   // Called after each generation (the progress line). May be empty.
   std::function<void(const GenerationReport&)> on_generation;
+  // Also called after each generation, with the whole of it. May be empty.
+  std::function<void(const GenerationView&)> observe;
   // Continue the run in out_dir from its checkpoint instead of starting one.
   bool resume = false;
   // Where the run's own log lines go (a study gives each run its log.txt);

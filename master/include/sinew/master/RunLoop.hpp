@@ -87,6 +87,7 @@ class RunLoop {
   void combine(const std::vector<v1::Result>& trial_results);
   void make_solve_test();
   void record(const std::optional<v1::Result>& solve_test);
+  void keep_state(std::uint32_t gen);
   v1::ChampionRecord champion_record(std::uint32_t individual, const v1::Result& result) const;
 
   v1::ExperimentConfig config_;
@@ -121,6 +122,7 @@ class RunLoop {
   Clock::time_point session_start_;
   Clock::time_point batch_start_;
   double master_seconds_ = 0;
+  double breed_seconds_ = 0;  // of the generation in hand
   PoolSample pool_at_submit_;
   double wall_seconds_ = 0;        // of the generation's batch
   double batch_busy_seconds_ = 0;  // the pool's, during that batch

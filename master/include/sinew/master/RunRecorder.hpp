@@ -60,7 +60,8 @@ struct TimingRow {
 // checkpoint are replaced atomically.
 class RunRecorder {
  public:
-  // Opens the run's files in `dir` (prepared by prepare_run_directory).
+  // Opens the run's files in `dir` (prepared by prepare_run_directory); an
+  // empty `dir` records nothing (a run studied in memory: sinew-neat-bench).
   // A new run (`resume_from` empty) starts every file afresh; a resumed one
   // keeps the rows of generations before *resume_from and rewrites the rest,
   // so the finished run is byte-identical to one that never stopped.

@@ -8,8 +8,10 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "sinew/common/Scenario.hpp"
 #include "sinew/common/neat/Network.hpp"
 #include "sinew/v1/config.pb.h"
+#include "sinew/v1/wire.pb.h"
 
 namespace sinew::tasks {
 
@@ -51,5 +53,22 @@ TaskScore score_task(const TaskRules& rules, neat::Network& network, std::size_t
 // starts (tried only when the first holds). Other tasks: score_task.
 TaskScore champion_test(const TaskRules& rules, neat::Network& network, std::size_t hidden,
                         std::uint64_t seed);
+
+// A benchmark task as a scenario compiles it: its rules, and the network
+// its genomes build.
+struct TaskModel {
+  TaskRules rules;
+  neat::Network::Options options;
+  NetworkShape shape;
+};
+
+// One task of a benchmark scenario, as the worker evaluates it and
+// sinew-neat-bench's in-process pool does: the network of genome.neat
+// scored on the task (with `solve_test`, its champion test instead), as a
+// result with the metrics "solved", then "error" (xor) or "steps" (pole
+// tasks, but a champion-tested task's plain score) and "generalization"
+// (a champion test). A genome that does not fit is OUTCOME_INVALID_GENOME.
+v1::Result run_task(const TaskModel& task, const v1::Genome& genome, std::uint64_t seed,
+                    bool solve_test = false);
 
 }  // namespace sinew::tasks
