@@ -203,10 +203,13 @@ std::size_t Ledger::held(Serial session) const {
 
 void Ledger::hold(Serial serial, Session& s, Ref ref, TimePoint now) {
   s.outstanding.insert(ref);
+  if (state_of(ref)->suspect)
+    s.suspects.insert(ref);
   refresh(serial, s, now);
 }
 
 void Ledger::unhold(Serial serial, Session& s, Ref ref, TimePoint now) {
+  s.suspects.erase(ref);
   if (s.outstanding.erase(ref) > 0)
     refresh(serial, s, now);
 }
@@ -336,6 +339,7 @@ void Ledger::end(Serial serial, Ending why, TimePoint now) {
     requeue(ref, to_string(why), held.size() == 1 && charges(s, ref, why));
   }
   s.outstanding.clear();
+  s.suspects.clear();
   refresh(serial, s, now);
   hungry_.erase(serial);
   if (s.results_ok > 0)
@@ -398,10 +402,6 @@ bool Ledger::proven_for(Ref ref, TimePoint now) {
   return false;
 }
 
-bool Ledger::holds_suspect(const Session& s) {
-  return std::any_of(s.outstanding.begin(), s.outstanding.end(),
-                     [this](Ref ref) { return state_of(ref)->suspect; });
-}
 
 // --- Giving tasks ----------------------------------------------------------
 
@@ -500,7 +500,7 @@ bool Ledger::take_one(Serial serial, TimePoint now, const Send& send) {
   if (it == sessions_.end())
     return false;
   Session& s = it->second;
-  if (s.outstanding.size() >= credit(s) || holds_suspect(s))
+  if (s.outstanding.size() >= credit(s) || !s.suspects.empty())
     return false;  // full, or sent nothing more until it answers
   auto pick = std::find_if(queue_.begin(), queue_.end(), [&](const auto& entry) {
     return eligible(entry.second, serial, s, now);
@@ -514,7 +514,7 @@ void Ledger::assign_backups(TimePoint now, const Send& send) {
   std::vector<Serial> idle;
   for (Serial serial : hungry_) {
     Session& s = sessions_.at(serial);
-    if (s.outstanding.size() < std::min<std::size_t>(s.slots, credit(s)) && !holds_suspect(s))
+    if (s.outstanding.size() < std::min<std::size_t>(s.slots, credit(s)) && s.suspects.empty())
       idle.push_back(serial);
   }
   if (idle.empty())

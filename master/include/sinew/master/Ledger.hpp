@@ -238,6 +238,7 @@ class Ledger {
     std::uint64_t results_ok = 0;  // valid results delivered; 0 means on probation
     std::uint64_t heartbeats = 0;  // received: a worker is silent while it evaluates
     std::set<Ref> outstanding;     // tasks it holds
+    std::set<Ref> suspects;        // the suspect ones among them: it gets no more until it answers
     std::size_t busy = 0;          // slots in use: min(outstanding, slots)
     double evaluation_s = 0.0;     // moving average of the evaluation times it reports
   };
@@ -262,7 +263,6 @@ class Ledger {
   bool may_give(Ref ref, Serial serial, const Session& s, TimePoint now);
   bool voted(Ref ref, Serial serial);
   bool proven_for(Ref ref, TimePoint now);
-  bool holds_suspect(const Session& s);
   bool eligible(Ref ref, Serial serial, const Session& s, TimePoint now);
   bool give(Serial serial, Session& s, Ref ref, bool backup, TimePoint now, const Send& send);
   bool take_one(Serial serial, TimePoint now, const Send& send);  // false: out of the turn
