@@ -12,6 +12,7 @@ packages=(
   libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev clang-format
   nlohmann-json3-dev
+  iproute2 nftables
 )
 if [ "${1:-}" = --with-browser ]; then
   packages+=(chromium)

@@ -46,6 +46,21 @@ if(SINEW_BUILD_INTEGRATION_TESTS AND SINEW_REPORT)
   set_tests_properties(ReportInBrowser PROPERTIES TIMEOUT 180)
 endif()
 
+# Hosts in network namespaces (tests/netns/netns_test.sh; needs root): a
+# master and three workers over veths with CURVE, delay and jitter (the
+# relay below: this kernel has no netem), packet loss (nftables), a
+# partition, a slow link and a master restarted; outputs equal a local run.
+if(SINEW_BUILD_INTEGRATION_TESTS)
+  add_executable(sinew-delay-relay ${CMAKE_CURRENT_SOURCE_DIR}/netns/delay_relay.cpp)
+  target_link_libraries(sinew-delay-relay PRIVATE CLI11::CLI11 Threads::Threads)
+  add_test(NAME NetworkNamespaces
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns/netns_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(NetworkNamespaces PROPERTIES TIMEOUT 180)
+  if(TARGET test_integration)
+    add_dependencies(test_integration sinew-delay-relay)
+  endif()
+endif()
+
 # The water tests check the drag model's functions (worker/src/sim/Water.hpp)
 # directly, besides whole evaluations.
 if(TARGET test_worker)
