@@ -121,6 +121,42 @@ TEST_F(Curve, RefusedWorkersSayWhyAndStop) {
   EXPECT_EQ(master.wait(10s), 130);
 }
 
+TEST_F(Curve, AWrongMasterKeyIsNamedAndTheWorkerStops) {
+  Background master(master_args(dir_ / "run", 0), dir_ / "master.log");
+  auto args = worker_args("good");
+  args.back() = (dir_ / "stranger.pub").string();  // not the master's public key
+  Background w(args, dir_ / "good.log");
+  EXPECT_EQ(w.wait(60s), 1);
+  EXPECT_THAT(read_file(dir_ / "good.log"),
+              HasSubstr("--master-key is not its public key (the security handshake failed"));
+  EXPECT_THAT(read_file(dir_ / "good.log"), HasSubstr("giving up after 3 failed handshakes"));
+  master.signal(SIGTERM);
+  EXPECT_EQ(master.wait(10s), 130);
+}
+
+TEST_F(Curve, AWorkerBehindARelayWaitsForItsMasterToComeUp) {
+  // An ssh tunnel, a port forward or a proxy accepts the worker's connection
+  // and closes it while the master is down (not started yet, restarting):
+  // the handshake fails, but nothing is wrong with the keys, so the worker
+  // must wait for the master as it does when nothing listens.
+  const std::string relay_port = loopback_endpoint(43).substr(std::string("tcp://").size());
+  Background relay({delay_relay(), "--listen", relay_port, "--to",
+                    endpoint_.substr(std::string("tcp://").size())},
+                   dir_ / "relay.log");
+  auto args = worker_args("good");
+  args[2] = "tcp://" + relay_port;
+  args.insert(args.end(), {"--heartbeat-ms", "100"});
+  Background w(args, dir_ / "good.log");
+  std::this_thread::sleep_for(3s);  // dozens of closed connections
+  ASSERT_EQ(w.wait(0ms), -1) << read_file(dir_ / "good.log");
+  EXPECT_THAT(read_file(dir_ / "good.log"), Not(HasSubstr("CURVE")));
+  Background master(master_args(dir_ / "run", 0), dir_ / "master.log");
+  ASSERT_EQ(master.wait(60s), 0) << read_file(dir_ / "master.log");
+  EXPECT_THAT(read_file(dir_ / "run" / "log.txt"), HasSubstr("worker good joined"));
+  EXPECT_THAT(read_file(dir_ / "good.log"),
+              HasSubstr("closed the connection before the master answered"));
+}
+
 TEST_F(Curve, AMasterBeyondLoopbackWithoutCurveRefusesToStart) {
   for (const std::string command : {"run", "experiment"}) {
     const std::string config =

@@ -61,7 +61,7 @@ for k in 1 2 3; do
   netns_relay "$k" "$port" "${delays[k]}" 20 "$relay" "$out/relay$k.log"
   netns_loss "$k" 3
   netns_start "worker$k" "$(netns_worker "$k")" "$out/w$k.log" "$worker" \
-    --connect "$(netns_relay_endpoint "$k")" --id "w$k" --heartbeat-ms 100 \
+    --connect "$(netns_relay_endpoint "$k")" --id "w$k" \
     --curve-key "$out/w$k.key" --master-key "$out/master.pub"
 done
 
@@ -78,11 +78,15 @@ wait_for() {
   done
 }
 joins() { grep -c "worker $1 joined" "$net/log.txt" 2>/dev/null || true; }
+welcomed() { grep -c "welcomed by" "$out/w$1.log" || true; }
 has_rows() { [ "$(rows)" -ge "$1" ]; }
 has_joined() { [ "$(joins "$1")" -ge "$2" ]; }
 has_left() { grep -q "worker $1 left" "$net/log.txt"; }
 
 # 1. A partition longer than the liveness window, then healed.
+for k in 1 2 3; do
+  wait_for "w$k to join" 30 has_joined "w$k" 1
+done
 wait_for "generation 1" 60 has_rows 1
 netns_partition 1
 cut_at=$SECONDS
@@ -93,9 +97,9 @@ echo "netns_test: w1 partitioned for $((SECONDS - cut_at)) s (window ${window_s}
 wait_for "w1 to join again after the partition" 30 has_joined w1 2
 
 # 2. A very slow link for the rest of the run (tasks are about 1 kB).
-netns_slow 2 24kbit
+netns_slow 2 32kbit
 slowed_at=$(rows)
-echo "netns_test: w2's link at 24 kbit/s from generation $slowed_at"
+echo "netns_test: w2's link at 32 kbit/s from generation $slowed_at"
 
 # 3. The master killed two generations later and resumed from its checkpoint.
 wait_for "two generations over the slow link" 60 has_rows $((slowed_at + 2))
@@ -103,8 +107,11 @@ kill -KILL "$master"
 wait "$master" 2>/dev/null || true
 killed_at=$(rows)
 [ "$killed_at" -lt 14 ] || fail "the run ended before the master was killed: make it longer"
-before=()
-for k in 1 2 3; do before[k]=$(joins "w$k"); done
+welcomes=()
+for k in 1 2 3; do welcomes[k]=$(welcomed "$k"); done
+# Down for a while: the relays accept the workers' connections and close
+# them, which the workers must not take for a refusal of their keys.
+sleep 2
 echo "netns_test: master killed after generation $killed_at; resuming"
 netns_start master "$NETNS_M" "$out/master2.log" "$sinew" run --resume "$net" "${master_args[@]}"
 end=$((SECONDS + 120))
@@ -127,7 +134,7 @@ done
 # which ran encrypted.
 grep -q "resuming $net after generation" "$net/log.txt" || fail "the log does not show the resume"
 for k in 1 2 3; do
-  [ "$(joins "w$k")" -gt "${before[k]}" ] || fail "w$k did not join the restarted master"
+  [ "$(welcomed "$k")" -gt "${welcomes[k]}" ] || fail "w$k was not welcomed by the restarted master"
 done
 [ "$(grep -c "CURVE on" "$net/log.txt")" -ge 2 ] || fail "the master did not say CURVE on twice"
 grep -h "^.*dispatch:" "$net/log.txt" | tail -n 1

@@ -34,6 +34,9 @@ std::string evaluator() {
 std::string neat_bench() {
   return (binary_dir() / "master" / "sinew-neat-bench").string();
 }
+std::string delay_relay() {
+  return (binary_dir() / "tests" / "sinew-delay-relay").string();
+}
 std::string quickstart() {
   return (source_dir() / "configs" / "quickstart.yaml").string();
 }

@@ -18,6 +18,7 @@ std::string sinew();
 std::string worker();
 std::string evaluator();
 std::string neat_bench();
+std::string delay_relay();  // tests/netns/delay_relay.cpp
 std::string quickstart();
 
 // A loopback endpoint on a port that differs per test process and `salt`,

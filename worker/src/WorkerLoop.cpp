@@ -1,12 +1,16 @@
 #include "sinew/worker/WorkerLoop.hpp"
 
+#include <netdb.h>
+#include <poll.h>
 #include <pthread.h>
 #include <spdlog/spdlog.h>
+#include <sys/socket.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -215,16 +219,73 @@ std::string handshake_problem(std::uint16_t event, std::uint32_t value, bool cur
          " (the security handshake failed: " + detail + ")";
 }
 
+// Whether a ZeroMQ peer answers at a tcp:// endpoint within `wait`: a ZMTP
+// peer sends its greeting (first byte 0xFF) as soon as a connection opens. A
+// relay, tunnel or port forward whose master is down accepts the worker's
+// connection and closes it without a byte, and ZeroMQ reports that as a
+// failed handshake too; such failures say nothing about the keys. Endpoints
+// it cannot probe (ipc://, unparsable) count as answering.
+bool zmtp_peer_answers(const std::string& endpoint, std::chrono::milliseconds wait) {
+  const std::string scheme = "tcp://";
+  const auto colon = endpoint.rfind(':');
+  if (endpoint.rfind(scheme, 0) != 0 || colon == std::string::npos || colon < scheme.size())
+    return true;
+  std::string host = endpoint.substr(scheme.size(), colon - scheme.size());
+  if (host.size() > 1 && host.front() == '[' && host.back() == ']')
+    host = host.substr(1, host.size() - 2);
+  addrinfo hints{};
+  hints.ai_socktype = SOCK_STREAM;
+  addrinfo* address = nullptr;
+  if (::getaddrinfo(host.c_str(), endpoint.substr(colon + 1).c_str(), &hints, &address) != 0)
+    return true;
+  const int fd = ::socket(address->ai_family, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  bool answered = false;
+  if (fd >= 0) {
+    const auto end = Clock::now() + wait;
+    ::connect(fd, address->ai_addr, address->ai_addrlen);  // EINPROGRESS; poll says when
+    pollfd p{fd, POLLIN, 0};  // data, or the end of the connection (POLLHUP, POLLERR)
+    while (true) {
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now()).count();
+      const int ready = left > 0 ? ::poll(&p, 1, static_cast<int>(left)) : 0;
+      if (ready < 0 && errno == EINTR)
+        continue;
+      if (ready <= 0)
+        break;  // nothing within `wait`
+      unsigned char first = 0;
+      const ssize_t n = ::recv(fd, &first, 1, 0);
+      if (n < 0 && (errno == EAGAIN || errno == EINTR))
+        continue;
+      answered = n == 1 && first == 0xFF;
+      break;  // a byte, or closed, refused or reset
+    }
+    ::close(fd);
+  }
+  ::freeaddrinfo(address);
+  return answered;
+}
+
+// Failed handshakes, over sessions. One that may be a relay's (the connection
+// closed before the master answered) counts only while a ZMTP peer answers
+// and no relay has been seen without its master for a while: ZeroMQ tells of
+// failures after the fact, so those of connections made while the master was
+// down may be read just after it came up.
+struct Handshakes {
+  int refused = 0;                   // in a row
+  Clock::time_point master_missing;  // when a relay was last seen without its master
+};
+constexpr std::chrono::seconds kRelayGrace{2};
+
 class Session {
  public:
   Session(zmq::context_t& ctx, const WorkerOptions& opts, ScenarioCache& cache, Watchdog& watchdog,
-          int& refused_handshakes)
+          Handshakes& handshakes)
       : opts_(opts),
         cache_(cache),
         watchdog_(watchdog),
         socket_(ctx, zmq::socket_type::dealer),
         monitor_(ctx, zmq::socket_type::pair),
-        refused_handshakes_(refused_handshakes) {
+        handshakes_(handshakes) {
     // Handshake failures are told only to a socket monitor: without it a
     // refused worker would see a master that is silent for ever.
     static std::atomic<int> monitors{0};
@@ -373,18 +434,38 @@ class Session {
       std::memcpy(&value, static_cast<const char*>(event[0].data()) + 2, sizeof value);
       event.clear();
       if (id == ZMQ_EVENT_HANDSHAKE_SUCCEEDED) {
-        refused_handshakes_ = 0;
+        handshakes_.refused = 0;
         continue;
       }
+      if (id == ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL && perhaps_a_relay_without_master())
+        continue;
       const std::string why = handshake_problem(id, value, !opts_.curve_server_key.empty());
-      if (++refused_handshakes_ >= kMaxRefusedHandshakes) {
+      if (++handshakes_.refused >= kMaxRefusedHandshakes) {
         spdlog::error("cannot join the master {}: {}; giving up after {} failed handshakes",
-                      opts_.endpoint, why, refused_handshakes_);
+                      opts_.endpoint, why, handshakes_.refused);
         return SessionEnd::kRejected;
       }
       spdlog::warn("master {}: {}", opts_.endpoint, why);
     }
     return std::nullopt;
+  }
+
+  // A connection that closed during its handshake: a relay, tunnel or port
+  // forward whose master is down (or was, a moment ago), not a wrong key.
+  bool perhaps_a_relay_without_master() {
+    const auto now = Clock::now();
+    if (zmtp_peer_answers(opts_.endpoint, std::chrono::seconds(1)))
+      return now - handshakes_.master_missing < kRelayGrace;
+    handshakes_.master_missing = now;
+    handshakes_.refused = 0;
+    if (!told_no_master_) {
+      spdlog::warn(
+          "master {}: something there (a relay, tunnel or port forward) closed the connection "
+          "before the master answered; waiting for the master",
+          opts_.endpoint);
+      told_no_master_ = true;
+    }
+    return true;
   }
 
   void fill_hello(v1::Envelope& env) const {
@@ -509,7 +590,8 @@ class Session {
   Watchdog& watchdog_;
   zmq::socket_t socket_;
   zmq::socket_t monitor_;  // handshake events of socket_
-  int& refused_handshakes_;
+  Handshakes& handshakes_;
+  bool told_no_master_ = false;  // that a relay closed connections, in this session's log
   std::string header_;
   std::chrono::milliseconds interval_;
   int liveness_;
@@ -541,13 +623,13 @@ int run_worker(const WorkerOptions& options) {
   ScenarioCache cache;
   Watchdog watchdog;
   auto backoff = options.backoff_initial;
-  int refused_handshakes = 0;  // in a row, over sessions
+  Handshakes handshakes;
   spdlog::info("worker {} connecting to {}", options.id, options.endpoint);
   while (options.stop == nullptr || !options.stop->load()) {
     SessionEnd end;
     bool was_welcomed = false;
     {
-      Session session(ctx, options, cache, watchdog, refused_handshakes);
+      Session session(ctx, options, cache, watchdog, handshakes);
       end = session.run();
       was_welcomed = session.welcomed();
     }
