@@ -129,10 +129,13 @@ netns_start() {
 
 # A relay for worker K's link: port 6000+K of the master host, forwarding
 # to PORT there after DELAY ms plus up to JITTER ms, each way.
+# Its pid goes in NETNS_RELAY_PIDS[K].
+NETNS_RELAY_PIDS=()
 netns_relay() {
   local k=$1 port=$2 delay=$3 jitter=$4 relay=$5 log=$6 pid
   netns_start pid "$NETNS_M" "$log" "$relay" --listen "$NETNS_MASTER_IP:$((6000 + k))" \
     --to "$NETNS_MASTER_IP:$port" --delay-ms "$delay" --jitter-ms "$jitter" --seed "$k"
+  NETNS_RELAY_PIDS[k]=$pid
   for _ in $(seq 100); do
     grep -q "delay-relay: " "$log" 2>/dev/null && return 0
     sleep 0.05
@@ -162,3 +165,6 @@ netns_slow() {
   ip netns exec "$(netns_worker "$k")" tc qdisc replace dev eth0 root tbf rate "$rate" burst 2kb latency 5s
   ip netns exec "$NETNS_M" tc qdisc replace dev "w$k" root tbf rate "$rate" burst 2kb latency 5s
 }
+
+# Worker host K's loss rules gone.
+netns_no_loss() { ip netns exec "$(netns_worker "$1")" nft delete table inet sinew_loss 2>/dev/null || true; }

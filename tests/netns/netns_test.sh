@@ -36,7 +36,8 @@ trap 'exit 130' INT TERM
 
 # Heartbeats every 100 ms and a liveness window of 1 s, so the partition
 # below need last only 3 s; checkpoints every generation.
-run_config=("$src/configs/quickstart.yaml" --generations 14 --set ga.population=16
+generations=20  # the faults below are over by generation 10 or so on a 2-core machine
+run_config=("$src/configs/quickstart.yaml" --generations $generations --set ga.population=16
   --set dispatch.heartbeat_interval_ms=100 --set dispatch.liveness=10
   --set dispatch.min_task_deadline_ms=5000 --set checkpoint_every=1)
 window_s=1
@@ -106,7 +107,7 @@ wait_for "two generations over the slow link" 60 has_rows $((slowed_at + 2))
 kill -KILL "$master"
 wait "$master" 2>/dev/null || true
 killed_at=$(rows)
-[ "$killed_at" -lt 14 ] || fail "the run ended before the master was killed: make it longer"
+[ "$killed_at" -lt "$generations" ] || fail "the run ended before the master was killed: make it longer"
 welcomes=()
 for k in 1 2 3; do welcomes[k]=$(welcomed "$k"); done
 # Down for a while: the relays accept the workers' connections and close
