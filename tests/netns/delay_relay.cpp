@@ -208,7 +208,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 60000.0))
       ->capture_default_str();
   app.add_option("--seed", seed, "seed of the jitter")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help is 0; a usage error 2, as every Sinew program
+  }
   ::signal(SIGPIPE, SIG_IGN);
   const Delay delay{std::chrono::microseconds(static_cast<std::int64_t>(delay_ms * 1000)),
                     std::chrono::microseconds(static_cast<std::int64_t>(jitter_ms * 1000))};
