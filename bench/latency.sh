@@ -5,7 +5,8 @@
 # and, for some settings, lossy (nftables). For each setting a short
 # quickstart run (8 generations of 24, one evaluation process per worker
 # host); settings alternate within each repeat. Prints one line per run:
-# one-way delay, loss, dispatch.prefetch, evaluations per second and mean
+# one-way delay, loss, dispatch.prefetch (a fixed queue: dispatch.queue_ms 0),
+# evaluations per second and mean
 # pool utilisation over generations 1 to 7 (timings.csv; generation 0 waits
 # for the workers to join), then the medians.
 #
@@ -44,7 +45,7 @@ run() {
     [ "$loss" = 0 ] || netns_loss "$k" "$loss"
   done
   netns_start master "$NETNS_M" "$2.log" "$sinew" run "$here/configs/quickstart.yaml" \
-    --generations 8 --set ga.population=24 --set "dispatch.prefetch=$prefetch" --workers 0 \
+    --generations 8 --set ga.population=24 --set "dispatch.prefetch=$prefetch" --set dispatch.queue_ms=0 --workers 0 \
     --bind "tcp://$NETNS_MASTER_IP:$port" --insecure --out "$2" -q
   for k in 1 2; do
     netns_start w "$(netns_worker "$k")" "$2.w$k.log" "$worker" \

@@ -182,7 +182,7 @@ void BM_OneStepEvaluation(benchmark::State& state) {
 }
 
 BENCHMARK(BM_OneStepEvaluation)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
-// Credit 2: one slot and the default prefetch of 1; 17: prefetch 16.
+// Credit 2: one slot and a queue of 1 (prefetch 1); 17: a queue of 16.
 BENCHMARK(BM_WorkerOneStepTasks)
     ->Arg(2)
     ->Arg(17)
