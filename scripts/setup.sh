@@ -2,7 +2,8 @@
 # Installs the Debian/Ubuntu packages Sinew builds and runs with, and the
 # report's browser libraries (npm ci in web/). Safe to run again: it only
 # calls apt-get when a package is missing, and npm when web/package-lock.json
-# changed. --with-browser adds Debian's chromium, for the report's browser test.
+# changed. --with-browser adds Debian's chromium, for the report's browser test;
+# --with-slurm adds slurm-wlm and munge, for the Slurm test (tests/slurm/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,9 +14,13 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev clang-format
   nlohmann-json3-dev
 )
-if [ "${1:-}" = --with-browser ]; then
-  packages+=(chromium)
-fi
+for option in "$@"; do
+  case $option in
+    --with-browser) packages+=(chromium) ;;
+    --with-slurm) packages+=(slurm-wlm munge) ;;
+    *) echo "setup: unknown option $option (--with-browser, --with-slurm)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

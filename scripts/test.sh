@@ -5,7 +5,7 @@
 # Set SINEW_SKIP_ASAN=1 to run the release suite alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh --with-browser  # chromium: the report's browser test
+scripts/setup.sh --with-browser --with-slurm  # chromium, Slurm: the browser and Slurm tests
 jobs=$(nproc)
 
 scripts/build.sh release

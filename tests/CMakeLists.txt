@@ -46,6 +46,16 @@ if(SINEW_BUILD_INTEGRATION_TESTS AND SINEW_REPORT)
   set_tests_properties(ReportInBrowser PROPERTIES TIMEOUT 180)
 endif()
 
+# Sinew under a real single-node Slurm that the test starts itself
+# (tests/slurm/slurm_test.sh, docs/slurm.md): a run, a run scancel'ed and
+# resubmitted, and a study, each equal to the same run locally (about 40 s).
+# Needs root and scripts/setup.sh --with-slurm; it fails, never skips, without.
+if(SINEW_BUILD_INTEGRATION_TESTS)
+  add_test(NAME SlurmCluster
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(SlurmCluster PROPERTIES TIMEOUT 240)
+endif()
+
 # The water tests check the drag model's functions (worker/src/sim/Water.hpp)
 # directly, besides whole evaluations.
 if(TARGET test_worker)

@@ -1,0 +1,245 @@
+#!/usr/bin/env bash
+# Sinew on a real single-node Slurm cluster (docs/slurm.md): this test starts
+# munged, slurmctld and slurmd from Debian's packages itself, in a scratch
+# folder with its own munge key and ports, and submits
+# deploy/slurm/sinew.sbatch:
+#   1. a short run (CURVE keys made by the script), whose outputs must be
+#      byte-identical to a local `sinew run` of the same config and seed;
+#   2. the same command into another folder, scancel'ed once a generation is
+#      recorded (the master must say it was interrupted), then submitted again:
+#      it resumes and its outputs equal the local run's;
+#   3. that command with another seed into the finished run's folder: refused
+#      (exit 2), the run untouched;
+#   4. a study of 2 runs (SINEW_INSECURE=1), equal to a local `sinew experiment`.
+# After each job no process of it may be left, and at the end the daemons are
+# stopped by their pids (also on failure) and nothing of the cluster may be
+# left running. Needs root; fails, never skips, without it or without Slurm.
+#   tests/slurm/slurm_test.sh BUILD_DIR
+set -euo pipefail
+src=$(cd "$(dirname "$0")/../.." && pwd)
+build=$(cd "$1" && pwd)
+sinew=$build/master/sinew
+worker=$build/worker/sinew-worker
+script=$src/deploy/slurm/sinew.sbatch
+out=$build/slurm-test
+started=$(date +%s)
+
+fail() {
+  echo "slurm_test: FAILED: $*" >&2
+  exit 1
+}
+[ "$(id -u)" = 0 ] || fail "needs root: it starts munged, slurmctld and slurmd itself (CI runs as root)"
+for c in munged slurmctld slurmd sbatch srun squeue scancel sinfo scontrol; do
+  command -v "$c" >/dev/null || fail "$c is missing: run scripts/setup.sh --with-slurm (Debian's slurm-wlm and munge)"
+done
+for p in "$sinew" "$worker"; do
+  [ -x "$p" ] || fail "$p is missing: build the release preset"
+done
+rm -rf "$out"
+mkdir -p "$out"
+# The daemons' folder: short, for munge's socket path; kept on failure.
+D=$(mktemp -d /tmp/sinew-slurm.XXXXXX)
+chmod 755 "$D"  # munged wants its socket folder searchable by all
+conf=$D/slurm.conf
+# Every Slurm command, daemon and job gets the config by SLURM_CONF; this
+# shell does not export it, so a process whose environment holds it belongs
+# to this test's cluster.
+sl() { SLURM_CONF=$conf "$@"; }
+ours() {
+  local p
+  for p in /proc/[0-9]*; do
+    if tr '\0' '\n' 2>/dev/null <"$p/environ" | grep -qxF "${1:-SLURM_CONF=$conf}"; then
+      echo "${p#/proc/}"
+    fi
+  done
+}
+
+stop_daemons() {
+  local status=$? jobs pid name left
+  set +e
+  if [ -S "$D/munge.socket" ] && [ -f "$D/slurmctld.pid" ]; then
+    jobs=$(sl squeue -h -o %i 2>/dev/null)
+    if [ -n "$jobs" ]; then
+      # shellcheck disable=SC2086
+      sl scancel $jobs
+      for _ in $(seq 50); do
+        [ -z "$(sl squeue -h -o %i 2>/dev/null)" ] && break
+        sleep 0.2
+      done
+    fi
+  fi
+  for name in slurmd slurmctld munged; do
+    pid=$(cat "$D/$name.pid" 2>/dev/null) || continue
+    kill -TERM "$pid" 2>/dev/null
+    for _ in $(seq 50); do
+      kill -0 "$pid" 2>/dev/null || break
+      sleep 0.1
+    done
+  done
+  left=$(ours)
+  if [ -n "$left" ]; then
+    echo "slurm_test: FAILED: processes of the test cluster left after stopping it, killed:" >&2
+    # shellcheck disable=SC2086
+    ps -o pid,args -p "$(echo $left | tr ' ' ,)" >&2
+    # shellcheck disable=SC2086
+    kill -KILL $left 2>/dev/null
+    status=1
+  fi
+  if [ "$status" = 0 ]; then
+    rm -rf "$D"
+    echo "slurm_test: passed in $(($(date +%s) - started)) s"
+  else
+    echo "slurm_test: the daemons' logs and config are in $D, the jobs' outputs in $out" >&2
+  fi
+  exit "$status"
+}
+trap stop_daemons EXIT
+
+# Two free ports for slurmctld and slurmd (nothing answers there now).
+free_port() {
+  local p
+  while :; do
+    p=$((20000 + RANDOM % 40000))
+    if ! (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null && [ "$p" != "${1:-}" ]; then
+      echo "$p"
+      return
+    fi
+  done
+}
+ctld_port=$(free_port)
+slurmd_port=$(free_port "$ctld_port")
+host=$(hostname -s)
+# This machine as slurmd sees it (CPUs, sockets, cores, threads), without
+# RealMemory: the test asks for no memory.
+node=$(slurmd -C | head -1 | sed 's/ RealMemory=[0-9]*//')
+cat >"$conf" <<EOF
+ClusterName=sinewtest
+SlurmctldHost=$host
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+AuthInfo=socket=$D/munge.socket
+StateSaveLocation=$D/state
+SlurmdSpoolDir=$D/spool
+SlurmctldPidFile=$D/slurmctld.pid
+SlurmdPidFile=$D/slurmd.pid
+SlurmctldLogFile=$D/slurmctld.log
+SlurmdLogFile=$D/slurmd.log
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+ReturnToService=2
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
+MpiDefault=none
+KillWait=20
+$node
+PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
+EOF
+mkdir -p "$D/state" "$D/spool"
+# A munge key of its own, owned by root as munged (run as root) wants.
+head -c 128 /dev/urandom >"$D/munge.key"
+chmod 400 "$D/munge.key"
+sl munged --socket="$D/munge.socket" --pid-file="$D/munged.pid" --log-file="$D/munged.log" \
+  --seed-file="$D/munged.seed" --key-file="$D/munge.key" ||
+  fail "munged did not start: see $D/munged.log"
+sl slurmctld -c || fail "slurmctld did not start: see $D/slurmctld.log"
+sl slurmd || fail "slurmd did not start: see $D/slurmd.log"
+for _ in $(seq 100); do
+  [ "$(sl sinfo -h -o %T 2>/dev/null)" = idle ] && break
+  sleep 0.2
+done
+[ "$(sl sinfo -h -o %T 2>/dev/null)" = idle ] ||
+  fail "the node did not come up idle in 20 s: $(sl sinfo 2>&1); see $D/slurmctld.log and $D/slurmd.log"
+echo "slurm_test: cluster up (slurmctld port $ctld_port, slurmd $slurmd_port) after $(($(date +%s) - started)) s"
+
+# The run: long enough that a generation is recorded well before its end.
+run_opts=(--generations 14 --set ga.population=12 --seed 5)
+"$sinew" run "$src/configs/quickstart.yaml" "${run_opts[@]}" --workers 2 -q \
+  --out "$out/local" >"$out/local.log" 2>&1 || { cat "$out/local.log"; fail "the local run failed"; }
+
+export SINEW=$sinew SINEW_WORKER=$worker SINEW_KEYS=$out/keys
+# submit NAME ARGS...: submits the script from $out, its output in NAME.out.
+submit() {
+  local name=$1
+  shift
+  (cd "$out" && sl sbatch --parsable --nodes=1 --time=10 --output="$out/$name.out" "$script" "$@")
+}
+# finish JOB: waits (at most 90 s) until the job has ended; prints its state
+# and exit code ("COMPLETED 0:0"); fails if a process of it is left.
+finish() {
+  local state
+  for _ in $(seq 450); do
+    [ -z "$(sl squeue -h -j "$1" -o %T 2>/dev/null)" ] && break
+    sleep 0.2
+  done
+  state=$(sl scontrol show job "$1" | grep -o 'JobState=[A-Z_]*\|ExitCode=[0-9:]*' | cut -d= -f2 | xargs)
+  [ -z "$(sl squeue -h -j "$1" -o %T 2>/dev/null)" ] || fail "job $1 still $state after 90 s"
+  [ -z "$(ours "SLURM_JOB_ID=$1")" ] || fail "job $1 ended but left processes: $(ours "SLURM_JOB_ID=$1" | xargs)"
+  echo "$state"
+}
+# same_run A B: the deterministic outputs of two runs are byte-identical.
+same_run() {
+  local f n=0
+  for f in config.yaml generations.csv; do
+    cmp "$1/$f" "$2/$f" || fail "$2/$f differs from $1/$f"
+  done
+  diff -r "$1/champions" "$2/champions" >/dev/null || fail "$2/champions differs from $1/champions"
+  n=$(find "$1/champions" -name 'gen_*.json' | wc -l)
+  [ "$n" -ge 2 ] || fail "$1 holds $n champions"
+}
+expect_state() {
+  [ "$2" = "$3" ] || { cat "$out/$1.out" >&2; fail "job $1 ended $2, expected $3"; }
+}
+
+# 1. A run, submitted once.
+job=$(submit whole run "$src/configs/quickstart.yaml" "$out/whole" "${run_opts[@]}")
+expect_state whole "$(finish "$job")" "COMPLETED 0:0"
+grep -q "CURVE on: 1 allowed worker key" "$out/whole/log.txt" || fail "the master of job $job did not run with CURVE"
+same_run "$out/local" "$out/whole"
+echo "slurm_test: 1. a run under Slurm equals the local run ($(($(date +%s) - started)) s)"
+
+# 2. scancel'ed after its first generation, then submitted again.
+job=$(submit cut run "$src/configs/quickstart.yaml" "$out/cut" "${run_opts[@]}")
+for _ in $(seq 600); do
+  [ "$(wc -l 2>/dev/null <"$out/cut/generations.csv" || echo 0)" -ge 2 ] && break
+  sleep 0.1
+done
+sl scancel "$job"
+expect_state cut "$(finish "$job")" "CANCELLED 130:0"
+grep -q "interrupted after generation" "$out/cut/log.txt" ||
+  fail "the master of job $job did not stop cleanly on scancel: $(tail -3 "$out/cut/log.txt")"
+rows=$(($(wc -l <"$out/cut/generations.csv") - 1))
+{ [ "$rows" -ge 1 ] && [ "$rows" -lt 14 ]; } || fail "job $job was cancelled with $rows generations recorded; want 1 to 13"
+job=$(submit cut-resumed run "$src/configs/quickstart.yaml" "$out/cut" "${run_opts[@]}")
+expect_state cut-resumed "$(finish "$job")" "COMPLETED 0:0"
+grep -q "holds this run: resuming it" "$out/cut-resumed.out" || fail "job $job did not resume"
+same_run "$out/local" "$out/cut"
+echo "slurm_test: 2. cancelled after $rows generations and resubmitted: equal ($(($(date +%s) - started)) s)"
+
+# 3. The same folder with another seed: refused before anything runs.
+before=$(cat "$out/whole/generations.csv" "$out/whole/config.yaml" | sha256sum)
+job=$(submit other-seed run "$src/configs/quickstart.yaml" "$out/whole" --generations 14 \
+  --set ga.population=12 --seed 6)
+expect_state other-seed "$(finish "$job")" "FAILED 2:0"
+grep -q "holds a run of another config" "$out/other-seed.out" || fail "job $job: $(cat "$out/other-seed.out")"
+[ "$before" = "$(cat "$out/whole/generations.csv" "$out/whole/config.yaml" | sha256sum)" ] ||
+  fail "job $job changed the run it was refused"
+echo "slurm_test: 3. another seed into the same folder is refused ($(($(date +%s) - started)) s)"
+
+# 4. A study of 2 runs, without CURVE.
+study_opts=(--replicates 2 --generations 3 --set ga.population=8)
+plan=$src/tests/slurm/two_runs.plan.yaml
+"$sinew" experiment "$plan" "${study_opts[@]}" --workers 2 -q --out "$out/study-local" \
+  >"$out/study-local.log" 2>&1 || { cat "$out/study-local.log"; fail "the local study failed"; }
+job=$(SINEW_INSECURE=1 submit study experiment "$plan" "$out/study" "${study_opts[@]}")
+expect_state study "$(finish "$job")" "COMPLETED 0:0"
+for f in summary.csv curves.csv comparison.md; do
+  cmp "$out/study-local/$f" "$out/study/$f" || fail "the study's $f differs from the local study's"
+done
+for r in seed_1 seed_2; do  # first_seed 1
+  same_run "$out/study-local/quadruped/$r" "$out/study/quadruped/$r"
+done
+echo "slurm_test: 4. a study under Slurm equals the local study ($(($(date +%s) - started)) s)"
