@@ -204,7 +204,7 @@ if [ -n "$endpoint" ]; then
   # One worker per node, its processes the CPUs this job has there (read in
   # the task: nodes may differ), less SINEW_MASTER_CPUS on the master's node.
   # shellcheck disable=SC2016  # expanded by the task's bash
-  srun --nodes="$SLURM_JOB_NUM_NODES" --ntasks-per-node=1 --kill-on-bad-exit=0 \
+  srun --job-name=sinew-workers --nodes="$SLURM_JOB_NUM_NODES" --ntasks-per-node=1 --kill-on-bad-exit=0 \
     --output="$out/workers/slurm-%j-%N.log" \
     bash -c 'n=${SINEW_PROCESSES:-$SLURM_CPUS_ON_NODE}
       [ "$SLURMD_NODENAME" != "$2" ] || n=$((n - ${SINEW_MASTER_CPUS:-0}))
@@ -231,7 +231,15 @@ while kill -0 "$master" 2>/dev/null; do
 done
 wait "$master"
 status=$?
+# Stop the workers: SIGTERM to their tasks (they finish the evaluation in
+# hand and exit 0); SIGTERM to srun would have Slurm SIGKILL them.
 if [ -n "$workers" ]; then
+  step=$(squeue -h -s -j "$SLURM_JOB_ID" -o '%i %j' 2>/dev/null | awk '$2 == "sinew-workers" { print $1; exit }')
+  [ -z "$step" ] || scancel --signal=TERM "$step" 2>/dev/null
+  for _ in $(seq 100); do
+    kill -0 "$workers" 2>/dev/null || break
+    sleep 0.1
+  done
   kill -TERM "$workers" 2>/dev/null
   wait "$workers"
 fi

@@ -45,13 +45,10 @@ conf=$D/slurm.conf
 # shell does not export it, so a process whose environment holds it belongs
 # to this test's cluster.
 sl() { SLURM_CONF=$conf "$@"; }
+# ours [VAR=VALUE]: the pids of the processes whose environment holds
+# SLURM_CONF=$conf (or VAR=VALUE, e.g. SLURM_JOB_ID=7).
 ours() {
-  local p
-  for p in /proc/[0-9]*; do
-    if tr '\0' '\n' 2>/dev/null <"$p/environ" | grep -qxF "${1:-SLURM_CONF=$conf}"; then
-      echo "${p#/proc/}"
-    fi
-  done
+  grep -lzxF "${1:-SLURM_CONF=$conf}" /proc/[0-9]*/environ 2>/dev/null | cut -d/ -f3 || true
 }
 
 stop_daemons() {
@@ -68,11 +65,16 @@ stop_daemons() {
       done
     fi
   fi
-  for name in slurmd slurmctld munged; do
-    pid=$(cat "$D/$name.pid" 2>/dev/null) || continue
-    kill -TERM "$pid" 2>/dev/null
-    for _ in $(seq 50); do
-      kill -0 "$pid" 2>/dev/null || break
+  # Slurm's daemons together, then munged, which they authenticate with.
+  for name in "slurmd slurmctld" munged; do
+    # shellcheck disable=SC2086
+    pid=$(cd "$D" && cat ${name// /.pid }.pid 2>/dev/null | xargs)
+    [ -n "$pid" ] || continue
+    # shellcheck disable=SC2086
+    kill -TERM $pid 2>/dev/null
+    for _ in $(seq 100); do
+      # shellcheck disable=SC2086
+      kill -0 $pid 2>/dev/null || break
       sleep 0.1
     done
   done
@@ -155,8 +157,10 @@ done
   fail "the node did not come up idle in 20 s: $(sl sinfo 2>&1); see $D/slurmctld.log and $D/slurmd.log"
 echo "slurm_test: cluster up (slurmctld port $ctld_port, slurmd $slurmd_port) after $(($(date +%s) - started)) s"
 
-# The run: long enough that a generation is recorded well before its end.
-run_opts=(--generations 14 --set ga.population=12 --seed 5)
+# The run: the quick start's quadruped, short.
+gens=16
+shape=(--generations "$gens" --set ga.population=10 --set scenario.duration=2)
+run_opts=("${shape[@]}" --seed 5)
 "$sinew" run "$src/configs/quickstart.yaml" "${run_opts[@]}" --workers 2 -q \
   --out "$out/local" >"$out/local.log" 2>&1 || { cat "$out/local.log"; fail "the local run failed"; }
 
@@ -201,28 +205,76 @@ grep -q "CURVE on: 1 allowed worker key" "$out/whole/log.txt" || fail "the maste
 same_run "$out/local" "$out/whole"
 echo "slurm_test: 1. a run under Slurm equals the local run ($(($(date +%s) - started)) s)"
 
-# 2. scancel'ed after its first generation, then submitted again.
+# rows DIR: the generations recorded in DIR/generations.csv.
+rows() {
+  local n
+  n=$(wc -l 2>/dev/null <"$1/generations.csv") || n=1
+  echo $((n - 1))
+}
+# interrupt JOB DIR HOW: once DIR has a generation more than now, holds the
+# job's workers (SIGSTOP: the run cannot end before the signal reaches it,
+# however fast this machine; Slurm sends them SIGCONT before SIGTERM), then
+# either scancel's the job or, as the time limit's --signal=B:TERM does,
+# sends SIGTERM to its batch script alone (the master's parent).
+interrupt() {
+  local p want master='' held=()
+  want=$(($(rows "$2") + 1))
+  for _ in $(seq 1500); do
+    [ "$(rows "$2")" -ge "$want" ] && break
+    sleep 0.02
+  done
+  for p in $(ours "SLURM_JOB_ID=$1"); do
+    case $(readlink "/proc/$p/exe") in
+      "$worker") kill -STOP "$p" && held+=("$p") ;;
+      "$sinew") master=$p ;;
+    esac
+  done
+  if [ "$3" = scancel ]; then
+    sl scancel "$1"
+  else
+    [ -n "$master" ] || fail "job $1: no master running"
+    kill -TERM "$(ps -o ppid= -p "$master")"
+    # Once the master is gone, the script signals the workers: let them go.
+    for _ in $(seq 300); do
+      kill -0 "$master" 2>/dev/null || break
+      sleep 0.05
+    done
+    kill -CONT "${held[@]}"
+  fi
+}
+# expect_interrupted NAME JOB STATE: the job ended in STATE, its master
+# having checkpointed and said so, with 1 to gens-1 generations recorded.
+expect_interrupted() {
+  local n
+  expect_state "$1" "$(finish "$2")" "$3"
+  n=$(grep -c "interrupted after generation" "$out/cut/log.txt")
+  { [ "$n" = "$4" ] && [ -s "$out/cut/checkpoint.pb" ]; } ||
+    fail "the master of job $2 did not checkpoint and stop: $(tail -3 "$out/cut/log.txt")"
+  n=$(rows "$out/cut")
+  { [ "$n" -ge 1 ] && [ "$n" -lt "$gens" ]; } ||
+    fail "job $2 was stopped with $n generations recorded; want 1 to $((gens - 1))"
+  echo "$n"
+}
+
+# 2. scancel'ed after its first generation, submitted again and stopped as a
+# time limit stops it, then submitted a third time.
 job=$(submit cut run "$src/configs/quickstart.yaml" "$out/cut" "${run_opts[@]}")
-for _ in $(seq 600); do
-  [ "$(wc -l 2>/dev/null <"$out/cut/generations.csv" || echo 0)" -ge 2 ] && break
-  sleep 0.1
-done
-sl scancel "$job"
-expect_state cut "$(finish "$job")" "CANCELLED 130:0"
-grep -q "interrupted after generation" "$out/cut/log.txt" ||
-  fail "the master of job $job did not stop cleanly on scancel: $(tail -3 "$out/cut/log.txt")"
-rows=$(($(wc -l <"$out/cut/generations.csv") - 1))
-{ [ "$rows" -ge 1 ] && [ "$rows" -lt 14 ]; } || fail "job $job was cancelled with $rows generations recorded; want 1 to 13"
-job=$(submit cut-resumed run "$src/configs/quickstart.yaml" "$out/cut" "${run_opts[@]}")
-expect_state cut-resumed "$(finish "$job")" "COMPLETED 0:0"
-grep -q "holds this run: resuming it" "$out/cut-resumed.out" || fail "job $job did not resume"
+interrupt "$job" "$out/cut" scancel
+first=$(expect_interrupted cut "$job" "CANCELLED 130:0" 1)
+job=$(submit cut-2 run "$src/configs/quickstart.yaml" "$out/cut" "${run_opts[@]}")
+interrupt "$job" "$out/cut" batch-signal
+second=$(expect_interrupted cut-2 "$job" "FAILED 130:0" 2)
+grep -q "holds this run: resuming it" "$out/cut-2.out" || fail "job $job did not resume"
+[ "$(grep -c "stopped$" "$out/cut/workers/slurm-$job-$(hostname -s).log")" = 2 ] ||
+  fail "job $job: the script did not stop its 2 worker processes with SIGTERM: $(tail -3 "$out/cut/workers/slurm-$job-"*)"
+job=$(submit cut-3 run "$src/configs/quickstart.yaml" "$out/cut" "${run_opts[@]}")
+expect_state cut-3 "$(finish "$job")" "COMPLETED 0:0"
 same_run "$out/local" "$out/cut"
-echo "slurm_test: 2. cancelled after $rows generations and resubmitted: equal ($(($(date +%s) - started)) s)"
+echo "slurm_test: 2. scancel'ed after $first generations, SIGTERM to the script after $second, resubmitted: equal ($(($(date +%s) - started)) s)"
 
 # 3. The same folder with another seed: refused before anything runs.
 before=$(cat "$out/whole/generations.csv" "$out/whole/config.yaml" | sha256sum)
-job=$(submit other-seed run "$src/configs/quickstart.yaml" "$out/whole" --generations 14 \
-  --set ga.population=12 --seed 6)
+job=$(submit other-seed run "$src/configs/quickstart.yaml" "$out/whole" "${shape[@]}" --seed 6)
 expect_state other-seed "$(finish "$job")" "FAILED 2:0"
 grep -q "holds a run of another config" "$out/other-seed.out" || fail "job $job: $(cat "$out/other-seed.out")"
 [ "$before" = "$(cat "$out/whole/generations.csv" "$out/whole/config.yaml" | sha256sum)" ] ||
@@ -230,7 +282,7 @@ grep -q "holds a run of another config" "$out/other-seed.out" || fail "job $job:
 echo "slurm_test: 3. another seed into the same folder is refused ($(($(date +%s) - started)) s)"
 
 # 4. A study of 2 runs, without CURVE.
-study_opts=(--replicates 2 --generations 3 --set ga.population=8)
+study_opts=(--replicates 2 --generations 3 --set ga.population=8 --set scenario.duration=2)
 plan=$src/tests/slurm/two_runs.plan.yaml
 "$sinew" experiment "$plan" "${study_opts[@]}" --workers 2 -q --out "$out/study-local" \
   >"$out/study-local.log" 2>&1 || { cat "$out/study-local.log"; fail "the local study failed"; }
