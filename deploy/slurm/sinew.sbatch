@@ -11,6 +11,8 @@
 #SBATCH --open-mode=append
 # Edit the lines above for your cluster (add --partition and --account if it
 # wants them), or override them on the command line: sbatch -N 8 -t 2-0 ...
+# Without --exclusive, ask for the cores: --cpus-per-task=C (one task a node).
+# --requeue is safe: a requeued job continues where it stopped.
 # --signal=B:TERM@120 asks Slurm to warn this script 120 s before the time
 # limit, so the master checkpoints and the job can be resubmitted.
 
@@ -75,19 +77,10 @@ esac
 [ "$mode" = run ] && what=CONFIG || what=PLAN
 [ $# -ge 3 ] || die "$mode: give $what and OUT_DIR (see --help)"
 input=$2
-out=$3
+out=$(realpath -m "$3")
 shift 3
 [ -n "${SLURM_JOB_ID:-}" ] || die "not inside a Slurm job: submit this script with sbatch (see --help)"
 [ -f "$input" ] || die "$input: no such file"
-
-sinew=${SINEW:-$(command -v sinew)} || die "sinew is not on PATH: set SINEW=/path/to/sinew"
-worker=${SINEW_WORKER:-$(command -v sinew-worker)} ||
-  die "sinew-worker is not on PATH: set SINEW_WORKER=/path/to/sinew-worker"
-for p in "$sinew" "$worker"; do
-  [ -x "$p" ] || die "$p: not an executable program"
-done
-sinew=$(realpath "$sinew")
-worker=$(realpath "$worker")
 
 # The options sinew gets from this script, not from its command line.
 for a in "$@"; do
@@ -97,6 +90,15 @@ for a in "$@"; do
       ;;
   esac
 done
+
+sinew=${SINEW:-$(command -v sinew)} || die "sinew is not on PATH: set SINEW=/path/to/sinew"
+worker=${SINEW_WORKER:-$(command -v sinew-worker)} ||
+  die "sinew-worker is not on PATH: set SINEW_WORKER=/path/to/sinew-worker"
+for p in "$sinew" "$worker"; do
+  [ -x "$p" ] || die "$p: not an executable program"
+done
+sinew=$(realpath "$sinew")
+worker=$(realpath "$worker")
 
 # CURVE: one key pair for the master, one shared by this user's workers, made
 # once in a private folder. A concurrent job that makes them too loses the
