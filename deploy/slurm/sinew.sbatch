@@ -245,8 +245,9 @@ if [ -n "$workers" ]; then
   kill -TERM "$workers" 2>/dev/null
   wait "$workers"
 fi
-if [ -n "$lost_workers" ] && [ -z "$signalled" ]; then
-  status=1
+if [ -n "$lost_workers" ] && [ "$status" = 130 ]; then
+  echo "$me: the master stopped (checkpointed) for want of workers; fix them (see $out/workers/) and submit again" >&2
+  exit 1
 fi
 case $status in
   0) echo "$me: done: $out" ;;

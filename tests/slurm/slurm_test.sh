@@ -6,11 +6,14 @@
 #   1. a short run (CURVE keys made by the script), whose outputs must be
 #      byte-identical to a local `sinew run` of the same config and seed;
 #   2. the same command into another folder, scancel'ed once a generation is
-#      recorded (the master must say it was interrupted), then submitted again:
-#      it resumes and its outputs equal the local run's;
+#      recorded (the master must checkpoint and say it was interrupted),
+#      submitted again and stopped by SIGTERM to the job script alone (as at a
+#      time limit), then submitted a third time: its outputs equal the local
+#      run's;
 #   3. that command with another seed into the finished run's folder: refused
 #      (exit 2), the run untouched;
-#   4. a study of 2 runs (SINEW_INSECURE=1), equal to a local `sinew experiment`.
+#   4. a study of 2 runs (SINEW_INSECURE=1), equal to a local `sinew experiment`;
+#   5. workers that cannot start: the job fails at once with exit 1.
 # After each job no process of it may be left, and at the end the daemons are
 # stopped by their pids (also on failure) and nothing of the cluster may be
 # left running. Needs root; fails, never skips, without it or without Slurm.
@@ -233,7 +236,7 @@ interrupt() {
     sl scancel "$1"
   else
     [ -n "$master" ] || fail "job $1: no master running"
-    kill -TERM "$(ps -o ppid= -p "$master")"
+    kill -TERM "$(ps -o ppid= -p "$master" | tr -d ' ')"
     # Once the master is gone, the script signals the workers: let them go.
     for _ in $(seq 300); do
       kill -0 "$master" 2>/dev/null || break
@@ -295,3 +298,12 @@ for r in seed_1 seed_2; do  # first_seed 1
   same_run "$out/study-local/quadruped/$r" "$out/study/quadruped/$r"
 done
 echo "slurm_test: 4. a study under Slurm equals the local study ($(($(date +%s) - started)) s)"
+
+# 5. Workers that cannot start (here: as if a library were missing on the
+# nodes): the script stops the master instead of waiting for the time limit.
+printf '#!/bin/sh\necho "sinew-worker: error while loading shared libraries" >&2\nexit 127\n' >"$out/broken-worker"
+chmod +x "$out/broken-worker"
+job=$(SINEW_WORKER=$out/broken-worker submit broken run "$src/configs/quickstart.yaml" "$out/broken" "${run_opts[@]}")
+expect_state broken "$(finish "$job")" "FAILED 1:0"
+grep -q "workers' job step ended (status 127)" "$out/broken.out" || fail "job $job: $(tail -5 "$out/broken.out")"
+echo "slurm_test: 5. workers that cannot start end the job with exit 1 ($(($(date +%s) - started)) s)"
