@@ -11,7 +11,7 @@
 #      time limit), then submitted a third time: its outputs equal the local
 #      run's;
 #   3. that command with another seed into the finished run's folder: refused
-#      (exit 2), the run untouched;
+#      (exit 2), the run untouched; with --generations N, it extends the run;
 #   4. a study of 2 runs (SINEW_INSECURE=1), equal to a local `sinew experiment`;
 #   5. workers that cannot start: the job fails at once with exit 1.
 # After each job no process of it may be left, and at the end the daemons are
@@ -162,8 +162,8 @@ echo "slurm_test: cluster up (slurmctld port $ctld_port, slurmd $slurmd_port) af
 
 # The run: the quick start's quadruped, short.
 gens=16
-shape=(--generations "$gens" --set ga.population=10 --set scenario.duration=2)
-run_opts=("${shape[@]}" --seed 5)
+shape=(--set ga.population=10 --set scenario.duration=2)
+run_opts=(--generations "$gens" "${shape[@]}" --seed 5)
 "$sinew" run "$src/configs/quickstart.yaml" "${run_opts[@]}" --workers 2 -q \
   --out "$out/local" >"$out/local.log" 2>&1 || { cat "$out/local.log"; fail "the local run failed"; }
 
@@ -277,12 +277,19 @@ echo "slurm_test: 2. scancel'ed after $first generations, SIGTERM to the script 
 
 # 3. The same folder with another seed: refused before anything runs.
 before=$(cat "$out/whole/generations.csv" "$out/whole/config.yaml" | sha256sum)
-job=$(submit other-seed run "$src/configs/quickstart.yaml" "$out/whole" "${shape[@]}" --seed 6)
+job=$(submit other-seed run "$src/configs/quickstart.yaml" "$out/whole" --generations "$gens" "${shape[@]}" --seed 6)
 expect_state other-seed "$(finish "$job")" "FAILED 2:0"
 grep -q "holds a run of another config" "$out/other-seed.out" || fail "job $job: $(cat "$out/other-seed.out")"
 [ "$before" = "$(cat "$out/whole/generations.csv" "$out/whole/config.yaml" | sha256sum)" ] ||
   fail "job $job changed the run it was refused"
-echo "slurm_test: 3. another seed into the same folder is refused ($(($(date +%s) - started)) s)"
+# ... and --generations on the same command extends the finished run, as
+# sinew run --resume --generations extends the local one.
+"$sinew" run --resume "$out/local" --generations $((gens + 2)) --workers 2 -q >>"$out/local.log" 2>&1 ||
+  { cat "$out/local.log"; fail "extending the local run failed"; }
+job=$(submit longer run "$src/configs/quickstart.yaml" "$out/whole" --generations $((gens + 2)) "${shape[@]}" --seed 5)
+expect_state longer "$(finish "$job")" "COMPLETED 0:0"
+same_run "$out/local" "$out/whole"
+echo "slurm_test: 3. another seed into the same folder is refused; --generations extends ($(($(date +%s) - started)) s)"
 
 # 4. A study of 2 runs, without CURVE.
 study_opts=(--replicates 2 --generations 3 --set ga.population=8 --set scenario.duration=2)
