@@ -231,8 +231,11 @@ while kill -0 "$master" 2>/dev/null; do
   sleep 0.5 &
   wait $!
 done
-wait "$master"
-status=$?
+while :; do
+  wait "$master"
+  status=$?
+  kill -0 "$master" 2>/dev/null || break # else a signal cut the wait short
+done
 # Stop the workers: SIGTERM to their tasks (they finish the evaluation in
 # hand and exit 0); SIGTERM to srun would have Slurm SIGKILL them.
 if [ -n "$workers" ]; then
@@ -252,6 +255,6 @@ fi
 case $status in
   0) echo "$me: done: $out" ;;
   130) echo "$me: interrupted; submit the same command again to continue $out" ;;
-  *) echo "$me: the master exited with status $status; see $log" >&2 ;;
+  *) echo "$me: the master exited with status $status; see its messages above and $log" >&2 ;;
 esac
 exit "$status"
