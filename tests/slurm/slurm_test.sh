@@ -99,6 +99,7 @@ stop_daemons() {
   exit "$status"
 }
 trap stop_daemons EXIT
+trap 'fail "interrupted"' INT TERM
 
 # Two free ports for slurmctld and slurmd (nothing answers there now).
 free_port() {
@@ -114,6 +115,8 @@ free_port() {
 ctld_port=$(free_port)
 slurmd_port=$(free_port "$ctld_port")
 host=$(hostname -s)
+# The workers connect to the master by this name, as on a cluster.
+getent hosts "$(hostname)" >/dev/null || fail "this host's name $(hostname) does not resolve (add it to /etc/hosts)"
 # This machine as slurmd sees it (CPUs, sockets, cores, threads), without
 # RealMemory: the test asks for no memory.
 node=$(slurmd -C | head -1 | sed 's/ RealMemory=[0-9]*//')
