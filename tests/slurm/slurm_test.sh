@@ -12,7 +12,8 @@
 #      run's;
 #   3. that command with another seed into the finished run's folder: refused
 #      (exit 2), the run untouched; with --generations N, it extends the run;
-#   4. a study of 2 runs (SINEW_INSECURE=1), equal to a local `sinew experiment`;
+#   4. a study of 2 runs (SINEW_INSECURE=1, SINEW_MASTER_CPUS=1: one worker
+#      process), equal to a local `sinew experiment` with two;
 #   5. workers that cannot start: the job fails at once with exit 1.
 # After each job no process of it may be left, and at the end the daemons are
 # stopped by their pids (also on failure) and nothing of the cluster may be
@@ -47,7 +48,9 @@ conf=$D/slurm.conf
 # Every Slurm command, daemon and job gets the config by SLURM_CONF; this
 # shell does not export it, so a process whose environment holds it belongs
 # to this test's cluster.
-sl() { SLURM_CONF=$conf "$@"; }
+# A client command that finds no slurmctld retries for long: bound it.
+sl() { SLURM_CONF=$conf timeout 30 "$@"; }
+sld() { SLURM_CONF=$conf "$@"; } # a daemon
 # ours [VAR=VALUE]: the pids of the processes whose environment holds
 # SLURM_CONF=$conf (or VAR=VALUE, e.g. SLURM_JOB_ID=7).
 ours() {
@@ -57,7 +60,7 @@ ours() {
 stop_daemons() {
   local status=$? jobs pid name left
   set +e
-  if [ -S "$D/munge.socket" ] && [ -f "$D/slurmctld.pid" ]; then
+  if [ -S "$D/munge.socket" ] && kill -0 "$(cat "$D/slurmctld.pid" 2>/dev/null)" 2>/dev/null; then
     jobs=$(sl squeue -h -o %i 2>/dev/null)
     if [ -n "$jobs" ]; then
       # shellcheck disable=SC2086
@@ -101,26 +104,30 @@ stop_daemons() {
 trap stop_daemons EXIT
 trap 'fail "interrupted"' INT TERM
 
-# Two free ports for slurmctld and slurmd (nothing answers there now).
+# A free port for a daemon, below the kernel's ephemeral ports and used by
+# no socket now (other tests run at the same time: a port can still be
+# taken before the daemon binds it, so the cluster is started up to 3 times).
 free_port() {
-  local p
+  local low p
+  low=$(cut -f1 /proc/sys/net/ipv4/ip_local_port_range)
   while :; do
-    p=$((20000 + RANDOM % 40000))
-    if ! (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null && [ "$p" != "${1:-}" ]; then
+    p=$((10000 + RANDOM % (low - 10000)))
+    if [ "$p" != "${1:-}" ] &&
+      ! awk 'NR > 1 { split($2, a, ":"); print a[2] }' /proc/net/tcp /proc/net/tcp6 2>/dev/null |
+      grep -qix "$(printf %04x "$p")"; then
       echo "$p"
       return
     fi
   done
 }
-ctld_port=$(free_port)
-slurmd_port=$(free_port "$ctld_port")
 host=$(hostname -s)
 # The workers connect to the master by this name, as on a cluster.
 getent hosts "$(hostname)" >/dev/null || fail "this host's name $(hostname) does not resolve (add it to /etc/hosts)"
 # This machine as slurmd sees it (CPUs, sockets, cores, threads), without
 # RealMemory: the test asks for no memory.
 node=$(slurmd -C | head -1 | sed 's/ RealMemory=[0-9]*//')
-cat >"$conf" <<EOF
+write_conf() {
+  cat >"$conf" <<EOF
 ClusterName=sinewtest
 SlurmctldHost=$host
 SlurmUser=root
@@ -139,28 +146,50 @@ JobAcctGatherType=jobacct_gather/none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 ReturnToService=2
-SlurmctldPort=$ctld_port
-SlurmdPort=$slurmd_port
+SlurmctldPort=$1
+SlurmdPort=$2
 MpiDefault=none
 KillWait=20
 $node
 PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
+}
 mkdir -p "$D/state" "$D/spool"
 # A munge key of its own, owned by root as munged (run as root) wants.
 head -c 128 /dev/urandom >"$D/munge.key"
 chmod 400 "$D/munge.key"
-sl munged --socket="$D/munge.socket" --pid-file="$D/munged.pid" --log-file="$D/munged.log" \
+sld munged --socket="$D/munge.socket" --pid-file="$D/munged.pid" --log-file="$D/munged.log" \
   --seed-file="$D/munged.seed" --key-file="$D/munge.key" ||
   fail "munged did not start: see $D/munged.log"
-sl slurmctld -c || fail "slurmctld did not start: see $D/slurmctld.log"
-sl slurmd || fail "slurmd did not start: see $D/slurmd.log"
-for _ in $(seq 100); do
-  [ "$(sl sinfo -h -o %T 2>/dev/null)" = idle ] && break
-  sleep 0.2
+# start_slurm: starts slurmctld and slurmd on free ports and waits (20 s at
+# most) for the node to be idle; stops them again if they do not get there.
+start_slurm() {
+  local deadline=$((SECONDS + 20)) pids
+  ctld_port=$(free_port)
+  slurmd_port=$(free_port "$ctld_port")
+  write_conf "$ctld_port" "$slurmd_port"
+  rm -f "$D/slurmctld.pid" "$D/slurmd.pid"
+  { sld slurmctld -c && sld slurmd; } || return 1
+  while [ $SECONDS -lt $deadline ]; do
+    [ "$(sl sinfo -h -o %T 2>/dev/null)" = idle ] && return 0
+    pids=$(cat "$D/slurmctld.pid" "$D/slurmd.pid" 2>/dev/null | xargs)
+    # shellcheck disable=SC2086
+    { [ "$(echo $pids | wc -w)" = 2 ] && kill -0 $pids 2>/dev/null; } || break
+    sleep 0.2
+  done
+  # shellcheck disable=SC2046
+  kill -TERM $(cat "$D/slurmctld.pid" "$D/slurmd.pid" 2>/dev/null) 2>/dev/null
+  sleep 1
+  return 1
+}
+for attempt in 1 2 3; do
+  start_slurm && break
+  { grep -qs "Address already in use" "$D/slurmctld.log" "$D/slurmd.log" && [ $attempt -lt 3 ]; } ||
+    fail "Slurm did not come up (attempt $attempt): $(tail -n 3 "$D/slurmctld.log" "$D/slurmd.log" 2>&1)"
+  echo "slurm_test: a port was taken (attempt $attempt); again on others"
+  mv "$D/slurmctld.log" "$D/slurmctld.$attempt.log"
+  mv "$D/slurmd.log" "$D/slurmd.$attempt.log" 2>/dev/null
 done
-[ "$(sl sinfo -h -o %T 2>/dev/null)" = idle ] ||
-  fail "the node did not come up idle in 20 s: $(sl sinfo 2>&1); see $D/slurmctld.log and $D/slurmd.log"
 echo "slurm_test: cluster up (slurmctld port $ctld_port, slurmd $slurmd_port) after $(($(date +%s) - started)) s"
 
 # The run: the quick start's quadruped, short.
@@ -181,7 +210,8 @@ submit() {
 # and exit code ("COMPLETED 0:0"); fails if a process of it is left.
 finish() {
   local state
-  for _ in $(seq 450); do
+  local deadline=$((SECONDS + 90))
+  while [ $SECONDS -lt $deadline ]; do
     [ -z "$(sl squeue -h -j "$1" -o %T 2>/dev/null)" ] && break
     sleep 0.2
   done
@@ -299,8 +329,11 @@ study_opts=(--replicates 2 --generations 3 --set ga.population=8 --set scenario.
 plan=$src/tests/slurm/two_runs.plan.yaml
 "$sinew" experiment "$plan" "${study_opts[@]}" --workers 2 -q --out "$out/study-local" \
   >"$out/study-local.log" 2>&1 || { cat "$out/study-local.log"; fail "the local study failed"; }
-job=$(SINEW_INSECURE=1 submit study experiment "$plan" "$out/study" "${study_opts[@]}")
+# One CPU of the node's two left to the master: one worker process.
+job=$(SINEW_INSECURE=1 SINEW_MASTER_CPUS=1 submit study experiment "$plan" "$out/study" "${study_opts[@]}")
 expect_state study "$(finish "$job")" "COMPLETED 0:0"
+[ "$(grep -c "joined (host" "$out/study/log.txt")" = 1 ] ||
+  fail "SINEW_MASTER_CPUS=1 on 2 CPUs: want 1 worker process, got: $(grep "joined (host" "$out/study/log.txt")"
 for f in summary.csv curves.csv comparison.md; do
   cmp "$out/study-local/$f" "$out/study/$f" || fail "the study's $f differs from the local study's"
 done
