@@ -171,10 +171,10 @@ start_slurm() {
   rm -f "$D/slurmctld.pid" "$D/slurmd.pid"
   { sld slurmctld -c && sld slurmd; } || return 1
   while [ $SECONDS -lt $deadline ]; do
-    [ "$(sl sinfo -h -o %T 2>/dev/null)" = idle ] && return 0
     pids=$(cat "$D/slurmctld.pid" "$D/slurmd.pid" 2>/dev/null | xargs)
     # shellcheck disable=SC2086
     { [ "$(echo $pids | wc -w)" = 2 ] && kill -0 $pids 2>/dev/null; } || break
+    [ "$(SLURM_CONF=$conf timeout 3 sinfo -h -o %T 2>/dev/null)" = idle ] && return 0
     sleep 0.2
   done
   # shellcheck disable=SC2046
