@@ -164,16 +164,16 @@ sld munged --socket="$D/munge.socket" --pid-file="$D/munged.pid" --log-file="$D/
 # start_slurm: starts slurmctld and slurmd on free ports and waits (20 s at
 # most) for the node to be idle; stops them again if they do not get there.
 start_slurm() {
-  local deadline=$((SECONDS + 20)) pids
+  local deadline=$((SECONDS + 20)) name
   ctld_port=$(free_port)
   slurmd_port=$(free_port "$ctld_port")
   write_conf "$ctld_port" "$slurmd_port"
   rm -f "$D/slurmctld.pid" "$D/slurmd.pid"
   { sld slurmctld -c && sld slurmd; } || return 1
   while [ $SECONDS -lt $deadline ]; do
-    pids=$(cat "$D/slurmctld.pid" "$D/slurmd.pid" 2>/dev/null | xargs)
-    # shellcheck disable=SC2086
-    { [ "$(echo $pids | wc -w)" = 2 ] && kill -0 $pids 2>/dev/null; } || break
+    for name in slurmctld slurmd; do
+      kill -0 "$(cat "$D/$name.pid" 2>/dev/null)" 2>/dev/null || break 2
+    done
     [ "$(SLURM_CONF=$conf timeout 3 sinfo -h -o %T 2>/dev/null)" = idle ] && return 0
     sleep 0.2
   done
