@@ -57,8 +57,23 @@ ours() {
   grep -lzxF "${1:-SLURM_CONF=$conf}" /proc/[0-9]*/environ 2>/dev/null | cut -d/ -f3 || true
 }
 
+# stop NAME...: SIGTERM to the daemons whose pids are in D/NAME.pid, then
+# waits (10 s at most) until none is left.
+stop() {
+  local pids name
+  pids=$(for name in "$@"; do cat "$D/$name.pid" 2>/dev/null; done | xargs)
+  [ -n "$pids" ] || return 0
+  # shellcheck disable=SC2086
+  kill -TERM $pids 2>/dev/null
+  for _ in $(seq 100); do
+    # shellcheck disable=SC2086
+    kill -0 $pids 2>/dev/null || return 0 # true while any is left
+    sleep 0.1
+  done
+}
+
 stop_daemons() {
-  local status=$? jobs pid name left
+  local status=$? jobs left
   set +e
   if [ -S "$D/munge.socket" ] && kill -0 "$(cat "$D/slurmctld.pid" 2>/dev/null)" 2>/dev/null; then
     jobs=$(sl squeue -h -o %i 2>/dev/null)
@@ -72,18 +87,8 @@ stop_daemons() {
     fi
   fi
   # Slurm's daemons together, then munged, which they authenticate with.
-  for name in "slurmd slurmctld" munged; do
-    # shellcheck disable=SC2086
-    pid=$(cd "$D" && cat ${name// /.pid }.pid 2>/dev/null | xargs)
-    [ -n "$pid" ] || continue
-    # shellcheck disable=SC2086
-    kill -TERM $pid 2>/dev/null
-    for _ in $(seq 100); do
-      # shellcheck disable=SC2086
-      kill -0 $pid 2>/dev/null || break
-      sleep 0.1
-    done
-  done
+  stop slurmd slurmctld
+  stop munged
   left=$(ours)
   if [ -n "$left" ]; then
     echo "slurm_test: FAILED: processes of the test cluster left after stopping it, killed:" >&2
@@ -171,15 +176,13 @@ start_slurm() {
   rm -f "$D/slurmctld.pid" "$D/slurmd.pid"
   { sld slurmctld -c && sld slurmd; } || return 1
   while [ $SECONDS -lt $deadline ]; do
-    for name in slurmctld slurmd; do
-      kill -0 "$(cat "$D/$name.pid" 2>/dev/null)" 2>/dev/null || break 2
+    for name in slurmctld slurmd; do # a pid file appears once the daemon runs
+      [ ! -s "$D/$name.pid" ] || kill -0 "$(cat "$D/$name.pid")" 2>/dev/null || break 2
     done
     [ "$(SLURM_CONF=$conf timeout 3 sinfo -h -o %T 2>/dev/null)" = idle ] && return 0
     sleep 0.2
   done
-  # shellcheck disable=SC2046
-  kill -TERM $(cat "$D/slurmctld.pid" "$D/slurmd.pid" 2>/dev/null) 2>/dev/null
-  sleep 1
+  stop slurmctld slurmd
   return 1
 }
 for attempt in 1 2 3; do
