@@ -205,9 +205,22 @@ RunState run_state(const StudyRun& run) {
   if (!fs::exists(run.dir / "config.yaml"))
     return RunState::kNew;
   if (read_text(run.dir / "config.yaml") != message_to_yaml(run.config)) {
-    throw Error(run.dir.string() +
-                ": holds a run of another config (the plan or an override changed); give "
-                "another --out or remove it");
+    const v1::ExperimentConfig stored = load_run_config(run.dir);
+    v1::ExperimentConfig a = stored;
+    v1::ExperimentConfig b = run.config;
+    a.clear_generations();
+    b.clear_generations();
+    if (message_to_yaml(a) != message_to_yaml(b)) {
+      throw Error(run.dir.string() +
+                  ": holds a run of another config (the plan or an override changed); give "
+                  "another --out or remove it");
+    }
+    if (stored.generations() > run.config.generations()) {
+      throw ConfigError(run.dir.string() + ": has " + std::to_string(stored.generations()) +
+                        " generations; --generations can only extend it (give " +
+                        std::to_string(stored.generations()) + " or more)");
+    }
+    return RunState::kShorter;
   }
   // A run directory is resumable from the moment it has its config.yaml:
   // from its checkpoint, or from generation 0 if it has none yet.
@@ -224,6 +237,30 @@ RunState run_state(const StudyRun& run) {
       return RunState::kDone;
   }
   return RunState::kPartial;
+}
+
+void extend_study_run(const StudyRun& run) {
+  extend_run(run.dir, load_run_config(run.dir), run.config.generations());
+}
+
+void check_study_directory(const fs::path& dir, const std::vector<StudyRun>& runs) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec))
+    return;
+  if (!fs::is_directory(dir, ec))
+    throw ConfigError(dir.string() + ": is a file, not a study directory; give another --out");
+  if (fs::is_empty(dir, ec) || fs::exists(dir / "plan.yaml", ec))
+    return;
+  for (const StudyRun& run : runs) {
+    if (fs::exists(run.dir / "config.yaml", ec))
+      return;  // a study of this plan, from before plan.yaml was written
+  }
+  throw ConfigError(dir.string() +
+                    ": holds other files and no study (no plan.yaml); give a new or empty --out");
+}
+
+void write_study_plan(const fs::path& dir, const v1::ExperimentPlan& plan) {
+  write_file_atomically(dir / "plan.yaml", message_to_yaml(plan));
 }
 
 std::string write_study_summary(const fs::path& out_dir, const std::vector<StudyRun>& runs) {

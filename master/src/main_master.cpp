@@ -398,10 +398,20 @@ int command_experiment(const StudyArgs& a) {
   const fs::path out = a.run.out.empty() ? fs::path("studies") / plan.name() : fs::path(a.run.out);
   for (auto& r : runs)
     r.dir = out / r.dir;
+  master::check_study_directory(out, runs);
   std::vector<master::RunState> states;
   for (const auto& r : runs)
     states.push_back(master::run_state(r));  // a wrong directory fails before any run
   fs::create_directories(out);
+  if (!a.summary_only) {
+    master::write_study_plan(out, plan);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (states[i] == master::RunState::kShorter) {
+        master::extend_study_run(runs[i]);
+        states[i] = master::run_state(runs[i]);
+      }
+    }
+  }
   const auto done = std::count(states.begin(), states.end(), master::RunState::kDone);
   std::cout << "study " << out.string() << ": " << runs.size() << " runs ("
             << plan.treatments_size() << " treatment config"

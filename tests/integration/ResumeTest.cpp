@@ -258,6 +258,57 @@ TEST(StudyResume, KilledAtRandomMomentsTheSameCommandFinishesIt) {
   RecordProperty("killed_while_writing", caught_writing ? "yes" : "no");
 }
 
+TEST(StudyResume, MoreGenerationsExtendAFinishedStudyAsIfStartedLonger) {
+  const fs::path dir = scratch_dir("study-extend");
+  const fs::path plan = write_small_plan(dir);  // 5 generations
+  const auto reference = run_program(study_args(plan, dir / "reference"));
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+
+  const fs::path out = dir / "extended";
+  auto shorter = study_args(plan, out);
+  shorter.insert(shorter.end(), {"-g", "3"});
+  ASSERT_EQ(run_program(shorter).exit_code, 0);
+  ASSERT_EQ(csv_rows(out / "dmm" / "seed_1" / "generations.csv"), 3);
+
+  const auto longer = run_program(study_args(plan, out));  // the plan's 5
+  ASSERT_EQ(longer.exit_code, 0) << longer.out << longer.err;
+  for (const char* seed : {"seed_1", "seed_2"}) {
+    SCOPED_TRACE(seed);
+    EXPECT_EQ(expect_same_outputs(dir / "reference" / "dmm" / seed, out / "dmm" / seed), 2 + 6);
+    EXPECT_EQ(read_file(dir / "reference" / "dmm" / seed / "checkpoint.pb"),
+              read_file(out / "dmm" / seed / "checkpoint.pb"));
+  }
+  EXPECT_EQ(read_file(dir / "reference" / "summary.csv"), read_file(out / "summary.csv"));
+
+  auto fewer = study_args(plan, out);
+  fewer.insert(fewer.end(), {"-g", "4"});
+  const auto refused = run_program(fewer);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("has 5 generations; --generations can only extend it"));
+  EXPECT_EQ(csv_rows(out / "dmm" / "seed_1" / "generations.csv"), 5);
+}
+
+TEST(StudyResume, AnOutDirectoryOfOtherFilesIsRefused) {
+  const fs::path dir = scratch_dir("study-out");
+  const fs::path plan = write_small_plan(dir);
+  fs::create_directories(dir / "mine");
+  std::ofstream(dir / "mine" / "notes.txt") << "my notes\n";
+  const auto r = run_program(study_args(plan, dir / "mine"), std::chrono::seconds(30));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("mine: holds other files and no study (no plan.yaml)"));
+  EXPECT_EQ(read_file(dir / "mine" / "notes.txt"), "my notes\n");
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir / "mine"))
+    left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"notes.txt"});
+
+  // A study's own directory is one: it records its plan and runs again.
+  const auto study = run_program(study_args(plan, dir / "study"));
+  ASSERT_EQ(study.exit_code, 0) << study.err;
+  EXPECT_THAT(read_file(dir / "study" / "plan.yaml"), HasSubstr("name: \"small\""));
+  EXPECT_EQ(run_program(study_args(plan, dir / "study")).exit_code, 0);
+}
+
 // The chapter 5 GA (ring selection, single-point crossover) with the hopper,
 // whose shape follows the genome: stopped after its second generation and
 // resumed, it ends as a run never stopped, and as one with two workers.

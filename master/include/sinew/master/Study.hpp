@@ -37,11 +37,25 @@ std::vector<StudyRun> plan_study(const std::filesystem::path& plan_file,
                                  const StudyOverrides& overrides,
                                  const std::filesystem::path& out_dir, v1::ExperimentPlan* plan);
 
-enum class RunState { kNew, kPartial, kDone };
+enum class RunState { kNew, kPartial, kDone, kShorter };
 // Whether a study run's directory holds nothing yet, an unfinished run (it
-// resumes from its checkpoint), or a finished one. Throws sinew::Error if
-// it holds a run of another config (a changed plan or override).
+// resumes from its checkpoint), a finished one, or a run of the same config
+// with fewer generations (`sinew experiment -g N` with a larger N:
+// extend_study_run makes it partial). Throws sinew::Error if it holds a run
+// of another config (a changed plan or override), ConfigError if of more
+// generations.
 RunState run_state(const StudyRun& run);
+// A kShorter run continued to run.config's generations, as `sinew run
+// --resume DIR --generations N` continues one: its config.yaml rewritten.
+void extend_study_run(const StudyRun& run);
+
+// Refuses (ConfigError naming it) a study directory that exists, is not
+// empty and holds no study: neither a plan.yaml nor any of `runs`' run
+// directories. A study never writes beside a user's files.
+void check_study_directory(const std::filesystem::path& dir, const std::vector<StudyRun>& runs);
+// The plan as resolved (command-line overrides applied) into dir/plan.yaml:
+// the record of what the study is, and the mark of a study directory.
+void write_study_plan(const std::filesystem::path& dir, const v1::ExperimentPlan& plan);
 
 // Reads every finished run's generations.csv (runs not finished are left
 // out) and writes, into out_dir:
