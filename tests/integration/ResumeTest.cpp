@@ -199,6 +199,18 @@ std::vector<std::string> study_args(const fs::path& plan, const fs::path& out) {
   return {sinew(), "experiment", plan.string(), "-o", out.string(), "--workers", "1", "--quiet"};
 }
 
+// Both runs of the small study (config, rows, champions, checkpoint) and
+// its summary equal.
+void expect_same_small_study(const fs::path& reference, const fs::path& out) {
+  for (const char* seed : {"seed_1", "seed_2"}) {
+    SCOPED_TRACE(seed);
+    EXPECT_EQ(expect_same_outputs(reference / "dmm" / seed, out / "dmm" / seed), 2 + 6);
+    EXPECT_EQ(read_file(reference / "dmm" / seed / "checkpoint.pb"),
+              read_file(out / "dmm" / seed / "checkpoint.pb"));
+  }
+  EXPECT_EQ(read_file(reference / "summary.csv"), read_file(out / "summary.csv"));
+}
+
 // Any *.tmp under `dir`: a checkpoint (or champion, CSV) being written.
 bool writing_something(const fs::path& dir) {
   std::error_code ec;
@@ -248,13 +260,7 @@ TEST(StudyResume, KilledAtRandomMomentsTheSameCommandFinishesIt) {
   }
   const auto finished = run_program(study_args(plan, out));
   ASSERT_EQ(finished.exit_code, 0) << finished.out << finished.err;
-  for (const char* seed : {"seed_1", "seed_2"}) {
-    SCOPED_TRACE(seed);
-    EXPECT_EQ(expect_same_outputs(dir / "reference" / "dmm" / seed, out / "dmm" / seed), 2 + 6);
-    EXPECT_EQ(read_file(dir / "reference" / "dmm" / seed / "checkpoint.pb"),
-              read_file(out / "dmm" / seed / "checkpoint.pb"));
-  }
-  EXPECT_EQ(read_file(dir / "reference" / "summary.csv"), read_file(out / "summary.csv"));
+  expect_same_small_study(dir / "reference", out);
   RecordProperty("killed_while_writing", caught_writing ? "yes" : "no");
 }
 
@@ -272,13 +278,7 @@ TEST(StudyResume, MoreGenerationsExtendAFinishedStudyAsIfStartedLonger) {
 
   const auto longer = run_program(study_args(plan, out));  // the plan's 5
   ASSERT_EQ(longer.exit_code, 0) << longer.out << longer.err;
-  for (const char* seed : {"seed_1", "seed_2"}) {
-    SCOPED_TRACE(seed);
-    EXPECT_EQ(expect_same_outputs(dir / "reference" / "dmm" / seed, out / "dmm" / seed), 2 + 6);
-    EXPECT_EQ(read_file(dir / "reference" / "dmm" / seed / "checkpoint.pb"),
-              read_file(out / "dmm" / seed / "checkpoint.pb"));
-  }
-  EXPECT_EQ(read_file(dir / "reference" / "summary.csv"), read_file(out / "summary.csv"));
+  expect_same_small_study(dir / "reference", out);
 
   auto fewer = study_args(plan, out);
   fewer.insert(fewer.end(), {"-g", "4"});

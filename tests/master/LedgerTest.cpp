@@ -288,6 +288,14 @@ TEST(Ledger, ANewWorkerIsOnProbationUntilItsFirstValidResult) {
   EXPECT_EQ(p.sent_to(1).size(), 5u);  // 4 slots + prefetch 1
 }
 
+// Queues of at most `prefetch` tasks holding `queue_s` of evaluations.
+LedgerOptions queueing(std::uint32_t prefetch, double queue_s) {
+  LedgerOptions o = options();
+  o.prefetch = prefetch;
+  o.queue_s = queue_s;
+  return o;
+}
+
 // Answers the one task session `s` holds, reporting `seconds` of evaluation.
 void prove(Pool& p, Serial s, double seconds) {
   const Sent task = p.one_to(s);
@@ -297,9 +305,7 @@ void prove(Pool& p, Serial s, double seconds) {
 }
 
 TEST(Ledger, TasksAreDealtOnePerWorkerInTurnSoAShortQueueReachesEveryWorker) {
-  LedgerOptions o = options();
-  o.prefetch = 16;
-  Pool p(o);
+  Pool p(queueing(16, 0.0));
   p.ledger.submit(tasks(0, 0, 3), 0);
   for (Serial s : {1, 2, 3})
     p.open(s);
@@ -314,10 +320,7 @@ TEST(Ledger, TasksAreDealtOnePerWorkerInTurnSoAShortQueueReachesEveryWorker) {
 }
 
 TEST(Ledger, AWorkersQueueHoldsQueueSecondsOfItsEvaluationsWithinOneAndPrefetch) {
-  LedgerOptions o = options();
-  o.prefetch = 256;
-  o.queue_s = 0.020;
-  Pool p(o);
+  Pool p(queueing(256, 0.020));
   p.ledger.submit(tasks(0, 0, 4), 0);
   p.open(1);     // 10 ms evaluations, one slot: 2 queued
   p.open(2);     // 1 s evaluations: at least 1 queued
@@ -336,10 +339,7 @@ TEST(Ledger, AWorkersQueueHoldsQueueSecondsOfItsEvaluationsWithinOneAndPrefetch)
 }
 
 TEST(Ledger, EvaluationTimesThatMakeNoSenseChangeNoQueue) {
-  LedgerOptions o = options();
-  o.prefetch = 256;
-  o.queue_s = 0.020;
-  Pool p(o);
+  Pool p(queueing(256, 0.020));
   p.ledger.submit(tasks(0, 0, 1), 0);
   p.open(1);
   prove(p, 1, 0.010);  // 2 queued
@@ -356,10 +356,7 @@ TEST(Ledger, EvaluationTimesThatMakeNoSenseChangeNoQueue) {
 }
 
 TEST(Ledger, QueueSecondsZeroAlwaysQueuesPrefetch) {
-  LedgerOptions o = options();
-  o.prefetch = 8;
-  o.queue_s = 0.0;
-  Pool p(o);
+  Pool p(queueing(8, 0.0));
   p.ledger.submit(tasks(0, 0, 1), 0);
   p.open(1);
   prove(p, 1, 10.0);
