@@ -1,6 +1,7 @@
 add_library(sinew_common STATIC
     src/Config.cpp
     src/Dmm.cpp
+    src/Fingerprint.cpp
     src/Log.cpp
     src/neat/Genome.cpp
     src/neat/Network.cpp
@@ -16,6 +17,11 @@ add_library(sinew_common STATIC
     src/robots/Quadruped.cpp
     src/robots/Worm.cpp)
 target_include_directories(sinew_common PUBLIC include PRIVATE src)
+# The build's flags, for its fingerprint (common/Fingerprint.hpp).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" SINEW_BUILD_TYPE_UPPER)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${SINEW_BUILD_TYPE_UPPER}}" SINEW_CXX_FLAGS)
+set_property(SOURCE src/Fingerprint.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             "SINEW_CXX_FLAGS=\"${SINEW_CXX_FLAGS}\"" "SINEW_VERSION=\"${PROJECT_VERSION}\"")
 target_link_libraries(sinew_common
     PUBLIC sinew_proto spdlog::spdlog fmt::fmt
     PRIVATE yaml-cpp)

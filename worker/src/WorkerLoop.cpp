@@ -23,6 +23,7 @@
 #include <zmq_addon.hpp>
 
 #include "sinew/common/Error.hpp"
+#include "sinew/common/Fingerprint.hpp"
 #include "sinew/common/Protocol.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/worker/Simulation.hpp"
@@ -185,6 +186,28 @@ class Watchdog {
   std::thread thread_;
 };
 
+// WorkerOptions::test_flip_fitness_bit: the neighbouring double.
+double flip_lowest_bit(double x) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &x, sizeof bits);
+  bits ^= 1;
+  std::memcpy(&x, &bits, sizeof x);
+  return x;
+}
+
+// This worker's fingerprint, with the test-only overrides applied.
+v1::BuildFingerprint worker_fingerprint(const WorkerOptions& options) {
+  v1::BuildFingerprint f = physics_fingerprint();
+  for (const std::string& entry : options.test_fingerprint) {
+    const auto eq = entry.find('=');
+    if (eq == std::string::npos ||
+        !set_fingerprint_field(f, entry.substr(0, eq), entry.substr(eq + 1))) {
+      throw Error("--test-fingerprint " + entry + ": not FIELD=VALUE of a fingerprint field");
+    }
+  }
+  return f;
+}
+
 // How long a result may wait for others to go with it (Session::evaluate_next).
 constexpr std::chrono::milliseconds kHoldResults{1};
 
@@ -218,8 +241,9 @@ std::string handshake_problem(std::uint16_t event, std::uint32_t value, bool cur
 class Session {
  public:
   Session(zmq::context_t& ctx, const WorkerOptions& opts, ScenarioCache& cache, Watchdog& watchdog,
-          int& refused_handshakes)
+          int& refused_handshakes, const v1::BuildFingerprint& fingerprint)
       : opts_(opts),
+        fingerprint_(fingerprint),
         cache_(cache),
         watchdog_(watchdog),
         socket_(ctx, zmq::socket_type::dealer),
@@ -397,6 +421,7 @@ class Session {
     h->set_slots(1);
     h->add_capabilities("ga-real");
     h->add_capabilities("dmm");
+    *h->mutable_fingerprint() = fingerprint_;
   }
 
   void send_hello() {
@@ -492,6 +517,8 @@ class Session {
       EvaluationOptions options;
       options.solve_test = task.solve_test();
       *result = evaluate(*scenario->compiled, task.genome(), task.seed(), options);
+      if (opts_.test_flip_fitness_bit)
+        result->set_fitness(flip_lowest_bit(result->fitness()));
     } catch (const std::exception& e) {
       result->Clear();
       result->set_outcome(v1::OUTCOME_INTERNAL_ERROR);
@@ -505,6 +532,7 @@ class Session {
   }
 
   const WorkerOptions& opts_;
+  const v1::BuildFingerprint& fingerprint_;
   ScenarioCache& cache_;
   Watchdog& watchdog_;
   zmq::socket_t socket_;
@@ -536,7 +564,8 @@ void sleep_unless_stopped(std::chrono::milliseconds d, const std::atomic<bool>* 
 }  // namespace
 
 int run_worker(const WorkerOptions& options) {
-  init_physics();
+  const v1::BuildFingerprint fingerprint = worker_fingerprint(options);
+  spdlog::debug("build: {}", describe_fingerprint(fingerprint));
   zmq::context_t ctx(1);
   ScenarioCache cache;
   Watchdog watchdog;
@@ -547,7 +576,7 @@ int run_worker(const WorkerOptions& options) {
     SessionEnd end;
     bool was_welcomed = false;
     {
-      Session session(ctx, options, cache, watchdog, refused_handshakes);
+      Session session(ctx, options, cache, watchdog, refused_handshakes, fingerprint);
       end = session.run();
       was_welcomed = session.welcomed();
     }

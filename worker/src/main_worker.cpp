@@ -136,6 +136,14 @@ int main(int argc, char** argv) {
   app.add_option("--protocol-header", opts.protocol_header,
                  "Send another protocol header (for testing the master's checks)")
       ->group("");
+  app.add_flag("--test-flip-fitness-bit", opts.test_flip_fitness_bit,
+               "TEST ONLY: flip the lowest mantissa bit of every fitness, as a worker of another "
+               "build might (the master's calibration refuses it)")
+      ->group("");
+  app.add_option("--test-fingerprint", opts.test_fingerprint,
+                 "TEST ONLY: claim FIELD=VALUE in this worker's build fingerprint (e.g. "
+                 "compiler=gcc-1.0)")
+      ->group("");
   app.add_option("-p,--processes", processes,
                  "Evaluation processes to run under a supervisor that starts again any that "
                  "crash or hang (e.g. one per core; 1 for a supervised single process). Without "

@@ -1,6 +1,7 @@
 #include "sinew/worker/Simulation.hpp"
 
 #include <ode/ode.h>
+#include <ode/version.h>
 
 #include <atomic>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "sim/SinusoidController.hpp"
 #include "sim/Tasks.hpp"
 #include "sim/World.hpp"
+#include "sinew/common/Fingerprint.hpp"
 #include "sinew/common/Random.hpp"
 
 namespace sinew::worker {
@@ -294,6 +296,19 @@ void init_physics() {
     dAllocateODEDataForThread(dAllocateMaskAll);
     thread_ready = true;
   }
+}
+
+v1::BuildFingerprint physics_fingerprint() {
+  init_physics();
+  v1::BuildFingerprint f = build_fingerprint();
+  f.set_ode_version(dODE_VERSION);
+  // The library's own word (dGetConfiguration) rather than the header's
+  // dDOUBLE: a worker linked against another ODE build says so.
+  f.set_ode_precision(dCheckConfiguration("ODE_double_precision")   ? "double"
+                      : dCheckConfiguration("ODE_single_precision") ? "single"
+                                                                    : "unknown");
+  f.set_ode_configuration(dGetConfiguration());
+  return f;
 }
 
 v1::Result evaluate(const CompiledScenario& scenario, const v1::Genome& genome, std::uint64_t seed,

@@ -16,6 +16,10 @@ namespace sinew::worker {
 // call it too, so forgetting it is harmless.
 void init_physics();
 
+// This worker's build fingerprint (common/Fingerprint.hpp) with ODE's
+// fields: its version, precision and the linked library's configuration.
+v1::BuildFingerprint physics_fingerprint();
+
 // A scenario compiled once: the immutable robot model (bodies, joints,
 // limits, sensors with counts precomputed) and controller layout. Each
 // evaluation builds fresh mutable state (world, space, contacts, buffers)

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace sinew::worker {
 
@@ -26,6 +27,12 @@ struct WorkerOptions {
   // Test hooks: speak another protocol header or version than ours.
   std::string protocol_header;
   std::uint32_t protocol_version = 0;
+  // TEST ONLY (tests/integration/CalibrationTest.cpp): flip the lowest
+  // mantissa bit of every fitness this worker computes, as a worker built
+  // otherwise might; and claim fingerprint fields ("compiler=gcc 1.0")
+  // other than this build's.
+  bool test_flip_fitness_bit = false;
+  std::vector<std::string> test_fingerprint;
 };
 
 // The exit status of a worker process whose evaluation ran past the master's
