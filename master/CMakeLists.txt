@@ -14,6 +14,7 @@ target_include_directories(sinew_evolution PUBLIC include PRIVATE src)
 target_link_libraries(sinew_evolution PUBLIC sinew_common)
 
 add_library(sinew_run STATIC
+    ${src}/Calibration.cpp
     ${src}/Csv.cpp
     ${src}/InProcessPool.cpp
     ${src}/Report.cpp
@@ -27,7 +28,8 @@ add_library(sinew_run STATIC
 target_include_directories(sinew_run PUBLIC include PRIVATE src)
 target_link_libraries(sinew_run PUBLIC sinew_evolution)
 
-add_library(sinew_transport STATIC ${src}/Dispatcher.cpp ${src}/Ledger.cpp ${src}/LocalWorkers.cpp)
+add_library(sinew_transport STATIC ${src}/Dispatcher.cpp ${src}/Ledger.cpp
+    ${src}/LedgerCalibration.cpp ${src}/LocalWorkers.cpp)
 target_include_directories(sinew_transport PUBLIC include PRIVATE src)
 target_link_libraries(sinew_transport PUBLIC sinew_run sinew_curve PkgConfig::ZMQ Threads::Threads)
 

@@ -31,19 +31,6 @@ bool chosen_for_verification(const v1::Task& task, double fraction) {
   return static_cast<double>(x >> 11) * 0x1.0p-53 < fraction;
 }
 
-// Two results of one task, compared bit for bit in what enters a run's
-// outputs (outcome, fitness, metrics, error): not the id's attempt, nor
-// the wall time.
-bool same_result(const v1::Result& a, const v1::Result& b) {
-  v1::Result x = a;
-  v1::Result y = b;
-  for (v1::Result* r : {&x, &y}) {
-    r->clear_id();
-    r->clear_wall_seconds();
-  }
-  return x.SerializeAsString() == y.SerializeAsString();
-}
-
 bool contains(const std::vector<std::uint64_t>& serials, std::uint64_t serial) {
   return std::find(serials.begin(), serials.end(), serial) != serials.end();
 }
@@ -90,6 +77,16 @@ const char* Ledger::to_string(Ending why) {
 }
 
 Ledger::Ledger(LedgerOptions options) : options_(std::move(options)) {}
+
+bool Ledger::same_result(const v1::Result& a, const v1::Result& b) {
+  v1::Result x = a;
+  v1::Result y = b;
+  for (v1::Result* r : {&x, &y}) {
+    r->clear_id();
+    r->clear_wall_seconds();
+  }
+  return x.SerializeAsString() == y.SerializeAsString();
+}
 
 std::string Ledger::invalid_reason(const v1::Result& result) {
   if (!v1::Outcome_IsValid(result.outcome()) || result.outcome() == v1::OUTCOME_FAILED) {
@@ -153,6 +150,8 @@ bool Ledger::log_budget(TimePoint now) {
 }
 
 std::size_t Ledger::credit(const Session& s) const {
+  if (s.vetting)
+    return 0;  // calibration first: no task until admitted
   // On probation until its first valid result: one task at a time.
   if (s.results_ok == 0)
     return 1;
@@ -271,6 +270,7 @@ void Ledger::open(Serial serial, std::uint32_t slots, std::string worker_id, Tim
   Session& s = sessions_[serial];
   s.slots = std::max<std::uint32_t>(slots, 1);
   s.worker_id = std::move(worker_id);
+  begin_vetting(serial, s);
   refresh(serial, s, now);
 }
 
@@ -324,6 +324,7 @@ void Ledger::end(Serial serial, Ending why, TimePoint now) {
   hungry_.erase(serial);
   if (s.results_ok > 0)
     --proven_;
+  forget_calibration(serial);
   sessions_.erase(it);
 }
 
@@ -563,6 +564,8 @@ Ledger::Verdict Ledger::result(Serial serial, v1::Result result, TimePoint now) 
     return Verdict::kNotHolder;
   }
   Session& s = sit->second;
+  if (result.id().generation() == kCalibrationGeneration)
+    return calibration_result(serial, s, std::move(result), now);
   auto kit = keys_.find(TaskKey::of(result.id()));
   if (kit == keys_.end()) {
     ++stats_.results_duplicate;  // a taken batch's result, or an id never issued

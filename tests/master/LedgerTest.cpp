@@ -140,6 +140,14 @@ struct Pool {
     ledger.take(batch, now);
   }
   std::uint32_t proofs = 0;
+  // Sends each session being calibrated its calibration task.
+  void assign_calibrations() {
+    ledger.assign_calibrations(
+        now, [this](Serial s, const v1::Task& t, std::uint32_t attempt, bool backup) {
+          sent.push_back({s, t, attempt, backup});
+          return true;
+        });
+  }
 };
 
 std::vector<std::uint32_t> individuals(const std::vector<Sent>& sent) {
@@ -560,6 +568,243 @@ TEST(Ledger, AnUnreachableSessionEndsAndItsTaskGoesToAnother) {
   EXPECT_EQ(to2.attempt, 0u);
   p.reply(2, to2.task, 1.0);
   EXPECT_EQ(p.ledger.complete(), (std::vector<Ledger::BatchId>{batch}));
+}
+
+// --- Calibration -----------------------------------------------------------
+
+// A calibration check whose right answer is truth(); with its reference
+// known (`known`) or to be defined by the first workers.
+std::vector<CalibrationCheck> check(bool known) {
+  CalibrationCheck c;
+  c.task = tasks(0, 0, 1)[0];
+  c.task.clear_id();
+  if (known)
+    c.reference = answer(c.task, truth(c.task));
+  return {c};
+}
+
+// One bit off: what a worker of another build might compute.
+double one_bit_off(double x) {
+  return std::nextafter(x, std::numeric_limits<double>::infinity());
+}
+
+// The calibration task session `s` was sent (and nothing else).
+v1::Task calibration_of(Pool& p, Serial s) {
+  p.assign_calibrations();
+  const auto out = p.sent_to(s);
+  if (out.size() != 1 || out[0].task.id().generation() != kCalibrationGeneration)
+    throw std::runtime_error("session " + std::to_string(s) + " got no calibration task");
+  return out[0].task;
+}
+
+TEST(Ledger, ANewWorkerGetsNoTaskUntilItsCalibrationBitsMatch) {
+  Pool p;
+  p.ledger.calibrate(check(true), false);
+  p.ledger.submit(tasks(0, 0, 4), 0);
+  p.open(1);
+  p.assign();
+  EXPECT_TRUE(p.sent_to(1).empty()) << "a task before calibration";
+  EXPECT_TRUE(p.ledger.calibrating(1));
+  const v1::Task c = calibration_of(p, 1);
+  EXPECT_EQ(c.id().trial(), 1u) << "the id names the session";
+  p.assign_calibrations();
+  EXPECT_TRUE(p.sent_to(1).empty()) << "a second calibration task while the first is out";
+  p.assign();
+  EXPECT_TRUE(p.sent_to(1).empty());
+  EXPECT_EQ(p.reply(1, c, truth(c)), Ledger::Verdict::kCalibrated);
+  EXPECT_EQ(p.ledger.take_admitted(), std::vector<Serial>{1});
+  EXPECT_FALSE(p.ledger.calibrating(1));
+  // Admitted: then on probation, one task at a time.
+  p.assign();
+  EXPECT_EQ(p.sent_to(1).size(), 1u);
+  EXPECT_EQ(p.ledger.stats().workers_calibrated, 1u);
+}
+
+TEST(Ledger, AWorkerWhoseCalibrationIsOneBitOffIsRefusedAndGetsNoTask) {
+  Pool p;
+  p.ledger.calibrate(check(true), false);
+  const auto batch = p.ledger.submit(tasks(0, 0, 3), 0);
+  p.open(1);
+  p.open(2);
+  p.assign_calibrations();
+  std::map<Serial, v1::Task> calibration;
+  for (const Sent& s : p.sent)
+    calibration[s.session] = s.task;
+  p.sent.clear();
+  EXPECT_EQ(p.reply(1, calibration[1], one_bit_off(truth(calibration[1]))),
+            Ledger::Verdict::kRefused);
+  EXPECT_FALSE(p.ledger.has_session(1));
+  const auto drops = p.ledger.take_drops();
+  ASSERT_EQ(drops.size(), 1u);
+  EXPECT_TRUE(drops[0].calibration);
+  EXPECT_NE(drops[0].why.find("fitness"), std::string::npos) << drops[0].why;
+  EXPECT_EQ(p.reply(2, calibration[2], truth(calibration[2])), Ledger::Verdict::kCalibrated);
+  std::set<Serial> workers;
+  p.serve([&](Serial s, const v1::Task& t) {
+    workers.insert(s);
+    return truth(t);
+  });
+  EXPECT_EQ(workers, std::set<Serial>{2});
+  EXPECT_EQ(p.ledger.complete(), std::vector<Ledger::BatchId>{batch});
+  EXPECT_EQ(p.ledger.stats().workers_refused, 1u);
+}
+
+TEST(Ledger, TheFirstTrustedWorkersAnswerDefinesTheReference) {
+  Pool p;
+  p.ledger.calibrate(check(false), false);
+  p.open(1);
+  p.open(2);
+  p.ledger.trust(2);
+  const v1::Task c1 = calibration_of(p, 1);
+  const v1::Task c2 = calibration_of(p, 2);
+  // A stranger answers first, one bit off: it waits for a second opinion.
+  EXPECT_EQ(p.reply(1, c1, one_bit_off(truth(c1))), Ledger::Verdict::kPending);
+  EXPECT_TRUE(p.ledger.take_new_references().empty());
+  EXPECT_EQ(p.reply(2, c2, truth(c2)), Ledger::Verdict::kCalibrated);
+  const auto refs = p.ledger.take_new_references();
+  ASSERT_EQ(refs.size(), 1u);
+  EXPECT_EQ(refs[0].session, 2u);
+  EXPECT_EQ(refs[0].result.fitness(), truth(c2));
+  EXPECT_FALSE(p.ledger.has_session(1)) << "the stranger's other bits are refused";
+  EXPECT_EQ(p.ledger.take_admitted(), std::vector<Serial>{2});
+  // A later worker is checked against the trusted worker's bits.
+  p.open(3);
+  const v1::Task c3 = calibration_of(p, 3);
+  EXPECT_EQ(p.reply(3, c3, truth(c3)), Ledger::Verdict::kCalibrated);
+}
+
+TEST(Ledger, WithoutATrustedWorkerTwoAgreeingAnswersOrALoneOneAfterAWindowDefineIt) {
+  {
+    Pool p;
+    p.ledger.calibrate(check(false), false);
+    for (Serial s : {1, 2, 3})
+      p.open(s);
+    const v1::Task c1 = calibration_of(p, 1);
+    const v1::Task c2 = calibration_of(p, 2);
+    const v1::Task c3 = calibration_of(p, 3);
+    // The odd one out answers first; the two that agree decide.
+    EXPECT_EQ(p.reply(1, c1, one_bit_off(truth(c1))), Ledger::Verdict::kPending);
+    EXPECT_EQ(p.reply(2, c2, truth(c2)), Ledger::Verdict::kPending);
+    EXPECT_EQ(p.reply(3, c3, truth(c3)), Ledger::Verdict::kCalibrated);
+    EXPECT_FALSE(p.ledger.has_session(1));
+    EXPECT_EQ(p.ledger.take_admitted(), (std::vector<Serial>{2, 3}));
+  }
+  {
+    Pool p;
+    p.ledger.calibrate(check(false), false);
+    p.open(1);
+    p.open(2);  // answers nothing
+    const v1::Task c1 = calibration_of(p, 1);
+    EXPECT_EQ(p.reply(1, c1, truth(c1)), Ledger::Verdict::kPending);
+    p.now += 999ms;
+    p.ledger.check_calibrations(p.now);
+    EXPECT_TRUE(p.ledger.calibrating(1)) << "settled before the liveness window";
+    p.now += 1ms;
+    p.ledger.check_calibrations(p.now);
+    EXPECT_EQ(p.ledger.take_admitted(), std::vector<Serial>{1}) << "a lone answer";
+  }
+  {
+    Pool p;  // a pool of one: nobody to wait for
+    p.ledger.calibrate(check(false), false);
+    p.open(1);
+    const v1::Task c1 = calibration_of(p, 1);
+    EXPECT_EQ(p.reply(1, c1, truth(c1)), Ledger::Verdict::kCalibrated);
+  }
+  {
+    Pool p;  // the master has workers of its own: only they define it
+    p.ledger.calibrate(check(false), true);
+    p.open(1);
+    p.open(2);
+    const v1::Task c1 = calibration_of(p, 1);
+    const v1::Task c2 = calibration_of(p, 2);
+    EXPECT_EQ(p.reply(1, c1, truth(c1)), Ledger::Verdict::kPending);
+    EXPECT_EQ(p.reply(2, c2, truth(c2)), Ledger::Verdict::kPending);
+    p.now += 10s;
+    p.ledger.check_calibrations(p.now);
+    EXPECT_TRUE(p.ledger.calibrating(1));
+    EXPECT_TRUE(p.ledger.calibrating(2));
+    p.open(3);
+    p.ledger.trust(3);
+    const v1::Task c3 = calibration_of(p, 3);
+    EXPECT_EQ(p.reply(3, c3, truth(c3)), Ledger::Verdict::kCalibrated);
+    EXPECT_EQ(p.ledger.take_admitted(), (std::vector<Serial>{1, 2, 3}));
+  }
+}
+
+TEST(Ledger, CalibrationResultsNotGivenOrGivenTwiceChangeNothing) {
+  Pool p;
+  p.ledger.calibrate(check(true), false);
+  p.open(1);
+  p.open(2);
+  const v1::Task c1 = calibration_of(p, 1);
+  const v1::Task c2 = calibration_of(p, 2);
+  // Session 1 answers session 2's calibration task, and one never issued.
+  EXPECT_EQ(p.reply(1, c2, truth(c2)), Ledger::Verdict::kNotHolder);
+  v1::Task other = c1;
+  other.mutable_id()->set_individual(7);
+  EXPECT_EQ(p.reply(1, other, truth(c1)), Ledger::Verdict::kNotHolder);
+  EXPECT_TRUE(p.ledger.calibrating(1));
+  EXPECT_TRUE(p.ledger.calibrating(2));
+  EXPECT_EQ(p.reply(1, c1, truth(c1)), Ledger::Verdict::kCalibrated);
+  // Twice, even with other bits: the first answer stands.
+  EXPECT_EQ(p.reply(1, c1, truth(c1)), Ledger::Verdict::kDuplicate);
+  EXPECT_EQ(p.reply(1, c1, one_bit_off(truth(c1))), Ledger::Verdict::kDuplicate);
+  EXPECT_TRUE(p.ledger.has_session(1));
+  EXPECT_TRUE(p.ledger.take_drops().empty());
+  EXPECT_EQ(p.reply(2, c2, truth(c2)), Ledger::Verdict::kCalibrated);
+}
+
+TEST(Ledger, AWorkerThatDoesNotAnswerItsCalibrationOrFailsItIsRefused) {
+  Pool p;
+  p.ledger.calibrate(check(true), false);
+  const auto batch = p.ledger.submit(tasks(0, 0, 2), 0);
+  p.open(1);
+  p.open(2);
+  p.open(3);
+  const auto sent_at = p.now;
+  const v1::Task c2 = calibration_of(p, 2);
+  const v1::Task c3 = calibration_of(p, 3);
+  (void)calibration_of(p, 1);  // never answered
+  EXPECT_EQ(p.reply(2, c2, truth(c2)), Ledger::Verdict::kCalibrated);
+  v1::Result error = answer(c3, 0.0);
+  error.set_outcome(v1::OUTCOME_INTERNAL_ERROR);
+  error.clear_metrics();
+  error.set_error("cannot build the robot");
+  EXPECT_EQ(p.ledger.result(3, error, p.now), Ledger::Verdict::kWorkerError);
+  EXPECT_FALSE(p.ledger.has_session(3));
+  p.serve([](Serial, const v1::Task& t) { return truth(t); });
+  EXPECT_EQ(p.ledger.complete(), std::vector<Ledger::BatchId>{batch}) << "the run waited";
+  // The task deadline, as for any task.
+  p.now = sent_at + p.ledger.task_deadline() - 1ms;
+  p.ledger.check_calibrations(p.now);
+  EXPECT_TRUE(p.ledger.has_session(1));
+  p.now += 1ms;
+  p.ledger.check_calibrations(p.now);
+  EXPECT_FALSE(p.ledger.has_session(1));
+  std::vector<std::string> why;
+  for (const auto& d : p.ledger.take_drops())
+    why.push_back(d.why);
+  ASSERT_EQ(why.size(), 2u);
+  EXPECT_NE(why[0].find("internal error"), std::string::npos) << why[0];
+  EXPECT_NE(why[1].find("no answer"), std::string::npos) << why[1];
+}
+
+TEST(Ledger, AWorkerThatLeavesBeforeTheReferenceIsSettledDoesNotDefineIt) {
+  Pool p;
+  p.ledger.calibrate(check(false), false);
+  p.open(1);
+  p.open(2);
+  const v1::Task c1 = calibration_of(p, 1);
+  const v1::Task c2 = calibration_of(p, 2);
+  EXPECT_EQ(p.reply(1, c1, one_bit_off(truth(c1))), Ledger::Verdict::kPending);
+  p.ledger.end(1, Ledger::Ending::kGoodbye, p.now);
+  p.now += 500ms;
+  p.ledger.check_calibrations(p.now);
+  EXPECT_TRUE(p.ledger.take_new_references().empty());
+  EXPECT_EQ(p.reply(2, c2, truth(c2)), Ledger::Verdict::kCalibrated) << "alone now";
+  const auto refs = p.ledger.take_new_references();
+  ASSERT_EQ(refs.size(), 1u);
+  EXPECT_EQ(refs[0].result.fitness(), truth(c2));
 }
 
 }  // namespace

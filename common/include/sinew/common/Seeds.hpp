@@ -22,4 +22,10 @@ constexpr std::uint64_t evolution_seed(std::uint64_t run_seed) {
   return mix64(run_seed ^ 0xe401e401e401e401ULL);
 }
 
+// The seed of a run's calibration task (master/Calibration.hpp): a stream
+// of its own, so calibrating draws nothing from the run's.
+constexpr std::uint64_t calibration_seed(std::uint64_t run_seed) {
+  return mix64(run_seed ^ 0xca11b8a7ca11b8a7ULL);
+}
+
 }  // namespace sinew

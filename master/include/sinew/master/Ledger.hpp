@@ -37,6 +37,21 @@ struct DispatcherStats {
   std::uint64_t results_redone = 0;     // accepted results of an outvoted worker, evaluated again
   std::uint64_t scenarios_sent =
       0;  // tasks that carried their scenario (once per session and hash)
+  std::uint64_t calibrations_sent = 0;   // calibration tasks sent (docs/reliability.md)
+  std::uint64_t workers_calibrated = 0;  // sessions admitted: their calibration bits matched
+  std::uint64_t workers_refused = 0;  // sessions refused: calibration bits differed, or no answer
+};
+
+// The generation of calibration tasks' ids (no run gets that far): their
+// individual is the check's index and their trial the session's serial, so
+// each session's calibration task has an id of its own.
+inline constexpr std::uint32_t kCalibrationGeneration = 0xffffffffu;
+
+// A calibration task and, if known, its bits (docs/reliability.md,
+// "Determinism across machines").
+struct CalibrationCheck {
+  v1::Task task;                        // its id is set per session
+  std::optional<v1::Result> reference;  // the known result; if none, the first workers define it
 };
 
 // A task's identity among every open batch of a pool: its run, generation,
@@ -101,6 +116,11 @@ struct LedgerOptions {
 //   (the second a proven one while one may still give its opinion); a
 //   disagreement goes to a third; the outvoted worker is dropped and every
 //   result it gave in the open batches is evaluated again.
+// - Calibration: a session opened after calibrate() gets no task until it
+//   has answered every calibration task with the reference's bits; one
+//   that answers other bits, an invalid result or an error, or that does
+//   not answer within the task deadline, is dropped for the run. It is
+//   then on probation as any new session is.
 //
 // Each event costs O(log n) in the tasks and sessions it touches, not in
 // the tasks or sessions there are.
@@ -124,6 +144,8 @@ class Ledger {
     kNotHolder,    // this session was never sent the task: refused
     kInvalid,      // unusable: the worker is dropped
     kWorkerError,  // OUTCOME_INTERNAL_ERROR: charged to the worker
+    kCalibrated,   // a calibration result with the reference's bits
+    kRefused,      // a calibration result with other bits: the worker is dropped
   };
 
   // A worker the ledger dropped for its results (its session has ended): the
@@ -131,6 +153,14 @@ class Ledger {
   struct Drop {
     Serial session = 0;
     std::string why;
+    bool calibration = false;  // refused for its calibration result (or for not giving one)
+  };
+
+  // A calibration check's reference, defined by a session's result.
+  struct NewReference {
+    std::size_t check = 0;
+    Serial session = 0;
+    v1::Result result;
   };
 
   // Sends `task` (with this attempt number) to a session; false if it could
@@ -180,6 +210,31 @@ class Ledger {
 
   // What makes a result unusable ("" if nothing): no honest worker sends it.
   static std::string invalid_reason(const v1::Result& result);
+  // Two results of one task, equal bit for bit in what enters a run's
+  // outputs (outcome, fitness, metrics, error): not the id, nor the wall time.
+  static bool same_result(const v1::Result& a, const v1::Result& b);
+
+  // --- Calibration (docs/reliability.md, "Determinism across machines") ---
+  // Every session opened from now on is sent each check's task in turn
+  // before any other, and is admitted (given tasks) once its results equal
+  // the references bit for bit. A check without a reference takes the
+  // first result of a trusted session (the master's own workers); else,
+  // unless `trusted_only`, the first result two sessions agree on, or the
+  // result of the only session there is, or the first result once a
+  // liveness window has passed without agreement.
+  // Sessions that answered meanwhile are then admitted or dropped by it.
+  void calibrate(std::vector<CalibrationCheck> checks, bool trusted_only);
+  const std::vector<CalibrationCheck>& calibration_checks() const { return checks_; }
+  void trust(Serial session);  // one of the master's own workers
+  bool calibrating(Serial session) const { return vetting_.contains(session); }
+  // Sends each session being calibrated its next calibration task.
+  void assign_calibrations(TimePoint now, const Send& send);
+  // Drops sessions whose calibration task is past the task deadline, and
+  // settles a lone answer that has waited a liveness window.
+  void check_calibrations(TimePoint now);
+  // References defined, and sessions admitted, since the last call.
+  std::vector<NewReference> take_new_references();
+  std::vector<Serial> take_admitted();
 
  private:
   struct Ref {
@@ -233,6 +288,17 @@ class Ledger {
     std::uint64_t heartbeats = 0;  // received: a worker is silent while it evaluates
     std::set<Ref> outstanding;     // tasks it holds
     std::size_t busy = 0;          // slots in use: min(outstanding, slots)
+    // Calibration: gets no task while vetting.
+    bool vetting = false;
+    bool trusted = false;
+    std::size_t passed = 0;                     // checks passed
+    std::optional<TimePoint> calibration_sent;  // its check's task is out
+    bool calibration_voted = false;             // answered; waits for the reference
+  };
+  struct CalibrationVote {
+    Serial session = 0;
+    v1::Result result;
+    TimePoint at;
   };
 
   Batch* batch_of(Ref ref);
@@ -266,6 +332,12 @@ class Ledger {
   void warn_if_near_liveness(const Session& s, double wall_seconds);
   void finish(Ref ref);  // a task got its result (or was scored failed)
   bool log_budget(TimePoint now);
+  void begin_vetting(Serial serial, Session& s);
+  void forget_calibration(Serial serial);
+  Verdict calibration_result(Serial serial, Session& s, v1::Result result, TimePoint now);
+  void settle_reference(std::size_t check, v1::Result reference, Serial by, TimePoint now);
+  void pass_calibration(Serial serial, Session& s, TimePoint now);
+  void refuse(Serial serial, const std::string& why, TimePoint now);
 
   LedgerOptions options_;
   std::map<BatchId, Batch> batches_;
@@ -290,6 +362,13 @@ class Ledger {
   TimePoint busy_since_{};
   TimePoint log_window_{};
   int logs_in_window_ = 0;
+  // Calibration.
+  std::vector<CalibrationCheck> checks_;
+  std::vector<std::vector<CalibrationVote>> check_votes_;  // per check, until its reference
+  bool trusted_only_ = false;
+  std::set<Serial> vetting_;  // sessions not yet admitted
+  std::vector<NewReference> new_references_;
+  std::vector<Serial> admitted_;
 };
 
 }  // namespace sinew::master
