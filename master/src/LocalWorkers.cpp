@@ -134,6 +134,10 @@ void LocalWorkers::stop() {
   pids_.clear();
 }
 
+bool LocalWorkers::owns(pid_t pid) const {
+  return pid > 0 && std::find(pids_.begin(), pids_.end(), pid) != pids_.end();
+}
+
 int LocalWorkers::running() const {
   int n = 0;
   for (pid_t pid : pids_)

@@ -14,15 +14,18 @@
 #include <ctime>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "sinew/common/Cli.hpp"
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Curve.hpp"
 #include "sinew/common/Error.hpp"
+#include "sinew/common/Fingerprint.hpp"
 #include "sinew/common/Log.hpp"
 #include "sinew/common/Protocol.hpp"
 #include "sinew/common/Scenario.hpp"
+#include "sinew/master/Calibration.hpp"
 #include "sinew/master/Dispatcher.hpp"
 #include "sinew/master/LocalWorkers.hpp"
 #include "sinew/master/Report.hpp"
@@ -170,6 +173,10 @@ class MasterPool {
       if (local_ && worker_host == host)
         local_->kill_silent(static_cast<pid_t>(pid));
     };
+    opts_.is_local_worker = [this, host = host_name()](const std::string& worker_host,
+                                                       std::uint32_t pid) {
+      return local_ && worker_host == host && local_->owns(static_cast<pid_t>(pid));
+    };
     dispatcher_ = std::make_unique<master::Dispatcher>(opts_, compile_scenario(scenario));
     if (workers_ > 0)
       worker_binary_ = master::LocalWorkers::find_worker_binary();
@@ -177,11 +184,31 @@ class MasterPool {
 
   master::Dispatcher& dispatcher() { return *dispatcher_; }
 
+  // Every worker that joins first evaluates `tasks` (docs/reliability.md,
+  // "Determinism across machines"); their bits are those recorded in
+  // `file`, or else the first workers' (this master's own, when it has
+  // any), then recorded there.
+  void calibrate(std::vector<v1::Task> tasks, const fs::path& file) {
+    references_ = master::read_calibration(file, tasks);
+    for (std::size_t i = 0; i < references_.size(); ++i) {
+      if (references_[i].has_result()) {
+        spdlog::info("calibration task {}: the reference bits are those recorded in {} (worker {})",
+                     i, file.string(), references_[i].worker_id());
+      }
+    }
+    dispatcher_->calibrate(std::move(tasks), references_, workers_ > 0,
+                           [this, file](std::size_t check, const v1::CalibrationReference& r) {
+                             references_.at(check) = r;
+                             master::write_calibration(file, references_);
+                           });
+  }
+
   // Says where the master listens and starts the local workers, their logs
   // (and CURVE keys) in `workers_dir`.
   void start(const fs::path& workers_dir) {
     const std::string& endpoint = dispatcher_->endpoint();
     spdlog::info("master listening on {}", endpoint);
+    spdlog::debug("master build: {}", describe_fingerprint(build_fingerprint()));
     if (opts_.curve) {
       spdlog::info("CURVE on: {} allowed worker key{}", opts_.curve_allowed_keys.size(),
                    opts_.curve_allowed_keys.size() == 1 ? "" : "s");
@@ -217,10 +244,12 @@ class MasterPool {
     spdlog::info(
         "dispatch: {} tasks sent, {} results, {} duplicates dropped, {} invalid, {} "
         "malformed messages, {} requeued, {} failed, {} workers joined, {} dropped, {} backup "
-        "tasks, {} results verified, {} verification mismatches",
+        "tasks, {} results verified, {} verification mismatches, {} workers calibrated, {} "
+        "refused",
         st.tasks_sent, st.results_accepted, st.results_duplicate, st.results_invalid,
         st.messages_malformed, st.tasks_requeued, st.tasks_failed, st.workers_joined,
-        st.workers_dropped, st.backups_sent, st.results_verified, st.verify_mismatches);
+        st.workers_dropped, st.backups_sent, st.results_verified, st.verify_mismatches,
+        st.workers_calibrated, st.workers_refused);
   }
 
  private:
@@ -231,6 +260,7 @@ class MasterPool {
   std::unique_ptr<master::Dispatcher> dispatcher_;
   fs::path worker_binary_;
   std::unique_ptr<master::LocalWorkers> local_;
+  std::vector<v1::CalibrationReference> references_;
 };
 
 std::string hms(double seconds) {
@@ -250,6 +280,8 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
   spdlog::info("run {}: {} generations of {} ({}, {}), seed {}", dir.string(), config.generations(),
                config.has_neat() ? config.neat().population() : config.ga().population(),
                config.name(), config.has_neat() ? "NEAT" : "GA", config.seed());
+  if (config.dispatch().calibrate())
+    pool.calibrate({master::calibration_task(config)}, dir / "calibration.json");
   pool.start(dir / "workers");
 
   master::RunOptions run_opts;
@@ -348,6 +380,19 @@ int run_study_runs(const std::vector<master::StudyRun>& runs, const v1::Experime
     ::setrlimit(RLIMIT_NOFILE, &files);
   }
   setup_logging("sinew", parse_log_level(a.run.log_level), out / "log.txt");
+  if (runs.front().config.dispatch().calibrate()) {
+    // One calibration task per scenario of the study (a treatment may
+    // change the robot or the world), from its first run.
+    std::vector<v1::Task> tasks;
+    std::set<std::uint64_t> seen;
+    for (const auto& r : runs) {
+      const std::uint64_t hash =
+          pool.dispatcher().add_scenario(compile_scenario(r.config.scenario()));
+      if (seen.insert(hash).second)
+        tasks.push_back(master::calibration_task(r.config, hash));
+    }
+    pool.calibrate(std::move(tasks), out / "calibration.json");
+  }
   pool.start(out / "workers");
   master::StudyRunOptions options;
   options.concurrent_runs = a.concurrent_runs ? *a.concurrent_runs : plan.concurrent_runs();

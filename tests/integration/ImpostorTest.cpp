@@ -231,7 +231,9 @@ TEST(Impostor, VerificationOutvotesAPlausibleLiar) {
                      }
                      return true;
                    },
-                   {"--set", "dispatch.verify_fraction=1"});
+                   // A liar that passed calibration (with the right bits)
+                   // and lies from then on: calibration would refuse this one.
+                   {"--set", "dispatch.verify_fraction=1", "--set", "dispatch.calibrate=false"});
   EXPECT_GE(lies.load(), 1);
   EXPECT_THAT(read_file(dir / "attacked" / "log.txt"),
               HasSubstr("that two other workers contradict"));

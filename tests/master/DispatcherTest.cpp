@@ -967,5 +967,105 @@ TEST(Dispatcher, BadBindAddressIsNamed) {
   }
 }
 
+// --- Calibration (docs/reliability.md, "Determinism across machines") ---
+
+// A calibration task whose known bits are fitness 42.
+void calibrate_with_42(Dispatcher& d, std::vector<std::size_t>* defined = nullptr) {
+  v1::Task task = make_tasks(1)[0];
+  task.clear_id();
+  v1::CalibrationReference reference;
+  *reference.mutable_result() = ok(task, 42.0);
+  d.calibrate({task}, {reference}, false, [defined](std::size_t check, const auto&) {
+    if (defined != nullptr)
+      defined->push_back(check);
+  });
+}
+
+// Answers calibration with `calibration`'s fitness, and other tasks truly.
+FakeWorker::Answer calibrated(double calibration) {
+  return [calibration](const v1::Task& t) -> std::optional<v1::Result> {
+    if (t.id().generation() == kCalibrationGeneration)
+      return ok(t, calibration);
+    return ok(t, 2.0 * t.genome().genes(0));
+  };
+}
+
+void expect_true_results(const std::vector<v1::Result>& results) {
+  for (std::size_t i = 0; i < results.size(); ++i)
+    EXPECT_EQ(results[i].fitness(), 2.0 * static_cast<double>(i)) << i;
+}
+
+TEST(Dispatcher, AWorkerWithOtherCalibrationBitsIsRefusedAndGetsNoTask) {
+  Dispatcher d(options(), scenario());
+  calibrate_with_42(d);
+  FakeWorker odd(d.endpoint(), calibrated(std::nextafter(42.0, 100.0)));
+  d.serve_for(100ms);
+  FakeWorker honest(d.endpoint(), calibrated(42.0));
+  const auto results = d.evaluate(make_tasks(6));
+  d.serve_for(200ms);
+  expect_true_results(results);
+  ASSERT_TRUE(odd.reject().has_value());
+  EXPECT_FALSE(odd.reject()->retry());
+  EXPECT_NE(odd.reject()->reason().find("calibration result with fitness"), std::string::npos)
+      << odd.reject()->reason();
+  EXPECT_EQ(odd.tasks_seen(), 1) << "the refused worker got a task beside its calibration";
+  EXPECT_EQ(honest.tasks_seen(), 7);
+  EXPECT_FALSE(honest.reject().has_value());
+  EXPECT_EQ(d.stats().workers_refused, 1u);
+  EXPECT_EQ(d.stats().workers_calibrated, 1u);
+}
+
+TEST(Dispatcher, CalibrationResultsForAnotherIdOrTwiceDoNotConfuseTheMaster) {
+  Dispatcher d(options(), scenario());
+  std::vector<std::size_t> defined;
+  calibrate_with_42(d, &defined);
+  // After its calibration task, it keeps answering it (with other bits),
+  // and answers the calibration task of a session it is not.
+  auto seen = std::make_shared<std::optional<v1::TaskId>>();
+  FakeWorker liar(
+      d.endpoint(),
+      [seen](const v1::Task& t) -> std::optional<v1::Result> {
+        if (t.id().generation() == kCalibrationGeneration)
+          *seen = t.id();
+        return calibrated(42.0)(t);
+      },
+      kProtocolVersion, true,
+      [seen](const std::set<std::uint32_t>&) {
+        std::vector<v1::Result> out;
+        if (!*seen)
+          return out;
+        v1::Task t;
+        *t.mutable_id() = **seen;
+        out.push_back(ok(t, 41.0));
+        t.mutable_id()->set_trial(t.id().trial() + 1);
+        out.push_back(ok(t, 42.0));
+        t.mutable_id()->set_individual(3);
+        out.push_back(ok(t, 42.0));
+        return out;
+      });
+  expect_true_results(d.evaluate(make_tasks(4)));
+  EXPECT_FALSE(liar.reject().has_value());
+  EXPECT_EQ(d.stats().workers_calibrated, 1u);
+  EXPECT_EQ(d.stats().workers_refused, 0u);
+  EXPECT_GT(d.stats().results_duplicate + d.stats().results_invalid, 0u);
+  EXPECT_TRUE(defined.empty()) << "the known reference was redefined";
+}
+
+TEST(Dispatcher, WithoutAKnownReferenceTheFirstWorkersDefineItAndItIsRecorded) {
+  Dispatcher d(options(), scenario());
+  v1::Task task = make_tasks(1)[0];
+  task.clear_id();
+  std::vector<v1::CalibrationReference> recorded;
+  d.calibrate({task}, {v1::CalibrationReference()}, false,
+              [&](std::size_t, const v1::CalibrationReference& r) { recorded.push_back(r); });
+  FakeWorker a(d.endpoint(), calibrated(42.0));
+  FakeWorker b(d.endpoint(), calibrated(42.0));
+  expect_true_results(d.evaluate(make_tasks(4)));
+  ASSERT_EQ(recorded.size(), 1u);
+  EXPECT_EQ(recorded[0].result().fitness(), 42.0);
+  EXPECT_EQ(recorded[0].worker_id(), "fake");
+  EXPECT_EQ(d.stats().workers_calibrated, 2u);
+}
+
 }  // namespace
 }  // namespace sinew::master

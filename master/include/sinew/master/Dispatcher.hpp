@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <unordered_map>
@@ -33,6 +34,10 @@ struct DispatcherOptions {
   // Called with the host and pid a worker gave in its hello when its session
   // expires for silence (e.g. to kill a local worker that is stopped).
   std::function<void(const std::string& host, std::uint32_t pid)> on_silent_worker;
+  // Whether the worker that gave this host and pid in its hello is one of
+  // the master's own (sinew run's local workers): its calibration result
+  // may define a reference at once.
+  std::function<bool(const std::string& host, std::uint32_t pid)> is_local_worker;
   // CURVE: encrypt, and admit only workers whose public key is allowed. The
   // authentication handler fails closed: any key not in the list is refused.
   bool curve = false;
@@ -84,6 +89,17 @@ class Dispatcher final : public TaskPool {
   // Tells every known worker the run is over.
   void say_goodbye(const std::string& reason);
 
+  // Calibration (docs/reliability.md, "Determinism across machines"):
+  // every worker that joins from now on first evaluates `tasks` (their
+  // scenarios added to the pool) and is refused for the run if its bits
+  // differ from the references. references[i] is tasks[i]'s: with a result
+  // if its bits are known (calibration.json), else the first workers define
+  // them (the master's own workers alone, if `local_only`) and
+  // `on_reference` is called with the record to keep.
+  using OnReference = std::function<void(std::size_t check, const v1::CalibrationReference&)>;
+  void calibrate(std::vector<v1::Task> tasks, std::vector<v1::CalibrationReference> references,
+                 bool local_only, OnReference on_reference);
+
  private:
   using Clock = std::chrono::steady_clock;
 
@@ -97,6 +113,7 @@ class Dispatcher final : public TaskPool {
     Clock::time_point last_seen;
     Clock::time_point last_sent;
     std::set<std::uint64_t> scenarios;  // hashes of the scenarios it was sent
+    v1::BuildFingerprint fingerprint;   // from its hello, printable
   };
 
   // One round of service: give out tasks, read messages, check liveness
@@ -113,6 +130,12 @@ class Dispatcher final : public TaskPool {
   void end_session(const std::string& identity, Ledger::Ending why);
   // Refuses the sockets of workers the ledger dropped, and tells them why.
   void act_on_drops();
+  // Records references the ledger settled and logs the workers it admitted.
+  void act_on_calibration();
+  void log_refusal(const Session& s, const std::string& why);
+  void note_fingerprint(const Session& s);  // at hello
+  // What differs between a worker's build and the reference worker's, for a log line.
+  std::string build_difference(const v1::BuildFingerprint& fingerprint) const;
   void forget(std::uint64_t serial);  // after the ledger ended a session
   void check_liveness();
   bool send(const std::string& identity, const v1::Envelope& envelope);
@@ -146,6 +169,9 @@ class Dispatcher final : public TaskPool {
   PerSecond rejects_;
   PerSecond session_logs_;
   PerSecond drop_logs_;
+  std::vector<v1::CalibrationReference> references_;  // per calibration check
+  OnReference on_reference_;
+  std::optional<v1::BuildFingerprint> first_fingerprint_;  // without calibration
 };
 
 }  // namespace sinew::master

@@ -37,6 +37,8 @@ class LocalWorkers {
   void kill_silent(pid_t pid);
   void stop();
   int running() const;
+  // Whether `pid` is one of the workers started here (and running).
+  bool owns(pid_t pid) const;
 
  private:
   pid_t spawn(int index);
