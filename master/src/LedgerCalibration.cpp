@@ -154,7 +154,7 @@ Ledger::Verdict Ledger::calibration_result(Serial serial, Session& s, v1::Result
 
 void Ledger::settle_reference(std::size_t check, v1::Result reference, Serial by, TimePoint now) {
   reference.clear_wall_seconds();
-  reference.mutable_id()->Clear();
+  reference.clear_id();
   checks_[check].reference = reference;
   new_references_.push_back({check, by, reference});
   std::vector<CalibrationVote> votes;
