@@ -597,6 +597,14 @@ v1::Task calibration_of(Pool& p, Serial s) {
   return out[0].task;
 }
 
+// Sessions 1 and 2, each sent its calibration task.
+std::pair<v1::Task, v1::Task> two_calibrating(Pool& p) {
+  p.open(1);
+  p.open(2);
+  const v1::Task c1 = calibration_of(p, 1);
+  return {c1, calibration_of(p, 2)};
+}
+
 TEST(Ledger, ANewWorkerGetsNoTaskUntilItsCalibrationBitsMatch) {
   Pool p;
   p.ledger.calibrate(check(true), false);
@@ -624,21 +632,14 @@ TEST(Ledger, AWorkerWhoseCalibrationIsOneBitOffIsRefusedAndGetsNoTask) {
   Pool p;
   p.ledger.calibrate(check(true), false);
   const auto batch = p.ledger.submit(tasks(0, 0, 3), 0);
-  p.open(1);
-  p.open(2);
-  p.assign_calibrations();
-  std::map<Serial, v1::Task> calibration;
-  for (const Sent& s : p.sent)
-    calibration[s.session] = s.task;
-  p.sent.clear();
-  EXPECT_EQ(p.reply(1, calibration[1], one_bit_off(truth(calibration[1]))),
-            Ledger::Verdict::kRefused);
+  const auto [c1, c2] = two_calibrating(p);
+  EXPECT_EQ(p.reply(1, c1, one_bit_off(truth(c1))), Ledger::Verdict::kRefused);
   EXPECT_FALSE(p.ledger.has_session(1));
   const auto drops = p.ledger.take_drops();
   ASSERT_EQ(drops.size(), 1u);
   EXPECT_TRUE(drops[0].calibration);
   EXPECT_NE(drops[0].why.find("fitness"), std::string::npos) << drops[0].why;
-  EXPECT_EQ(p.reply(2, calibration[2], truth(calibration[2])), Ledger::Verdict::kCalibrated);
+  EXPECT_EQ(p.reply(2, c2, truth(c2)), Ledger::Verdict::kCalibrated);
   std::set<Serial> workers;
   p.serve([&](Serial s, const v1::Task& t) {
     workers.insert(s);
@@ -713,10 +714,7 @@ TEST(Ledger, WithoutATrustedWorkerTwoAgreeingAnswersOrALoneOneAfterAWindowDefine
   {
     Pool p;  // the master has workers of its own: only they define it
     p.ledger.calibrate(check(false), true);
-    p.open(1);
-    p.open(2);
-    const v1::Task c1 = calibration_of(p, 1);
-    const v1::Task c2 = calibration_of(p, 2);
+    const auto [c1, c2] = two_calibrating(p);
     EXPECT_EQ(p.reply(1, c1, truth(c1)), Ledger::Verdict::kPending);
     EXPECT_EQ(p.reply(2, c2, truth(c2)), Ledger::Verdict::kPending);
     p.now += 10s;
@@ -734,10 +732,7 @@ TEST(Ledger, WithoutATrustedWorkerTwoAgreeingAnswersOrALoneOneAfterAWindowDefine
 TEST(Ledger, CalibrationResultsNotGivenOrGivenTwiceChangeNothing) {
   Pool p;
   p.ledger.calibrate(check(true), false);
-  p.open(1);
-  p.open(2);
-  const v1::Task c1 = calibration_of(p, 1);
-  const v1::Task c2 = calibration_of(p, 2);
+  const auto [c1, c2] = two_calibrating(p);
   // Session 1 answers session 2's calibration task, and one never issued.
   EXPECT_EQ(p.reply(1, c2, truth(c2)), Ledger::Verdict::kNotHolder);
   v1::Task other = c1;
@@ -792,10 +787,7 @@ TEST(Ledger, AWorkerThatDoesNotAnswerItsCalibrationOrFailsItIsRefused) {
 TEST(Ledger, AWorkerThatLeavesBeforeTheReferenceIsSettledDoesNotDefineIt) {
   Pool p;
   p.ledger.calibrate(check(false), false);
-  p.open(1);
-  p.open(2);
-  const v1::Task c1 = calibration_of(p, 1);
-  const v1::Task c2 = calibration_of(p, 2);
+  const auto [c1, c2] = two_calibrating(p);
   EXPECT_EQ(p.reply(1, c1, one_bit_off(truth(c1))), Ledger::Verdict::kPending);
   p.ledger.end(1, Ledger::Ending::kGoodbye, p.now);
   p.now += 500ms;
