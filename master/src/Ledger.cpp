@@ -324,7 +324,7 @@ void Ledger::end(Serial serial, Ending why, TimePoint now) {
   hungry_.erase(serial);
   if (s.results_ok > 0)
     --proven_;
-  forget_calibration(serial);
+  forget_calibration(serial, s, why);
   sessions_.erase(it);
 }
 

@@ -44,6 +44,8 @@ std::string difference(const v1::Result& got, const v1::Result& reference) {
 void Ledger::calibrate(std::vector<CalibrationCheck> checks, bool trusted_only) {
   checks_ = std::move(checks);
   check_votes_.assign(checks_.size(), {});
+  check_losses_.assign(checks_.size(), 0);
+  abandoned_.assign(checks_.size(), false);
   trusted_only_ = trusted_only;
 }
 
@@ -59,8 +61,20 @@ void Ledger::begin_vetting(Serial serial, Session& s) {
   vetting_.insert(serial);
 }
 
-void Ledger::forget_calibration(Serial serial) {
+void Ledger::forget_calibration(Serial serial, const Session& s, Ending why) {
   vetting_.erase(serial);
+  // A worker that dies evaluating a calibration task is charged to it, as
+  // a task is charged; one that kills max_attempts workers would keep
+  // every worker out, so the run goes on without it (warned once).
+  const bool lost = why == Ending::kSilent || why == Ending::kUnreachable;
+  if (s.vetting && s.calibration_sent && lost && s.passed < checks_.size() &&
+      ++check_losses_[s.passed] == options_.max_attempts) {
+    abandoned_[s.passed] = true;
+    spdlog::warn(
+        "calibration task {} lost {} workers while they evaluated it (its genome kills its "
+        "worker?): workers are admitted without it from now on",
+        s.passed, check_losses_[s.passed]);
+  }
   // A session that ended cannot define a reference: its answer leaves with it.
   for (auto& votes : check_votes_)
     std::erase_if(votes, [serial](const CalibrationVote& v) { return v.session == serial; });
@@ -70,7 +84,13 @@ void Ledger::assign_calibrations(TimePoint now, const Send& send) {
   for (auto it = vetting_.begin(); it != vetting_.end();) {
     const Serial serial = *it++;  // ending the session takes it out of the set
     Session& s = sessions_.at(serial);
-    if (s.calibration_sent || s.calibration_voted)
+    if (s.calibration_voted)
+      continue;
+    if (abandoned_[s.passed]) {
+      pass_calibration(serial, s, now);  // answered or not: it is not checked any more
+      continue;
+    }
+    if (s.calibration_sent)
       continue;
     v1::Task task = checks_[s.passed].task;
     v1::TaskId* id = task.mutable_id();
@@ -173,6 +193,7 @@ void Ledger::settle_reference(std::size_t check, v1::Result reference, Serial by
 }
 
 void Ledger::pass_calibration(Serial serial, Session& s, TimePoint now) {
+  s.calibration_sent.reset();
   if (++s.passed < checks_.size())
     return;  // assign_calibrations() sends the next
   s.vetting = false;

@@ -118,5 +118,24 @@ TEST(Calibration, AResumedRunChecksNewWorkersAgainstTheRecordedBits) {
   EXPECT_EQ(read_file(run / "calibration.json"), recorded) << "the reference was redefined";
 }
 
+TEST(Calibration, ChangesNoOutputOfTheRun) {
+  // Its task draws from a stream of its own and its result enters nothing:
+  // a run with calibration off has the same generations and champions.
+  const fs::path dir = scratch_dir("calibration-off");
+  const auto on = run_program(run_args(dir / "on", 1));
+  ASSERT_EQ(on.exit_code, 0) << on.err;
+  const auto off = run_program(run_args(dir / "off", 1, {"--set", "dispatch.calibrate=false"}));
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_TRUE(fs::exists(dir / "on" / "calibration.json"));
+  EXPECT_FALSE(fs::exists(dir / "off" / "calibration.json"));
+  EXPECT_EQ(read_file(dir / "on" / "generations.csv"), read_file(dir / "off" / "generations.csv"));
+  for (const char* name : {"best.json", "gen_00000.json", "gen_00003.json"}) {
+    EXPECT_EQ(read_file(dir / "on" / "champions" / name),
+              read_file(dir / "off" / "champions" / name))
+        << name;
+  }
+  EXPECT_THAT(read_file(dir / "on" / "log.txt"), HasSubstr("1 workers calibrated, 0 refused"));
+}
+
 }  // namespace
 }  // namespace sinew::test

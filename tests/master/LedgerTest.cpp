@@ -799,5 +799,26 @@ TEST(Ledger, AWorkerThatLeavesBeforeTheReferenceIsSettledDoesNotDefineIt) {
   EXPECT_EQ(refs[0].result.fitness(), truth(c2));
 }
 
+TEST(Ledger, ACalibrationTaskThatKillsItsWorkersIsAbandonedAndTheRunGoesOn) {
+  Pool p;  // max_attempts 3
+  p.ledger.calibrate(check(true), false);
+  const auto batch = p.ledger.submit(tasks(0, 0, 2), 0);
+  for (Serial s : {1, 2, 3}) {
+    p.open(s);
+    (void)calibration_of(p, s);
+    // A goodbye is no death: not charged.
+    p.ledger.end(s, s == 1 ? Ledger::Ending::kGoodbye : Ledger::Ending::kSilent, p.now);
+  }
+  p.open(4);
+  (void)calibration_of(p, 4);
+  p.ledger.end(4, Ledger::Ending::kUnreachable, p.now);  // the third death
+  p.open(5);
+  p.assign_calibrations();
+  EXPECT_TRUE(p.sent_to(5).empty()) << "sent the abandoned calibration task";
+  EXPECT_EQ(p.ledger.take_admitted(), std::vector<Serial>{5});
+  p.serve([](Serial, const v1::Task& t) { return truth(t); });
+  EXPECT_EQ(p.ledger.complete(), std::vector<Ledger::BatchId>{batch});
+}
+
 }  // namespace
 }  // namespace sinew::master

@@ -120,7 +120,8 @@ struct LedgerOptions {
 //   has answered every calibration task with the reference's bits; one
 //   that answers other bits, an invalid result or an error, or that does
 //   not answer within the task deadline, is dropped for the run. It is
-//   then on probation as any new session is.
+//   then on probation as any new session is. A calibration task that
+//   loses max_attempts workers (it kills them) is abandoned: passed by all.
 //
 // Each event costs O(log n) in the tasks and sessions it touches, not in
 // the tasks or sessions there are.
@@ -333,7 +334,7 @@ class Ledger {
   void finish(Ref ref);  // a task got its result (or was scored failed)
   bool log_budget(TimePoint now);
   void begin_vetting(Serial serial, Session& s);
-  void forget_calibration(Serial serial);
+  void forget_calibration(Serial serial, const Session& s, Ending why);
   Verdict calibration_result(Serial serial, Session& s, v1::Result result, TimePoint now);
   void settle_reference(std::size_t check, v1::Result reference, Serial by, TimePoint now);
   void pass_calibration(Serial serial, Session& s, TimePoint now);
@@ -365,6 +366,8 @@ class Ledger {
   // Calibration.
   std::vector<CalibrationCheck> checks_;
   std::vector<std::vector<CalibrationVote>> check_votes_;  // per check, until its reference
+  std::vector<std::uint32_t> check_losses_;  // workers lost while evaluating each check
+  std::vector<bool> abandoned_;  // checks that lost max_attempts workers: passed by all
   bool trusted_only_ = false;
   std::set<Serial> vetting_;  // sessions not yet admitted
   std::vector<NewReference> new_references_;
