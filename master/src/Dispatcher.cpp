@@ -383,7 +383,7 @@ void Dispatcher::act_on_calibration() {
           "worker {} (host {}, pid {}) computes the reference's bits and is admitted, but {}",
           s.worker_id, s.host, s.pid, build_difference(s.fingerprint));
     } else {
-      spdlog::debug("worker {} admitted: its calibration bits match the reference", s.worker_id);
+      spdlog::debug("worker {} admitted after calibration", s.worker_id);
     }
   }
 }

@@ -367,7 +367,7 @@ class Ledger {
   std::vector<CalibrationCheck> checks_;
   std::vector<std::vector<CalibrationVote>> check_votes_;  // per check, until its reference
   std::vector<std::uint32_t> check_losses_;  // workers lost while evaluating each check
-  std::vector<bool> abandoned_;  // checks that lost max_attempts workers: passed by all
+  std::vector<bool> abandoned_;              // checks that lost max_attempts workers: passed by all
   bool trusted_only_ = false;
   std::set<Serial> vetting_;  // sessions not yet admitted
   std::vector<NewReference> new_references_;
