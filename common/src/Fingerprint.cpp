@@ -124,4 +124,10 @@ bool set_fingerprint_field(v1::BuildFingerprint& fingerprint, const std::string&
   return true;
 }
 
+bool set_fingerprint_field(v1::BuildFingerprint& fingerprint, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  return eq != std::string::npos &&
+         set_fingerprint_field(fingerprint, assignment.substr(0, eq), assignment.substr(eq + 1));
+}
+
 }  // namespace sinew

@@ -199,9 +199,7 @@ double flip_lowest_bit(double x) {
 v1::BuildFingerprint worker_fingerprint(const WorkerOptions& options) {
   v1::BuildFingerprint f = physics_fingerprint();
   for (const std::string& entry : options.test_fingerprint) {
-    const auto eq = entry.find('=');
-    if (eq == std::string::npos ||
-        !set_fingerprint_field(f, entry.substr(0, eq), entry.substr(eq + 1))) {
+    if (!set_fingerprint_field(f, entry)) {
       throw Error("--test-fingerprint " + entry + ": not FIELD=VALUE of a fingerprint field");
     }
   }

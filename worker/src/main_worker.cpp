@@ -19,6 +19,7 @@
 #include "sinew/common/Cli.hpp"
 #include "sinew/common/Curve.hpp"
 #include "sinew/common/Error.hpp"
+#include "sinew/common/Fingerprint.hpp"
 #include "sinew/common/Log.hpp"
 #include "sinew/common/Protocol.hpp"
 #include "sinew/worker/WorkerLoop.hpp"
@@ -143,7 +144,16 @@ int main(int argc, char** argv) {
   app.add_option("--test-fingerprint", opts.test_fingerprint,
                  "TEST ONLY: claim FIELD=VALUE in this worker's build fingerprint (e.g. "
                  "compiler=gcc-1.0)")
-      ->group("");
+      ->group("")
+      ->check(CLI::Validator(
+          [](std::string& entry) {
+            sinew::v1::BuildFingerprint f;
+            return sinew::set_fingerprint_field(f, entry)
+                       ? std::string()
+                       : "--test-fingerprint " + entry +
+                             ": not FIELD=VALUE of a build fingerprint field";
+          },
+          "FIELD=VALUE"));
   app.add_option("-p,--processes", processes,
                  "Evaluation processes to run under a supervisor that starts again any that "
                  "crash or hang (e.g. one per core; 1 for a supervised single process). Without "

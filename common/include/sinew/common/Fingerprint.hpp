@@ -27,5 +27,7 @@ std::string describe_fingerprint(const v1::BuildFingerprint& fingerprint);
 // there is no such field. For the worker's test-only override.
 bool set_fingerprint_field(v1::BuildFingerprint& fingerprint, const std::string& name,
                            const std::string& value);
+// The same from "name=value"; false if it is not that, or names no field.
+bool set_fingerprint_field(v1::BuildFingerprint& fingerprint, const std::string& assignment);
 
 }  // namespace sinew
