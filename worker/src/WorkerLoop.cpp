@@ -27,6 +27,7 @@
 #include <zmq_addon.hpp>
 
 #include "sinew/common/Error.hpp"
+#include "sinew/common/Fingerprint.hpp"
 #include "sinew/common/Protocol.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/worker/Simulation.hpp"
@@ -189,6 +190,26 @@ class Watchdog {
   std::thread thread_;
 };
 
+// WorkerOptions::test_flip_fitness_bit: the neighbouring double.
+double flip_lowest_bit(double x) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &x, sizeof bits);
+  bits ^= 1;
+  std::memcpy(&x, &bits, sizeof x);
+  return x;
+}
+
+// This worker's fingerprint, with the test-only overrides applied.
+v1::BuildFingerprint worker_fingerprint(const WorkerOptions& options) {
+  v1::BuildFingerprint f = physics_fingerprint();
+  for (const std::string& entry : options.test_fingerprint) {
+    if (!set_fingerprint_field(f, entry)) {
+      throw Error("--test-fingerprint " + entry + ": not FIELD=VALUE of a fingerprint field");
+    }
+  }
+  return f;
+}
+
 // How long a result may wait for others to go with it (Session::evaluate_next).
 constexpr std::chrono::milliseconds kHoldResults{1};
 
@@ -279,8 +300,9 @@ constexpr std::chrono::seconds kRelayGrace{2};
 class Session {
  public:
   Session(zmq::context_t& ctx, const WorkerOptions& opts, ScenarioCache& cache, Watchdog& watchdog,
-          Handshakes& handshakes)
+          Handshakes& handshakes, const v1::BuildFingerprint& fingerprint)
       : opts_(opts),
+        fingerprint_(fingerprint),
         cache_(cache),
         watchdog_(watchdog),
         socket_(ctx, zmq::socket_type::dealer),
@@ -478,6 +500,7 @@ class Session {
     h->set_slots(1);
     h->add_capabilities("ga-real");
     h->add_capabilities("dmm");
+    *h->mutable_fingerprint() = fingerprint_;
   }
 
   void send_hello() {
@@ -573,6 +596,8 @@ class Session {
       EvaluationOptions options;
       options.solve_test = task.solve_test();
       *result = evaluate(*scenario->compiled, task.genome(), task.seed(), options);
+      if (opts_.test_flip_fitness_bit)
+        result->set_fitness(flip_lowest_bit(result->fitness()));
     } catch (const std::exception& e) {
       result->Clear();
       result->set_outcome(v1::OUTCOME_INTERNAL_ERROR);
@@ -586,6 +611,7 @@ class Session {
   }
 
   const WorkerOptions& opts_;
+  const v1::BuildFingerprint& fingerprint_;
   ScenarioCache& cache_;
   Watchdog& watchdog_;
   zmq::socket_t socket_;
@@ -618,7 +644,8 @@ void sleep_unless_stopped(std::chrono::milliseconds d, const std::atomic<bool>* 
 }  // namespace
 
 int run_worker(const WorkerOptions& options) {
-  init_physics();
+  const v1::BuildFingerprint fingerprint = worker_fingerprint(options);
+  spdlog::debug("build: {}", describe_fingerprint(fingerprint));
   zmq::context_t ctx(1);
   ScenarioCache cache;
   Watchdog watchdog;
@@ -629,7 +656,7 @@ int run_worker(const WorkerOptions& options) {
     SessionEnd end;
     bool was_welcomed = false;
     {
-      Session session(ctx, options, cache, watchdog, handshakes);
+      Session session(ctx, options, cache, watchdog, handshakes, fingerprint);
       end = session.run();
       was_welcomed = session.welcomed();
     }
