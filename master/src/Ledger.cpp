@@ -403,7 +403,6 @@ bool Ledger::proven_for(Ref ref, TimePoint now) {
   return false;
 }
 
-
 // --- Giving tasks ----------------------------------------------------------
 
 Ledger::BatchId Ledger::submit(std::vector<v1::Task> tasks, std::uint64_t priority) {

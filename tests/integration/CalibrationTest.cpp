@@ -22,23 +22,8 @@ using ::testing::Not;
 using namespace std::chrono_literals;
 
 std::vector<std::string> run_args(const fs::path& out, int workers,
-                                  std::vector<std::string> extra = {}) {
-  std::vector<std::string> a = {sinew(),
-                                "run",
-                                quickstart(),
-                                "--generations",
-                                "4",
-                                "--set",
-                                "ga.population=24",
-                                "--set",
-                                "dispatch.heartbeat_interval_ms=100",
-                                "--workers",
-                                std::to_string(workers),
-                                "--out",
-                                out.string(),
-                                "--quiet"};
-  a.insert(a.end(), extra.begin(), extra.end());
-  return a;
+                                  const std::vector<std::string>& extra = {}) {
+  return quick_run(out, 4, workers, extra);
 }
 
 // The lines of `text` that contain `what`.

@@ -25,24 +25,8 @@ using namespace std::chrono_literals;
 // Short runs with fast heartbeats, so dead workers are noticed in 0.5 s.
 std::vector<std::string> run_args(const fs::path& out, int workers, int generations = 6,
                                   std::vector<std::string> extra = {}) {
-  std::vector<std::string> a = {sinew(),
-                                "run",
-                                (source_dir() / "configs" / "quickstart.yaml").string(),
-                                "--generations",
-                                std::to_string(generations),
-                                "--set",
-                                "ga.population=24",
-                                "--set",
-                                "dispatch.heartbeat_interval_ms=100",
-                                "--set",
-                                "dispatch.min_task_deadline_ms=2000",
-                                "--workers",
-                                std::to_string(workers),
-                                "--out",
-                                out.string(),
-                                "--quiet"};
-  a.insert(a.end(), extra.begin(), extra.end());
-  return a;
+  extra.insert(extra.begin(), {"--set", "dispatch.min_task_deadline_ms=2000"});
+  return quick_run(out, generations, workers, extra);
 }
 
 // Random kills are not poison genomes: a task whose worker dies

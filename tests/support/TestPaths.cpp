@@ -41,6 +41,26 @@ std::string quickstart() {
   return (source_dir() / "configs" / "quickstart.yaml").string();
 }
 
+std::vector<std::string> quick_run(const std::filesystem::path& out, int generations, int workers,
+                                   const std::vector<std::string>& extra) {
+  std::vector<std::string> a = {sinew(),
+                                "run",
+                                quickstart(),
+                                "--generations",
+                                std::to_string(generations),
+                                "--set",
+                                "ga.population=24",
+                                "--set",
+                                "dispatch.heartbeat_interval_ms=100",
+                                "--workers",
+                                std::to_string(workers),
+                                "--out",
+                                out.string(),
+                                "--quiet"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
 std::string loopback_endpoint(int salt) {
   // Below the kernel's ephemeral range (32768 and up), so no outgoing
   // connection of another program holds it.

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace sinew::test {
 
@@ -20,6 +21,11 @@ std::string evaluator();
 std::string neat_bench();
 std::string delay_relay();  // tests/netns/delay_relay.cpp
 std::string quickstart();
+// `sinew run` of the quickstart into `out`: `generations` of population 24,
+// heartbeats every 100 ms (a dead worker is noticed in 0.5 s), `workers`
+// local workers, no progress line; `extra` appended.
+std::vector<std::string> quick_run(const std::filesystem::path& out, int generations, int workers,
+                                   const std::vector<std::string>& extra = {});
 
 // A loopback endpoint on a port that differs per test process and `salt`,
 // below the range the kernel hands out to outgoing connections.
