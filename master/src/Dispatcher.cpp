@@ -212,6 +212,14 @@ void Dispatcher::serve_once(std::chrono::milliseconds timeout) {
   ledger_.check_deadlines(Clock::now());
   ledger_.check_calibrations(Clock::now());
   act_on_drops();
+  if (const std::string& why = ledger_.calibration_impasse(); !why.empty()) {
+    throw Error(why +
+                ": no worker of this build would be admitted. The reference bits are "
+                "those in calibration.json, recorded by another build, or those of this "
+                "machine's other workers: evaluate with the build that recorded them, or remove "
+                "calibration.json to take this build's bits (docs/reliability.md, "
+                "\"Determinism across machines\")");
+  }
   if (options_.on_tick)
     options_.on_tick();
 }

@@ -141,7 +141,12 @@ Ledger::Verdict Ledger::calibration_result(Serial serial, Session& s, v1::Result
   CalibrationCheck& c = checks_[check];
   if (c.reference) {
     if (!same_result(result, *c.reference)) {
-      refuse(serial, "a calibration result with " + difference(result, *c.reference), now);
+      const std::string why = "a calibration result with " + difference(result, *c.reference);
+      if (s.trusted && impasse_.empty()) {
+        impasse_ = "this master's own worker " + s.worker_id + " gave " + why +
+                   " for calibration task " + std::to_string(check);
+      }
+      refuse(serial, why, now);
       return Verdict::kRefused;
     }
     pass_calibration(serial, s, now);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <fstream>
 #include <thread>
 
 #include "support/Process.hpp"
@@ -101,6 +102,28 @@ TEST(Calibration, AResumedRunChecksNewWorkersAgainstTheRecordedBits) {
   const std::string log = read_file(run / "log.txt");
   EXPECT_THAT(log, HasSubstr("the reference bits are those recorded in"));
   EXPECT_EQ(read_file(run / "calibration.json"), recorded) << "the reference was redefined";
+}
+
+TEST(Calibration, RecordedBitsOfAnotherBuildStopTheRunWithWhatToDo) {
+  const fs::path dir = scratch_dir("calibration-other-build");
+  const fs::path run = dir / "run";
+  ASSERT_EQ(run_program(run_args(run, 1)).exit_code, 0);
+  // The bits another build recorded: the same task, another fitness.
+  std::string recorded = read_file(run / "calibration.json");
+  const auto at = recorded.find("\"fitness\": ");
+  ASSERT_NE(at, std::string::npos);
+  const auto end = recorded.find_first_of(",\n", at);
+  recorded.replace(at, end - at, "\"fitness\": 0.5");
+  std::ofstream(run / "calibration.json", std::ios::binary) << recorded;
+  const std::string rows = read_file(run / "generations.csv");
+
+  const auto more = run_program(
+      {sinew(), "run", "--resume", run.string(), "--generations", "6", "--workers", "1", "--quiet"},
+      std::chrono::seconds(60));
+  EXPECT_EQ(more.exit_code, 1) << "the master's own workers would be refused for ever";
+  EXPECT_THAT(more.err, HasSubstr("this master's own worker"));
+  EXPECT_THAT(more.err, HasSubstr("remove calibration.json to take this build's bits"));
+  EXPECT_EQ(read_file(run / "generations.csv"), rows);
 }
 
 TEST(Calibration, ChangesNoOutputOfTheRun) {

@@ -239,6 +239,11 @@ class Ledger {
   // Drops sessions whose calibration task is past the task deadline, and
   // settles a lone answer that has waited a liveness window.
   void check_calibrations(TimePoint now);
+  // Why the run cannot go on, if it cannot ("" if it can): one of the
+  // master's own workers gave other bits than the reference (recorded by
+  // another build, or the master's workers disagree among themselves), so
+  // no worker of this build would ever be admitted.
+  const std::string& calibration_impasse() const { return impasse_; }
   // References defined, and sessions admitted, since the last call.
   std::vector<NewReference> take_new_references();
   std::vector<Serial> take_admitted();
@@ -376,6 +381,7 @@ class Ledger {
   // Calibration.
   std::vector<CalibrationCheck> checks_;
   std::vector<std::vector<CalibrationVote>> check_votes_;  // per check, until its reference
+  std::string impasse_;
   std::vector<std::uint32_t> check_losses_;  // workers lost while evaluating each check
   std::vector<bool> abandoned_;              // checks that lost max_attempts workers: passed by all
   bool trusted_only_ = false;
