@@ -123,15 +123,19 @@ ScenarioConfig compile_scenario(const ScenarioConfig& scenario) {
   return out;
 }
 
-std::uint64_t scenario_hash(const ScenarioConfig& scenario) {
+std::uint64_t message_hash(const google::protobuf::MessageLite& message) {
   std::string bytes;
   {
     google::protobuf::io::StringOutputStream stream(&bytes);
     google::protobuf::io::CodedOutputStream coded(&stream);
     coded.SetSerializationDeterministic(true);
-    scenario.SerializeToCodedStream(&coded);
+    message.SerializeToCodedStream(&coded);
   }
   return fnv1a(bytes);
+}
+
+std::uint64_t scenario_hash(const ScenarioConfig& scenario) {
+  return message_hash(scenario);
 }
 
 std::uint64_t fnv1a(std::string_view bytes) {

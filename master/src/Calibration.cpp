@@ -34,13 +34,7 @@ std::uint64_t calibration_task_hash(const v1::Task& task) {
   v1::Task t = task;
   t.clear_id();
   t.clear_scenario();
-  std::string bytes;
-  google::protobuf::io::StringOutputStream stream(&bytes);
-  google::protobuf::io::CodedOutputStream out(&stream);
-  out.SetSerializationDeterministic(true);
-  t.SerializeToCodedStream(&out);
-  out.Trim();
-  return fnv1a(bytes);
+  return message_hash(t);
 }
 
 std::vector<v1::CalibrationReference> read_calibration(const fs::path& file,

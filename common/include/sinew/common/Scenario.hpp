@@ -1,5 +1,7 @@
 #pragma once
 
+#include <google/protobuf/message_lite.h>
+
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -45,6 +47,9 @@ ScenarioConfig compile_scenario(const ScenarioConfig& scenario);
 
 // FNV-1a, 64 bits: a stable hash of bytes (the same on every machine).
 std::uint64_t fnv1a(std::string_view bytes);
+// FNV-1a of a message's deterministic serialisation: equal messages hash
+// equal in every process (map fields in key order).
+std::uint64_t message_hash(const google::protobuf::MessageLite& message);
 
 // A stable 64-bit hash of a scenario's deterministic serialisation; the
 // master sends a scenario once per worker and then only its hash.
