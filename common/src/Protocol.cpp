@@ -47,26 +47,35 @@ std::string host_name() {
   return name;
 }
 
+std::optional<TcpEndpoint> split_tcp_endpoint(std::string_view endpoint) {
+  constexpr std::string_view tcp = "tcp://";
+  if (!endpoint.starts_with(tcp))
+    return std::nullopt;
+  const std::string_view rest = endpoint.substr(tcp.size());
+  const auto colon = rest.rfind(':');
+  if (colon == std::string_view::npos)
+    return std::nullopt;
+  return TcpEndpoint{rest.substr(0, colon), rest.substr(colon + 1)};
+}
+
 std::string endpoint_problem(std::string_view endpoint, bool bind) {
   const std::string expected =
       bind ? "expected tcp://ADDRESS:PORT (e.g. tcp://0.0.0.0:5555, or tcp://127.0.0.1:* for a "
              "free port) or ipc://PATH"
            : "expected tcp://HOST:PORT (e.g. tcp://10.0.0.5:5555) or ipc://PATH";
-  constexpr std::string_view tcp = "tcp://";
   constexpr std::string_view ipc = "ipc://";
   if (endpoint.starts_with(ipc)) {
     return endpoint.size() > ipc.size() ? "" : "no path after ipc://; " + expected;
   }
-  if (!endpoint.starts_with(tcp)) {
+  if (!endpoint.starts_with("tcp://")) {
     return "not a ZeroMQ endpoint; " + expected;
   }
-  const std::string_view rest = endpoint.substr(tcp.size());
-  const auto colon = rest.rfind(':');
-  if (colon == std::string_view::npos) {
+  const std::optional<TcpEndpoint> tcp = split_tcp_endpoint(endpoint);
+  if (!tcp) {
     return "no port; " + expected;
   }
-  const std::string_view host = rest.substr(0, colon);
-  const std::string_view port = rest.substr(colon + 1);
+  const std::string_view host = tcp->host;
+  const std::string_view port = tcp->port;
   if (host.empty()) {
     return "no host; " + expected;
   }

@@ -67,10 +67,10 @@ std::string timestamp() {
 bool is_loopback(const std::string& endpoint) {
   if (endpoint.starts_with("ipc://") || endpoint.starts_with("inproc://"))
     return true;
-  if (!endpoint.starts_with("tcp://"))
+  const std::optional<TcpEndpoint> tcp = split_tcp_endpoint(endpoint);
+  if (!tcp)
     return false;
-  const std::string rest = endpoint.substr(6);
-  const std::string host = rest.substr(0, rest.rfind(':'));
+  const std::string_view host = tcp->host;
   if (host == "localhost" || host == "[::1]")
     return true;
   return host.starts_with("127.") && std::count(host.begin(), host.end(), '.') == 3 &&

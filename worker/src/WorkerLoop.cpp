@@ -247,17 +247,17 @@ std::string handshake_problem(std::uint16_t event, std::uint32_t value, bool cur
 // failed handshake too; such failures say nothing about the keys. Endpoints
 // it cannot probe (ipc://, unparsable) count as answering.
 bool zmtp_peer_answers(const std::string& endpoint, std::chrono::milliseconds wait) {
-  const std::string scheme = "tcp://";
-  const auto colon = endpoint.rfind(':');
-  if (endpoint.rfind(scheme, 0) != 0 || colon == std::string::npos || colon < scheme.size())
+  const std::optional<TcpEndpoint> tcp = split_tcp_endpoint(endpoint);
+  if (!tcp)
     return true;
-  std::string host = endpoint.substr(scheme.size(), colon - scheme.size());
+  std::string_view host = tcp->host;
   if (host.size() > 1 && host.front() == '[' && host.back() == ']')
     host = host.substr(1, host.size() - 2);
   addrinfo hints{};
   hints.ai_socktype = SOCK_STREAM;
   addrinfo* address = nullptr;
-  if (::getaddrinfo(host.c_str(), endpoint.substr(colon + 1).c_str(), &hints, &address) != 0)
+  if (::getaddrinfo(std::string(host).c_str(), std::string(tcp->port).c_str(), &hints, &address) !=
+      0)
     return true;
   const int fd = ::socket(address->ai_family, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
   bool answered = false;

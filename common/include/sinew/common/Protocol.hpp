@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -35,6 +36,14 @@ const char* to_string(DecodeStatus status);
 // bind, * or an interface; PORT 1-65535, or * or 0 to bind a free one) or
 // ipc://PATH. Whether the host resolves is left to ZeroMQ.
 std::string endpoint_problem(std::string_view endpoint, bool bind);
+
+// The host and port of tcp://HOST:PORT (an IPv6 host keeps its brackets),
+// or nothing if `endpoint` is not tcp:// or has no ':' after the scheme.
+struct TcpEndpoint {
+  std::string_view host;
+  std::string_view port;
+};
+std::optional<TcpEndpoint> split_tcp_endpoint(std::string_view endpoint);
 
 // This machine's name (gethostname), as a worker's hello gives it.
 std::string host_name();
