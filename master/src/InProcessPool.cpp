@@ -42,13 +42,8 @@ std::vector<TaskPool::BatchId> InProcessPool::wait(std::chrono::milliseconds) {
   }
   if (next != batches_.end()) {
     Batch& b = next->second;
-    const auto start = std::chrono::steady_clock::now();
-    b.results.reserve(b.tasks.size());
-    for (const auto& t : b.tasks)
-      b.results.push_back(evaluate_one(t));
+    b.results = evaluate_all(b.tasks);
     b.done = true;
-    busy_seconds_ +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   std::vector<BatchId> done;
   for (const auto& [id, b] : batches_) {
@@ -60,20 +55,20 @@ std::vector<TaskPool::BatchId> InProcessPool::wait(std::chrono::milliseconds) {
 
 std::vector<v1::Result> InProcessPool::evaluate(std::span<const v1::Task> tasks) {
   check_scenarios(tasks);
+  return evaluate_all(tasks);
+}
+
+std::vector<v1::Result> InProcessPool::evaluate_all(std::span<const v1::Task> tasks) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<v1::Result> results;
   results.reserve(tasks.size());
-  for (const auto& t : tasks)
-    results.push_back(evaluate_one(t));
+  for (const auto& task : tasks) {
+    const std::uint64_t hash = task.has_scenario_hash() ? task.scenario_hash() : default_hash_;
+    results.push_back(evaluate_(scenarios_.at(hash), task));
+    *results.back().mutable_id() = task.id();
+  }
   busy_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return results;
-}
-
-v1::Result InProcessPool::evaluate_one(const v1::Task& task) {
-  const std::uint64_t hash = task.has_scenario_hash() ? task.scenario_hash() : default_hash_;
-  v1::Result r = evaluate_(scenarios_.at(hash), task);
-  *r.mutable_id() = task.id();
-  return r;
 }
 
 std::vector<v1::Result> InProcessPool::take(BatchId batch) {

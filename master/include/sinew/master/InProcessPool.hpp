@@ -41,8 +41,8 @@ class InProcessPool final : public TaskPool {
     bool done = false;
   };
 
-  void check_scenarios(std::span<const v1::Task> tasks) const;  // else sinew::Error
-  v1::Result evaluate_one(const v1::Task& task);
+  void check_scenarios(std::span<const v1::Task> tasks) const;            // else sinew::Error
+  std::vector<v1::Result> evaluate_all(std::span<const v1::Task> tasks);  // timed
 
   Evaluate evaluate_;
   std::uint64_t default_hash_ = 0;
