@@ -113,7 +113,7 @@ class NeatEvolver final : public Evolver {
     return {static_cast<int>(enabled), static_cast<int>(g.hidden_count())};
   }
   int species() const override { return static_cast<int>(population_.species.size()); }
-  std::vector<std::uint32_t> bred_by() const override { return bred_by_; }
+  std::span<const std::uint32_t> bred_by() const override { return bred_by_; }
   std::size_t champion_to_test(std::span<const double> fitness) override {
     return neat::champion_to_test(population_, fitness);
   }

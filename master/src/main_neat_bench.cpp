@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <functional>
 #include <mutex>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -230,7 +231,7 @@ std::ptrdiff_t neat_winner(v1::BenchmarkTaskConfig::Kind kind, std::ptrdiff_t te
 // numbers them so). Sinew breeds species by species as NEAT does, so that
 // is i less the first index bred by the same species (`bred_by`: the
 // species id each individual was bred by; empty in generation 0).
-std::uint64_t neat_winner_id(std::size_t i, const std::vector<std::uint32_t>& bred_by) {
+std::uint64_t neat_winner_id(std::size_t i, std::span<const std::uint32_t> bred_by) {
   if (bred_by.empty())
     return i + 1;
   std::size_t first = i;

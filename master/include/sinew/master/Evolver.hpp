@@ -57,7 +57,7 @@ class Evolver {
   // NEAT: the id of the species (of the generation before) whose offspring
   // each individual of the current generation is, as NEAT breeds species by
   // species. Empty in generation 0, after restore() and for the GA.
-  virtual std::vector<std::uint32_t> bred_by() const { return {}; }
+  virtual std::span<const std::uint32_t> bred_by() const { return {}; }
 
   // The current generation's state into cp (population, and NEAT's
   // species and innovations); restore() reads it back.
