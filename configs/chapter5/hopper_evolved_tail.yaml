@@ -28,6 +28,7 @@ scenario:
   control_period: 0.01
   physics:
     stepper: exact
+    stop_fudge: 0.1  # light toes and paws leave their stops without a jump (docs/physics.md)
   robot:
     hopper:
       treatment: evolved_tail

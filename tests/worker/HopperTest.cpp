@@ -7,11 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include "sinew/common/robots/Hopper.hpp"
 #include "sinew/worker/Simulation.hpp"
+#include "support/TestPaths.hpp"
 #include "worker/Fixtures.hpp"
 
 namespace sinew::worker {
@@ -22,10 +24,11 @@ using test::random_genome;
 using test::scenario_from_yaml;
 
 v1::ScenarioConfig hopper(const std::string& treatment, double duration) {
-  return scenario_from_yaml("scenario:\n  duration: " + std::to_string(duration) +
-                            "\n  control_period: 0.01\n  physics: {stepper: exact}\n"
-                            "  robot: {hopper: {treatment: " +
-                            treatment + "}}\n  controller: {sinusoid: {}}\n");
+  return scenario_from_yaml(
+      "scenario:\n  duration: " + std::to_string(duration) +
+      "\n  control_period: 0.01\n  physics: {stepper: exact, stop_fudge: 0.1}\n"
+      "  robot: {hopper: {treatment: " +
+      treatment + "}}\n  controller: {sinusoid: {}}\n");
 }
 
 // Frequency 0 and every phase 0: each servo holds the standing pose.
@@ -142,7 +145,7 @@ TEST(Hopper, GoldenResultPerTreatment) {
       {"fixed_tail", 0.022159890096946511, 0.00059065875726671785, 0.032423793935961918},
       {"actuated_tail", 0.046464486445626743, -0.023713937591413513, 0.03329122393412344},
       {"ghost_tail", 0.012042127998722355, 0.034792676852935585, 0.032145511313860897},
-      {"evolved_tail", 0.052760700203534905, -0.030010151349321671, 0.031821599063610033},
+      {"evolved_tail", 0.053395650151506768, -0.030645101297293538, 0.030486918772577237},
   };
   for (const Golden& g : golden) {
     const auto scenario = hopper(g.treatment, 2.0);
@@ -153,6 +156,47 @@ TEST(Hopper, GoldenResultPerTreatment) {
     EXPECT_EQ(metric(r, "final_torso_x"), g.final_x) << g.treatment;
     EXPECT_EQ(metric(r, "final_torso_z"), g.final_z) << g.treatment;
   }
+}
+
+// The shipped treatment 3 config, run for `duration` s with `stop_fudge`.
+v1::ScenarioConfig shipped_actuated_tail(double duration, const std::string& stop_fudge) {
+  const auto config =
+      load_experiment(test::source_dir() / "configs/chapter5/hopper_actuated_tail.yaml",
+                      {parse_override("scenario.duration=" + std::to_string(duration)),
+                       parse_override("scenario.physics.stop_fudge=" + stop_fudge)});
+  return compile_scenario(config.scenario());
+}
+
+// docs/physics.md, "Light limbs": random genome 23 of `sinew_survey` over
+// treatment 3 lands with ankle and toe on their stops; as the servo leaves
+// them, ODE's full-torque step (fudge factor 1) spins the 0.3 g toe past
+// 1,000 rad/s at t = 1.63 s. At the configs' 0.1 it does not, and the toe
+// still leaves the stop it was pressed onto: the motor is not held there.
+TEST(Hopper, LightToesLeaveTheirStopsWithoutAJump) {
+  const auto jumping = shipped_actuated_tail(2.0, "1");
+  const auto r1 = evaluate(*compile(jumping), random_genome(jumping, 23), 23);
+  EXPECT_EQ(r1.outcome(), v1::OUTCOME_UNSTABLE) << "the case this guards against";
+  EXPECT_NE(r1.error().find("spins"), std::string::npos) << r1.error();
+
+  const auto scenario = shipped_actuated_tail(4.0, "0.1");
+  EvaluationTrace trace;
+  EvaluationOptions options;
+  options.trace = &trace;
+  const auto r = evaluate(*compile(scenario), random_genome(scenario, 23), 23, options);
+  ASSERT_EQ(r.outcome(), v1::OUTCOME_OK) << r.error();
+  // Axis 3 is the left toe (+-30 degrees); its stop is 0.05 rad beyond.
+  const double lo = -30 * std::numbers::pi / 180;
+  const auto axes = static_cast<std::size_t>(trace.motor_axes);
+  std::size_t on_stop = 0, left_stop = 0;
+  for (std::size_t k = 0; k < trace.time.size(); ++k) {
+    const double a = trace.angle[k * axes + 3];
+    if (on_stop == 0 && a < lo - 0.04)
+      on_stop = k;
+    if (on_stop > 0 && left_stop == 0 && a > lo + 0.1)
+      left_stop = k;
+  }
+  ASSERT_GT(on_stop, 0u) << "the toe is pressed onto its stop";
+  EXPECT_GT(left_stop, on_stop) << "and leaves it again, at t = " << trace.time[on_stop];
 }
 
 // Two boxes joined by a universal joint, 10 cm up, falling for 0.5 s: with

@@ -294,8 +294,9 @@ std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenar
   ph.max_contacts = p.max_contacts();
   ph.blowup_speed = p.blowup_speed();
   ph.blowup_distance = p.blowup_distance();
+  ph.stop_fudge = p.stop_fudge();
   for (double v : {ph.gravity, ph.erp, ph.cfm, ph.friction, ph.contact_erp, ph.contact_cfm,
-                   ph.blowup_speed, ph.blowup_distance}) {
+                   ph.blowup_speed, ph.blowup_distance, ph.stop_fudge}) {
     check_finite(v, "physics");
   }
   if (ph.iterations < 1)

@@ -65,6 +65,7 @@ struct PhysicsModel {
   int max_contacts = 4;           // per colliding geom pair
   double blowup_speed = 100;      // m/s
   double blowup_distance = 1000;  // m
+  double stop_fudge = 1.0;        // dParamFudgeFactor of joints with stops
 };
 
 // Chapter 3's fitness (scenario.objective station_keeping).

@@ -150,6 +150,8 @@ World::World(const CompiledScenario& model) : model_(model) {
       dJointSetUniversalParam(j, dParamHiStop2, jm.hi[1] + kStopMargin);
       dJointSetUniversalParam(j, dParamFMax, jm.max_force);
       dJointSetUniversalParam(j, dParamFMax2, jm.max_force);
+      dJointSetUniversalParam(j, dParamFudgeFactor, model.physics.stop_fudge);
+      dJointSetUniversalParam(j, dParamFudgeFactor2, model.physics.stop_fudge);
     } else if (jm.type == v1::Joint::FIXED) {
       j = dJointCreateFixed(world_, nullptr);
       dJointAttach(j, parent, child);
@@ -162,6 +164,7 @@ World::World(const CompiledScenario& model) : model_(model) {
       if (!jm.velocity) {  // continuous rotation: no stops
         dJointSetHingeParam(j, dParamLoStop, jm.lo[0] - kStopMargin);
         dJointSetHingeParam(j, dParamHiStop, jm.hi[0] + kStopMargin);
+        dJointSetHingeParam(j, dParamFudgeFactor, model.physics.stop_fudge);
       }
       dJointSetHingeParam(j, dParamFMax, jm.max_force);
     }
