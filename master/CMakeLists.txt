@@ -24,6 +24,7 @@ add_library(sinew_run STATIC
     ${src}/Stats.cpp
     ${src}/Study.cpp
     ${src}/StudyRunner.cpp
+    ${src}/TailAnalysis.cpp
     ${src}/TaskPool.cpp)
 target_include_directories(sinew_run PUBLIC include PRIVATE src)
 target_link_libraries(sinew_run PUBLIC sinew_evolution)

@@ -38,6 +38,12 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return out;
 }
 
+std::string csv_number(double v) {
+  char buf[64];
+  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, ptr);
+}
+
 CsvTable read_csv(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in)

@@ -30,13 +30,6 @@ const char* kTimingsHeader =
 const char* kFailuresHeader = "generation,individual,reason";
 const char* kSpeciesHeader = "generation,species,size";
 
-// The shortest text that reads back as the same double.
-std::string number(double v) {
-  char buf[64];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, ptr);
-}
-
 // Rows of a CSV whose first column (generation) is below `generation`.
 long count_rows_before(const fs::path& path, std::uint32_t generation) {
   std::ifstream in(path, std::ios::binary);
@@ -151,10 +144,10 @@ void RunRecorder::generation(const GenerationRow& r) {
                                                 std::to_string(r.species)
                                           : std::string(",,");
   generations_->row(std::to_string(r.generation) + "," + std::to_string(r.evaluations) + "," +
-                    number(r.best) + "," + number(r.mean) + "," + number(r.median) + "," +
-                    number(r.worst) + "," + std::to_string(r.best_individual) + "," +
-                    number(r.best_distance) + "," + number(r.best_mean_torso_height) + "," +
-                    number(r.mean_torso_height) + "," + std::to_string(r.unstable) + "," +
+                    csv_number(r.best) + "," + csv_number(r.mean) + "," + csv_number(r.median) +
+                    "," + csv_number(r.worst) + "," + std::to_string(r.best_individual) + "," +
+                    csv_number(r.best_distance) + "," + csv_number(r.best_mean_torso_height) + "," +
+                    csv_number(r.mean_torso_height) + "," + std::to_string(r.unstable) + "," +
                     std::to_string(r.invalid) + "," + std::to_string(r.failed) + "," + network +
                     "," + std::to_string(r.solved));
 }
@@ -162,10 +155,10 @@ void RunRecorder::generation(const GenerationRow& r) {
 void RunRecorder::timing(const TimingRow& r) {
   if (!timings_)
     return;
-  timings_->row(std::to_string(r.generation) + "," + number(r.wall_seconds) + "," +
-                number(r.evaluations_per_second) + "," + std::to_string(r.workers) + "," +
-                number(r.elapsed_seconds) + "," + number(r.master_seconds) + "," +
-                number(r.utilisation));
+  timings_->row(std::to_string(r.generation) + "," + csv_number(r.wall_seconds) + "," +
+                csv_number(r.evaluations_per_second) + "," + std::to_string(r.workers) + "," +
+                csv_number(r.elapsed_seconds) + "," + csv_number(r.master_seconds) + "," +
+                csv_number(r.utilisation));
 }
 
 void RunRecorder::failure(std::uint32_t generation, std::uint32_t individual, std::string reason) {

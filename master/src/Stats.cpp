@@ -133,6 +133,37 @@ double rank_sum_min_p(std::size_t n1, std::size_t n2) {
   return std::min(1.0, 2.0 / splits);
 }
 
+double spearman(std::span<const double> x, std::span<const double> y) {
+  const std::size_t n = x.size();
+  if (n != y.size() || n < 3)
+    return 0.0;
+  const auto midranks = [n](std::span<const double> v) {
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+    std::vector<double> rank(n);
+    for (std::size_t i = 0; i < n;) {
+      std::size_t j = i;
+      while (j < n && v[order[j]] == v[order[i]])
+        ++j;
+      for (std::size_t k = i; k < j; ++k)
+        rank[order[k]] = 0.5 * static_cast<double>(i + 1 + j);
+      i = j;
+    }
+    return rank;
+  };
+  const std::vector<double> rx = midranks(x), ry = midranks(y);
+  const double mean = 0.5 * static_cast<double>(n + 1);
+  double sxy = 0.0, sxx = 0.0, syy = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxy += (rx[i] - mean) * (ry[i] - mean);
+    sxx += (rx[i] - mean) * (rx[i] - mean);
+    syy += (ry[i] - mean) * (ry[i] - mean);
+  }
+  return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
+}
+
 std::vector<double> holm(std::span<const double> p) {
   const std::size_t m = p.size();
   std::vector<std::size_t> order(m);

@@ -32,6 +32,7 @@
 #include "sinew/master/Run.hpp"
 #include "sinew/master/Study.hpp"
 #include "sinew/master/StudyRunner.hpp"
+#include "sinew/master/TailAnalysis.hpp"
 
 namespace {
 
@@ -600,6 +601,23 @@ int main(int argc, char** argv) {
       ->required();
   report_cmd->add_option("-o,--out", report_out, "HTML file to write (default: DIR/report.html)");
 
+  std::string tails_dir, tails_out;
+  double tails_top = 0.1;
+  auto* tails_cmd = app.add_subcommand(
+      "tails",
+      "The hopper's tails, as the dissertation's section 5.3.7 analyses them: tail against leg "
+      "frequency, tail mass share and moment of inertia in each run's final generation, the top "
+      "fraction against the rest (docs/study-hopper.md)");
+  tails_cmd
+      ->add_option("dir", tails_dir,
+                   "A hopper run with a driven tail, or a directory of runs of one treatment "
+                   "(e.g. STUDY/evolved-tail)")
+      ->required();
+  tails_cmd->add_option("-o,--out", tails_out,
+                        "CSV file of every individual (default: DIR/tails.csv)");
+  tails_cmd->add_option("--top", tails_top,
+                        "Fraction of the individuals, by fitness, that is the top (default 0.1)");
+
   auto* keys_cmd = app.add_subcommand(
       "keys", "Print every config key (type, default, range, unit, meaning) as Markdown");
 
@@ -635,6 +653,15 @@ int main(int argc, char** argv) {
       const auto r = sinew::master::write_report(report_dir, report_out);
       std::cout << "wrote " << r.file.string() << " (" << r.kind << " report, " << r.charts
                 << " charts)\n";
+      return 0;
+    }
+    if (*tails_cmd) {
+      const auto rows = sinew::master::analyse_tails(tails_dir, tails_top);
+      const fs::path csv =
+          tails_out.empty() ? fs::path(tails_dir) / "tails.csv" : fs::path(tails_out);
+      sinew::master::write_tail_csv(csv, rows);
+      std::cout << sinew::master::tail_summary(rows) << "\nwrote " << csv.string() << " ("
+                << rows.size() << " individuals)\n";
       return 0;
     }
     if (*keys_cmd) {

@@ -59,6 +59,19 @@ TEST(Stats, SmallestReachablePValue) {
 }
 
 // R: p.adjust(c(0.01, 0.04, 0.03, 0.5), "holm") = 0.04 0.09 0.09 0.50
+// Against R: cor(x, y, method = "spearman"), which is Pearson's r of the
+// midranks, so ties count as R counts them.
+TEST(Stats, SpearmanRankCorrelation) {
+  const std::vector<double> x{1, 2, 3, 4, 5}, up{2, 4, 9, 16, 100}, down{5, 4, 3, 2, 1};
+  EXPECT_DOUBLE_EQ(spearman(x, up), 1.0);
+  EXPECT_DOUBLE_EQ(spearman(x, down), -1.0);
+  const std::vector<double> tied_x{1, 2, 2, 3}, tied_y{1, 3, 2, 4};
+  EXPECT_NEAR(spearman(tied_x, tied_y), 0.9486833, 1e-7);
+  const std::vector<double> constant{7, 7, 7, 7};
+  EXPECT_EQ(spearman(tied_x, constant), 0.0);
+  EXPECT_EQ(spearman(x, tied_y), 0.0) << "sizes differ";
+}
+
 TEST(Stats, HolmAdjustment) {
   const std::vector<double> p{0.01, 0.04, 0.03, 0.5};
   const auto adjusted = holm(p);

@@ -27,4 +27,7 @@ std::vector<std::string> split_csv_line(const std::string& line);
 // Reads a CSV file. Throws sinew::Error naming the file if it cannot be opened.
 CsvTable read_csv(const std::filesystem::path& file);
 
+// The shortest text that reads back as the same double, for a CSV cell.
+std::string csv_number(double v);
+
 }  // namespace sinew::master

@@ -29,6 +29,10 @@ double rank_sum_p(std::span<const double> a, std::span<const double> b);
 // n1), at most 1. With 3 and 3 runs it is 0.1: no difference can reach 0.05.
 double rank_sum_min_p(std::size_t n1, std::size_t n2);
 
+// Spearman's rank correlation of x and y (Pearson's r of their midranks);
+// 0 if they differ in size, hold fewer than 3 pairs, or either is constant.
+double spearman(std::span<const double> x, std::span<const double> y);
+
 // Holm's step-down adjustment of a family of p-values (Holm 1979), in the
 // order given: controls the chance of any false positive among them.
 std::vector<double> holm(std::span<const double> p);
