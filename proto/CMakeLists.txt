@@ -6,7 +6,8 @@ set(SINEW_PROTOS
     ${CMAKE_CURRENT_SOURCE_DIR}/sinew/v1/config.proto
     ${CMAKE_CURRENT_SOURCE_DIR}/sinew/v1/wire.proto
     ${CMAKE_CURRENT_SOURCE_DIR}/sinew/v1/checkpoint.proto
-    ${CMAKE_CURRENT_SOURCE_DIR}/sinew/v1/neat.proto)
+    ${CMAKE_CURRENT_SOURCE_DIR}/sinew/v1/neat.proto
+    ${CMAKE_CURRENT_SOURCE_DIR}/sinew/v1/replay.proto)
 
 set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${GEN_DIR})

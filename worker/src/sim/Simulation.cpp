@@ -10,10 +10,12 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
 
 #include "sim/DmmController.hpp"
 #include "sim/Model.hpp"
 #include "sim/NetworkController.hpp"
+#include "sim/Recorder.hpp"
 #include "sim/SinusoidController.hpp"
 #include "sim/World.hpp"
 #include "sinew/common/Fingerprint.hpp"
@@ -177,6 +179,9 @@ v1::Result run_model(const CompiledScenario& model, const v1::Genome& genome, st
   // seed it from the evaluation seed before anything touches the world.
   dRandSetSeed(static_cast<unsigned long>(mix64(seed) >> 32));
   World world(model);
+  std::optional<Recorder> recorder;  // only when asked for: none, no cost
+  if (options.recording != nullptr)
+    recorder.emplace(model, options.recording_rate, world, *options.recording);
 
   const ControlModel& c = model.control;
   const Vec3 start = world.position(model.torso);
@@ -193,6 +198,8 @@ v1::Result run_model(const CompiledScenario& model, const v1::Genome& genome, st
     blowup = world.find_blowup();
     if (blowup)
       break;
+    if (recorder)
+      recorder->sample(k, world);
     if (k > 0) {
       steps_done = k;
       const Vec3 torso = world.position(model.torso);

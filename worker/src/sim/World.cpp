@@ -130,6 +130,7 @@ World::World(const CompiledScenario& model) : model_(model) {
     dGeomSetCollideBits(geom, robot | (b.ground_contact ? kGroundBit : 0));
     // Geom data: touch sensor index + 1, or 0 for none.
     dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(b.touch_sensor + 1)));
+    dBodySetData(body, reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));  // its index
     bodies_.push_back(body);
     geoms_.push_back(geom);
   }
@@ -262,11 +263,33 @@ void World::contact(dGeomID a, dGeomID b) {
     const auto sensor = reinterpret_cast<std::intptr_t>(dGeomGetData(a == ground_ ? b : a));
     if (sensor > 0)
       touch_[static_cast<std::size_t>(sensor - 1)] = 1;
+    if (recording_)
+      note_ground_contacts(a == ground_ ? b : a, n);
+  }
+}
+
+void World::record_ground_contacts() {
+  recording_ = true;
+  grounded_.assign(bodies_.size(), 0);
+  // Each body has one geom, and a geom pair gives at most max_contacts points.
+  ground_points_.reserve(bodies_.size() * contacts_.size() * 3);
+}
+
+void World::note_ground_contacts(dGeomID body_geom, int n) {
+  const auto body = reinterpret_cast<std::intptr_t>(dBodyGetData(dGeomGetBody(body_geom)));
+  grounded_[static_cast<std::size_t>(body)] = 1;
+  for (int i = 0; i < n; ++i) {
+    const dReal* p = contacts_[static_cast<std::size_t>(i)].geom.pos;
+    ground_points_.insert(ground_points_.end(), {p[0], p[1], p[2]});
   }
 }
 
 void World::collide() {
   std::fill(touch_.begin(), touch_.end(), std::uint8_t{0});
+  if (recording_) {
+    std::fill(grounded_.begin(), grounded_.end(), std::uint8_t{0});
+    ground_points_.clear();
+  }
   contact_count_ = 0;
   dSpaceCollide(space_, this, &World::near_callback);
 }
@@ -360,6 +383,16 @@ Vec3 World::centre_of_mass() const {
 Vec3 World::position(int body) const {
   const dReal* x = dBodyGetPosition(bodies_[static_cast<std::size_t>(body)]);
   return {x[0], x[1], x[2]};
+}
+
+void World::pose(int body, double* out) const {
+  const dBodyID b = bodies_[static_cast<std::size_t>(body)];
+  const dReal* x = dBodyGetPosition(b);
+  const dReal* q = dBodyGetQuaternion(b);
+  for (int c = 0; c < 3; ++c)
+    out[c] = x[c];
+  for (int c = 0; c < 4; ++c)
+    out[3 + c] = q[c];
 }
 
 double World::up(int body) const {

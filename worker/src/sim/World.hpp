@@ -65,9 +65,22 @@ class World {
   // Contact points created by the last collide().
   int contacts() const { return contact_count_; }
 
+  // A body's pose: centre of mass x, y, z (m, world) and its orientation
+  // as a unit quaternion w, x, y, z, into out[0..6].
+  void pose(int body, double* out) const;
+  // For recordings (sim/Recorder.hpp): from the next collide() on, also
+  // note which bodies touch the ground and where (buffers sized here; off,
+  // collide() does nothing more than before).
+  void record_ground_contacts();
+  // One flag per body: 1 if it touched the ground in the last collide().
+  const std::uint8_t* grounded() const { return grounded_.data(); }
+  // x, y, z (m, world) of each ground contact point of the last collide().
+  const std::vector<double>& ground_points() const { return ground_points_; }
+
  private:
   static void near_callback(void* data, dGeomID a, dGeomID b);
   void contact(dGeomID a, dGeomID b);
+  void note_ground_contacts(dGeomID body_geom, int n);
 
   const CompiledScenario& model_;
   dWorldID world_ = nullptr;
@@ -78,9 +91,12 @@ class World {
   std::vector<dBodyID> bodies_;
   std::vector<dGeomID> geoms_;  // one per body
   std::vector<dJointID> joints_;
-  std::vector<dContact> contacts_;   // max_contacts scratch for dCollide
-  std::vector<std::uint8_t> touch_;  // one per touch sensor
-  int contact_count_ = 0;            // contact points of the last collide()
+  std::vector<dContact> contacts_;      // max_contacts scratch for dCollide
+  std::vector<std::uint8_t> touch_;     // one per touch sensor
+  int contact_count_ = 0;               // contact points of the last collide()
+  bool recording_ = false;              // record_ground_contacts() was called
+  std::vector<std::uint8_t> grounded_;  // one per body, when recording
+  std::vector<double> ground_points_;   // when recording: at most bodies x max_contacts
 };
 
 }  // namespace sinew::worker

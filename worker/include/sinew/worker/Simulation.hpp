@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sinew/common/Results.hpp"
+#include "sinew/v1/replay.pb.h"
 #include "sinew/v1/wire.pb.h"
 
 namespace sinew::worker {
@@ -83,6 +84,14 @@ struct EvaluationOptions {
   bool physics_only = false;
   // If set, filled with the evaluation's trajectory (cleared first).
   EvaluationTrace* trace = nullptr;
+  // If set, filled with the evaluation's recording for a replay (robots
+  // only; cleared first): every body's pose, the joint angles and the ground
+  // contacts, at recording_rate (Hz; rounded to a whole number of physics
+  // steps, at most every step), and at t = 0 and the end. Sized before the
+  // step loop, which it costs no allocation; the result is the same bit
+  // for bit as without it. The result itself is not filled in.
+  v1::Recording* recording = nullptr;
+  double recording_rate = 50.0;
   // Benchmark tasks (Task.solve_test): run the task's solve test on the
   // genome (tasks::champion_test), as the run asks for one champion a
   // generation of a champion-tested task.
