@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -69,10 +70,11 @@ class EvalCli : public ::testing::Test {
 };
 
 // The champion file exactly as the master writes it.
-std::string champion_json(const v1::Genome& g, std::uint64_t seed) {
+std::string champion_json(const v1::Genome& g, std::uint64_t seed, double fitness = 0.0) {
   v1::ChampionRecord record;
   record.set_generation(3);
   record.set_seed(seed);
+  record.set_fitness(fitness);
   *record.mutable_genome() = g;
   google::protobuf::util::JsonPrintOptions opts;
   opts.add_whitespace = true;
@@ -194,6 +196,68 @@ TEST_F(EvalCli, ReplaysNeatChampionsAndTasks) {
   o = run("--config pole.yaml --champion pole_champion.json --physics-only");
   EXPECT_EQ(o.code, kExitUsage);
   EXPECT_THAT(o.err, HasSubstr("benchmark task"));
+}
+
+// --replay writes one self-contained page and --record the recording, of a
+// champion whose recorded fitness the re-simulation gives bit for bit;
+// anything else is refused before a file is written.
+TEST_F(EvalCli, WritesReplaysOnlyOfTheRecordedFitness) {
+  const auto scenario = test::scenario_from_yaml("scenario: {duration: 1}");
+  const v1::Genome g = test::random_genome(scenario, 11);
+  const v1::Result expected = evaluate(*compile(scenario), g, 12345);
+  write("champion.json", champion_json(g, 12345, expected.fitness()));
+  const std::string champion = "--config config.yaml --champion champion.json ";
+  Output o = run(champion + "--replay replay.html --record replay.json --replay-rate 25");
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::string page = slurp(dir_ / "replay.html");
+  EXPECT_THAT(page, HasSubstr("<meta name=\"generator\" content=\"sinew-eval replay\">"));
+  EXPECT_THAT(page, HasSubstr("\"three\": \"data:text/javascript;base64,"));
+  EXPECT_THAT(page, HasSubstr("\"format\": \"sinew recording 1\""));  // the recording, inline
+  v1::Recording rec;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(slurp(dir_ / "replay.json"), &rec).ok());
+  EXPECT_TRUE(rec.fitness_checked());
+  EXPECT_TRUE(test::same_bits(rec.result().fitness(), expected.fitness()));
+  EXPECT_EQ(rec.generation(), 3u);
+  EXPECT_EQ(rec.champion_file(), "champion.json");
+  EXPECT_EQ(rec.time_size(), 26);  // 1 s at 25 Hz, both ends
+  // Written again over its own files.
+  EXPECT_EQ(run(champion + "--replay replay.html --record replay.json").code, 0);
+
+  // A champion whose recorded fitness is not this evaluation's: exit 1.
+  write("wrong.json", champion_json(g, 12345, std::nextafter(expected.fitness(), 1.0)));
+  o = run("--config config.yaml --champion wrong.json --replay wrong.html --record wrong.json.out");
+  EXPECT_EQ(o.code, kExitFailure);
+  EXPECT_THAT(o.err, HasSubstr("not the champion's evaluation"));
+  EXPECT_THAT(o.err, HasSubstr("wrong.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "wrong.html"));
+  EXPECT_FALSE(fs::exists(dir_ / "wrong.json.out"));
+
+  // Another seed is another evaluation: written, and marked not compared.
+  o = run(champion + "--seed 3 --record seed3.json");
+  ASSERT_EQ(o.code, 0) << o.err;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(slurp(dir_ / "seed3.json"), &rec).ok());
+  EXPECT_FALSE(rec.fitness_checked());
+  EXPECT_THAT(rec.fitness_note(), HasSubstr("seed"));
+
+  // A file sinew-eval did not write is not replaced.
+  write("notes.txt", "keep me");
+  o = run(champion + "--replay notes.txt");
+  EXPECT_EQ(o.code, kExitUsage);
+  EXPECT_THAT(o.err, HasSubstr("notes.txt"));
+  EXPECT_EQ(slurp(dir_ / "notes.txt"), "keep me");
+  o = run(champion + "--record replay.html");  // a page is not a recording
+  EXPECT_EQ(o.code, kExitUsage);
+
+  EXPECT_EQ(run(champion + "--replay r.html --replay-rate 0").code, kExitUsage);
+  EXPECT_EQ(run(champion + "--replay r.html --replay-rate -5").code, kExitUsage);
+  write("pole.yaml", "name: cli\nscenario: {task: {kind: single_pole, max_steps: 10}}\n");
+  v1::Genome net;
+  *net.mutable_neat() = neat::to_proto(test::random_network(4, 2, 0, 0, 3.0, 9));
+  write("pole_champion.json", champion_json(net, 5));
+  o = run("--config pole.yaml --champion pole_champion.json --replay pole.html");
+  EXPECT_EQ(o.code, kExitUsage);
+  EXPECT_THAT(o.err, HasSubstr("benchmark task"));
+  EXPECT_FALSE(fs::exists(dir_ / "pole.html"));
 }
 
 TEST_F(EvalCli, HelpSaysWhatItDoes) {

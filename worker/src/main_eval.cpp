@@ -5,6 +5,8 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <CLI/CLI.hpp>
+#include <bit>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "ReplayPage.hpp"
 #include "sinew/common/Cli.hpp"
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
@@ -100,6 +103,65 @@ void write_trace(const fs::path& path, const sinew::worker::EvaluationTrace& t) 
     throw sinew::ConfigError(path.string() + ": cannot write file");
 }
 
+// What --replay and --record ask for.
+struct ReplayRequest {
+  std::string page;       // --replay FILE.html
+  std::string recording;  // --record FILE.json
+  double rate = 50.0;     // Hz, --replay-rate
+  bool wanted() const { return !page.empty() || !recording.empty(); }
+};
+
+// Fills in who was replayed and whether the fitness is the recorded one,
+// bit for bit. Throws sinew::Error (exit 1, nothing written) if it should
+// be and is not.
+void check_recording(const sinew::v1::ChampionRecord* champion, const std::string& champion_file,
+                     const sinew::v1::ExperimentConfig& config, std::uint64_t seed,
+                     bool physics_only, const sinew::v1::Result& result,
+                     sinew::v1::Recording& recording) {
+  if (recording.time_size() == 0) {
+    throw sinew::Error("nothing to replay: the evaluation ended " +
+                       sinew::v1::Outcome_Name(result.outcome()) +
+                       " before its first step: " + result.error());
+  }
+  recording.set_config_name(config.name());
+  recording.set_seed(seed);
+  *recording.mutable_result() = result;
+  if (champion == nullptr) {
+    recording.set_fitness_note("a bare genome (--genome): no recorded fitness to compare");
+    return;
+  }
+  recording.set_champion_file(champion_file);
+  recording.set_generation(champion->generation());
+  recording.set_individual(champion->individual());
+  if (physics_only) {
+    recording.set_fitness_note("--physics-only: the controller did not run");
+  } else if (seed != champion->seed()) {
+    recording.set_fitness_note("another seed than the champion's (--seed)");
+  } else if (config.trials() > 1) {
+    recording.set_fitness_note("the champion's fitness is the mean of " +
+                               std::to_string(config.trials()) + " trials; this is one");
+  } else if (std::bit_cast<std::uint64_t>(result.fitness()) !=
+             std::bit_cast<std::uint64_t>(champion->fitness())) {
+    char text[160];
+    std::snprintf(text, sizeof text, "%.17g, but %s records %.17g", result.fitness(),
+                  champion_file.c_str(), champion->fitness());
+    throw sinew::Error(std::string("the replay is not the champion's evaluation: its fitness is ") +
+                       text +
+                       " (another config, a --set, or another build of the physics?); wrote "
+                       "no replay");
+  } else {
+    recording.set_fitness_checked(true);
+  }
+}
+
+void write_replay(const ReplayRequest& request, const sinew::v1::Recording& recording) {
+  namespace replay = sinew::worker::replay;
+  if (!request.page.empty())
+    replay::write_file(request.page, replay::page(recording), replay::kPageTag);
+  if (!request.recording.empty())
+    replay::write_file(request.recording, replay::json(recording), replay::kRecordingTag);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -143,6 +205,19 @@ int main(int argc, char** argv) {
   app.add_option("--trace", trace_file,
                  "write the step-by-step trajectory to this CSV file (robots only; network "
                  "controllers add their inputs)");
+  ReplayRequest replay;
+  app.add_option("--replay", replay.page,
+                 "write the evaluation as a 3D replay to this HTML file (robots only): one "
+                 "self-contained page, opened offline in a browser. With --champion, fails "
+                 "(exit 1, nothing written) unless the fitness is the recorded one bit for bit");
+  app.add_option("--record", replay.recording,
+                 "write the recorded poses, joint angles and ground contacts as JSON (robots "
+                 "only), as RUN/replay.json for the gait plots of `sinew report RUN`");
+  app.add_option("--replay-rate", replay.rate,
+                 "samples per second of --replay and --record (rounded to a whole number of "
+                 "physics steps, at most every step)")
+      ->default_val(50.0)
+      ->check(CLI::PositiveNumber);
   sinew::cli::add_version(app, "sinew-eval");
   try {
     app.parse(argc, argv);
@@ -163,8 +238,8 @@ int main(int argc, char** argv) {
 
     sinew::v1::Genome g;
     std::uint64_t eval_seed = 0;
+    sinew::v1::ChampionRecord record;
     if (!champion_file.empty()) {
-      sinew::v1::ChampionRecord record;
       parse_json(champion_file, record);
       if (!record.has_genome())
         throw sinew::ConfigError(champion_file + ": has no genome");
@@ -176,9 +251,10 @@ int main(int argc, char** argv) {
     if (seed)
       eval_seed = *seed;
 
-    if (config.scenario().has_task() && (physics_only || !trace_file.empty())) {
+    if (config.scenario().has_task() && (physics_only || !trace_file.empty() || replay.wanted())) {
       throw sinew::ConfigError(
-          "--physics-only and --trace need a robot; this config is a benchmark task");
+          "--physics-only, --trace, --replay and --record need a robot; this config is a "
+          "benchmark task");
     }
     if (solve_test && !config.scenario().has_task())
       throw sinew::ConfigError("--solve-test needs a benchmark task config (scenario.task)");
@@ -190,15 +266,18 @@ int main(int argc, char** argv) {
     options.solve_test = solve_test;
     if (!trace_file.empty())
       options.trace = &trace;
+    sinew::v1::Recording recording;
+    if (replay.wanted()) {
+      options.recording = &recording;
+      options.recording_rate = replay.rate;
+    }
     // A run with several trials per genome recorded their mean: replay every
     // trial of the champion (its seeds follow from the run seed and its
     // place in the run), unless a seed is given.
     sinew::v1::Result result;
     if (!champion_file.empty() && !seed && config.trials() > 1) {
-      if (options.trace != nullptr)
-        throw sinew::ConfigError("--trace replays one trial: give it a --seed");
-      sinew::v1::ChampionRecord record;
-      parse_json(champion_file, record);
+      if (options.trace != nullptr || options.recording != nullptr)
+        throw sinew::ConfigError("--trace, --replay and --record replay one trial: give a --seed");
       std::vector<sinew::v1::Result> trials;
       for (int k = 0; k < config.trials(); ++k) {
         trials.push_back(sinew::worker::evaluate(
@@ -213,6 +292,11 @@ int main(int argc, char** argv) {
     }
     if (!trace_file.empty())
       write_trace(trace_file, trace);
+    if (replay.wanted()) {
+      check_recording(champion_file.empty() ? nullptr : &record, champion_file, config, eval_seed,
+                      physics_only, result, recording);
+      write_replay(replay, recording);
+    }
 
     if (json) {
       std::string text;
