@@ -5,12 +5,14 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "sinew/common/Error.hpp"
 #include "sinew/master/Report.hpp"
+#include "sinew/v1/replay.pb.h"
 #include "sinew/v1/wire.pb.h"
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"
@@ -110,6 +112,103 @@ TEST(Report, RunPageHoldsItsGenerationsAndTheMuscleGroups) {
   }
   EXPECT_EQ(nodes, 32);
   EXPECT_EQ(groups.size(), 8u);
+}
+
+// A recording as sinew-eval --record writes it: a torso and a foot on a
+// hinge, 5 samples 0.1 s apart; the foot down in samples 1, 2 and 4.
+v1::Recording recording(std::uint32_t generation, double fitness) {
+  v1::Recording r;
+  r.set_format("sinew recording 1");
+  r.set_generation(generation);
+  r.set_fitness_checked(true);
+  r.mutable_result()->set_fitness(fitness);
+  r.set_sample_period(0.1);
+  r.set_duration(0.4);
+  r.add_bodies()->set_name("torso");
+  v1::Body* foot = r.add_bodies();
+  foot->set_name("foot");
+  foot->set_touch_sensor(true);
+  r.add_axes("knee");
+  const int down[] = {0, 1, 1, 0, 1};
+  for (int k = 0; k < 5; ++k) {
+    r.add_time(0.1 * k);
+    for (int b = 0; b < 2; ++b) {
+      for (const double v : {0.5 * k, -0.25 * k, 0.2, 1.0, 0.0, 0.0, 0.0})
+        r.add_poses(v);
+      r.add_ground(b == 1 ? down[k] : 0);
+    }
+    r.add_angles(0.1 * k);
+  }
+  return r;
+}
+
+void write_recording(const fs::path& file, const v1::Recording& r) {
+  std::string json;
+  google::protobuf::util::JsonPrintOptions opts;
+  opts.add_whitespace = true;
+  opts.preserve_proto_field_names = true;
+  ASSERT_TRUE(google::protobuf::util::MessageToJsonString(r, &json, opts).ok());
+  write(file, json);
+}
+
+const Json* section(const Json& data, const std::string& id) {
+  for (const auto& s : data["sections"]) {
+    if (s["id"] == id)
+      return &s;
+  }
+  return nullptr;
+}
+
+TEST(Report, RunPageDrawsTheChampionsGaitFromItsRecording) {
+  const fs::path dir = dmm_run("report-gait");
+  // Without a recording: how to make one.
+  Json data = page_data(read(write_report(dir, {}).file));
+  ASSERT_NE(section(data, "gait"), nullptr);
+  EXPECT_NE((*section(data, "gait"))["text"].get<std::string>().find("--replay"),
+            std::string::npos);
+  EXPECT_EQ(chart_ids(data).count("gait_angles"), 0u);
+
+  write_recording(dir / "replay.json", recording(1, 2.5));  // best.json's champion
+  write(dir / "replay.html", "<html></html>");
+  const auto r = write_report(dir, {});
+  data = page_data(read(r.file));
+  EXPECT_EQ(r.charts, 9);
+  EXPECT_EQ(chart_ids(data).count("gait_footfall"), 1u);
+  const Json& sets = data["datasets"];
+  ASSERT_EQ(sets["gait_angles"].size(), 5u);
+  EXPECT_NEAR(sets["gait_angles"][1]["angle"].get<double>(), 0.1 * 180 / M_PI, 1e-9);
+  ASSERT_EQ(sets["gait_footfall"].size(), 2u);  // samples 1-2 and 4
+  EXPECT_EQ(sets["gait_footfall"][0]["body"], "foot");
+  EXPECT_DOUBLE_EQ(sets["gait_footfall"][0]["start"].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(sets["gait_footfall"][0]["end"].get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(sets["gait_footfall"][1]["end"].get<double>(), 0.4);  // not past the end
+  ASSERT_EQ(sets["gait_path"].size(), 5u);
+  EXPECT_DOUBLE_EQ(sets["gait_path"][4]["x"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(sets["gait_path"][4]["y"].get<double>(), -1.0);
+  EXPECT_NE((*section(data, "gait"))["html"].get<std::string>().find("href=\"replay.html\""),
+            std::string::npos);
+  // Written elsewhere, the link still finds the replay.
+  data = page_data(read(write_report(dir, dir / "sub" / "r.html").file));
+  EXPECT_NE((*section(data, "gait"))["html"].get<std::string>().find("href=\"../replay.html\""),
+            std::string::npos);
+
+  // The recording of another champion (the run went on) is not drawn.
+  write_recording(dir / "replay.json", recording(0, 1.5));
+  data = page_data(read(write_report(dir, {}).file));
+  EXPECT_EQ(chart_ids(data).count("gait_angles"), 0u);
+  EXPECT_NE((*section(data, "gait"))["text"].get<std::string>().find("records generation 0"),
+            std::string::npos);
+  // Nor one whose fitness differs by a bit.
+  write_recording(dir / "replay.json", recording(1, std::nextafter(2.5, 3.0)));
+  EXPECT_EQ(chart_ids(page_data(read(write_report(dir, {}).file))).count("gait_angles"), 0u);
+  // A broken one is an error naming it.
+  write(dir / "replay.json", "{\"format\": \"sinew recording 1\", \"time\": [0]}");
+  try {
+    write_report(dir, {});
+    ADD_FAILURE() << "a recording without its bodies was drawn";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("replay.json"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Report, RunWithNoGenerationYetHasNoEmptyCharts) {

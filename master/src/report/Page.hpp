@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sinew/master/Csv.hpp"
+#include "sinew/v1/wire.pb.h"
 
 namespace sinew::master::report {
 
@@ -64,5 +65,16 @@ std::string render(const Page& page);
 // Pages of a run directory and of a study directory (RunPage.cpp, StudyPage.cpp).
 Page run_page(const std::filesystem::path& dir);
 Page study_page(const std::filesystem::path& dir);
+
+// The run page's section on the champion's gait (Gait.cpp), id "gait":
+// its joint angles, footfalls and the torso's path from dir/replay.json
+// (sinew-eval --record), or how to make that file. Throws sinew::Error if
+// the file is not a recording.
+Section gait_section(const std::filesystem::path& dir, const v1::ChampionRecord& champion,
+                     Json& datasets);
+// Links dir/replay.html (sinew-eval --replay), if there is one, from the
+// gait section of a page written to report_file.
+void link_replay(Page& page, const std::filesystem::path& dir,
+                 const std::filesystem::path& report_file);
 
 }  // namespace sinew::master::report

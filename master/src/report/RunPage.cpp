@@ -357,6 +357,8 @@ Page run_page(const fs::path& dir) {
     page.sections.push_back(neat_section(dir, page.datasets));
   if (has_champion)
     add_champion_sections(config, champion, page);
+  if (has_champion && !config.scenario().has_task())
+    page.sections.push_back(gait_section(dir, champion, page.datasets));
   if (fs::exists(dir / "timings.csv")) {
     page.datasets["timings"] = csv_rows(read_csv(dir / "timings.csv"));
     Section s{"timings", "Throughput", "", "", {}};
