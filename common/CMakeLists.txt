@@ -3,6 +3,7 @@ add_library(sinew_common STATIC
     src/Dmm.cpp
     src/Fingerprint.cpp
     src/Log.cpp
+    src/Pages.cpp
     src/neat/Decode.cpp
     src/neat/Genome.cpp
     src/neat/Network.cpp

@@ -5,6 +5,7 @@
 
 #include "report/Page.hpp"
 #include "sinew/common/Error.hpp"
+#include "sinew/common/Pages.hpp"
 
 namespace sinew::master {
 namespace {
@@ -12,43 +13,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kGeneratorTag = "<meta name=\"generator\" content=\"sinew report\">";
-
-// Refuses to replace a file that is not a report: a mistyped -o must not
-// cost a run its generations.csv.
-void check_replaceable(const fs::path& out) {
-  std::error_code ec;
-  if (!fs::exists(out, ec))
-    return;
-  if (!fs::is_regular_file(out, ec))
-    throw ConfigError(out.string() + ": exists and is not a file; give another -o");
-  std::ifstream in(out, std::ios::binary);
-  std::string head(4096, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  if (head.find(kGeneratorTag) == std::string::npos) {
-    throw ConfigError(out.string() +
-                      ": exists and is not a sinew report; give another -o or remove it");
-  }
-}
-
-void write_atomically(const fs::path& out, const std::string& text) {
-  const fs::path tmp = out.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f)
-      throw Error(tmp.string() + ": cannot create");
-    f << text;
-    f.flush();
-    if (!f)
-      throw Error(tmp.string() + ": cannot write");
-  }
-  std::error_code ec;
-  fs::rename(tmp, out, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error(out.string() + ": cannot write: " + ec.message());
-  }
-}
 
 }  // namespace
 
@@ -69,11 +33,14 @@ ReportResult write_report(const fs::path& dir, const fs::path& out) {
                       ": neither a run (no generations.csv) nor a study (no summary.csv)");
   }
   result.file = out.empty() ? dir / "report.html" : out;
-  check_replaceable(result.file);
+  if (result.kind == "run")
+    report::link_replay(page, dir, result.file);
   const std::string html = report::render(page);
   if (html.find(kGeneratorTag) == std::string::npos)
     throw Error("the report template lacks its generator tag");
-  write_atomically(result.file, html);
+  // A mistyped -o must not cost a run its generations.csv.
+  pages::replace_file(result.file, html, kGeneratorTag, "a sinew report",
+                      "give another -o or remove it");
   result.charts = page.chart_count();
   return result;
 }

@@ -2,12 +2,12 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include <fstream>
 #include <string_view>
 #include <utility>
 
 #include "ReplayAssets.hpp"
 #include "sinew/common/Error.hpp"
+#include "sinew/common/Pages.hpp"
 
 namespace sinew::worker::replay {
 namespace {
@@ -15,17 +15,9 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string_view asset(std::string_view name) {
-  for (std::size_t i = 0; i < kEmbeddedAssetCount; ++i) {
-    const auto& a = kEmbeddedAssets[i];
-    if (name == a.name)
-      return {a.begin, static_cast<std::size_t>(a.end - a.begin)};
-  }
-  if (kEmbeddedAssetCount == 0) {
-    throw Error(
-        "this sinew-eval was built without replay pages (SINEW_REPORT=OFF): run "
-        "scripts/setup.sh and build again");
-  }
-  throw Error("no replay asset named " + std::string(name));
+  return pages::find_asset({kEmbeddedAssets, kEmbeddedAssetCount}, name,
+                           "this sinew-eval was built without replay pages (SINEW_REPORT=OFF): "
+                           "run scripts/setup.sh and build again");
 }
 
 std::string base64(std::string_view in) {
@@ -113,53 +105,14 @@ std::string page(const v1::Recording& recording) {
       {"@SINEW_IMPORTMAP@", imports},
       {"@SINEW_DATA@", data},
       {"@SINEW_APP@", inline_script(std::string(asset("app")))}};
-  const std::string_view page_template = asset("template");
-  std::string html;
-  std::size_t pos = 0;
-  for (const auto& [marker, value] : parts) {
-    const auto at = page_template.find(marker, pos);
-    if (at == std::string_view::npos)
-      throw Error(std::string("the replay template has no ") + marker);
-    html.append(page_template.substr(pos, at - pos));
-    html += value;
-    pos = at + std::string_view(marker).size();
-  }
-  html.append(page_template.substr(pos));
+  const std::string html = pages::fill(asset("template"), parts, "the replay template");
   if (html.find(kPageTag) == std::string::npos)
     throw Error("the replay template lacks its generator tag");
   return html;
 }
 
 void write_file(const fs::path& file, const std::string& text, const std::string& tag) {
-  std::error_code ec;
-  if (fs::exists(file, ec)) {
-    if (!fs::is_regular_file(file, ec))
-      throw ConfigError(file.string() + ": exists and is not a file");
-    std::ifstream in(file, std::ios::binary);
-    std::string head(4096, '\0');
-    in.read(head.data(), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<std::size_t>(in.gcount()));
-    if (head.find(tag) == std::string::npos) {
-      throw ConfigError(file.string() +
-                        ": exists and was not written by sinew-eval; give another name or "
-                        "remove it");
-    }
-  }
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f)
-      throw ConfigError(tmp.string() + ": cannot create file");
-    f << text;
-    f.flush();
-    if (!f)
-      throw Error(tmp.string() + ": cannot write file");
-  }
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error(file.string() + ": cannot write: " + ec.message());
-  }
+  pages::replace_file(file, text, tag, "a file sinew-eval wrote", "give another name or remove it");
 }
 
 }  // namespace sinew::worker::replay

@@ -3,15 +3,13 @@
 #include <cstddef>
 #include <string_view>
 
+#include "sinew/common/Pages.hpp"
+
 namespace sinew::master::report {
 
 // A file built into the program (master/cmake/EmbedAssets.cmake): the
 // report's page template, its Vega-Lite specs and the browser libraries.
-struct EmbeddedAsset {
-  const char* name;
-  const char* begin;
-  const char* end;
-};
+using EmbeddedAsset = pages::EmbeddedAsset;
 extern const EmbeddedAsset kEmbeddedAssets[];
 extern const std::size_t kEmbeddedAssetCount;
 

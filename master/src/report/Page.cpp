@@ -47,17 +47,9 @@ Json cell_value(const std::string& cell) {
 }  // namespace
 
 std::string_view asset(std::string_view name) {
-  for (std::size_t i = 0; i < kEmbeddedAssetCount; ++i) {
-    const auto& a = kEmbeddedAssets[i];
-    if (name == a.name)
-      return {a.begin, static_cast<std::size_t>(a.end - a.begin)};
-  }
-  if (kEmbeddedAssetCount == 0) {
-    throw Error(
-        "this sinew was built without reports (SINEW_REPORT=OFF): run scripts/setup.sh and "
-        "build again");
-  }
-  throw Error("no report asset named " + std::string(name));
+  return pages::find_asset({kEmbeddedAssets, kEmbeddedAssetCount}, name,
+                           "this sinew was built without reports (SINEW_REPORT=OFF): run "
+                           "scripts/setup.sh and build again");
 }
 
 std::string directory_name(const std::filesystem::path& dir) {
@@ -170,19 +162,7 @@ std::string render(const Page& page) {
   const std::pair<const char*, std::string> parts[] = {{"@SINEW_TITLE@", escape_html(page.title)},
                                                        {"@SINEW_LIBRARIES@", libraries},
                                                        {"@SINEW_DATA@", inline_json(data)}};
-  const std::string_view page_template = asset("template");
-  std::string html;
-  std::size_t pos = 0;
-  for (const auto& [marker, value] : parts) {
-    const auto at = page_template.find(marker, pos);
-    if (at == std::string_view::npos)
-      throw Error(std::string("the report template has no ") + marker);
-    html.append(page_template.substr(pos, at - pos));
-    html += value;
-    pos = at + std::string_view(marker).size();
-  }
-  html.append(page_template.substr(pos));
-  return html;
+  return pages::fill(asset("template"), parts, "the report template");
 }
 
 }  // namespace sinew::master::report
