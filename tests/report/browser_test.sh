@@ -24,6 +24,12 @@ mkdir -p "$out"
 "$sinew" run "$src/configs/benchmarks/xor_stanley.yaml" --generations 10 --set neat.population=40 \
   --set stop_when_solved=false --set neat.compatibility_threshold=1.0 --workers 1 \
   --out "$out/xor" -q >"$out/xor.log" 2>&1 || { cat "$out/xor.log"; exit 1; }
+# The champion's 3D replay and its recording, which the run's report draws
+# the gait plots from (docs/report.md); sinew-eval fails if its fitness is
+# not the recorded one bit for bit.
+"$build/worker/sinew-eval" --config "$out/run/config.yaml" --champion "$out/run/champions/best.json" \
+  --replay "$out/run/replay.html" --record "$out/run/replay.json" >"$out/replay.log" 2>&1 ||
+  { cat "$out/replay.log"; exit 1; }
 "$sinew" report "$out/run"
 "$sinew" report "$out/xor"
 "$sinew" report "$out/study"
@@ -46,6 +52,28 @@ read -r xor_neurons xor_links < <(node -e '
 xor_species=$(tail -n +2 "$out/xor/species.csv" | cut -d, -f2 | sort -u | wc -l)
 [ "$xor_species" -ge 3 ] || { echo "browser_test: the XOR run has $xor_species species; want several" >&2; exit 1; }
 
+# The gait charts' series and points, from the recording: one line per
+# motor axis of every sample; one bar per run of samples with a foot down
+# (a foot: a touch-sensor body); the torso's path through every sample. The
+# replay: the robot's bodies, the champion's distance (best.json) and the
+# ground contacts of its last sample.
+read -r axes samples footfalls bodies distance contacts < <(node -e '
+  const r = require(process.argv[1]);
+  const champion = require(process.argv[2]);
+  const n = r.bodies.length;
+  let runs = 0;
+  r.bodies.forEach((b, i) => {
+    if (!b.touch_sensor) return;
+    for (let k = 0; k < r.time.length; k++)
+      if (r.ground[k * n + i] && (k === 0 || !r.ground[(k - 1) * n + i])) runs++;
+  });
+  const d = champion.metrics.find((m) => m.name === "distance").value;
+  console.log(r.axes.length, r.time.length, runs, n, d, r.contact_counts[r.time.length - 1]);' "$out/run/replay.json" "$out/run/champions/best.json")
+[ "$footfalls" -ge 1 ] || { echo "browser_test: the champion never puts a foot down" >&2; exit 1; }
+cat >"$out/replay.checks.json" <<JSON
+{"replay": "$out/run/replay.html", "screenshot": "$out/replay.png", "bodies": $bodies, "distance": $distance,
+ "contacts": $contacts}
+JSON
 cat >"$out/run.checks.json" <<JSON
 {"report": "$out/run/report.html", "screenshot": "$out/run-report.png",
  "charts": {
@@ -54,7 +82,11 @@ cat >"$out/run.checks.json" <<JSON
   "height": [{"type": "line", "series": 2, "points": 3}],
   "muscles": [{"type": "symbol", "series": 8, "points": 4}, {"type": "rule", "series": 8, "points": 4}],
   "muscle_curves": [{"type": "line", "series": 32, "points": 81}],
-  "throughput": [{"type": "line", "series": 2, "points": 3}]}}
+  "gait_angles": [{"type": "line", "series": $axes, "points": $samples}],
+  "gait_footfall": [{"type": "rect", "series": 1, "points": $footfalls}],
+  "gait_path": [{"type": "line", "series": 1, "points": $samples}, {"type": "symbol", "series": 1, "points": 1}],
+  "throughput": [{"type": "line", "series": 2, "points": 3}]},
+ "links": {"#replay-link": "replay.html"}}
 JSON
 cat >"$out/neat-run.checks.json" <<JSON
 {"report": "$out/neat-run.html", "screenshot": "$out/neat-run-report.png",
@@ -93,5 +125,5 @@ cat >"$out/study.checks.json" <<JSON
  "tables": {"#treatments table tbody tr": 4, "#tests table tbody tr": 2}}
 JSON
 cd "$src/web"
-node test/report_test.js "$out/run.checks.json" "$out/neat-run.checks.json" "$out/xor.checks.json" \
+node test/report_test.js "$out/replay.checks.json" "$out/run.checks.json" "$out/neat-run.checks.json" "$out/xor.checks.json" \
   "$out/study.checks.json"

@@ -158,6 +158,7 @@ const contacts = new THREE.InstancedMesh(new THREE.SphereGeometry(jointSize * 1.
                                          new THREE.MeshBasicMaterial({ color: 0xd11a1a, depthTest: false, transparent: true }),
                                          maxContacts);
 contacts.renderOrder = 3;
+contacts.frustumCulled = false;  // its instances move: no stale bounding sphere
 contacts.name = "contacts";
 contacts.count = 0;
 scene.add(contacts);

@@ -7,7 +7,10 @@
 //   node report_test.js CHECKS.json...    (one browser for them all)
 //
 // CHECKS.json: {"report": FILE, "screenshot": PNG, "charts": {ID: [EXPECT...]},
-//               "tables": {CSS_SELECTOR: ROWS}}
+//               "tables": {CSS_SELECTOR: ROWS}, "links": {CSS_SELECTOR: HREF}}
+//           or {"replay": FILE, "screenshot": PNG, "bodies": N, "distance": M,
+//               "contacts": C (ground contacts of the last sample)}
+//              (a page of sinew-eval --replay)
 // where EXPECT is {"type": "line", "series": N, "points": M} (points: the
 // items of every instance; omitted: not checked; "name": a substring of the
 // mark's name, to pick a layer).
@@ -34,11 +37,13 @@ function marksOfViews() {
   return out;
 }
 
-// The share of pixels of a PNG that are not the page's white, drawn in a canvas.
-async function inkOf(context, png) {
+// The share of pixels of a PNG that are not the background, and how many
+// colours it has. The background: the page's white, or with "mode" the
+// picture's most common colour (a 3D view's ground, sky or water).
+async function inkOf(context, png, background = "white") {
   const page = await context.newPage();
   await page.setContent("<canvas id=c></canvas>");
-  const ink = await page.evaluate(async (b64) => {
+  const ink = await page.evaluate(async ([b64, mode]) => {
     const img = new Image();
     img.src = "data:image/png;base64," + b64;
     await img.decode();
@@ -47,21 +52,28 @@ async function inkOf(context, png) {
     const g = c.getContext("2d");
     g.drawImage(img, 0, 0);
     const d = g.getImageData(0, 0, c.width, c.height).data;
-    let ink = 0;
-    const colours = new Set();
+    const counts = new Map();
     for (let i = 0; i < d.length; i += 4) {
-      if (d[i] < 240 || d[i + 1] < 240 || d[i + 2] < 240) ink++;
-      if (i % 64 === 0) colours.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+      const key = (d[i] << 16) | (d[i + 1] << 8) | d[i + 2];
+      counts.set(key, (counts.get(key) || 0) + 1);
     }
-    return { share: ink / (d.length / 4), colours: colours.size, width: c.width, height: c.height };
-  }, png.toString("base64"));
+    let bg = [255, 255, 255];
+    if (mode === "mode") {
+      const top = [...counts.entries()].reduce((a, b) => (b[1] > a[1] ? b : a))[0];
+      bg = [top >> 16, (top >> 8) & 255, top & 255];
+    }
+    let ink = 0;
+    for (let i = 0; i < d.length; i += 4)
+      if (Math.abs(d[i] - bg[0]) > 15 || Math.abs(d[i + 1] - bg[1]) > 15 || Math.abs(d[i + 2] - bg[2]) > 15) ink++;
+    return { share: ink / (d.length / 4), colours: counts.size, width: c.width, height: c.height };
+  }, [png.toString("base64"), background]);
   await page.close();
   return ink;
 }
 
-// Loads one report and checks it; failures go to `failures`.
-async function check(context, checks) {
-  const fail = (what) => failures.push(path.basename(checks.report) + ": " + what);
+// A page, opened with every console error or warning, page error and
+// network request counted as a failure (the pages are self-contained).
+async function openPage(context, file, fail) {
   const page = await context.newPage();
   page.on("console", (m) => { if (m.type() === "error" || m.type() === "warning") fail("console " + m.type() + ": " + m.text()); });
   page.on("pageerror", (e) => fail("page error: " + e));
@@ -71,7 +83,59 @@ async function check(context, checks) {
     fail("network request (the page must be self-contained): " + url);
     return route.abort();
   });
-  await page.goto("file://" + path.resolve(checks.report));
+  await page.goto("file://" + path.resolve(file));
+  return page;
+}
+
+// Loads a replay of sinew-eval --replay and checks it: the scene holds the
+// robot's bodies; played to the end at 16x, the torso has moved by the
+// champion's distance (within 1 mm); the 3D view is not blank.
+async function checkReplay(context, checks) {
+  const fail = (what) => failures.push(path.basename(checks.replay) + ": " + what);
+  const page = await openPage(context, checks.replay, fail);
+  await page.waitForFunction(() => window.sinewReplay !== undefined, null, { timeout: 15000 });
+  await page.evaluate(() => window.sinewReplay.ready);
+  const got = await page.evaluate(async () => {
+    const r = window.sinewReplay;
+    let bodies = 0, shapes = 0;
+    r.scene.traverse((o) => {
+      if (o.userData.body !== undefined) {
+        bodies++;
+        if (o.children.some((c) => c.isMesh && c.geometry)) shapes++;
+      }
+    });
+    r.pause();
+    r.seek(0);
+    const a = r.torso();
+    r.setSpeed(16);
+    const started = performance.now();
+    await r.play();
+    const b = r.torso();
+    return { bodies, shapes, contacts: r.scene.getObjectByName("contacts").count, moved: Math.hypot(b.x - a.x, b.y - a.y), time: r.time(),
+             duration: r.duration, seconds: (performance.now() - started) / 1000,
+             canvas: r.renderer.domElement.toDataURL("image/png").split(",")[1] };
+  });
+  if (got.bodies !== checks.bodies || got.shapes !== checks.bodies)
+    fail("the scene holds " + got.bodies + " bodies (" + got.shapes + " with a shape), expected " + checks.bodies);
+  if (!(Math.abs(got.moved - checks.distance) <= 0.001))
+    fail("the torso moved " + got.moved + " m when played, the champion's distance is " + checks.distance + " m");
+  if (got.time !== got.duration) fail("played to " + got.time + " s of " + got.duration + " s");
+  if (got.contacts !== checks.contacts)
+    fail("the last sample shows " + got.contacts + " ground contacts, the recording has " + checks.contacts);
+  const ink = await inkOf(context, Buffer.from(got.canvas, "base64"), "mode");
+  if (ink.share < 0.02 || ink.colours < 8) fail("the 3D view looks blank (or holds no robot): " + JSON.stringify(ink));
+  await page.screenshot({ path: checks.screenshot });
+  await page.close();
+  console.log(path.basename(checks.replay) + ": " + got.bodies + " bodies, moved " + got.moved.toFixed(6) +
+              " m (distance " + checks.distance.toFixed(6) + ") in " + got.seconds.toFixed(2) +
+              " s at 16x, view " + (100 * ink.share).toFixed(1) + "% drawn, screenshot " + checks.screenshot);
+}
+
+// Loads one report and checks it; failures go to `failures`.
+async function check(context, checks) {
+  if (checks.replay) return checkReplay(context, checks);
+  const fail = (what) => failures.push(path.basename(checks.report) + ": " + what);
+  const page = await openPage(context, checks.report, fail);
   await page.waitForFunction(() => window.sinewReady !== undefined, null, { timeout: 15000 });
   await page.evaluate(() => window.sinewReady);
   const marks = await page.evaluate(marksOfViews);
@@ -93,6 +157,10 @@ async function check(context, checks) {
       }
     }
   }
+  for (const [selector, href] of Object.entries(checks.links || {})) {
+    const got = await page.locator(selector).getAttribute("href").catch(() => null);
+    if (got !== href) fail("link " + selector + ": " + got + ", expected " + href);
+  }
   for (const [selector, rows] of Object.entries(checks.tables || {})) {
     const n = await page.locator(selector).count();
     if (n !== rows) fail("table " + selector + ": " + n + " rows, expected " + rows);
@@ -111,7 +179,9 @@ async function check(context, checks) {
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: "/usr/bin/chromium",
     headless: true,
-    args: ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
+    // WebGL for the replay, drawn by the CPU (SwiftShader): no GPU needed.
+    args: ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+           "--disable-background-networking",
            "--disable-component-update", "--disable-sync", "--no-first-run"],
     viewport: { width: 1200, height: 900 },
   });
