@@ -188,6 +188,7 @@ TEST(Report, RunPageDrawsTheChampionsGaitFromItsRecording) {
   EXPECT_NE((*section(data, "gait"))["html"].get<std::string>().find("href=\"replay.html\""),
             std::string::npos);
   // Written elsewhere, the link still finds the replay.
+  fs::create_directories(dir / "sub");
   data = page_data(read(write_report(dir, dir / "sub" / "r.html").file));
   EXPECT_NE((*section(data, "gait"))["html"].get<std::string>().find("href=\"../replay.html\""),
             std::string::npos);
