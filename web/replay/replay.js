@@ -26,7 +26,7 @@ const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffe
 renderer.setPixelRatio(window.devicePixelRatio || 1);
 view.appendChild(renderer.domElement);
 const scene = new THREE.Scene();
-scene.background = new THREE.Color(0xe8eef3);
+
 const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 500);
 camera.up.set(0, 0, 1);
 scene.add(new THREE.HemisphereLight(0xffffff, 0x667788, 2.2));
@@ -221,8 +221,9 @@ function pose(t) {
     const speed = flow.length();
     flowArrow.visible = speed > 0;
     if (speed > 0) flowArrow.setDirection(flow.normalize());
+    // Beside the robot, in the water (a robot in it is below the surface).
     const torso = bodies[torsoIndex].position;
-    flowArrow.position.set(torso.x - 0.6, torso.y - 0.6, (rec.water.surface ?? 0) + 0.01);
+    flowArrow.position.set(torso.x - 0.3, torso.y - 0.3, Math.min(torso.z, (rec.water.surface ?? 0) - 0.01));
   }
 }
 
@@ -278,8 +279,13 @@ const playButton = document.getElementById("play");
 let playing = false;
 let speed = 1;
 let last = null;
+const airColour = new THREE.Color(0xe8eef3);
+const waterColour = new THREE.Color(0x9cc3e0);
 function render() {
   trail.visible = trailBox.checked;
+  // Seen from under the surface, the scene is tinted as water.
+  scene.background = rec.water && camera.position.z < (rec.water.surface ?? 0) ? waterColour : airColour;
+  ground.material.color.set(scene.background === waterColour ? 0xa9b9b8 : 0xd9d4c7);
   follow();
   controls.update();
   scrub.value = String(now);
