@@ -74,6 +74,21 @@ cat >"$out/replay.checks.json" <<JSON
 {"replay": "$out/run/replay.html", "screenshot": "$out/replay.png", "bodies": $bodies, "distance": $distance,
  "contacts": $contacts}
 JSON
+# In water: the chapter 3 fish in the sweeping flow, held still
+# (--physics-only), 3 s; its surface 2 m up and the flow's arrow drawn.
+echo '{}' >"$out/empty-genome.json"
+"$build/worker/sinew-eval" --config "$src/configs/chapter3/sweeping.yaml" --genome "$out/empty-genome.json" \
+  --physics-only --set scenario.duration=3 --set scenario.station_keeping.transient=1 \
+  --replay "$out/fish-replay.html" --record "$out/fish-replay.json" >"$out/fish.log" 2>&1 ||
+  { cat "$out/fish.log"; exit 1; }
+read -r fish_bodies fish_contacts fish_surface < <(node -e '
+  const r = require(process.argv[1]);
+  console.log(r.bodies.length, r.contact_counts[r.time.length - 1], r.water.surface);' "$out/fish-replay.json")
+fish_distance=$(sed -n 's/^distance //p' "$out/fish.log")
+cat >"$out/fish-replay.checks.json" <<JSON
+{"replay": "$out/fish-replay.html", "screenshot": "$out/fish-replay.png", "bodies": $fish_bodies,
+ "distance": $fish_distance, "contacts": $fish_contacts, "water": $fish_surface}
+JSON
 cat >"$out/run.checks.json" <<JSON
 {"report": "$out/run/report.html", "screenshot": "$out/run-report.png",
  "charts": {
@@ -125,5 +140,5 @@ cat >"$out/study.checks.json" <<JSON
  "tables": {"#treatments table tbody tr": 4, "#tests table tbody tr": 2}}
 JSON
 cd "$src/web"
-node test/report_test.js "$out/replay.checks.json" "$out/run.checks.json" "$out/neat-run.checks.json" "$out/xor.checks.json" \
+node test/report_test.js "$out/replay.checks.json" "$out/fish-replay.checks.json" "$out/run.checks.json" "$out/neat-run.checks.json" "$out/xor.checks.json" \
   "$out/study.checks.json"

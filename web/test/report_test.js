@@ -9,7 +9,8 @@
 // CHECKS.json: {"report": FILE, "screenshot": PNG, "charts": {ID: [EXPECT...]},
 //               "tables": {CSS_SELECTOR: ROWS}, "links": {CSS_SELECTOR: HREF}}
 //           or {"replay": FILE, "screenshot": PNG, "bodies": N, "distance": M,
-//               "contacts": C (ground contacts of the last sample)}
+//               "contacts": C (ground contacts of the last sample),
+//               "water": Z (the surface's height, in water only)}
 //              (a page of sinew-eval --replay)
 // where EXPECT is {"type": "line", "series": N, "points": M} (points: the
 // items of every instance; omitted: not checked; "name": a substring of the
@@ -111,7 +112,10 @@ async function checkReplay(context, checks) {
     const started = performance.now();
     await r.play();
     const b = r.torso();
-    return { bodies, shapes, contacts: r.scene.getObjectByName("contacts").count, moved: Math.hypot(b.x - a.x, b.y - a.y), time: r.time(),
+    const water = r.scene.getObjectByName("water");
+    const flow = r.scene.getObjectByName("flow");
+    return { bodies, shapes, contacts: r.scene.getObjectByName("contacts").count,
+             water: water ? water.position.z : null, flow: flow && flow.visible, moved: Math.hypot(b.x - a.x, b.y - a.y), time: r.time(),
              duration: r.duration, seconds: (performance.now() - started) / 1000,
              canvas: r.renderer.domElement.toDataURL("image/png").split(",")[1] };
   });
@@ -120,6 +124,10 @@ async function checkReplay(context, checks) {
   if (!(Math.abs(got.moved - checks.distance) <= 0.001))
     fail("the torso moved " + got.moved + " m when played, the champion's distance is " + checks.distance + " m");
   if (got.time !== got.duration) fail("played to " + got.time + " s of " + got.duration + " s");
+  if (checks.water !== undefined && (got.water !== checks.water || !got.flow))
+    fail("the water's surface is at " + got.water + " (expected " + checks.water + "), its flow arrow " +
+         (got.flow ? "shown" : "missing"));
+  if (checks.water === undefined && got.water !== null) fail("water drawn on land");
   if (got.contacts !== checks.contacts)
     fail("the last sample shows " + got.contacts + " ground contacts, the recording has " + checks.contacts);
   const ink = await inkOf(context, Buffer.from(got.canvas, "base64"), "mode");
