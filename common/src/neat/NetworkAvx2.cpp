@@ -41,39 +41,96 @@ SINEW_AVX2 [[gnu::always_inline]] inline __m256d step(__m256d acc, const double*
       acc, _mm256_mul_pd(_mm256_loadu_pd(weight + 4 * t), gather(values, source + 4 * t)));
 }
 
-// The four sums of a quad whose steps are [t, last): lane r of
-// accumulator j is partial sum j of row r.
+// The four sums of a quad of `n` steps whose slots start at source and
+// weight: lane r of accumulator j is partial sum j of row r.
 SINEW_AVX2 [[gnu::always_inline]] inline __m256d quad_sums(const double* values,
                                                            const std::uint32_t* source,
-                                                           const double* weight, std::uint32_t t,
-                                                           std::uint32_t last) {
+                                                           const double* weight, std::uint32_t n) {
   __m256d acc0 = _mm256_setzero_pd();
   __m256d acc1 = _mm256_setzero_pd();
   __m256d acc2 = _mm256_setzero_pd();
   __m256d acc3 = _mm256_setzero_pd();
-  for (; t + 4 <= last; t += 4) {
-    acc0 = step(acc0, values, source, weight, t);
-    acc1 = step(acc1, values, source, weight, t + 1);
-    acc2 = step(acc2, values, source, weight, t + 2);
-    acc3 = step(acc3, values, source, weight, t + 3);
+  for (; n >= 4; n -= 4, source += 16, weight += 16) {
+    acc0 = step(acc0, values, source, weight, 0);
+    acc1 = step(acc1, values, source, weight, 1);
+    acc2 = step(acc2, values, source, weight, 2);
+    acc3 = step(acc3, values, source, weight, 3);
   }
-  if (t < last) {
-    acc0 = step(acc0, values, source, weight, t);
-    if (t + 1 < last) {
-      acc1 = step(acc1, values, source, weight, t + 1);
-      if (t + 2 < last)
-        acc2 = step(acc2, values, source, weight, t + 2);
+  if (n > 0) {
+    acc0 = step(acc0, values, source, weight, 0);
+    if (n > 1) {
+      acc1 = step(acc1, values, source, weight, 1);
+      if (n > 2)
+        acc2 = step(acc2, values, source, weight, 2);
     }
   }
   return _mm256_add_pd(_mm256_add_pd(acc0, acc1), _mm256_add_pd(acc2, acc3));
 }
 
-// Network::Kernels::sums.
+// quad_sums() of a quad of exactly N steps, unrolled: no loop and no
+// tests, the same operations in the same order.
+template <std::uint32_t N>
+SINEW_AVX2 [[gnu::always_inline]] inline __m256d quad_sums_of(const double* values,
+                                                              const std::uint32_t* source,
+                                                              const double* weight) {
+  __m256d acc[4] = {_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd(),
+                    _mm256_setzero_pd()};
+#pragma GCC unroll 16
+  for (std::uint32_t t = 0; t < N; ++t)
+    acc[t % 4] = step(acc[t % 4], values, source, weight, t);
+  return _mm256_add_pd(_mm256_add_pd(acc[0], acc[1]), _mm256_add_pd(acc[2], acc[3]));
+}
+
+// Network::Kernels::sums. The slots of consecutive quads are consecutive,
+// so one pointer walks them. Most quads have few steps (a network of 1,000
+// links and 300 neurons averages about 3), so the loop and tests of
+// quad_sums() would cost as much as the steps: a quad of up to 8 steps
+// takes its unrolled copy instead. Rows are sorted by link count, so
+// quads of one size come in runs and the jump to their copy is predicted.
 SINEW_AVX2 void sums_avx2(const double* values, const std::uint32_t* source, const double* weight,
                           const std::uint32_t* steps, std::uint32_t begin, std::uint32_t end,
                           double* sums) {
-  for (std::uint32_t q = begin; q < end; ++q)
-    _mm256_storeu_pd(sums + 4 * q, quad_sums(values, source, weight, steps[q], steps[q + 1]));
+  source += 4 * std::size_t{steps[begin]};
+  weight += 4 * std::size_t{steps[begin]};
+  for (std::uint32_t q = begin; q < end; ++q) {
+    const std::uint32_t n = steps[q + 1] - steps[q];
+    __m256d s;
+    switch (n) {
+      case 0:
+        s = quad_sums_of<0>(values, source, weight);
+        break;
+      case 1:
+        s = quad_sums_of<1>(values, source, weight);
+        break;
+      case 2:
+        s = quad_sums_of<2>(values, source, weight);
+        break;
+      case 3:
+        s = quad_sums_of<3>(values, source, weight);
+        break;
+      case 4:
+        s = quad_sums_of<4>(values, source, weight);
+        break;
+      case 5:
+        s = quad_sums_of<5>(values, source, weight);
+        break;
+      case 6:
+        s = quad_sums_of<6>(values, source, weight);
+        break;
+      case 7:
+        s = quad_sums_of<7>(values, source, weight);
+        break;
+      case 8:
+        s = quad_sums_of<8>(values, source, weight);
+        break;
+      default:
+        s = quad_sums(values, source, weight, n);
+        break;
+    }
+    _mm256_storeu_pd(sums + 4 * q, s);
+    source += 4 * n;
+    weight += 4 * n;
+  }
 }
 
 // The constants of neat::exp (Network.cpp).
@@ -130,29 +187,34 @@ SINEW_AVX2 [[gnu::always_inline]] inline void scatter(__m256d y, const std::uint
   }
 }
 
-// out[order[p .. p + n)] from sums s[0 .. n) of rows p ..: by the vector
-// lanes if all n are in exp's range, else by detail::neuron_value(), whose
-// bits the lanes match in range.
-SINEW_AVX2 [[gnu::always_inline]] inline void sigmoids(__m256d s, const double* sums,
-                                                       const std::uint32_t* order, std::uint32_t p,
-                                                       std::uint32_t n, double* out) {
-  const int lanes = (1 << n) - 1;
-  __m256d y;
-  if ((sigmoid4(s, y) & lanes) == lanes) {
-    scatter(y, order + p, n, out);
-  } else {
-    for (std::uint32_t i = p; i < p + n; ++i)
-      out[order[i]] = detail::neuron_value(v1::NeatNeuronGene::SIGMOID_STEEPENED, sums[i]);
-  }
-}
-
 // Network::Kernels::sigmoid_steepened, four at a time (a last one to three
 // too: the rows of a level are padded to a multiple of four, so sums[p + 3]
-// exists).
+// exists). The vector lanes are right for arguments in exp's range; the
+// few neurons out of it are computed again afterwards by
+// detail::neuron_value(), whose bits the lanes match in range, so that the
+// loop makes no call (a call would cost every constant its register).
 SINEW_AVX2 void sigmoid_steepened_avx2(const double* sums, const std::uint32_t* order, double* out,
                                        std::uint32_t begin, std::uint32_t end) {
-  for (std::uint32_t p = begin; p < end; p += 4)
-    sigmoids(_mm256_loadu_pd(sums + p), sums, order, p, end - p < 4 ? end - p : 4, out);
+  int all_in_range = 1;
+  std::uint32_t p = begin;
+  for (; p + 4 <= end; p += 4) {
+    __m256d y;
+    all_in_range &= static_cast<int>(sigmoid4(_mm256_loadu_pd(sums + p), y) == 15);
+    scatter(y, order + p, 4, out);
+  }
+  if (p < end) {
+    __m256d y;
+    const int lanes = (1 << (end - p)) - 1;
+    all_in_range &= static_cast<int>((sigmoid4(_mm256_loadu_pd(sums + p), y) & lanes) == lanes);
+    scatter(y, order + p, end - p, out);
+  }
+  if (all_in_range != 0)
+    return;
+  for (p = begin; p < end; ++p) {
+    const double x = sums[p] * -kSteep;
+    if (!(x <= kExpMax && x >= kExpMin))
+      out[order[p]] = detail::neuron_value(v1::NeatNeuronGene::SIGMOID_STEEPENED, sums[p]);
+  }
 }
 
 #undef SINEW_AVX2
