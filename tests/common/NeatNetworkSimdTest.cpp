@@ -377,6 +377,55 @@ TEST(NeatNetworkSimd, CopyAndResetKeepTheState) {
   }
 }
 
+// The AVX2 sums take an unrolled copy for quads of 0 to 8 steps and a loop
+// beyond, and the sigmoids recompute out-of-range neurons after their
+// loop and store a level's last, partial quad lane by lane: outputs whose
+// link counts make quads of every size from 0 to 12 steps, with sums out
+// of exp's range in some lanes (first, middle, last) of some quads and
+// groups of two functions ending mid-quad, against the reference.
+TEST(NeatNetworkSimd, EveryQuadSizeAndOutOfRangeLaneEqualsTheReference) {
+  constexpr std::uint32_t kInputs = 12;
+  constexpr std::uint32_t kOutputs = 4 * 13 + 2;  // quads of 0 .. 12 steps and a partial one
+  for (const bool mixed : {false, true}) {
+    Genome g = seed_genome(kInputs, kOutputs, v1::NeatNeuronGene::SIGMOID_STEEPENED);
+    g.links.clear();
+    std::uint32_t innovation = 0;
+    for (std::uint32_t o = 0; o < kOutputs; ++o) {
+      const std::uint32_t to = kInputs + 1 + o;
+      if (mixed && o % 7 == 3)
+        g.neurons[to].activation = v1::NeatNeuronGene::TANH;
+      const std::uint32_t links = std::min(o / 4, kInputs + 1);  // quad q: rows of q links
+      for (std::uint32_t k = 0; k < links; ++k) {
+        // Rows 1, 6 and 11 of every few quads are pushed out of range.
+        const bool extreme = (o % 5 == 1 || o % 9 == 6 || o == 4 * 11 + 3) && k == 0;
+        const double w = extreme ? (o % 2 == 0 ? 400.0 : -400.0) : 0.3 * (k % 3) - 0.4;
+        g.links.push_back({innovation++, k, to, w, false, true});
+      }
+    }
+    ASSERT_EQ(validate(g), "");
+    for (const auto mode :
+         {v1::NeatNetworkConfig::SYNCHRONOUS, v1::NeatNetworkConfig::FEED_FORWARD}) {
+      Reference reference(g, mode, 1.0);
+      std::vector<Network> nets;
+      for (const Simd simd : available()) {
+        nets.emplace_back(g, Network::Options{mode, 1.0});
+        nets.back().set_simd(simd);
+      }
+      std::mt19937_64 rng(11);
+      for (int t = 0; t < 5; ++t) {
+        std::vector<double> in = random_inputs(kInputs, rng, false);
+        in[0] = t % 2 == 0 ? 1.0 : -1.0;  // the extreme links' source: beyond 708 / 4.9
+        reference.activate(in.data());
+        for (Network& net : nets) {
+          net.activate(in.data());
+          ASSERT_TRUE(same_bits(net.values(), reference.values()))
+              << name(net.simd()) << " mixed " << mixed << " mode " << mode << " step " << t;
+        }
+      }
+    }
+  }
+}
+
 TEST(NeatNetworkSimd, DispatchFollowsTheCpu) {
 #if defined(__x86_64__)
   __builtin_cpu_init();

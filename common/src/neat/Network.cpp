@@ -78,14 +78,14 @@ constexpr double kSteep = 4.9;
   return canonical(1.0 / (1.0 + exp_inline(-kSteep * sum)));
 }
 
-// current[order[p]] = 1 / (1 + e^(-4.9 sums[p])) for p in [begin, end).
+// out[p] = 1 / (1 + e^(-4.9 sums[p])) for p in [begin, end).
 // Two at a time with SSE2 where both are in range: lane by lane the same
 // IEEE operations as exp_inline (the exponent by a logical shift of
 // k + 1023 x 64, equal to (k >> 6) + 1023 for every k in range), so the
 // same bits; a pair with an argument out of range goes the scalar way.
 #if defined(__SSE2__)
-void sigmoid_steepened_sse2(const double* sums, const std::uint32_t* order, double* current,
-                            std::uint32_t begin, std::uint32_t end) {
+void sigmoid_steepened_sse2(const double* sums, double* out, std::uint32_t begin,
+                            std::uint32_t end) {
   std::uint32_t p = begin;
   const __m128d steep = _mm_set1_pd(-kSteep);
   const __m128d inv = _mm_set1_pd(kInvLn2N);
@@ -103,8 +103,8 @@ void sigmoid_steepened_sse2(const double* sums, const std::uint32_t* order, doub
   for (; p + 2 <= end; p += 2) {
     const __m128d x = _mm_mul_pd(_mm_loadu_pd(sums + p), steep);
     if (_mm_movemask_pd(_mm_and_pd(_mm_cmple_pd(x, top), _mm_cmpge_pd(x, bottom))) != 3) {
-      current[order[p]] = sigmoid_value(sums[p]);
-      current[order[p + 1]] = sigmoid_value(sums[p + 1]);
+      out[p] = sigmoid_value(sums[p]);
+      out[p + 1] = sigmoid_value(sums[p + 1]);
       continue;
     }
     const __m128d shifted = _mm_add_pd(_mm_mul_pd(x, inv), shift);
@@ -122,18 +122,17 @@ void sigmoid_steepened_sse2(const double* sums, const std::uint32_t* order, doub
     const __m128i exponent = _mm_slli_epi64(_mm_srli_epi64(_mm_add_epi64(ki, bias), 6), 52);
     const __m128d e = _mm_mul_pd(_mm_mul_pd(table, poly), _mm_castsi128_pd(exponent));
     const __m128d y = _mm_div_pd(one, _mm_add_pd(one, e));
-    _mm_storel_pd(current + order[p], y);
-    _mm_storeh_pd(current + order[p + 1], y);
+    _mm_storeu_pd(out + p, y);
   }
   for (; p < end; ++p)
-    current[order[p]] = sigmoid_value(sums[p]);
+    out[p] = sigmoid_value(sums[p]);
 }
 #endif
 
-void sigmoid_steepened_scalar(const double* sums, const std::uint32_t* order, double* current,
-                              std::uint32_t begin, std::uint32_t end) {
+void sigmoid_steepened_scalar(const double* sums, double* out, std::uint32_t begin,
+                              std::uint32_t end) {
   for (std::uint32_t p = begin; p < end; ++p)
-    current[order[p]] = sigmoid_value(sums[p]);
+    out[p] = sigmoid_value(sums[p]);
 }
 
 // Network::Kernels::sums, one row at a time.
@@ -368,7 +367,7 @@ Network::Network(const Genome& g, Options options) : options_(options) {
       row_links.push_back(count[v]);
     }
     while (order_.size() % 4 != 0) {
-      order_.push_back(0);  // in no group: never written
+      order_.push_back(kPadding);  // in no group: never written
       row_links.push_back(0);
     }
     lv.group_end = static_cast<std::uint32_t>(groups_.size());
@@ -386,8 +385,12 @@ Network::Network(const Genome& g, Options options) : options_(options) {
                                            std::max(row_links[4 * q + 2], row_links[4 * q + 3]));
     steps_[q + 1] = steps_[q] + longest;
   }
-  const auto n = static_cast<std::uint32_t>(neurons_);
-  source_.assign(4 * std::size_t{steps_.back()}, n);  // the zero slot
+  slots_ = fixed + order_.size() + 1;
+  const auto zero = static_cast<std::uint32_t>(slots_ - 1);
+  const auto slot_of = [&](std::uint32_t v) {
+    return v < fixed ? v : static_cast<std::uint32_t>(fixed + row_of[v]);
+  };
+  source_.assign(4 * std::size_t{steps_.back()}, zero);
   weight_.assign(source_.size(), 0.0);
   std::vector<std::uint32_t> filled(neurons_, 0);
   for (std::size_t k = 0; k < g.links.size(); ++k) {
@@ -397,14 +400,18 @@ Network::Network(const Genome& g, Options options) : options_(options) {
     const std::uint32_t row = row_of[to_pos[k]];
     const std::size_t slot = 4 * (std::size_t{steps_[row / 4]} + filled[to_pos[k]]++) + row % 4;
     // Synchronous: every link reads the previous buffer, which is what the
-    // kernels get, so a; feed-forward: current a, previous n + 1 + a.
+    // kernels get, so a's slot; feed-forward: current the slot, previous
+    // slots_ + the slot.
     const bool previous = options_.mode == v1::NeatNetworkConfig::FEED_FORWARD && !current[k];
-    source_[slot] = previous ? n + 1 + a : a;
+    source_[slot] = static_cast<std::uint32_t>((previous ? slots_ : 0) + slot_of(a));
     weight_[slot] = g.links[k].weight;
   }
   sums_.assign(order_.size(), 0.0);
-  values_.assign(2 * neurons_ + 2, 0.0);
+  values_.assign(2 * slots_, 0.0);
   current_ = 0;
+  for (std::size_t i = 0; i < outputs_; ++i)
+    output_slots_.push_back(slot_of(static_cast<std::uint32_t>(inputs_ + 1 + i)));
+  ordered_.assign(neurons_, 0.0);
 }
 
 Network::Simd Network::best_simd() {
@@ -454,6 +461,17 @@ void Network::set_simd(Simd simd) {
 
 void Network::reset() {
   std::fill(values_.begin(), values_.end(), 0.0);
+  std::fill(ordered_.begin(), ordered_.end(), 0.0);
+}
+
+std::span<const double> Network::values() const {
+  const double* const current = values_.data() + current_;
+  const std::size_t fixed = inputs_ + 1;
+  for (std::size_t p = 0; p < order_.size(); ++p) {
+    if (order_[p] != kPadding)
+      ordered_[order_[p]] = current[fixed + p];
+  }
+  return ordered_;
 }
 
 void Network::activate(const double* inputs) {
@@ -464,12 +482,12 @@ void Network::activate(const double* inputs) {
     if (inputs_ > 0)
       std::memcpy(base, inputs, inputs_ * sizeof(double));
     base[inputs_] = options_.bias;
-    std::memcpy(base + neurons_ + 1, base, neurons_ * sizeof(double));
+    std::memcpy(base + slots_, base, slots_ * sizeof(double));
   } else {
     // The last activation's values are this one's previous values; every
     // computed neuron is written again, into the other buffer.
     read = base + current_;
-    current_ = neurons_ + 1 - current_;
+    current_ = slots_ - current_;
     write = base + current_;
     for (double* buffer : {read, write}) {
       if (inputs_ > 0)
@@ -478,21 +496,26 @@ void Network::activate(const double* inputs) {
     }
   }
   const Kernels& kernels = *kernels_;
-  const std::uint32_t* const order = order_.data();
   double* const sums = sums_.data();
+  double* const rows = write + inputs_ + 1;
   for (const Level& lv : levels_) {
     kernels.sums(read, source_.data(), weight_.data(), steps_.data(), lv.quad_begin, lv.quad_end,
                  sums);
     for (std::uint32_t i = lv.group_begin; i < lv.group_end; ++i) {
       const Group& group = groups_[i];
       if (group.function == v1::NeatNeuronGene::SIGMOID_STEEPENED) {
-        kernels.sigmoid_steepened(sums, order, write, group.begin, group.end);
+        kernels.sigmoid_steepened(sums, rows, group.begin, group.end);
       } else {
         for (std::uint32_t p = group.begin; p < group.end; ++p)
-          write[order[p]] = detail::neuron_value(group.function, sums[p]);
+          rows[p] = detail::neuron_value(group.function, sums[p]);
       }
     }
   }
+  if (inputs_ > 0)
+    std::memcpy(ordered_.data(), inputs, inputs_ * sizeof(double));
+  ordered_[inputs_] = options_.bias;
+  for (std::size_t i = 0; i < outputs_; ++i)
+    ordered_[inputs_ + 1 + i] = write[output_slots_[i]];
 }
 
 }  // namespace sinew::neat

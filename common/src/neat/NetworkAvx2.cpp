@@ -172,48 +172,36 @@ SINEW_AVX2 [[gnu::always_inline]] inline int sigmoid4(__m256d s, __m256d& y) {
   return _mm256_movemask_pd(in_range);
 }
 
-// out[order[0 .. n)] = y[0 .. n), n in 1 .. 4.
-SINEW_AVX2 [[gnu::always_inline]] inline void scatter(__m256d y, const std::uint32_t* order,
-                                                      std::uint32_t n, double* out) {
-  const __m128d y01 = _mm256_castpd256_pd128(y);
-  _mm_storel_pd(out + order[0], y01);
-  if (n > 1)
-    _mm_storeh_pd(out + order[1], y01);
-  if (n > 2) {
-    const __m128d y23 = _mm256_extractf128_pd(y, 1);
-    _mm_storel_pd(out + order[2], y23);
-    if (n > 3)
-      _mm_storeh_pd(out + order[3], y23);
-  }
-}
-
 // Network::Kernels::sigmoid_steepened, four at a time (a last one to three
 // too: the rows of a level are padded to a multiple of four, so sums[p + 3]
-// exists). The vector lanes are right for arguments in exp's range; the
-// few neurons out of it are computed again afterwards by
-// detail::neuron_value(), whose bits the lanes match in range, so that the
-// loop makes no call (a call would cost every constant its register).
-SINEW_AVX2 void sigmoid_steepened_avx2(const double* sums, const std::uint32_t* order, double* out,
-                                       std::uint32_t begin, std::uint32_t end) {
+// exists; only the lanes of [begin, end) are stored). The vector lanes are
+// right for arguments in exp's range; the few neurons out of it are
+// computed again afterwards by detail::neuron_value(), whose bits the
+// lanes match in range, so that the loop makes no call (a call would cost
+// every constant its register).
+SINEW_AVX2 void sigmoid_steepened_avx2(const double* sums, double* out, std::uint32_t begin,
+                                       std::uint32_t end) {
   int all_in_range = 1;
   std::uint32_t p = begin;
   for (; p + 4 <= end; p += 4) {
     __m256d y;
     all_in_range &= static_cast<int>(sigmoid4(_mm256_loadu_pd(sums + p), y) == 15);
-    scatter(y, order + p, 4, out);
+    _mm256_storeu_pd(out + p, y);
   }
   if (p < end) {
     __m256d y;
-    const int lanes = (1 << (end - p)) - 1;
+    const std::uint32_t n = end - p;
+    const int lanes = (1 << n) - 1;
     all_in_range &= static_cast<int>((sigmoid4(_mm256_loadu_pd(sums + p), y) & lanes) == lanes);
-    scatter(y, order + p, end - p, out);
+    const __m256i mask = _mm256_cmpgt_epi64(_mm256_set1_epi64x(n), _mm256_setr_epi64x(0, 1, 2, 3));
+    _mm256_maskstore_pd(out + p, mask, y);
   }
   if (all_in_range != 0)
     return;
   for (p = begin; p < end; ++p) {
     const double x = sums[p] * -kSteep;
     if (!(x <= kExpMax && x >= kExpMin))
-      out[order[p]] = detail::neuron_value(v1::NeatNeuronGene::SIGMOID_STEEPENED, sums[p]);
+      out[p] = detail::neuron_value(v1::NeatNeuronGene::SIGMOID_STEEPENED, sums[p]);
   }
 }
 

@@ -93,12 +93,12 @@ class Network {
   void activate(const double* inputs);
   void activate(std::span<const double> inputs) { activate(inputs.data()); }
 
-  // The outputs of the last activation (0 before the first).
-  std::span<const double> outputs() const {
-    return {values_.data() + current_ + inputs_ + 1, outputs_};
-  }
-  // Every neuron's current value, in the genome's neuron order.
-  std::span<const double> values() const { return {values_.data() + current_, neurons_}; }
+  // The outputs of the last activation (0 before the first), in the
+  // genome's order.
+  std::span<const double> outputs() const { return {ordered_.data() + inputs_ + 1, outputs_}; }
+  // Every neuron's current value, in the genome's neuron order (gathered
+  // from the rows on each call; outputs() is part of the same span).
+  std::span<const double> values() const;
 
   // The kernels each instruction set provides (NetworkAvx2.cpp has the
   // AVX2 ones); internal.
@@ -109,9 +109,9 @@ class Network {
     // (s - steps[q]) mod 4.
     void (*sums)(const double* values, const std::uint32_t* source, const double* weight,
                  const std::uint32_t* steps, std::uint32_t begin, std::uint32_t end, double* sums);
-    // out[order[p]] = 1 / (1 + e^(-4.9 sums[p])) for p in [begin, end).
-    void (*sigmoid_steepened)(const double* sums, const std::uint32_t* order, double* out,
-                              std::uint32_t begin, std::uint32_t end);
+    // out[p] = 1 / (1 + e^(-4.9 sums[p])) for p in [begin, end).
+    void (*sigmoid_steepened)(const double* sums, double* out, std::uint32_t begin,
+                              std::uint32_t end);
   };
 
  private:
@@ -139,21 +139,31 @@ class Network {
   // of source_ and weight_), as many steps as its longest row, shorter rows
   // padded with weight-0 links from a zero slot (adding +0 changes no sum:
   // the partial sums start at +0 and so are never -0).
-  std::vector<std::uint32_t> order_;   // per row: its neuron
-  std::vector<Group> groups_;          // rows cut into runs of one function
-  std::vector<Level> levels_;          // in evaluation order
-  std::vector<std::uint32_t> steps_;   // quads + 1 offsets
-  std::vector<std::uint32_t> source_;  // per slot: index into the values read, see values_
-  std::vector<double> weight_;         // per slot
-  std::vector<double> sums_;           // per row: the weighted sum of this activation
-  std::size_t links_ = 0;              // enabled links
-  // Two buffers of neurons_ values, each followed by a 0 (2 neurons_ + 2).
-  // Synchronous: the buffers take turns as previous and current (sources
-  // i, the zero slot neurons_, relative to the previous buffer), so nothing
-  // is copied. Feed-forward: the first buffer is current, the second
-  // previous (sources i current, neurons_ + 1 + i previous, neurons_ zero).
+  std::vector<std::uint32_t> order_;         // per row: its neuron (kPadding for padding rows)
+  std::vector<Group> groups_;                // rows cut into runs of one function
+  std::vector<Level> levels_;                // in evaluation order
+  std::vector<std::uint32_t> steps_;         // quads + 1 offsets
+  std::vector<std::uint32_t> source_;        // per slot: index into the values read, see values_
+  std::vector<double> weight_;               // per slot
+  std::vector<double> sums_;                 // per row: the weighted sum of this activation
+  std::vector<std::uint32_t> output_slots_;  // per output: its value's index in a buffer
+  std::size_t links_ = 0;                    // enabled links
+  static constexpr std::uint32_t kPadding = 0xffffffffU;
+  // Two buffers of slots_ values each: the inputs and the bias (inputs_ +
+  // 1), then one value per row (row p at inputs_ + 1 + p, so that a
+  // level's transfer functions store their results side by side), then a
+  // 0 (the zero slot, at slots_ - 1). Synchronous: the buffers take turns
+  // as previous and current (sources relative to the previous buffer), so
+  // nothing is copied. Feed-forward: the first buffer is current, the
+  // second previous (a source below slots_ reads the current value, one
+  // at slots_ + i the previous value of slot i).
   std::vector<double> values_;
-  std::size_t current_ = 0;  // offset of the current buffer: 0 or neurons_ + 1
+  std::size_t slots_ = 0;
+  std::size_t current_ = 0;  // offset of the current buffer: 0 or slots_
+  // Every neuron's value in the genome's order: the inputs, the bias and
+  // the outputs after each activation, the hidden neurons when values()
+  // is called.
+  mutable std::vector<double> ordered_;
   static const Kernels& kernels_for(Simd simd);
   Simd simd_ = best_simd();
   const Kernels* kernels_ = &kernels_for(simd_);
