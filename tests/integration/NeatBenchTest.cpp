@@ -52,6 +52,10 @@ TEST(NeatBench, XorAndDoublePoleMeetTheIssuesTargets) {
   EXPECT_LE(multineat.failures, 2) << r.out;
   EXPECT_EQ(multineat.solved + multineat.failures, 100);
   EXPECT_LE(multineat.mean, 2 * 4755.0) << r.out;
+  // Issue 16: like for like with MultiNEAT (2024 head, the same parameters,
+  // Stanley's criterion), which solves 100/100 at 3,441.
+  EXPECT_EQ(multineat.failures, 0) << r.out;
+  EXPECT_LE(multineat.mean, 3441.0) << r.out;
 
   // Stanley's vocabulary: within the published 2x too. Its failures are
   // 2.5% over 400 seeds (docs/neat.md), so this is a looser floor.

@@ -159,6 +159,70 @@ TEST(NeatEngine, SpeciesLeadersAreCarriedOverUnchanged) {
   }
 }
 
+// MultiNEAT 2024's tournament (Species::GetIndividual): T members drawn
+// uniformly from the whole species, not only its best survival_rate, and
+// the one of rank i among them taken with weight T - i. With no crossover
+// every baby but the leader's copy is a clone of its mom (the lineage
+// names her), so the moms' ranks show the rule: under the old "fittest of
+// T draws among the parents" none would rank below the parent pool.
+TEST(NeatEngine, MultineatTournamentDrawsFromTheWholeSpeciesByRank) {
+  constexpr int kSize = 200;
+  constexpr int kTournament = 5;
+  v1::NeatConfig c;
+  c.set_population(kSize);
+  c.set_compatibility_threshold(1e6);  // one species
+  c.set_dynamic_compatibility(false);
+  c.mutable_multineat()->set_crossover_rate(0.0);
+  c.mutable_multineat()->set_tournament_size(kTournament);
+  const Neat neat(c, 2, 1);
+  // P(the chosen mom ranks at `k` or below, from 0): the i-th lowest rank
+  // of T uniform draws is >= k when at most i draws are below k.
+  const auto expected_at_or_below = [&](int k) {
+    const double q = static_cast<double>(k) / kSize;  // a draw ranks above k
+    double total = 0.0;
+    for (int i = 0; i < kTournament; ++i) {
+      double at_most_i = 0.0;
+      for (int j = 0; j <= i; ++j) {
+        double binomial = 1.0;
+        for (int m = 0; m < j; ++m)
+          binomial = binomial * (kTournament - m) / (m + 1);
+        at_most_i += binomial * std::pow(q, j) * std::pow(1.0 - q, kTournament - j);
+      }
+      total += (kTournament - i) / (kTournament * (kTournament + 1) / 2.0) * at_most_i;
+    }
+    return total;
+  };
+  std::vector<double> fitness(kSize);
+  for (int i = 0; i < kSize; ++i)
+    fitness[static_cast<std::size_t>(i)] = i + 1.0;  // genome kSize - 1 - r has rank r
+  std::map<int, int> moms_at_or_below;  // pool size 41 (ranks 0 .. 40) and the bottom half
+  int babies = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Rng rng(seed);
+    Population p = neat.initial_population(rng);
+    ASSERT_EQ(p.species.size(), 1u);
+    std::vector<Parents> lineage;
+    neat.epoch(p, fitness, rng, &lineage);
+    for (const Parents& b : lineage) {
+      if (b.copied)
+        continue;
+      ASSERT_EQ(b.mom, b.dad) << "no crossover: a clone";
+      const int rank = kSize - 1 - static_cast<int>(b.mom);
+      ++babies;
+      for (const int k : {41, 100})
+        moms_at_or_below[k] += rank >= k ? 1 : 0;
+    }
+  }
+  ASSERT_EQ(babies, 10 * (kSize - 1));
+  for (const int k : {41, 100}) {
+    const double want = expected_at_or_below(k);
+    const double got = static_cast<double>(moms_at_or_below[k]) / babies;
+    const double sd = std::sqrt(want * (1.0 - want) / babies);
+    EXPECT_NEAR(got, want, 5.0 * sd) << "moms ranked " << k << " or below";
+    EXPECT_GT(moms_at_or_below[k], 0) << "ranks below the parent pool are drawn";
+  }
+}
+
 TEST(NeatEngine, SameSeedSameRun) {
   for (const v1::NeatConfig& config : {multineat_config(), stanley_config()}) {
     const Neat neat(config, 2, 1);

@@ -281,16 +281,35 @@ class Epoch {
     return m;
   }
 
-  // A parent of species `si`: uniform among its parents (one draw), or
-  // under MultiNEAT the fittest of tournament_size such draws (the first
-  // drawn on ties).
+  // A parent of species `si`: uniform among its parents (one draw), or,
+  // under MultiNEAT with tournament_size T > 1, MultiNEAT 2024's
+  // `Species::GetIndividual`: a species of one gives its member, of two
+  // either by a coin; else T members are drawn uniformly from the whole
+  // species (not only its parents), with replacement, and ranked best
+  // first, and the one of rank i (from 0) is taken with weight T - i
+  // (a roulette over T, T - 1, .., 1).
   std::uint32_t parent(std::size_t si) {
-    std::size_t best = rng_.below(parents_[si]);
-    if (!s_.stanley_rules()) {
-      for (int d = 1; d < s_.multineat.tournament_size(); ++d)
-        best = std::min<std::size_t>(best, rng_.below(parents_[si]));  // members are best first
-    }
-    return p_.species[si].members[best];
+    const std::vector<std::uint32_t>& members = p_.species[si].members;
+    const int t = s_.stanley_rules() ? 1 : s_.multineat.tournament_size();
+    if (t <= 1)
+      return members[rng_.below(parents_[si])];
+    if (members.size() <= 2)
+      return members[members.size() == 1 ? 0 : rng_.below(2)];
+    drawn_.clear();
+    for (int d = 0; d < t; ++d)
+      drawn_.push_back(rng_.below(members.size()));
+    std::sort(drawn_.begin(), drawn_.end());  // members are best first: rank order
+    return members[drawn_[rank_roulette(drawn_.size())]];
+  }
+
+  // Rank i of n with weight n - i: one draw of an integer below
+  // n (n + 1) / 2.
+  std::size_t rank_roulette(std::size_t n) {
+    std::size_t marble = rng_.below(n * (n + 1) / 2);
+    std::size_t i = 0;
+    for (; marble >= n - i; ++i)
+      marble -= n - i;
+    return i;
   }
 
   // A uniformly drawn species other than `si` (one draw); there must be one.
@@ -324,7 +343,7 @@ class Epoch {
         baby = mate(mom, dad, true);
         last_ = {mom, dad, false};
         mated = true;
-      } else if (k > 1) {
+      } else if (k > 1 || mn.tournament_size() > 1) {  // a tournament draws from all members
         std::uint32_t dad = parent(si);
         for (int tries = 0; dad == mom && tries < 32; ++tries)
           dad = parent(si);
@@ -401,6 +420,7 @@ class Epoch {
   std::vector<std::uint32_t> counts_;  // offspring per species
   bool delta_coding_ = false;          // Stanley: only the best two species breed, from champions
   std::vector<std::size_t> parents_;   // parent count per species
+  std::vector<std::size_t> drawn_;     // a tournament's draws
   std::vector<Genome> next_;           // the next generation
   std::vector<Species> next_species_;
 };
