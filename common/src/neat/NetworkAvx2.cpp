@@ -143,9 +143,9 @@ constexpr double kExpMin = -708.0;
 constexpr double kSteep = 4.9;
 
 // y = 1 / (1 + e^(-4.9 s)) lane by lane, by the operations of Network.cpp's
-// SSE2 kernel; returns the mask of the lanes whose argument is in exp's
-// range (y is right only for those).
-SINEW_AVX2 [[gnu::always_inline]] inline int sigmoid4(__m256d s, __m256d& y) {
+// SSE2 kernel; returns the lanes whose argument is in exp's range, all
+// ones (y is right only for those).
+SINEW_AVX2 [[gnu::always_inline]] inline __m256d sigmoid4(__m256d s, __m256d& y) {
   const __m256d one = _mm256_set1_pd(1.0);
   const __m256d x = _mm256_mul_pd(s, _mm256_set1_pd(-kSteep));
   const __m256d in_range = _mm256_and_pd(_mm256_cmp_pd(x, _mm256_set1_pd(kExpMax), _CMP_LE_OQ),
@@ -169,7 +169,7 @@ SINEW_AVX2 [[gnu::always_inline]] inline int sigmoid4(__m256d s, __m256d& y) {
       _mm256_srli_epi64(_mm256_add_epi64(ki, _mm256_set1_epi64x(1023 * 64)), 6), 52);
   const __m256d e = _mm256_mul_pd(_mm256_mul_pd(table, poly), _mm256_castsi256_pd(exponent));
   y = _mm256_div_pd(one, _mm256_add_pd(one, e));
-  return _mm256_movemask_pd(in_range);
+  return in_range;
 }
 
 // Network::Kernels::sigmoid_steepened, four at a time (a last one to three
@@ -181,22 +181,26 @@ SINEW_AVX2 [[gnu::always_inline]] inline int sigmoid4(__m256d s, __m256d& y) {
 // every constant its register).
 SINEW_AVX2 void sigmoid_steepened_avx2(const double* sums, double* out, std::uint32_t begin,
                                        std::uint32_t end) {
-  int all_in_range = 1;
+  // Lanes in range so far, tested once after the loop.
+  __m256d all_in_range = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
   std::uint32_t p = begin;
   for (; p + 4 <= end; p += 4) {
     __m256d y;
-    all_in_range &= static_cast<int>(sigmoid4(_mm256_loadu_pd(sums + p), y) == 15);
+    all_in_range = _mm256_and_pd(all_in_range, sigmoid4(_mm256_loadu_pd(sums + p), y));
     _mm256_storeu_pd(out + p, y);
   }
   if (p < end) {
     __m256d y;
-    const std::uint32_t n = end - p;
-    const int lanes = (1 << n) - 1;
-    all_in_range &= static_cast<int>((sigmoid4(_mm256_loadu_pd(sums + p), y) & lanes) == lanes);
-    const __m256i mask = _mm256_cmpgt_epi64(_mm256_set1_epi64x(n), _mm256_setr_epi64x(0, 1, 2, 3));
-    _mm256_maskstore_pd(out + p, mask, y);
+    const __m256d in_range = sigmoid4(_mm256_loadu_pd(sums + p), y);
+    const __m256i mine = _mm256_cmpgt_epi64(_mm256_set1_epi64x(end - p),
+                                            _mm256_setr_epi64x(0, 1, 2, 3));  // lanes < end
+    all_in_range = _mm256_and_pd(
+        all_in_range,
+        _mm256_or_pd(in_range, _mm256_andnot_pd(_mm256_castsi256_pd(mine),
+                                                _mm256_castsi256_pd(_mm256_set1_epi64x(-1)))));
+    _mm256_maskstore_pd(out + p, mine, y);
   }
-  if (all_in_range != 0)
+  if (_mm256_movemask_pd(all_in_range) == 15)
     return;
   for (p = begin; p < end; ++p) {
     const double x = sums[p] * -kSteep;
