@@ -21,7 +21,9 @@ target_link_libraries(sinew_bench_neat PRIVATE sinew_master benchmark::benchmark
 # message (docs/scaling.md, docs/performance.md "Dispatch throughput").
 add_executable(sinew-dispatch-bench dispatch_bench.cpp fake_workers.cpp bench_support.cpp)
 target_include_directories(sinew-dispatch-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sinew-dispatch-bench PRIVATE sinew_master sinew_cli CLI11::CLI11)
+pkg_check_modules(HTTPLIB_BENCH REQUIRED IMPORTED_TARGET cpp-httplib)  # --dashboard's clients
+target_link_libraries(sinew-dispatch-bench PRIVATE sinew_master sinew_dashboard sinew_cli
+    CLI11::CLI11 PkgConfig::HTTPLIB_BENCH)
 target_compile_definitions(sinew-dispatch-bench PRIVATE
     SINEW_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 if(SINEW_BUILD_TESTS)

@@ -9,6 +9,7 @@
 // memory per connected worker.
 
 #include <fmt/core.h>
+#include <httplib.h>
 #include <malloc.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
@@ -23,6 +24,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <functional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -34,6 +37,7 @@
 #include "sinew/common/Protocol.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
+#include "sinew/master/Dashboard.hpp"
 #include "sinew/master/Dispatcher.hpp"
 
 namespace sinew::bench {
@@ -60,6 +64,9 @@ struct Options {
   int prefetch = 1;
   bool wire_sizes = false;
   bool short_mode = false;
+  // The live dashboard (docs/dashboard.md): -1 none; else served, with this
+  // many HTTP clients each polling it ten times a second.
+  int dashboard_clients = -1;
 };
 
 // What one run measured.
@@ -378,9 +385,46 @@ void check_stats(const master::DispatcherStats& s, int connections) {
   }
 }
 
+// Threads that poll a dashboard as its page does, ten times as often: its
+// state and workers every 100 ms, its page every second.
+class DashboardClients {
+ public:
+  DashboardClients(const master::Dashboard* dashboard, int n) {
+    for (int i = 0; dashboard != nullptr && i < n; ++i) {
+      threads_.emplace_back([this, port = dashboard->port()] {
+        httplib::Client client("127.0.0.1", port);
+        for (int k = 0; !done_; ++k) {
+          if (!client.Get("/api/run") || !client.Get("/api/workers") ||
+              (k % 10 == 0 && !client.Get("/api/page")))
+            failed_ = true;
+          std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        }
+      });
+    }
+  }
+  ~DashboardClients() { join(); }
+  void stop() {
+    join();
+    if (failed_)
+      throw Error("a dashboard client's request failed");
+  }
+
+ private:
+  void join() {
+    done_ = true;
+    for (auto& t : threads_)
+      if (t.joinable())
+        t.join();
+  }
+
+  std::atomic<bool> done_{false};
+  std::atomic<bool> failed_{false};
+  std::vector<std::thread> threads_;
+};
+
 // One generation after another until `seconds` have passed.
 void timed_batches(master::Dispatcher& d, std::vector<v1::Task>& tasks, const Options& o,
-                   Measurement& m) {
+                   Measurement& m, const std::function<void(std::uint32_t)>& after_batch) {
   const double cpu0 = thread_cpu_seconds();
   const double proc0 = process_cpu_seconds();
   const auto start = Clock::now();
@@ -391,6 +435,8 @@ void timed_batches(master::Dispatcher& d, std::vector<v1::Task>& tasks, const Op
     const auto results = d.evaluate(tasks);
     check_results(tasks, results);
     m.results += results.size();
+    if (after_batch)
+      after_batch(generation);
     ++generation;
   } while (std::chrono::duration<double>(Clock::now() - start).count() < o.seconds);
   m.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
@@ -399,7 +445,8 @@ void timed_batches(master::Dispatcher& d, std::vector<v1::Task>& tasks, const Op
 }
 
 Measurement measure_with(master::Dispatcher& d, int pipe_fd, int connections, Workload& w,
-                         const Options& o) {
+                         const Options& o,
+                         const std::function<void(std::uint32_t)>& after_batch = {}) {
   Measurement m;
   m.connections = connections;
   ::malloc_trim(0);  // what earlier runs freed is not counted as this one's
@@ -414,7 +461,7 @@ Measurement measure_with(master::Dispatcher& d, int pipe_fd, int connections, Wo
   for (auto& t : w.tasks)
     t.mutable_id()->set_generation(0);
   check_results(w.tasks, d.evaluate(w.tasks));
-  timed_batches(d, w.tasks, o, m);
+  timed_batches(d, w.tasks, o, m, after_batch);
   m.rss_after = resident_bytes();
   check_stats(d.stats(), connections);
   d.say_goodbye("benchmark over");
@@ -431,8 +478,33 @@ Measurement measure(int connections, Workload& w, const Options& o) {
     d_opts.run_id = "dispatch-bench";
     d_opts.stop = &g_stop;
     d_opts.config.set_prefetch(o.prefetch);
+    // The dashboard as `sinew run --dashboard` wires it: the dispatcher's
+    // tick publishes its counters, each generation its summary.
+    std::unique_ptr<master::Dashboard> dashboard;
+    master::Dispatcher* published = nullptr;
+    if (o.dashboard_clients >= 0) {
+      master::DashboardOptions dash;
+      dash.address = master::parse_dashboard_address("127.0.0.1:0");
+      dash.dir = std::filesystem::temp_directory_path();  // no run there: a notice page
+      dash.name = "dispatch-bench";
+      dashboard = std::make_unique<master::Dashboard>(dash);
+      d_opts.on_tick = [&] {
+        if (published != nullptr)
+          dashboard->publish_dispatch(*published);
+      };
+    }
     master::Dispatcher d(d_opts, w.scenario);
-    const Measurement m = measure_with(d, pipe_fd, connections, w, o);
+    published = &d;
+    DashboardClients clients(dashboard.get(), std::max(0, o.dashboard_clients));
+    const auto after_batch = [&](std::uint32_t generation) {
+      if (dashboard) {
+        master::GenerationReport g;
+        g.generation = generation;
+        dashboard->publish_generation(g);
+      }
+    };
+    const Measurement m = measure_with(d, pipe_fd, connections, w, o, after_batch);
+    clients.stop();
     end_fake_workers(child, true, &d);
     return m;
   } catch (...) {
@@ -509,8 +581,11 @@ int run(Options& o) {
   Workload w = workload(o.config, o.links, o.hidden, o.batch);
   fmt::print(
       "{}; {} tasks per batch, {} s per run, fake workers: {} thread(s), {} slot(s), "
-      "prefetch {}\n",
-      w.name, o.batch, o.seconds, o.threads, o.slots, o.prefetch);
+      "prefetch {}; {}\n",
+      w.name, o.batch, o.seconds, o.threads, o.slots, o.prefetch,
+      o.dashboard_clients < 0
+          ? std::string("no dashboard")
+          : fmt::format("dashboard with {} client(s) polling it at 10 Hz", o.dashboard_clients));
   fmt::print(
       "main us/r: CPU time of the thread calling evaluate() per result; io us/r: the rest of "
       "the master's process (ZeroMQ's I/O thread); 1 core/s: results a second the master could "
@@ -576,6 +651,10 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--prefetch", o.prefetch, "dispatch.prefetch: tasks queued beyond the slots")
       ->check(cli::range_of_key(v1::ExperimentConfig::descriptor(), "dispatch.prefetch"))
       ->capture_default_str();
+  app.add_option("--dashboard", o.dashboard_clients,
+                 "serve the live dashboard while measuring, with this many HTTP clients polling "
+                 "it ten times a second (0: served, nobody polls; docs/dashboard.md)")
+      ->check(CLI::Range(0, 64));
   app.add_flag("--wire-sizes", o.wire_sizes, "print the size of each message on the wire and exit");
   app.add_flag("--short", o.short_mode,
                "a check that runs in seconds: 10 and 100 connections, 0.2 s, one run each");

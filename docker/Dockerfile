@@ -17,7 +17,7 @@ RUN apt-get update \
       cmake ninja-build g++ pkg-config \
       libode-dev libeigen3-dev libzmq3-dev cppzmq-dev libsodium-dev \
       libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev \
-      libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
+      libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libcpp-httplib-dev \
  && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /src
@@ -43,11 +43,12 @@ RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 # --- runtime: the shared libraries the three binaries load, nothing else -----
 FROM ${BASE_IMAGE} AS runtime
 
-# From `ldd` on the binaries: ODE, ZeroMQ, protobuf, spdlog + fmt, yaml-cpp.
+# From `ldd` on the binaries: ODE, ZeroMQ, protobuf, spdlog + fmt, yaml-cpp,
+# cpp-httplib (the dashboard).
 # apt brings their own dependencies (libccd2, libsodium23, libpgm, libnorm, ...).
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      libode8 libzmq5 libprotobuf32 libspdlog1.10 libfmt9 libyaml-cpp0.7 \
+      libode8 libzmq5 libprotobuf32 libspdlog1.10 libfmt9 libyaml-cpp0.7 libcpp-httplib0.11 \
  && rm -rf /var/lib/apt/lists/*
 
 COPY --from=build /out/ /usr/local/bin/

@@ -47,8 +47,17 @@ target_link_libraries(sinew-no-sockets PRIVATE
     -Wl,--no-whole-archive sinew_common)
 add_dependencies(sinew-no-sockets sinew_run sinew_evolution)
 
+# The live dashboard (docs/dashboard.md): an HTTP server (Debian's
+# cpp-httplib) on a thread of its own, in front of the run; the layers
+# above never link it.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_library(sinew_dashboard STATIC ${src}/Dashboard.cpp)
+target_include_directories(sinew_dashboard PUBLIC include PRIVATE src)
+target_link_libraries(sinew_dashboard PUBLIC sinew_transport
+    PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+
 add_executable(sinew src/main_master.cpp)
-target_link_libraries(sinew PRIVATE sinew_master sinew_cli)
+target_link_libraries(sinew PRIVATE sinew_master sinew_dashboard sinew_cli)
 
 # NEAT's benchmark studies, in process (docs/neat.md). The tasks are plain
 # C++ without ODE, so linking them here keeps the master free of physics.
@@ -77,6 +86,7 @@ if(SINEW_REPORT)
     list(APPEND report_assets "${lib}=${file}")
   endforeach()
   list(APPEND report_assets "template=${SINEW_WEB_DIR}/report/template.html")
+  list(APPEND report_assets "dashboard/live=${SINEW_WEB_DIR}/dashboard/live.js")
   file(GLOB report_specs CONFIGURE_DEPENDS ${SINEW_WEB_DIR}/report/specs/*.vl.json)
   foreach(spec IN LISTS report_specs)
     get_filename_component(spec_name ${spec} NAME)

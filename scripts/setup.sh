@@ -12,7 +12,7 @@ packages=(
   libode-dev libeigen3-dev libzmq3-dev cppzmq-dev libsodium-dev
   libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev clang-format
-  nlohmann-json3-dev
+  nlohmann-json3-dev libcpp-httplib-dev
   iproute2 nftables
 )
 for option in "$@"; do

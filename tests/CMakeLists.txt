@@ -20,7 +20,11 @@ endfunction()
 sinew_test(test_common common sinew_common)
 sinew_test(test_worker worker sinew_sim)
 add_dependencies(test_worker sinew-eval)  # EvalCliTest runs the built program
-sinew_test(test_master master sinew_master)
+# The dashboard's tests talk HTTP to it (DashboardTest).
+pkg_check_modules(HTTPLIB_TEST REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(nlohmann_json 3 REQUIRED)
+sinew_test(test_master master sinew_master sinew_dashboard PkgConfig::HTTPLIB_TEST
+           nlohmann_json::nlohmann_json)
 sinew_test(test_tasks tasks sinew_tasks)
 if(SINEW_BUILD_INTEGRATION_TESTS)
   # In-process evolution with real physics: links both sides, as only tests may.
@@ -34,6 +38,8 @@ if(SINEW_BUILD_INTEGRATION_TESTS)
   endforeach()
   if(TARGET test_integration)
     add_dependencies(test_integration sinew-neat-bench)  # NeatBenchTest runs it
+    target_link_libraries(test_integration PRIVATE PkgConfig::HTTPLIB_TEST
+                          nlohmann_json::nlohmann_json)
   endif()
 endif()
 
@@ -44,6 +50,10 @@ if(SINEW_BUILD_INTEGRATION_TESTS AND SINEW_REPORT)
   add_test(NAME ReportInBrowser
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(ReportInBrowser PROPERTIES TIMEOUT 180)
+  # The live dashboard of a running master in the same browser (about 20 s).
+  add_test(NAME DashboardInBrowser
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/dashboard_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(DashboardInBrowser PROPERTIES TIMEOUT 180)
 endif()
 
 # Hosts in network namespaces (tests/netns/netns_test.sh; needs root): a

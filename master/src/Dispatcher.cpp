@@ -151,6 +151,21 @@ int Dispatcher::workers() const {
   return ledger_.sessions();
 }
 
+std::vector<Dispatcher::WorkerInfo> Dispatcher::worker_info() const {
+  std::vector<WorkerInfo> out;
+  const auto now = Clock::now();
+  for (const auto& [identity, s] : sessions_) {
+    const auto info = ledger_.session_info(s.serial);
+    if (!info)
+      continue;
+    out.push_back({s.serial, s.worker_id, s.host, info->slots, info->results, info->held,
+                   std::chrono::duration<double>(now - s.last_seen).count(), info->vetting});
+  }
+  std::sort(out.begin(), out.end(),
+            [](const WorkerInfo& a, const WorkerInfo& b) { return a.session < b.session; });
+  return out;
+}
+
 double Dispatcher::busy_seconds() const {
   return ledger_.busy_seconds(Clock::now());
 }

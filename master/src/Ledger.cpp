@@ -200,6 +200,14 @@ std::size_t Ledger::held(Serial session) const {
   return it == sessions_.end() ? 0 : it->second.outstanding.size();
 }
 
+std::optional<Ledger::SessionInfo> Ledger::session_info(Serial session) const {
+  auto it = sessions_.find(session);
+  if (it == sessions_.end())
+    return std::nullopt;
+  const Session& s = it->second;
+  return SessionInfo{s.slots, s.results_ok, s.outstanding.size(), s.vetting};
+}
+
 void Ledger::hold(Serial serial, Session& s, Ref ref, TimePoint now) {
   s.outstanding.insert(ref);
   if (state_of(ref)->suspect)

@@ -50,24 +50,39 @@ void write_atomically(const fs::path& out, const std::string& text) {
   }
 }
 
-}  // namespace
-
-ReportResult write_report(const fs::path& dir, const fs::path& out) {
+// The page of a run or a study directory, and which it is.
+report::Page page_of(const fs::path& dir, std::string& kind) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw ConfigError(dir.string() + ": not a directory (give a run or a study directory)");
-  ReportResult result;
-  report::Page page;
   if (fs::exists(dir / "generations.csv")) {
-    result.kind = "run";
-    page = report::run_page(dir);
-  } else if (fs::exists(dir / "summary.csv")) {
-    result.kind = "study";
-    page = report::study_page(dir);
-  } else {
-    throw ConfigError(dir.string() +
-                      ": neither a run (no generations.csv) nor a study (no summary.csv)");
+    kind = "run";
+    return report::run_page(dir);
   }
+  if (fs::exists(dir / "summary.csv")) {
+    kind = "study";
+    return report::study_page(dir);
+  }
+  throw ConfigError(dir.string() +
+                    ": neither a run (no generations.csv) nor a study (no summary.csv)");
+}
+
+void replace_all(std::string& text, const std::string& from, const std::string& to) {
+  for (auto at = text.find(from); !from.empty() && at != std::string::npos;
+       at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+}
+
+ReportView view_of(const report::Page& page, std::string kind) {
+  return {std::move(kind), report::render(page), report::page_data(page).dump(),
+          page.chart_count()};
+}
+
+}  // namespace
+
+ReportResult write_report(const fs::path& dir, const fs::path& out) {
+  ReportResult result;
+  const report::Page page = page_of(dir, result.kind);
   result.file = out.empty() ? dir / "report.html" : out;
   check_replaceable(result.file);
   const std::string html = report::render(page);
@@ -76,6 +91,24 @@ ReportResult write_report(const fs::path& dir, const fs::path& out) {
   write_atomically(result.file, html);
   result.charts = page.chart_count();
   return result;
+}
+
+ReportView report_view(const fs::path& dir, const fs::path& shown_as) {
+  std::string kind;
+  report::Page page = page_of(dir, kind);
+  if (!shown_as.empty()) {
+    page.title = (kind == "study" ? "Study " : "Run ") + report::directory_name(shown_as);
+    for (auto& section : page.sections)
+      replace_all(section.text, dir.string(), shown_as.string());
+  }
+  return view_of(page, kind);
+}
+
+ReportView report_notice(const std::string& title, const std::string& note) {
+  report::Page page;
+  page.title = title;
+  page.sections.push_back({"notice", "Not yet", note, "", {}});
+  return view_of(page, "notice");
 }
 
 }  // namespace sinew::master

@@ -118,8 +118,10 @@ class Scheduler {
     options.log->info("run {} (study run {} of {}): {} generations, seed {}{}", r.dir.string(),
                       i + 1, runs_.size(), r.config.generations(), r.config.seed(),
                       resuming ? ", resuming" : "");
-    options.on_generation = [log = options.log](const GenerationReport& g) {
+    options.on_generation = [this, i, log = options.log](const GenerationReport& g) {
       log_generation(*log, g);
+      if (options_.on_generation)
+        options_.on_generation(i, g);
     };
     const std::uint64_t hash = pool_.add_scenario(compile_scenario(r.config.scenario()));
     auto loop = std::make_unique<RunLoop>(r.config, options, static_cast<std::uint32_t>(i), hash);

@@ -26,6 +26,7 @@
 #include "sinew/common/Protocol.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/master/Calibration.hpp"
+#include "sinew/master/Dashboard.hpp"
 #include "sinew/master/Dispatcher.hpp"
 #include "sinew/master/LocalWorkers.hpp"
 #include "sinew/master/Report.hpp"
@@ -91,6 +92,8 @@ struct RunArgs {
   std::string curve_key;
   std::string allow_workers;
   bool insecure = false;
+  std::string dashboard;
+  std::string dashboard_token;
 };
 
 // Protected mode: a master reachable from other hosts admits only workers
@@ -125,6 +128,48 @@ void add_listen_options(CLI::App* cmd, RunArgs& a) {
                 "Bind beyond loopback without CURVE: any host that reaches the port may join as "
                 "a worker (a trusted network only)")
       ->excludes(curve_opt);
+}
+
+// The live dashboard's options (docs/dashboard.md), the same for a run and a study.
+void add_dashboard_options(CLI::App* cmd, RunArgs& a) {
+  auto* dash = cmd->add_option("--dashboard", a.dashboard,
+                               "Serve a live view of the run over HTTP at HOST:PORT (PORT alone: "
+                               "127.0.0.1:PORT): the report's charts, the workers, the dispatch "
+                               "counters. Beyond loopback it needs --dashboard-token");
+  cmd->add_option("--dashboard-token", a.dashboard_token,
+                  "Every dashboard request must carry this token (?token=TOKEN); 'generate' makes "
+                  "one and prints it once. Required beyond loopback")
+      ->needs(dash);
+}
+
+// The dashboard asked for, bound (before the run writes anything, so a
+// port in use leaves no empty run), or nothing. Prints its address once,
+// with a generated token.
+std::unique_ptr<master::Dashboard> open_dashboard(const RunArgs& a, master::DashboardOptions o) {
+  if (a.dashboard.empty())
+    return nullptr;
+  o.address = master::parse_dashboard_address(a.dashboard);
+  const bool generated = a.dashboard_token == "generate";
+  o.token = generated ? master::generate_dashboard_token() : a.dashboard_token;
+  if (!generated && !o.token.empty() &&
+      (o.token.size() < 16 ||
+       o.token.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmno"
+                                 "pqrstuvwxyz0123456789-._~") != std::string::npos)) {
+    throw ConfigError(
+        "--dashboard-token: give 16 or more letters, digits or -._~ (or 'generate' for one)");
+  }
+  if (!o.address.loopback && o.token.empty()) {
+    throw ConfigError("--dashboard " + a.dashboard +
+                      " reaches beyond loopback, and the dashboard shows the run: give "
+                      "--dashboard-token TOKEN (16 or more characters) or --dashboard-token "
+                      "generate");
+  }
+  const std::string token = o.token;
+  auto dashboard = std::make_unique<master::Dashboard>(std::move(o));
+  spdlog::info("dashboard on {}{}", dashboard->url(), token.empty() ? "" : " (give its token)");
+  if (generated)  // on the terminal only, not into log.txt
+    std::cout << "dashboard: " << dashboard->url() << "?token=" << token << std::endl;
+  return dashboard;
 }
 
 std::vector<ConfigOverride> overrides_of(const RunArgs& a) {
@@ -167,6 +212,8 @@ class MasterPool {
     opts_.on_tick = [this] {
       if (local_)
         local_->reap();
+      if (dashboard_ != nullptr)
+        dashboard_->publish_dispatch(*dispatcher_);
     };
     opts_.on_silent_worker = [this, host = host_name()](const std::string& worker_host,
                                                         std::uint32_t pid) {
@@ -183,6 +230,8 @@ class MasterPool {
   }
 
   master::Dispatcher& dispatcher() { return *dispatcher_; }
+  // The dashboard gets the workers and counters from now on (may be null).
+  void show_on(master::Dashboard* dashboard) { dashboard_ = dashboard; }
 
   // Every worker that joins first evaluates `tasks` (docs/reliability.md,
   // "Determinism across machines"); their bits are those recorded in
@@ -261,6 +310,7 @@ class MasterPool {
   fs::path worker_binary_;
   std::unique_ptr<master::LocalWorkers> local_;
   std::vector<v1::CalibrationReference> references_;
+  master::Dashboard* dashboard_ = nullptr;
 };
 
 std::string hms(double seconds) {
@@ -273,7 +323,9 @@ std::string hms(double seconds) {
 // the exit code: 0 done, 130 interrupted.
 int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool resuming,
                 const RunArgs& a) {
+  const auto dashboard = open_dashboard(a, {{}, {}, dir, dir.filename().string(), {}});
   MasterPool pool(a, config.dispatch(), config.scenario(), dir.filename().string());
+  pool.show_on(dashboard.get());
   if (!resuming)
     master::prepare_run_directory(dir, config);
   setup_logging("sinew", parse_log_level(a.log_level), dir / "log.txt");
@@ -287,9 +339,14 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
   master::RunOptions run_opts;
   run_opts.out_dir = dir;
   run_opts.resume = resuming;
-  if (!a.quiet) {
+  {
     const bool network = config.has_neat();
-    run_opts.on_generation = [network](const master::GenerationReport& r) {
+    run_opts.on_generation = [network, quiet = a.quiet,
+                              dashboard = dashboard.get()](const master::GenerationReport& r) {
+      if (dashboard != nullptr)
+        dashboard->publish_generation(r);
+      if (quiet)
+        return;
       const std::string shape =
           network ? fmt::format("  ({} links, {} hidden, {} species{})", r.connections,
                                 r.hidden_nodes, r.species, r.solved > 0 ? ", solved" : "")
@@ -304,6 +361,8 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
   }
   const master::RunSummary summary = master::run_experiment(config, pool.dispatcher(), run_opts);
   pool.close(summary.interrupted ? "run interrupted" : "run finished");
+  if (dashboard)
+    dashboard->finish(summary.interrupted ? "interrupted" : "finished");
   if (summary.interrupted) {
     // Generations are numbered from 0, in the log as in the files.
     spdlog::warn("interrupted {}; results so far are in {}; continue with: sinew run --resume {}",
@@ -371,7 +430,9 @@ const v1::DispatchConfig& study_dispatch(const std::vector<master::StudyRun>& ru
 // interrupted study. Then writes the summaries.
 int run_study_runs(const std::vector<master::StudyRun>& runs, const v1::ExperimentPlan& plan,
                    const fs::path& out, const StudyArgs& a) {
+  const auto dashboard = open_dashboard(a.run, {{}, {}, out, plan.name(), runs});
   MasterPool pool(a.run, study_dispatch(runs), runs.front().config.scenario(), plan.name());
+  pool.show_on(dashboard.get());
   // Each open run keeps its log and CSV files open (5 descriptors), beside
   // one socket per worker: take what the hard limit allows.
   rlimit files{};
@@ -401,14 +462,27 @@ int run_study_runs(const std::vector<master::StudyRun>& runs, const v1::Experime
     return runs[i].treatment + " seed " + std::to_string(runs[i].config.seed());
   };
   options.on_run_done = [&](std::size_t i, const master::RunSummary& s) {
+    if (dashboard)
+      dashboard->publish_run_done(i, false);
     spdlog::info("[{:>{}}/{}] {} done: best {:.5g} (generation {})", i + 1, width, runs.size(),
                  name(i), s.best_fitness, s.best_generation);
   };
   options.on_run_failed = [&](std::size_t i, const std::string& why) {
+    if (dashboard)
+      dashboard->publish_run_done(i, true);
     spdlog::error("[{:>{}}/{}] {} failed: {}", i + 1, width, runs.size(), name(i), why);
   };
-  if (!a.run.quiet) {
-    options.on_progress = [](const master::StudyProgress& p) {
+  if (dashboard) {
+    options.on_generation = [&dashboard](std::size_t i, const master::GenerationReport& g) {
+      dashboard->publish_run_generation(i, g);
+    };
+  }
+  if (!a.run.quiet || dashboard) {
+    options.on_progress = [quiet = a.run.quiet, &dashboard](const master::StudyProgress& p) {
+      if (dashboard)
+        dashboard->publish_progress(p);
+      if (quiet)
+        return;
       spdlog::info(
           "study: {}/{} runs done, {} running, {:.1f} evals/s, {} worker{}, {:.0f}% busy, "
           "{} left",
@@ -418,6 +492,8 @@ int run_study_runs(const std::vector<master::StudyRun>& runs, const v1::Experime
   }
   const master::StudyOutcome outcome = master::run_study(runs, pool.dispatcher(), options);
   pool.close(outcome.interrupted ? "study interrupted" : "study finished");
+  if (dashboard)
+    dashboard->finish(outcome.interrupted ? "interrupted" : "finished");
   spdlog::info("pool: {:.1f} worker-seconds busy in {} ({:.1f}% utilisation), {} evaluations",
                outcome.busy_seconds, hms(outcome.wall_seconds), 100 * outcome.utilisation,
                outcome.evaluations);
@@ -533,6 +609,7 @@ int main(int argc, char** argv) {
                    "external workers to connect)")
       ->check(workers_range);
   add_listen_options(run_cmd, run);
+  add_dashboard_options(run_cmd, run);
   run_cmd->add_option("-o,--out", run.out, "Run directory (default: runs/NAME-TIMESTAMP)");
   run_cmd
       ->add_option("-g,--generations", run.generations,
@@ -577,6 +654,7 @@ int main(int argc, char** argv) {
                    "Local worker processes (default: one per core; 0: external workers)")
       ->check(workers_range);
   add_listen_options(exp_cmd, study.run);
+  add_dashboard_options(exp_cmd, study.run);
   exp_cmd->add_option("-o,--out", study.run.out, "Study directory (default: studies/NAME)");
   exp_cmd->add_option("--log-level", study.run.log_level, "debug, info, warn or error")
       ->capture_default_str();

@@ -13,51 +13,10 @@
 // mark's name, to pick a layer).
 "use strict";
 const fs = require("fs");
-const os = require("os");
 const path = require("path");
-const { chromium } = require("playwright-core");
+const { marksOfViews, inkOf, launch } = require("./browser");
 
 const failures = [];
-
-// Every data mark of a view's scene graph: {type, name, items} per instance.
-function marksOfViews() {
-  const out = {};
-  for (const [id, view] of Object.entries(window.sinewViews)) {
-    const marks = [];
-    const walk = (mark) => {
-      if (mark.role === "mark") marks.push({ type: mark.marktype, name: mark.name || "", items: mark.items.length });
-      for (const item of mark.items || []) for (const child of item.items || []) walk(child);
-    };
-    walk(view.scenegraph().root);
-    out[id] = marks;
-  }
-  return out;
-}
-
-// The share of pixels of a PNG that are not the page's white, drawn in a canvas.
-async function inkOf(context, png) {
-  const page = await context.newPage();
-  await page.setContent("<canvas id=c></canvas>");
-  const ink = await page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = "data:image/png;base64," + b64;
-    await img.decode();
-    const c = document.getElementById("c");
-    c.width = img.width; c.height = img.height;
-    const g = c.getContext("2d");
-    g.drawImage(img, 0, 0);
-    const d = g.getImageData(0, 0, c.width, c.height).data;
-    let ink = 0;
-    const colours = new Set();
-    for (let i = 0; i < d.length; i += 4) {
-      if (d[i] < 240 || d[i + 1] < 240 || d[i + 2] < 240) ink++;
-      if (i % 64 === 0) colours.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
-    }
-    return { share: ink / (d.length / 4), colours: colours.size, width: c.width, height: c.height };
-  }, png.toString("base64"));
-  await page.close();
-  return ink;
-}
 
 // Loads one report and checks it; failures go to `failures`.
 async function check(context, checks) {
@@ -107,20 +66,12 @@ async function check(context, checks) {
 }
 
 (async () => {
-  const profile = fs.mkdtempSync(path.join(os.tmpdir(), "sinew-chromium-"));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: "/usr/bin/chromium",
-    headless: true,
-    args: ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
-           "--disable-component-update", "--disable-sync", "--no-first-run"],
-    viewport: { width: 1200, height: 900 },
-  });
+  const { context, close } = await launch();
   try {
     for (const file of process.argv.slice(2))
       await check(context, JSON.parse(fs.readFileSync(file, "utf8")));
   } finally {
-    await context.close();
-    fs.rmSync(profile, { recursive: true, force: true });
+    await close();
   }
   if (failures.length) {
     for (const f of failures) console.error("FAIL " + f);

@@ -148,7 +148,7 @@ std::string html_table(const std::vector<std::string>& header,
   return out + "</tbody></table>";
 }
 
-std::string render(const Page& page) {
+Json page_data(const Page& page) {
   Json data = Json::object();
   data["title"] = page.title;
   data["subtitle"] = page.subtitle;
@@ -163,6 +163,11 @@ std::string render(const Page& page) {
     }
     data["sections"].push_back(std::move(section));
   }
+  return data;
+}
+
+std::string render(const Page& page) {
+  const Json data = page_data(page);
   std::string libraries;
   for (const char* lib : {"vega", "vega-lite", "vega-embed"})
     libraries += inline_script(asset(lib));

@@ -60,6 +60,8 @@ std::string directory_name(const std::filesystem::path& dir);
 
 // The whole page as one HTML document.
 std::string render(const Page& page);
+// What render() puts into the page: title, subtitle, datasets and sections.
+Json page_data(const Page& page);
 
 // Pages of a run directory and of a study directory (RunPage.cpp, StudyPage.cpp).
 Page run_page(const std::filesystem::path& dir);

@@ -81,6 +81,20 @@ class Dispatcher final : public TaskPool {
   const std::string& endpoint() const { return endpoint_; }
   std::uint64_t scenario_hash() const { return scenario_hash_; }
   const DispatcherStats& stats() const { return ledger_.stats(); }
+  std::size_t queued() const { return ledger_.queued(); }
+
+  // A worker serving now, as a live view shows it (the dashboard).
+  struct WorkerInfo {
+    std::uint64_t session = 0;  // unique for the pool's life
+    std::string worker_id;
+    std::string host;
+    std::uint32_t slots = 0;
+    std::uint64_t results = 0;  // valid results delivered
+    std::size_t held = 0;       // tasks it holds now
+    double silent_seconds = 0;  // since its last message
+    bool calibrating = false;
+  };
+  std::vector<WorkerInfo> worker_info() const;
 
   // Processes messages for up to `duration` (to let workers join before
   // the first generation, or in tests); serves open batches meanwhile.

@@ -212,6 +212,15 @@ class Ledger {
   double busy_seconds(TimePoint now) const;
   std::size_t queued() const { return queue_.size(); }
   std::size_t held(Serial session) const;
+  // A session's slots, valid results so far and tasks held, for a live
+  // view (the dashboard's workers table); nothing if it has ended.
+  struct SessionInfo {
+    std::uint32_t slots = 0;
+    std::uint64_t results = 0;
+    std::size_t held = 0;
+    bool vetting = false;  // being calibrated: no tasks yet
+  };
+  std::optional<SessionInfo> session_info(Serial session) const;
   // The current deadline for a task's holders.
   Clock::duration task_deadline() const;
 

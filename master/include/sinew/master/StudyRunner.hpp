@@ -31,6 +31,8 @@ struct StudyRunOptions {
   std::chrono::milliseconds progress_interval{2000};
   // Called when a run finishes (or fails), with its index in `runs`.
   std::function<void(std::size_t run, const RunSummary&)> on_run_done;
+  // Called after each generation of a run, with its index in `runs`.
+  std::function<void(std::size_t run, const GenerationReport&)> on_generation;
   // Called when a run fails (its error; the study goes on with the others).
   std::function<void(std::size_t run, const std::string& error)> on_run_failed;
 };
