@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
@@ -138,6 +139,17 @@ struct BuiltPage {
   std::uint64_t version = ~std::uint64_t{0};
   ReportView view;
 };
+
+// A response body as it is: given with its length, so cpp-httplib does not
+// compress it (brotli at its default quality takes seconds for the page's
+// megabyte, on a thread the workers need).
+void send(httplib::Response& res, std::string body, const char* type) {
+  auto text = std::make_shared<const std::string>(std::move(body));
+  res.set_content_provider(
+      text->size(), type, [text](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+        return sink.write(text->data() + offset, std::min(length, text->size() - offset));
+      });
+}
 
 // The dashboard's live part (web/dashboard/live.js), after the report's
 // own script: it needs the page's views.
@@ -323,7 +335,7 @@ void Dashboard::State::routes() {
     res.set_header("Content-Security-Policy",
                    "default-src 'none'; script-src 'unsafe-inline' 'unsafe-eval'; style-src "
                    "'unsafe-inline'; img-src data:; connect-src 'self'; frame-ancestors 'none'");
-    res.set_content(html, "text/html; charset=utf-8");
+    send(res, std::move(html), "text/html; charset=utf-8");
   });
   // Browsers ask for one; the page has none.
   server.Get("/favicon.ico",
@@ -332,17 +344,17 @@ void Dashboard::State::routes() {
     std::unique_lock lock(page_mutex);
     std::uint64_t version = 0;
     const ReportView& view = current_page(version);
-    res.set_content("{\"version\":" + std::to_string(version) + ",\"kind\":\"" + view.kind +
-                        "\",\"page\":" + view.data + "}",
-                    "application/json");
+    send(res,
+         "{\"version\":" + std::to_string(version) + ",\"kind\":\"" + view.kind +
+             "\",\"page\":" + view.data + "}",
+         "application/json");
   });
   server.Get("/api/run", [this](const httplib::Request&, httplib::Response& res) {
-    res.set_content(run_json().dump(-1, ' ', false, Json::error_handler_t::replace),
-                    "application/json");
+    send(res, run_json().dump(-1, ' ', false, Json::error_handler_t::replace), "application/json");
   });
   server.Get("/api/workers", [this](const httplib::Request&, httplib::Response& res) {
-    res.set_content(workers_json().dump(-1, ' ', false, Json::error_handler_t::replace),
-                    "application/json");
+    send(res, workers_json().dump(-1, ' ', false, Json::error_handler_t::replace),
+         "application/json");
   });
   server.set_exception_handler(
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
