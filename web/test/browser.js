@@ -64,4 +64,19 @@ async function launch() {
   return { context, close };
 }
 
-module.exports = { marksOfViews, inkOf, launch };
+// Runs body(context) in a fresh browser, then prints every failure (an
+// array body filled) and exits 1 if there is one, or if body threw.
+function withBrowser(failures, body) {
+  (async () => {
+    const { context, close } = await launch();
+    try {
+      await body(context);
+    } finally {
+      await close();
+    }
+    for (const f of failures) console.error("FAIL " + f);
+    if (failures.length) process.exit(1);
+  })().catch((e) => { console.error(e); process.exit(1); });
+}
+
+module.exports = { marksOfViews, inkOf, launch, withBrowser };

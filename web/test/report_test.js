@@ -14,7 +14,7 @@
 "use strict";
 const fs = require("fs");
 const path = require("path");
-const { marksOfViews, inkOf, launch } = require("./browser");
+const { marksOfViews, inkOf, withBrowser } = require("./browser");
 
 const failures = [];
 
@@ -65,16 +65,7 @@ async function check(context, checks) {
               ink.width + "x" + ink.height + " (" + (100 * ink.share).toFixed(1) + "% ink) in " + checks.screenshot);
 }
 
-(async () => {
-  const { context, close } = await launch();
-  try {
-    for (const file of process.argv.slice(2))
-      await check(context, JSON.parse(fs.readFileSync(file, "utf8")));
-  } finally {
-    await close();
-  }
-  if (failures.length) {
-    for (const f of failures) console.error("FAIL " + f);
-    process.exit(1);
-  }
-})().catch((e) => { console.error(e); process.exit(1); });
+withBrowser(failures, async (context) => {
+  for (const file of process.argv.slice(2))
+    await check(context, JSON.parse(fs.readFileSync(file, "utf8")));
+});
