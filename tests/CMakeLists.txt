@@ -20,11 +20,16 @@ endfunction()
 sinew_test(test_common common sinew_common)
 sinew_test(test_worker worker sinew_sim)
 add_dependencies(test_worker sinew-eval)  # EvalCliTest runs the built program
-# The dashboard's tests talk HTTP to it (DashboardTest).
-pkg_check_modules(HTTPLIB_TEST REQUIRED IMPORTED_TARGET cpp-httplib)
-find_package(nlohmann_json 3 REQUIRED)
-sinew_test(test_master master sinew_master sinew_dashboard PkgConfig::HTTPLIB_TEST
-           nlohmann_json::nlohmann_json)
+sinew_test(test_master master sinew_master sinew_dashboard)
+# The dashboard's tests talk HTTP to it with cpp-httplib's client: its
+# flags on those files alone, so the other tests keep their compiled objects.
+pkg_check_modules(HTTPLIB_TEST REQUIRED cpp-httplib)
+function(sinew_http_client target file)
+  set_source_files_properties(${file} TARGET_DIRECTORY ${target}
+                              PROPERTIES COMPILE_OPTIONS "${HTTPLIB_TEST_CFLAGS}")
+  target_link_libraries(${target} PRIVATE ${HTTPLIB_TEST_LINK_LIBRARIES})
+endfunction()
+sinew_http_client(test_master ${CMAKE_CURRENT_SOURCE_DIR}/master/DashboardTest.cpp)
 sinew_test(test_tasks tasks sinew_tasks)
 if(SINEW_BUILD_INTEGRATION_TESTS)
   # In-process evolution with real physics: links both sides, as only tests may.
@@ -38,8 +43,7 @@ if(SINEW_BUILD_INTEGRATION_TESTS)
   endforeach()
   if(TARGET test_integration)
     add_dependencies(test_integration sinew-neat-bench)  # NeatBenchTest runs it
-    target_link_libraries(test_integration PRIVATE PkgConfig::HTTPLIB_TEST
-                          nlohmann_json::nlohmann_json)
+    sinew_http_client(test_integration ${CMAKE_CURRENT_SOURCE_DIR}/integration/DashboardTest.cpp)
   endif()
 endif()
 

@@ -10,6 +10,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
@@ -148,7 +149,7 @@ TEST(Dashboard, ServesTheRunAsItGoesAndStrangersChangeNothing) {
   char host[256] = {};
   ::gethostname(host, sizeof host - 1);
   for (const auto& w : (*workers)["workers"]) {
-    EXPECT_EQ(w["host"], host);
+    EXPECT_EQ(w["host"].get<std::string>(), std::string(host));
     EXPECT_GE(w["slots"].get<int>(), 1);
     EXPECT_GT(w["evaluations"].get<int>(), 0);
     EXPECT_LT(w["last_seen_seconds"].get<double>(), 5.0);
@@ -184,9 +185,14 @@ TEST(Dashboard, ATokenIsRequiredOfEveryRequest) {
   }
   ASSERT_TRUE(with) << read_file(dir / "run.log");
   EXPECT_EQ((*with)->status, 200);
-  for (const std::string path :
-       {"/", "/api/run", "/api/workers", "/api/page", "/api/run?token=wrong",
-        "/api/run?token=" + token + "x", "/api/run?token="}) {
+  const std::vector<std::string> refused = {"/",
+                                            "/api/run",
+                                            "/api/workers",
+                                            "/api/page",
+                                            "/api/run?token=wrong",
+                                            "/api/run?token=" + token + "x",
+                                            "/api/run?token="};
+  for (const std::string& path : refused) {
     const auto r = get(port, path);
     ASSERT_TRUE(r) << path;
     EXPECT_EQ((*r)->status, 403) << path;
@@ -274,7 +280,7 @@ TEST(Dashboard, ServesAStudyWithItsRuns) {
       EXPECT_EQ((*run)["runs"].size(), 8u);
       int done = 0;
       for (const auto& r : (*run)["runs"])
-        done += r["state"] == "done";
+        done += r["state"].get<std::string>() == "done" ? 1 : 0;
       if (done >= 1)
         break;
     }
