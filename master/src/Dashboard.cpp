@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <httplib.h>
 #include <spdlog/spdlog.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -435,6 +436,13 @@ Dashboard::Dashboard(DashboardOptions options) : state_(std::make_shared<State>(
   s.server.set_keep_alive_timeout(5);
   s.server.set_keep_alive_max_count(100);
   s.server.set_payload_max_length(64 * 1024);
+  // cpp-httplib's default sets SO_REUSEPORT, with which a second master
+  // would share the port with the first (the kernel spreading requests over
+  // both): only SO_REUSEADDR, so a port in use is an error.
+  s.server.set_socket_options([](int sock) {
+    const int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   s.routes();
   const DashboardAddress& a = s.options.address;
   errno = 0;
@@ -445,9 +453,9 @@ Dashboard::Dashboard(DashboardOptions options) : state_(std::make_shared<State>(
     if (!s.summary_dir.empty())
       fs::remove_all(s.summary_dir);
     throw ConfigError("--dashboard " + a.host + ":" + std::to_string(a.port) +
-                      ": cannot listen there" +
-                      (err != 0 ? std::string(" (") + std::strerror(err) + ")" : std::string()) +
-                      "; is the port in use? Give another port");
+                      ": cannot listen there (" +
+                      (err != 0 ? std::string(std::strerror(err)) : "is the port in use?") +
+                      "): give another port");
   }
   s.thread = std::thread([state = state_] {
     state->server.listen_after_bind();
