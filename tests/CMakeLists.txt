@@ -20,7 +20,16 @@ endfunction()
 sinew_test(test_common common sinew_common)
 sinew_test(test_worker worker sinew_sim)
 add_dependencies(test_worker sinew-eval)  # EvalCliTest runs the built program
-sinew_test(test_master master sinew_master)
+sinew_test(test_master master sinew_master sinew_dashboard)
+# The dashboard's tests talk HTTP to it with cpp-httplib's client: its
+# flags on those files alone, so the other tests keep their compiled objects.
+pkg_check_modules(HTTPLIB_TEST REQUIRED cpp-httplib)
+function(sinew_http_client target file)
+  set_source_files_properties(${file} TARGET_DIRECTORY ${target}
+                              PROPERTIES COMPILE_OPTIONS "${HTTPLIB_TEST_CFLAGS}")
+  target_link_libraries(${target} PRIVATE ${HTTPLIB_TEST_LINK_LIBRARIES})
+endfunction()
+sinew_http_client(test_master ${CMAKE_CURRENT_SOURCE_DIR}/master/DashboardTest.cpp)
 sinew_test(test_tasks tasks sinew_tasks)
 if(SINEW_BUILD_INTEGRATION_TESTS)
   # In-process evolution with real physics: links both sides, as only tests may.
@@ -34,6 +43,7 @@ if(SINEW_BUILD_INTEGRATION_TESTS)
   endforeach()
   if(TARGET test_integration)
     add_dependencies(test_integration sinew-neat-bench)  # NeatBenchTest runs it
+    sinew_http_client(test_integration ${CMAKE_CURRENT_SOURCE_DIR}/integration/DashboardTest.cpp)
   endif()
 endif()
 
@@ -44,6 +54,10 @@ if(SINEW_BUILD_INTEGRATION_TESTS AND SINEW_REPORT)
   add_test(NAME ReportInBrowser
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(ReportInBrowser PROPERTIES TIMEOUT 180)
+  # The live dashboard of a running master in the same browser (about 20 s).
+  add_test(NAME DashboardInBrowser
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/dashboard_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(DashboardInBrowser PROPERTIES TIMEOUT 180)
 endif()
 
 # Hosts in network namespaces (tests/netns/netns_test.sh; needs root): a
