@@ -11,6 +11,7 @@ add_library(sinew_common STATIC
     src/Random.cpp
     src/Scenario.cpp
     src/Results.cpp
+    src/robots/Amphibian.cpp
     src/robots/Fish.cpp
     src/robots/Hexapod.cpp
     src/robots/Hopper.cpp

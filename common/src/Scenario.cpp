@@ -9,6 +9,7 @@
 
 #include "sinew/common/Dmm.hpp"
 #include "sinew/common/Error.hpp"
+#include "sinew/common/robots/Amphibian.hpp"
 #include "sinew/common/robots/Fish.hpp"
 #include "sinew/common/robots/Hexapod.hpp"
 #include "sinew/common/robots/Hopper.hpp"
@@ -46,6 +47,31 @@ StationSchedule station_schedule(const ScenarioConfig& scenario) {
   return {static_cast<int>(transient + every), static_cast<int>(every), static_cast<int>(samples)};
 }
 
+namespace {
+
+// Medium both runs a genome in each medium with a controller for each: the
+// amphibian's genome has them; no other robot's does.
+void check_amphibious(const ScenarioConfig& scenario, const std::string& p) {
+  const bool amphibian = scenario.robot().has_amphibian();
+  if (scenario.medium() == v1::ScenarioConfig::BOTH && !amphibian) {
+    throw ConfigError(p +
+                      "scenario.medium: both needs the amphibian (scenario.robot.amphibian), "
+                      "whose genome has a controller for each medium");
+  }
+  if (amphibian && scenario.objective() != v1::ScenarioConfig::DISTANCE)
+    throw ConfigError(p + "scenario.objective: the amphibian's fitness is distance");
+  if (!amphibian)
+    return;
+  const double least = amphibian_least_total_width();
+  if (!(scenario.robot().amphibian().max_total_width() > least)) {
+    throw ConfigError(p + "scenario.robot.amphibian.max_total_width: must exceed " +
+                      std::to_string(least) +
+                      " m, the narrowest body plus two of the narrowest arms (table 4.1)");
+  }
+}
+
+}  // namespace
+
 void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
   if (scenario.objective() == v1::ScenarioConfig::STATION_KEEPING) {
     try {
@@ -54,16 +80,20 @@ void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
       throw ConfigError((where.empty() ? "" : where + ": ") + e.what());
     }
   }
-  // The sinusoid controller's genes are the hopper's (table 5.1): one
-  // without the other has no genome.
-  const bool hopper = scenario.robot().has_hopper();
-  if (hopper != scenario.controller().has_sinusoid()) {
-    const std::string p = where.empty() ? "" : where + ": ";
-    throw ConfigError(p + (hopper ? "scenario.controller: the hopper is driven by the sinusoid "
-                                    "controller (scenario.controller.sinusoid)"
-                                  : "scenario.controller.sinusoid: drives the hopper only "
-                                    "(scenario.robot.hopper)"));
+  // The sinusoid controller's genes are the hopper's (table 5.1) or the
+  // amphibian's (table 4.1): one without the other has no genome.
+  const bool sine_robot = scenario.robot().has_hopper() || scenario.robot().has_amphibian();
+  const std::string prefix = where.empty() ? "" : where + ": ";
+  if (sine_robot != scenario.controller().has_sinusoid()) {
+    throw ConfigError(prefix + (sine_robot
+                                    ? "scenario.controller: the hopper and the amphibian are "
+                                      "driven by the sinusoid controller "
+                                      "(scenario.controller.sinusoid)"
+                                    : "scenario.controller.sinusoid: drives the hopper or the "
+                                      "amphibian only (scenario.robot.hopper, "
+                                      "scenario.robot.amphibian)"));
   }
+  check_amphibious(scenario, prefix);
   if (!scenario.robot().has_description())
     return;
   const auto& robot = scenario.robot().description();
@@ -160,9 +190,22 @@ int universal_joints(const v1::RobotDescription& robot) {
 
 }  // namespace
 
+const GeneConstraint* broken_constraint(const GeneLayout& layout, std::span<const double> genes) {
+  for (const GeneConstraint& c : layout.constraints) {
+    double sum = 0.0;
+    for (const auto& [gene, coefficient] : c.terms)
+      sum += coefficient * genes[static_cast<std::size_t>(gene)];
+    if (!(c.strict ? sum < c.bound : sum <= c.bound))
+      return &c;
+  }
+  return nullptr;
+}
+
 GeneLayout gene_layout(const ScenarioConfig& compiled) {
   if (compiled.has_task())
     return {};
+  if (compiled.robot().has_amphibian())
+    return amphibian_gene_layout(compiled.robot().amphibian());
   if (compiled.robot().has_hopper()) {
     return hopper_gene_layout(compiled.robot().hopper(), compiled.controller().sinusoid());
   }

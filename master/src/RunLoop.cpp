@@ -67,6 +67,7 @@ void RunLoop::start() {
   if (!checkpoint) {
     evolver_->initialize(rng_);
     recorder_.emplace(dir, config_.has_neat(), std::nullopt);
+    open_individuals();
     return;
   }
   recorded_ = *checkpoint;
@@ -91,9 +92,26 @@ void RunLoop::start() {
   summary_.best_generation = best_.generation();
   summary_.generations_done = first_;
   recorder_.emplace(dir, config_.has_neat(), first_);
+  open_individuals();
   recorder_->best(best_);
   log_of(options_).info("resuming {} after generation {}", dir.string(), recorded_.generation());
   finished_ = first_ >= total_;  // a finished run resumed: nothing left to do
+}
+
+// individuals.csv (record_individuals): the genes by the layout's names
+// (gene_<i> where it has none) and each medium's distance.
+void RunLoop::open_individuals() {
+  if (!config_.record_individuals())
+    return;
+  std::vector<std::string> genes;
+  const GeneLayout layout = gene_layout(scenario_);
+  for (std::size_t i = 0; i < layout.genes.size(); ++i)
+    genes.push_back(i < layout.names.size() ? layout.names[i] : "gene_" + std::to_string(i));
+  const std::vector<std::string> metrics =
+      scenario_.robot().has_amphibian()
+          ? std::vector<std::string>{"land_distance", "water_distance"}
+          : std::vector<std::string>{"distance"};
+  recorder_->open_individuals(genes, metrics);
 }
 
 // Stage "breed": generation_'s population from the last one's fitness.
@@ -269,6 +287,12 @@ void RunLoop::record(const std::optional<v1::Result>& solve_test) {
     row.solved = metric(*solve_test, "solved", 0.0) == 1.0 ? 1 : 0;
   }
   recorder_->generation(row);
+  if (config_.record_individuals()) {
+    std::vector<const v1::Genome*> genomes(results_.size());
+    for (std::size_t i = 0; i < genomes.size(); ++i)
+      genomes[i] = &tasks_[i * trials_].genome();
+    recorder_->individuals(gen, genomes, results_);
+  }
   recorder_->species(gen, evolver_->species_sizes());
 
   const v1::ChampionRecord champion =

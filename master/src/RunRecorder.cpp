@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cstdio>
@@ -119,7 +120,7 @@ void RunRecorder::Csv::row(const std::string& line) {
 }
 
 RunRecorder::RunRecorder(const fs::path& dir, bool neat, std::optional<std::uint32_t> resume_from)
-    : dir_(dir) {
+    : dir_(dir), resume_from_(resume_from) {
   if (dir.empty())
     return;  // records nothing
   fs::create_directories(dir / "champions");
@@ -211,6 +212,107 @@ void RunRecorder::checkpoint(const v1::RunCheckpoint& state) {
   if (dir_.empty())
     return;
   write_file_atomically(checkpoint_path(), state.SerializeAsString());
+}
+
+namespace {
+
+// Bytes of individuals.csv before its first row of generation >= `generation`
+// (the whole file if none): where a resumed run cuts it. Reads in blocks.
+std::uintmax_t offset_of_generation(const fs::path& path, const std::string& header,
+                                    std::uint32_t generation) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!in || !std::getline(in, line) || line != header)
+    throw Error(path.string() + ": missing or not the expected CSV header; cannot resume it");
+  std::uintmax_t offset = line.size() + 1;
+  while (std::getline(in, line)) {
+    std::uint32_t g = 0;
+    const auto [ptr, ec] = std::from_chars(line.data(), line.data() + line.size(), g);
+    if (ec != std::errc() || g >= generation || in.eof())  // a cut-off last row goes too
+      break;
+    offset += line.size() + 1;
+  }
+  return offset;
+}
+
+void append_number(std::string& out, double v) {
+  char buf[32];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, ptr);
+}
+
+void append_integer(std::string& out, std::uint64_t v) {
+  char buf[24];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, ptr);
+}
+
+}  // namespace
+
+void RunRecorder::open_individuals(const std::vector<std::string>& genes,
+                                   const std::vector<std::string>& metrics) {
+  if (dir_.empty())
+    return;
+  std::string header = "generation,individual,outcome,fitness";
+  for (const auto& g : genes)
+    header += "," + g;
+  for (const auto& m : metrics)
+    header += "," + m;
+  const fs::path path = dir_ / "individuals.csv";
+  if (resume_from_) {
+    const std::uintmax_t keep = offset_of_generation(path, header, *resume_from_);
+    std::error_code ec;
+    fs::resize_file(path, keep, ec);
+    if (ec)
+      throw Error(path.string() + ": cannot cut it for the resumed run: " + ec.message());
+  } else {
+    write_file_atomically(path, header + "\n");
+  }
+  individuals_.emplace(path, std::ios::binary | std::ios::app);
+  if (!*individuals_)
+    throw Error(path.string() + ": cannot open");
+  individual_metrics_ = metrics;
+}
+
+void RunRecorder::individuals(std::uint32_t generation, std::span<const v1::Genome* const> genomes,
+                              std::span<const v1::Result> results) {
+  if (!individuals_)
+    return;
+  std::string& out = row_buffer_;
+  out.clear();
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const v1::Result& r = results[i];
+    append_integer(out, generation);
+    out += ',';
+    append_integer(out, i);
+    out += ',';
+    std::string outcome = v1::Outcome_Name(r.outcome());
+    if (outcome.starts_with("OUTCOME_"))
+      outcome.erase(0, 8);
+    std::transform(outcome.begin(), outcome.end(), outcome.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    out += outcome;
+    out += ',';
+    append_number(out, r.fitness());
+    for (double g : genomes[i]->genes()) {
+      out += ',';
+      append_number(out, g);
+    }
+    for (const std::string& name : individual_metrics_) {
+      out += ',';
+      for (const auto& m : r.metrics()) {
+        if (m.name() == name) {
+          append_number(out, m.value());
+          break;
+        }
+      }
+    }
+    out += '\n';
+  }
+  individuals_->write(out.data(), static_cast<std::streamsize>(out.size()));
+  individuals_->flush();
+  if (!*individuals_)
+    throw Error((dir_ / "individuals.csv").string() + ": write failed");
 }
 
 std::vector<GenerationRow> RunRecorder::read_generations(const fs::path& dir) {

@@ -142,6 +142,11 @@ std::vector<std::string> hopper_short() {
           "--set", "scenario.duration=0.4"};
 }
 
+// The amphibian: 6 genomes, 0.4 s in each medium.
+std::vector<std::string> amphibian_short() {
+  return {"--set", "ga.population=6", "--set", "scenario.duration=0.4"};
+}
+
 const std::vector<Shipped>& shipped() {
   static const std::vector<Shipped> configs{
       Shipped{"quickstart.yaml", {"--set", "ga.population=6", "--set", "scenario.duration=0.4"}},
@@ -162,6 +167,9 @@ const std::vector<Shipped>& shipped() {
       Shipped{"chapter8/worm_sc.yaml", neat_short(6)},
       Shipped{"chapter8/worm_ic.yaml", neat_short(6)},
       Shipped{"chapter8/worm_ann.yaml", neat_short(6)},
+      Shipped{"chapter4/land.yaml", amphibian_short()},
+      Shipped{"chapter4/water.yaml", amphibian_short()},
+      Shipped{"chapter4/both.yaml", amphibian_short()},
       Shipped{"chapter3/trial1_front.yaml", fish_short(6)},
       Shipped{"chapter3/trial2_rear.yaml", fish_short(6)},
       Shipped{"chapter3/trial3_side.yaml", fish_short(6)},
@@ -201,6 +209,9 @@ const std::vector<Plan>& study_plans() {
       Plan{"chapter5/hopper.plan.yaml",
            {"--set", "ga.population=4", "--set", "scenario.duration=0.2"},
            5},
+      Plan{"chapter4/amphibian.plan.yaml",
+           {"--set", "ga.population=4", "--set", "scenario.duration=0.2"},
+           3},
       Plan{"chapter7/quadruped.plan.yaml", neat_short(4), 3},
       Plan{"chapter7/hexapod.plan.yaml", neat_short(4), 3},
       Plan{"chapter8/worm.plan.yaml", neat_short(4), 36},

@@ -350,5 +350,51 @@ TEST(ResumeHopper, RingSelectionResumesExactly) {
   EXPECT_EQ(expect_same_outputs(dir / "whole", dir / "two"), 2 + 9);
 }
 
+// Chapter 4's treatment 3 with every individual recorded: stopped by SIGINT
+// and resumed, individuals.csv ends byte-identical to a run never stopped,
+// and to one with two workers; it holds a row per individual in order.
+TEST(ResumeAmphibian, IndividualsCsvResumesExactly) {
+  const fs::path dir = scratch_dir("resume-amphibian");
+  auto args = [](const fs::path& out, int workers) {
+    return std::vector<std::string>{sinew(),
+                                    "run",
+                                    (source_dir() / "configs" / "chapter4" / "both.yaml").string(),
+                                    "--generations",
+                                    "8",
+                                    "--set",
+                                    "ga.population=10",
+                                    "--set",
+                                    "scenario.duration=0.3",
+                                    "--set",
+                                    "checkpoint_every=1",
+                                    "--workers",
+                                    std::to_string(workers),
+                                    "--out",
+                                    out.string(),
+                                    "--quiet"};
+  };
+  const auto whole = run_program(args(dir / "whole", 1));
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const std::string rows = read_file(dir / "whole" / "individuals.csv");
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 1 + 8 * 10);
+  EXPECT_THAT(rows, HasSubstr("generation,individual,outcome,fitness,fin_height,fin_width,"
+                              "body_width,arm_width,fin_friction,land_frequency,land_high_deg,"
+                              "land_low_deg,water_frequency,water_high_deg,water_low_deg,"
+                              "land_distance,water_distance\n0,0,ok,"));
+  EXPECT_THAT(rows, HasSubstr("\n7,9,"));
+  Background master(args(dir / "cut", 1), dir / "cut.log");
+  ASSERT_TRUE(wait_for_rows(dir / "cut" / "generations.csv", 2));
+  master.signal(SIGINT);
+  ASSERT_EQ(master.wait(60s), 130) << read_file(dir / "cut.log");
+  ASSERT_LT(csv_rows(dir / "cut" / "generations.csv"), 8);
+  const auto resumed = run_program({sinew(), "run", "--resume", (dir / "cut").string(), "--quiet"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(read_file(dir / "cut" / "individuals.csv"), rows);
+  expect_same_outputs(dir / "whole", dir / "cut");
+  const auto two = run_program(args(dir / "two", 2));
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(read_file(dir / "two" / "individuals.csv"), rows);
+}
+
 }  // namespace
 }  // namespace sinew::test

@@ -206,5 +206,45 @@ TEST_F(EvalCli, HelpSaysWhatItDoes) {
   EXPECT_THAT(o.out, HasSubstr("benchmark task"));
 }
 
+// The swap test of section 4.3.5 as one command: --body-from takes the
+// amphibian's body genes (0-4) from one champion, the controllers from the
+// other; --set scenario.medium=water puts a land champion in water.
+TEST_F(EvalCli, SwapTestPutsOneChampionsBodyUnderTheOthersControllers) {
+  std::ofstream(dir_ / "amph.yaml")
+      << "name: swap\nscenario:\n  duration: 0.5\n  physics: {stepper: exact}\n"
+         "  medium: water\n  water: {depth: 1}\n  robot: {amphibian: {}}\n"
+         "  controller: {sinusoid: {}}\n";
+  auto champion = [&](const char* file, const char* genes) {
+    std::ofstream(dir_ / file) << "{\"generation\": 3, \"seed\": \"9\", \"genome\": {\"genes\": ["
+                               << genes << "]}}";
+  };
+  //                 fin h  fin w  body   arm   fric  f    hi  lo   f     hi  lo
+  champion("land.json", "0.05, 0.02, 0.045, 0.03, 1.0, 1.0, 70, -70, 0.3, 10, -10");
+  champion("water.json", "0.015, 0.015, 0.05, 0.02, 0.8, 0.5, 20, -20, 0.6, 65, -65");
+  std::ofstream(dir_ / "swapped.json")
+      << "{\"genes\": [0.05, 0.02, 0.045, 0.03, 1.0, 0.5, 20, -20, 0.6, 65, -65]}";
+  const auto swapped = run("--config amph.yaml --champion water.json --body-from land.json");
+  ASSERT_EQ(swapped.code, 0) << swapped.err;
+  const auto by_hand = run("--config amph.yaml --genome swapped.json --seed 9");
+  ASSERT_EQ(by_hand.code, 0) << by_hand.err;
+  EXPECT_EQ(swapped.out, by_hand.out);
+  EXPECT_THAT(swapped.out, HasSubstr("water_distance "));
+  const auto own = run("--config amph.yaml --champion water.json");
+  ASSERT_EQ(own.code, 0) << own.err;
+  EXPECT_NE(swapped.out, own.out);  // the body matters
+  // A land champion in water, with its own water genes.
+  const auto moved = run("--config amph.yaml --champion land.json --set scenario.medium=land");
+  ASSERT_EQ(moved.code, 0) << moved.err;
+  EXPECT_THAT(moved.out, HasSubstr("land_distance "));
+  // Mistakes: another robot, a genome of another size.
+  const auto other = run("--config config.yaml --champion land.json --body-from land.json");
+  EXPECT_EQ(other.code, 2);
+  EXPECT_THAT(other.err, HasSubstr("--body-from: only the amphibian"));
+  std::ofstream(dir_ / "short.json") << "{\"genome\": {\"genes\": [0.05, 0.02]}}";
+  const auto bad = run("--config amph.yaml --champion water.json --body-from short.json");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("11 genes"));
+}
+
 }  // namespace
 }  // namespace sinew::worker

@@ -20,6 +20,7 @@
 #include "sinew/common/Results.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
+#include "sinew/common/robots/Amphibian.hpp"
 #include "sinew/worker/Simulation.hpp"
 
 namespace {
@@ -100,6 +101,24 @@ void write_trace(const fs::path& path, const sinew::worker::EvaluationTrace& t) 
     throw sinew::ConfigError(path.string() + ": cannot write file");
 }
 
+// The swap test: the amphibian's morphology genes from another champion.
+void swap_body(const sinew::v1::ExperimentConfig& config, const fs::path& file,
+               sinew::v1::Genome& g) {
+  if (!config.scenario().robot().has_amphibian())
+    throw sinew::ConfigError(
+        "--body-from: only the amphibian (scenario.robot.amphibian) has a "
+        "body in its genome");
+  sinew::v1::ChampionRecord body;
+  parse_json(file, body);
+  const int n = sinew::kAmphibianBodyGenes;
+  if (body.genome().genes_size() != sinew::kAmphibianGenes ||
+      g.genes_size() != sinew::kAmphibianGenes)
+    throw sinew::ConfigError("--body-from: " + file.string() + " and the evaluated genome must " +
+                             "both have the amphibian's 11 genes");
+  for (int i = 0; i < n; ++i)
+    g.set_genes(i, body.genome().genes(i));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -129,6 +148,11 @@ int main(int argc, char** argv) {
       app.add_option("--genome", genome_file,
                      "a bare Genome JSON ({\"genes\": [...]}, {\"neat\": {...}} or both)");
   champion->excludes(genome);
+  std::string body_file;
+  app.add_option("--body-from", body_file,
+                 "the amphibian: take the body (genes 0-4 of table 4.1) from this champion's "
+                 "genome and the controllers from --champion/--genome (the swap test of "
+                 "section 4.3.5)");
   app.add_option("--seed", seed,
                  "evaluation seed (default: the champion's seed, or 0 with --genome; a champion of "
                  "a run with several trials replays them all and prints their mean)");
@@ -175,6 +199,8 @@ int main(int argc, char** argv) {
     }
     if (seed)
       eval_seed = *seed;
+    if (!body_file.empty())
+      swap_body(config, body_file, g);
 
     if (config.scenario().has_task() && (physics_only || !trace_file.empty())) {
       throw sinew::ConfigError(

@@ -116,13 +116,28 @@ std::vector<Genes> GeneticAlgorithm::initial_population(Rng& rng) const {
   population.reserve(count);
   for (std::size_t p = 0; p < count; ++p) {
     Genes genes;
-    genes.reserve(layout_.genes.size());
-    for (const GeneSpec& g : layout_.genes) {
-      genes.push_back(g.has_initial ? g.initial : rng.uniform(g.lo, g.hi));
+    for (int attempt = 0;; ++attempt) {
+      genes.clear();
+      genes.reserve(layout_.genes.size());
+      for (const GeneSpec& g : layout_.genes) {
+        genes.push_back(g.has_initial ? g.initial : rng.uniform(g.lo, g.hi));
+      }
+      const GeneConstraint* broken = broken_constraint(layout_, genes);
+      if (broken == nullptr)
+        break;
+      if (attempt + 1 == kMaxInitialDraws) {
+        throw ConfigError("gene layout: no genome drawn within the bounds satisfies \"" +
+                          broken->what + "\" in " + std::to_string(kMaxInitialDraws) +
+                          " draws; widen the bound");
+      }
     }
     population.push_back(std::move(genes));
   }
   return population;
+}
+
+bool GeneticAlgorithm::feasible(const Genes& genes) const {
+  return broken_constraint(layout_, genes) == nullptr;
 }
 
 std::vector<Genes> GeneticAlgorithm::next_generation(std::span<const Genes> population,
@@ -132,8 +147,13 @@ std::vector<Genes> GeneticAlgorithm::next_generation(std::span<const Genes> popu
     throw Error("GeneticAlgorithm: " + std::to_string(population.size()) + " genomes and " +
                 std::to_string(fitness.size()) + " fitness values");
   }
-  for (const Genes& g : population)
-    check_size(g, layout_.genes.size(), "a genome");
+  for (std::size_t i = 0; i < population.size(); ++i) {
+    check_size(population[i], layout_.genes.size(), "a genome");
+    if (const GeneConstraint* broken = broken_constraint(layout_, population[i])) {
+      throw Error("GeneticAlgorithm: genome " + std::to_string(i) +
+                  " of the population breaks the constraint " + broken->what);
+    }
+  }
 
   const auto count = static_cast<std::size_t>(config_.population());
   std::vector<Genes> next;
@@ -160,17 +180,28 @@ std::vector<Genes> GeneticAlgorithm::next_generation(std::span<const Genes> popu
   // Reproduce: the rest, one child at a time in the documented draw order.
   // Under ring selection the child at position p draws its parents from
   // p's neighbours in this generation.
+  // A child that breaks a constraint between genes is bred again from
+  // fresh draws (docs/ga.md, "Constraints"); after kMaxBreedAttempts it is
+  // its last first parent, unchanged (feasible, as the population is).
   while (next.size() < count) {
     const std::size_t position = next.size() % population.size();
-    const Genes& a = population[tournament_at(fitness, position, rng)];
     Genes child;
-    if (rng.chance(config_.crossover_rate())) {
-      const Genes& b = population[tournament_at(fitness, position, rng)];
-      child = crossover(a, b, rng);
-    } else {
-      child = a;
+    for (int attempt = 0;; ++attempt) {
+      const Genes& a = population[tournament_at(fitness, position, rng)];
+      if (rng.chance(config_.crossover_rate())) {
+        const Genes& b = population[tournament_at(fitness, position, rng)];
+        child = crossover(a, b, rng);
+      } else {
+        child = a;
+      }
+      mutate(child, rng);
+      if (feasible(child))
+        break;
+      if (attempt + 1 == kMaxBreedAttempts) {
+        child = a;
+        break;
+      }
     }
-    mutate(child, rng);
     next.push_back(std::move(child));
   }
   return next;
@@ -242,16 +273,23 @@ std::size_t GeneticAlgorithm::mutate(Genes& genes, Rng& rng) const {
   const double sigma = config_.mutation_sigma();
   const double floor = config_.mutation_sigma_floor();
   std::size_t steps = 0;
-  for (std::size_t i = 0; i < genes.size(); ++i) {
-    if (!rng.chance(rate))
-      continue;
+  // Relative to the value as the dissertation has it; the floor keeps genes
+  // at or near zero from freezing.
+  auto step = [&](std::size_t i) {
     const GeneSpec& g = layout_.genes[i];
     const double v = genes[i];
-    // Relative to the value as the dissertation has it; the floor keeps genes
-    // at or near zero from freezing.
     const double sd = std::max(sigma * std::abs(v), floor * (g.hi - g.lo));
     genes[i] = rng.normal(v, sd);
     ++steps;
+  };
+  if (config_.mutation_scope() == v1::GaConfig::PER_GENOME) {
+    if (rng.chance(rate))
+      step(static_cast<std::size_t>(rng.below(genes.size())));
+  } else {
+    for (std::size_t i = 0; i < genes.size(); ++i) {
+      if (rng.chance(rate))
+        step(i);
+    }
   }
   repair(genes);
   return steps;

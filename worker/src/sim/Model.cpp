@@ -6,6 +6,7 @@
 
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Scenario.hpp"
+#include "sinew/common/robots/Amphibian.hpp"
 #include "sinew/common/robots/Hopper.hpp"
 
 namespace sinew::worker {
@@ -91,6 +92,9 @@ BodyModel compile_body(const v1::Body& b, const std::string& path) {
       break;
   }
   m.ground_contact = b.ground_contact();
+  m.friction = b.friction();
+  if (!std::isfinite(m.friction))
+    fail(path + ".friction", "must be finite");
   m.mass_offset = to_vec(b.mass_offset());
   if (!finite(m.mass_offset))
     fail(path + ".mass_offset", "must be finite");
@@ -203,8 +207,9 @@ JointModel compile_joint(const v1::Joint& j, const std::unordered_map<std::strin
   m.axes = m.type == v1::Joint::UNIVERSAL ? 2 : 1;
   motor_axes += m.axes;
   m.velocity = j.drive() == v1::Joint::VELOCITY;
-  if (m.velocity && m.type != v1::Joint::HINGE)
-    fail(path + ".drive", "velocity drive is for hinges only");
+  m.passive = j.drive() == v1::Joint::PASSIVE;
+  if ((m.velocity || m.passive) && m.type != v1::Joint::HINGE)
+    fail(path + ".drive", "velocity and passive drives are for hinges only");
   if (m.velocity) {
     check_finite(j.max_speed(), path + ".max_speed");
     m.lo[0] = -j.max_speed();
@@ -231,6 +236,29 @@ JointModel compile_joint(const v1::Joint& j, const std::unordered_map<std::strin
   if (m.max_force < 0 || m.max_speed < 0)
     fail(path, "max_force and max_speed must be >= 0");
   return m;
+}
+
+// The amphibian's media and fitness references, and its nominal shape in
+// the first medium it runs in.
+void compile_amphibian(const v1::ScenarioConfig& scenario, CompiledScenario& out) {
+  CompiledScenario::Amphibian a;
+  a.robot = scenario.robot().amphibian();
+  a.land = scenario.medium() != v1::ScenarioConfig::WATER;
+  a.in_water = scenario.medium() != v1::ScenarioConfig::LAND;
+  a.water.set_medium(v1::ScenarioConfig::WATER);
+  *a.water.mutable_water() = scenario.water();
+  a.land_reference = scenario.amphibious().land_reference();
+  a.water_reference = scenario.amphibious().water_reference();
+  for (double r : {a.land_reference, a.water_reference}) {
+    if (!(r > 0) || !std::isfinite(r))
+      fail("amphibious", "land_reference and water_reference must be positive");
+  }
+  v1::ScenarioConfig nominal;
+  *nominal.mutable_robot()->mutable_description() = make_amphibian(
+      a.robot, amphibian_nominal(), a.land ? AmphibianMedium::kLand : AmphibianMedium::kWater);
+  check_scenario(nominal, "");
+  compile_robot(nominal.robot().description(), out);
+  out.amphibian = std::move(a);
 }
 
 }  // namespace
@@ -274,6 +302,9 @@ std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenar
         make_hopper(*out->hopper, hopper_nominal(*out->hopper));
     check_scenario(nominal, "");
     compile_robot(nominal.robot().description(), *out);
+  } else if (scenario.robot().has_amphibian()) {
+    check_scenario(scenario, "");
+    compile_amphibian(scenario, *out);
   } else if (scenario.robot().has_description()) {
     check_scenario(scenario, "");
     compile_robot(scenario.robot().description(), *out);

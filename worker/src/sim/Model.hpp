@@ -31,6 +31,7 @@ struct BodyModel {
   int touch_sensor = -1;       // index into touch buffers, or -1
   bool ground_contact = true;  // false: passes through the ground
   Vec3 mass_offset{};          // m, body frame: centre of mass from the shape's centre
+  double friction = -1.0;      // Coulomb coefficient of its contacts; < 0: physics.friction
 };
 
 struct JointModel {
@@ -48,6 +49,7 @@ struct JointModel {
   std::array<double, 2> lo{};
   std::array<double, 2> hi{};
   bool velocity = false;   // continuous rotation, no stops (hinge only)
+  bool passive = false;    // no servo, stops exactly at lo/hi, max_force is friction (hinge only)
   double max_force = 0.0;  // N m per axis; 0 = passive
   double max_speed = 0.0;  // rad/s per axis
   int muscle_group = -1;   // DMM group driving it, -1 if none
@@ -135,6 +137,18 @@ class CompiledScenario {
   // them from the genome with compile_robot.
   std::optional<v1::HopperConfig> hopper;
   v1::SinusoidControllerConfig sinusoid;
+  // The chapter 4 amphibian (control.kind == kSinusoid): bodies and joints
+  // above are its nominal shape; each evaluation rebuilds them (and the
+  // water's faces) from the genome, once per medium it runs in.
+  struct Amphibian {
+    v1::AmphibianConfig robot;
+    v1::ScenarioConfig water;      // medium water and scenario.water, for compile_water
+    bool land = false;             // runs on land (medium land or both)
+    bool in_water = false;         // runs in water (medium water or both)
+    double land_reference = 1.0;   // m (medium both)
+    double water_reference = 1.0;  // m (medium both)
+  };
+  std::optional<Amphibian> amphibian;
 };
 
 // Replaces out's bodies, joints, torso and their counts by the robot's,

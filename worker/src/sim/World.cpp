@@ -128,8 +128,8 @@ World::World(const CompiledScenario& model) : model_(model) {
     const unsigned long robot = model.self_collision ? kRobotBit : 0;
     dGeomSetCategoryBits(geom, b.ground_contact ? kRobotBit : kGhostBit);
     dGeomSetCollideBits(geom, robot | (b.ground_contact ? kGroundBit : 0));
-    // Geom data: touch sensor index + 1, or 0 for none.
-    dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(b.touch_sensor + 1)));
+    // Geom data: body index + 1 (the ground's is 0).
+    dGeomSetData(geom, reinterpret_cast<void*>(static_cast<std::intptr_t>(i + 1)));
     bodies_.push_back(body);
     geoms_.push_back(geom);
   }
@@ -159,11 +159,14 @@ World::World(const CompiledScenario& model) : model_(model) {
       dJointAttach(j, parent, child);
       dJointSetHingeAnchor(j, jm.anchor[0], jm.anchor[1], jm.anchor[2]);
       dJointSetHingeAxis(j, jm.axis1[0], jm.axis1[1], jm.axis1[2]);
-      if (!jm.velocity) {  // continuous rotation: no stops
-        dJointSetHingeParam(j, dParamLoStop, jm.lo[0] - kStopMargin);
-        dJointSetHingeParam(j, dParamHiStop, jm.hi[0] + kStopMargin);
+      // Continuous rotation: no stops. A passive hinge has no servo to
+      // kick at a stop, so its stops are exactly its limits.
+      const double margin = jm.passive ? 0.0 : kStopMargin;
+      if (!jm.velocity) {
+        dJointSetHingeParam(j, dParamLoStop, jm.lo[0] - margin);
+        dJointSetHingeParam(j, dParamHiStop, jm.hi[0] + margin);
       }
-      dJointSetHingeParam(j, dParamFMax, jm.max_force);
+      dJointSetHingeParam(j, dParamFMax, jm.max_force);  // passive: friction, speed 0
     }
     joints_.push_back(j);
   }
@@ -218,7 +221,7 @@ void World::actuate(const double* targets, const double* angles) {
   const double gain = 1.0 / model_.control.control_period;  // 1/s
   for (std::size_t i = 0; i < joints_.size(); ++i) {
     const JointModel& jm = model_.joints[i];
-    if (jm.axes == 0)
+    if (jm.axes == 0 || jm.passive)
       continue;
     const int k = jm.first_axis;
     if (jm.velocity) {  // the target is a speed within lo..hi
@@ -252,17 +255,31 @@ void World::contact(dGeomID a, dGeomID b) {
   if (n <= 0)
     return;
   contact_count_ += n;
+  const BodyModel* first = body_of(a);
+  const BodyModel* second = body_of(b);
+  // A body's own friction or physics.friction; against the ground, the
+  // body's; between two bodies, the lower.
+  auto own = [&](const BodyModel* m) { return m->friction >= 0 ? m->friction : surface_.mu; };
+  const double mu = first == nullptr    ? own(second)
+                    : second == nullptr ? own(first)
+                                        : std::min(own(first), own(second));
   for (int i = 0; i < n; ++i) {
     dContact& c = contacts_[static_cast<std::size_t>(i)];
     c.surface = surface_;
+    c.surface.mu = mu;
     dJointID joint = dJointCreateContact(world_, contact_group_, &c);
     dJointAttach(joint, ba, bb);
   }
   if (a == ground_ || b == ground_) {
-    const auto sensor = reinterpret_cast<std::intptr_t>(dGeomGetData(a == ground_ ? b : a));
-    if (sensor > 0)
-      touch_[static_cast<std::size_t>(sensor - 1)] = 1;
+    const BodyModel* touching = a == ground_ ? second : first;
+    if (touching != nullptr && touching->touch_sensor >= 0)
+      touch_[static_cast<std::size_t>(touching->touch_sensor)] = 1;
   }
+}
+
+const BodyModel* World::body_of(dGeomID g) const {
+  const auto index = reinterpret_cast<std::intptr_t>(dGeomGetData(g));
+  return index > 0 ? &model_.bodies[static_cast<std::size_t>(index - 1)] : nullptr;
 }
 
 void World::collide() {

@@ -68,6 +68,7 @@ class World {
  private:
   static void near_callback(void* data, dGeomID a, dGeomID b);
   void contact(dGeomID a, dGeomID b);
+  const BodyModel* body_of(dGeomID g) const;  // nullptr for the ground
 
   const CompiledScenario& model_;
   dWorldID world_ = nullptr;

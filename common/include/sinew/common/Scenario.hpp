@@ -3,8 +3,10 @@
 #include <google/protobuf/message_lite.h>
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "sinew/v1/config.pb.h"
@@ -64,15 +66,33 @@ struct GeneSpec {
   double initial = 0.0;
 };
 
+// A linear constraint between genes: the sum of coefficient x gene over
+// `terms` is at most `bound` (below it, if `strict`). `what` says it in words
+// for errors ("fin width <= arm width").
+struct GeneConstraint {
+  std::vector<std::pair<int, double>> terms;  // gene index, coefficient
+  double bound = 0.0;
+  bool strict = false;
+  std::string what;
+};
+
 // The genome a scenario's controller needs: the genes in order, grouped in
-// blocks (one muscle group each) that crossover exchanges whole.
+// blocks (one muscle group each) that crossover exchanges whole, and the
+// constraints between genes a genome must satisfy (the chapter 4
+// amphibian's; the GA resamples a genome that breaks one, docs/ga.md).
 struct GeneLayout {
   std::vector<GeneSpec> genes;
   int block_size = 1;
+  std::vector<GeneConstraint> constraints;
+  std::vector<std::string> names;  // one per gene, or none (individuals.csv: gene_<index>)
 };
 
+// The first constraint of `layout` that `genes` breaks (a NaN sum breaks
+// it), or nullptr. `genes` must have the layout's size.
+const GeneConstraint* broken_constraint(const GeneLayout& layout, std::span<const double> genes);
+
 // The real-valued genome of a compiled scenario: the DMM controller's, the
-// hopper's (table 5.1), or the DMM half of a hybrid (sc, ic) network
+// hopper's (table 5.1), the amphibian's (table 4.1), or the DMM half of a hybrid (sc, ic) network
 // controller's. Empty for an
 // ANN-only controller and a benchmark task.
 GeneLayout gene_layout(const ScenarioConfig& compiled_scenario);

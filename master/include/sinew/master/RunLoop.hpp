@@ -78,6 +78,7 @@ class RunLoop {
   std::uint64_t evaluations_left() const;
 
  private:
+  void open_individuals();
   using Clock = std::chrono::steady_clock;
 
   void start();

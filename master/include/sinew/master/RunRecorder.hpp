@@ -4,12 +4,14 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "sinew/master/Evolver.hpp"
 #include "sinew/v1/checkpoint.pb.h"
 #include "sinew/v1/config.pb.h"
+#include "sinew/v1/wire.pb.h"
 
 namespace sinew::master {
 
@@ -84,6 +86,21 @@ class RunRecorder {
   void solver(const v1::ChampionRecord& record);    // champions/solver.json
   void checkpoint(const v1::RunCheckpoint& state);  // checkpoint.pb
 
+  // individuals.csv (record_individuals): one row per evaluated individual,
+  // generation,individual,outcome,fitness, then a column per gene and per
+  // metric named here. Call once, after construction: a resumed run keeps
+  // the rows of generations before the one it resumes from (the file is cut
+  // there) and appends the rest, so it ends byte-identical to one that never
+  // stopped. Throws sinew::Error naming the file if it cannot be written or,
+  // resumed, is missing or has another header.
+  void open_individuals(const std::vector<std::string>& genes,
+                        const std::vector<std::string>& metrics);
+  // A generation's rows, in individual order (genomes[i] scored results[i];
+  // a metric a result lacks is an empty cell), written in one buffered
+  // write and flushed before the generation's checkpoint can be.
+  void individuals(std::uint32_t generation, std::span<const v1::Genome* const> genomes,
+                   std::span<const v1::Result> results);
+
   std::filesystem::path checkpoint_path() const { return dir_ / "checkpoint.pb"; }
 
   // The rows of a run's generations.csv, for studies and reports. Throws
@@ -103,6 +120,10 @@ class RunRecorder {
   };
 
   std::filesystem::path dir_;
+  std::optional<std::uint32_t> resume_from_;
+  std::optional<std::ofstream> individuals_;
+  std::vector<std::string> individual_metrics_;
+  std::string row_buffer_;  // a generation's individuals.csv rows
   std::optional<Csv> generations_;
   std::optional<Csv> timings_;
   std::optional<Csv> failures_;

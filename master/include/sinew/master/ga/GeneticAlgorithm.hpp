@@ -34,10 +34,21 @@ class GeneticAlgorithm {
   const v1::GaConfig& config() const { return config_; }
   const GeneLayout& layout() const { return layout_; }
 
+  // Draws a genome breaking a constraint between genes gets before it is
+  // refused (initial population: ConfigError) or, for a child, replaced by
+  // its first parent (docs/ga.md, "Constraints").
+  static constexpr int kMaxInitialDraws = 100000;
+  static constexpr int kMaxBreedAttempts = 1000;
+
   // config.population() genomes: genes with an initial value start there,
   // the others uniform in [lo, hi). Draws: genome by genome, gene by gene,
-  // one uniform per gene without an initial value.
+  // one uniform per gene without an initial value; a genome that breaks one
+  // of layout.constraints is drawn again (rejection sampling: uniform over
+  // the feasible region). Throws ConfigError if kMaxInitialDraws draws in a
+  // row break a constraint.
   std::vector<Genes> initial_population(Rng& rng) const;
+  // Whether `genes` satisfy every constraint of the layout.
+  bool feasible(const Genes& genes) const;
 
   // config.population() genomes, from this generation and its fitness (same
   // order, same non-zero size; NaN counts as the worst). The min(elitism,
@@ -45,11 +56,13 @@ class GeneticAlgorithm {
   // lower index; they draw nothing. Each other child, in order, draws:
   //   tournament_at (parent a); one uniform, always (crossover or not);
   //   if crossover: tournament_at (parent b, may equal a), then crossover(a, b);
-  //   mutate(child).
+  //   mutate(child);
+  //   if the child breaks a constraint of the layout, all of that again,
+  //   up to kMaxBreedAttempts times, then the child is that attempt's parent a.
   // The child's position p is its index in the new generation (elites
   // included) modulo the population's size.
-  // Throws sinew::Error if the sizes disagree or a genome does not match the
-  // layout.
+  // Throws sinew::Error if the sizes disagree, a genome does not match the
+  // layout or breaks one of its constraints.
   std::vector<Genes> next_generation(std::span<const Genes> population,
                                      std::span<const double> fitness, Rng& rng) const;
 
@@ -74,6 +87,8 @@ class GeneticAlgorithm {
   // Each gene, in order, draws one uniform; with probability mutation_rate it
   // then draws one normal and moves by N(0, sd), where
   //   sd = max(mutation_sigma * |v|, mutation_sigma_floor * (hi - lo)).
+  // With mutation_scope per_genome: one uniform; with probability
+  // mutation_rate one below(genes) picks the gene, which moves the same way.
   // Then repairs the genome. Returns how many genes drew a step (a step can
   // leave a gene where it was if repair clamps it back to the bound it sat on).
   std::size_t mutate(Genes& genes, Rng& rng) const;

@@ -1,0 +1,38 @@
+# Dissertation chapter 4, treatment 2: the amphibious robot with passive fin
+# hinges (docs/physics.md, "The amphibian"), evolved in water only (still water, 1 m deep); fitness: distance in 10 s.
+#   11 genes (table 4.1): fin height and width, body width, arm width, fin
+#   friction, and per medium the arms' frequency and high and low limits;
+#   constraints fin width <= arm width, body + 2 arms <= max_total_width,
+#   low < high (the GA resamples a child that breaks one: docs/ga.md)
+#   population 250, 400 generations, 20 replicates (seeds 1-20); elitism of
+#   the best; tournament of 3; single-point crossover 25%; mutation 30% per
+#   genome (one gene)
+# One replicate: sinew run configs/chapter4/water.yaml --seed 1
+# All three treatments: sinew experiment configs/chapter4/amphibian.plan.yaml
+name: ch4-water
+seed: 1
+generations: 400
+ga:
+  population: 250
+  tournament_size: 3
+  elitism: 1
+  crossover: single_point
+  crossover_rate: 0.25
+  mutation_scope: per_genome
+  mutation_rate: 0.3
+scenario:
+  duration: 10
+  timestep: 0.005
+  control_period: 0.01
+  physics:
+    stepper: exact
+  medium: water
+  water:
+    depth: 1
+  amphibious:
+    land_reference: 0.5
+    water_reference: 0.5
+  robot:
+    amphibian: {}
+  controller:
+    sinusoid: {}
