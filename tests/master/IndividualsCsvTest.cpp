@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -100,9 +101,9 @@ TEST(IndividualsCsv, ResumedRunEndsByteIdentical) {
   {
     RunRecorder recorder(resumed, false, 2u);  // the checkpoint was after generation 1
     recorder.open_individuals(kGenes, kMetrics);
-    EXPECT_EQ(std::count(read_file(resumed / "individuals.csv").begin(),
-                         read_file(resumed / "individuals.csv").end(), '\n'),
-              1 + 2 * 3);
+    const std::string kept = read_file(resumed / "individuals.csv");
+    EXPECT_EQ(std::count(kept.begin(), kept.end(), '\n'), 1 + 2 * 3);
+    EXPECT_EQ(kept.back(), '\n');
     for (std::uint32_t g = 2; g < 5; ++g)
       write(recorder, g);
   }

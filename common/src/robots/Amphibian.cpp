@@ -13,7 +13,8 @@ namespace {
 using robots::set;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kClearance = 0.001;  // m: on land the lowest point starts this far up
+constexpr double kClearance = 0.001;   // m: on land the lowest point starts this far up
+constexpr double kServoLimitDeg = 70;  // the arm servos' range, +- (table 4.1's limits)
 
 struct Bound {
   double lo, hi;
@@ -63,7 +64,9 @@ v1::Joint* add_hinge(v1::RobotDescription& robot, const std::string& name,
   j->set_parent(parent);
   j->set_child(name);
   set(j->mutable_anchor(), x, y, z);
-  set(j->mutable_axis1(), 0, 1, 0);  // + turns the fin's lower edge backwards
+  // ODE's hinge angle grows as the child turns the negative way about the
+  // axis: about -y, + turns the fin's lower edge backwards (towards -x).
+  set(j->mutable_axis1(), 0, -1, 0);
   j->set_lo1(lo);
   j->set_hi1(hi);
   return j;
@@ -165,11 +168,11 @@ v1::RobotDescription make_amphibian(const v1::AmphibianConfig& cfg, const Amphib
     drives->clear();
   for (const auto& [side, s] : sides) {
     auto* j = add_hinge(robot, std::string(side) + "_arm", "body", x, s * g.body_width / 2, z,
-                        c.low_deg * kDeg, c.high_deg * kDeg);
+                        -kServoLimitDeg * kDeg, kServoLimitDeg * kDeg);
     j->set_max_force(cfg.max_force());
     j->set_max_speed(cfg.max_speed());
     if (drives != nullptr)
-      drives->push_back({c.frequency, 0.0});
+      drives->push_back({c.frequency, 0.0, c.low_deg * kDeg, c.high_deg * kDeg});
   }
   for (const auto& [side, s] : sides) {
     auto* j = add_hinge(robot, std::string(side) + "_fin", std::string(side) + "_arm", x, s * arm_y,

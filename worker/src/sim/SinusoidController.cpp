@@ -14,8 +14,15 @@ bool SinusoidController::load(const CompiledScenario& model, const std::vector<S
     return false;
   }
   waves_.clear();
-  for (const SineDrive& d : drives)
-    waves_.push_back({2.0 * std::numbers::pi * d.frequency, d.phase});
+  for (std::size_t i = 0; i < drives.size(); ++i) {
+    const SineDrive& d = drives[i];
+    const JointModel& j = model.joints[i];
+    // Axis 1 sweeps the drive's range, or the joint's whole range.
+    const double lo = std::isnan(d.low) ? j.lo[0] : d.low;
+    const double hi = std::isnan(d.high) ? j.hi[0] : d.high;
+    waves_.push_back(
+        {2.0 * std::numbers::pi * d.frequency, d.phase, 0.5 * (lo + hi), 0.5 * (hi - lo)});
+  }
   return true;
 }
 
@@ -23,12 +30,11 @@ void SinusoidController::targets(double t, double* out) const {
   for (std::size_t i = 0; i < waves_.size(); ++i) {
     const JointModel& j = model_->joints[i];
     double* target = out + j.first_axis;
-    for (int a = 0; a < j.axes; ++a) {
-      const double middle = 0.5 * (j.lo[a] + j.hi[a]);
-      const double half = 0.5 * (j.hi[a] - j.lo[a]);
-      const double wave = a == 0 ? std::sin(waves_[i].omega * t + waves_[i].phase) : 0.0;
-      target[a] = middle + half * wave;
-    }
+    if (j.axes == 0)
+      continue;
+    target[0] = waves_[i].middle + waves_[i].half * std::sin(waves_[i].omega * t + waves_[i].phase);
+    if (j.axes == 2)
+      target[1] = 0.5 * (j.lo[1] + j.hi[1]);
   }
 }
 

@@ -14,8 +14,8 @@ namespace sinew::worker {
 
 class SinusoidController {
  public:
-  // One drive per joint of `model`, in joint order. False with `error` set
-  // if the counts differ.
+  // One drive per joint of `model`, in joint order, each sweeping its
+  // range (or its joint's). False with `error` set if the counts differ.
   bool load(const CompiledScenario& model, const std::vector<SineDrive>& drives,
             std::string& error);
 
@@ -25,8 +25,10 @@ class SinusoidController {
 
  private:
   struct Wave {
-    double omega = 0.0;  // rad/s
-    double phase = 0.0;  // rad
+    double omega = 0.0;   // rad/s
+    double phase = 0.0;   // rad
+    double middle = 0.0;  // rad, axis 1's
+    double half = 0.0;    // rad, half axis 1's swing
   };
   const CompiledScenario* model_ = nullptr;
   std::vector<Wave> waves_;  // per joint

@@ -75,10 +75,10 @@ enum class AmphibianMedium { kLand, kWater };
 // The robot for one medium, at rest at t = 0: on land standing on the
 // ground with its lowest point 1 mm up, in water with the body's centre at
 // water_start_height. Bodies: body, left_arm, right_arm, left_fin,
-// right_fin; joints: left_arm, right_arm (servos over the medium's low..high
-// limits), left_fin, right_fin (passive, stops at 0 and fin_fold_deg). If
-// `drives` is given it receives one SineDrive per joint: the medium's
-// frequency for the arms, none for the fins.
+// right_fin; joints: left_arm, right_arm (servos of +-70 degrees), left_fin,
+// right_fin (passive, stops at 0 and fin_fold_deg). If `drives` is given it
+// receives one SineDrive per joint: for the arms the medium's frequency over
+// its low..high limits, nothing for the fins.
 v1::RobotDescription make_amphibian(const v1::AmphibianConfig& cfg, const AmphibianGenes& genes,
                                     AmphibianMedium medium,
                                     std::vector<SineDrive>* drives = nullptr);

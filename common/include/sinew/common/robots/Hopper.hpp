@@ -6,6 +6,7 @@
 // every genome and compiles the description like any other robot.
 
 #include <array>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -61,9 +62,13 @@ bool decode_hopper(const v1::HopperConfig& cfg, const v1::SinusoidControllerConf
 
 // The sinusoid of one joint, in joint order: target = middle of its range
 // + half its range x sin(2 pi frequency t + phase).
+// The amphibian gives the wave its own range inside the joint's (its evolved
+// low and high limits inside the servo's).
 struct SineDrive {
-  double frequency = 0.0;  // Hz
-  double phase = 0.0;      // rad
+  double frequency = 0.0;                                  // Hz
+  double phase = 0.0;                                      // rad
+  double low = std::numeric_limits<double>::quiet_NaN();   // rad; NaN: the joint's lo
+  double high = std::numeric_limits<double>::quiet_NaN();  // rad; NaN: the joint's hi
 };
 
 // The hopper as a description (docs/physics.md, "The hopper"), standing at
