@@ -12,6 +12,7 @@ add_library(sinew_common STATIC
     src/Random.cpp
     src/Scenario.cpp
     src/Results.cpp
+    src/robots/Amphibian.cpp
     src/robots/Fish.cpp
     src/robots/Hexapod.cpp
     src/robots/Hopper.cpp

@@ -23,6 +23,7 @@
 #include "sinew/common/Results.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
+#include "sinew/common/robots/Amphibian.hpp"
 #include "sinew/worker/Simulation.hpp"
 
 namespace {
@@ -116,7 +117,7 @@ struct ReplayRequest {
 // be and is not.
 void check_recording(const sinew::v1::ChampionRecord* champion, const std::string& champion_file,
                      const sinew::v1::ExperimentConfig& config, std::uint64_t seed,
-                     bool physics_only, const sinew::v1::Result& result,
+                     const std::string& changed, const sinew::v1::Result& result,
                      sinew::v1::Recording& recording) {
   if (recording.time_size() == 0) {
     throw sinew::Error("nothing to replay: the evaluation ended " +
@@ -133,8 +134,8 @@ void check_recording(const sinew::v1::ChampionRecord* champion, const std::strin
   recording.set_champion_file(champion_file);
   recording.set_generation(champion->generation());
   recording.set_individual(champion->individual());
-  if (physics_only) {
-    recording.set_fitness_note("--physics-only: the controller did not run");
+  if (!changed.empty()) {
+    recording.set_fitness_note(changed);
   } else if (seed != champion->seed()) {
     recording.set_fitness_note("another seed than the champion's (--seed)");
   } else if (config.trials() > 1) {
@@ -160,6 +161,24 @@ void write_replay(const ReplayRequest& request, const sinew::v1::Recording& reco
     replay::write_file(request.page, replay::page(recording), replay::kPageTag);
   if (!request.recording.empty())
     replay::write_file(request.recording, replay::json(recording), replay::kRecordingTag);
+}
+
+// The swap test: the amphibian's morphology genes from another champion.
+void swap_body(const sinew::v1::ExperimentConfig& config, const fs::path& file,
+               sinew::v1::Genome& g) {
+  if (!config.scenario().robot().has_amphibian())
+    throw sinew::ConfigError(
+        "--body-from: only the amphibian (scenario.robot.amphibian) has a "
+        "body in its genome");
+  sinew::v1::ChampionRecord body;
+  parse_json(file, body);
+  const int n = sinew::kAmphibianBodyGenes;
+  if (body.genome().genes_size() != sinew::kAmphibianGenes ||
+      g.genes_size() != sinew::kAmphibianGenes)
+    throw sinew::ConfigError("--body-from: " + file.string() + " and the evaluated genome must " +
+                             "both have the amphibian's 11 genes");
+  for (int i = 0; i < n; ++i)
+    g.set_genes(i, body.genome().genes(i));
 }
 
 }  // namespace
@@ -191,6 +210,11 @@ int main(int argc, char** argv) {
       app.add_option("--genome", genome_file,
                      "a bare Genome JSON ({\"genes\": [...]}, {\"neat\": {...}} or both)");
   champion->excludes(genome);
+  std::string body_file;
+  app.add_option("--body-from", body_file,
+                 "the amphibian: take the body (genes 0-4 of table 4.1) from this champion's "
+                 "genome and the controllers from --champion/--genome (the swap test of "
+                 "section 4.3.5)");
   app.add_option("--seed", seed,
                  "evaluation seed (default: the champion's seed, or 0 with --genome; a champion of "
                  "a run with several trials replays them all and prints their mean)");
@@ -250,6 +274,8 @@ int main(int argc, char** argv) {
     }
     if (seed)
       eval_seed = *seed;
+    if (!body_file.empty())
+      swap_body(config, body_file, g);
 
     if (config.scenario().has_task() && (physics_only || !trace_file.empty() || replay.wanted())) {
       throw sinew::ConfigError(
@@ -293,8 +319,11 @@ int main(int argc, char** argv) {
     if (!trace_file.empty())
       write_trace(trace_file, trace);
     if (replay.wanted()) {
+      const std::string changed = physics_only        ? "--physics-only: the controller did not run"
+                                  : body_file.empty() ? ""
+                                                      : "--body-from: the body of " + body_file;
       check_recording(champion_file.empty() ? nullptr : &record, champion_file, config, eval_seed,
-                      physics_only, result, recording);
+                      changed, result, recording);
       write_replay(replay, recording);
     }
 

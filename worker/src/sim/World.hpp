@@ -81,6 +81,7 @@ class World {
   static void near_callback(void* data, dGeomID a, dGeomID b);
   void contact(dGeomID a, dGeomID b);
   void note_ground_contacts(dGeomID body_geom, int n);
+  const BodyModel* body_of(dGeomID g) const;  // nullptr for the ground
 
   const CompiledScenario& model_;
   dWorldID world_ = nullptr;
