@@ -10,6 +10,7 @@
 namespace sinew {
 namespace {
 
+using robots::add_box;
 using robots::set;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -42,17 +43,6 @@ bool outside(double v, const Bound& b) {
 AmphibianController controller(std::span<const double> g, int first) {
   const auto i = static_cast<std::size_t>(first);
   return {g[i], g[i + 1], g[i + 2]};
-}
-
-v1::Body* add_box(v1::RobotDescription& robot, const std::string& name, double sx, double sy,
-                  double sz, double x, double y, double z, double density) {
-  auto* b = robot.add_bodies();
-  b->set_name(name);
-  b->set_shape(v1::Body::BOX);
-  set(b->mutable_size(), sx, sy, sz);
-  b->set_mass(density * sx * sy * sz);
-  set(b->mutable_position(), x, y, z);
-  return b;
 }
 
 v1::Joint* add_hinge(v1::RobotDescription& robot, const std::string& name,

@@ -7,23 +7,13 @@
 
 namespace sinew {
 
+using robots::add_box;
 using robots::set;
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kGap = 0.002;  // m between a flipper's root and the body's side
-
-v1::Body* add_plate(v1::RobotDescription& robot, const char* name, double sx, double sy, double sz,
-                    double x, double y, double z, double density) {
-  auto* b = robot.add_bodies();
-  b->set_name(name);
-  b->set_shape(v1::Body::BOX);
-  set(b->mutable_size(), sx, sy, sz);
-  b->set_mass(density * sx * sy * sz);
-  set(b->mutable_position(), x, y, z);
-  return b;
-}
 
 v1::Joint* add_hinge(v1::RobotDescription& robot, const char* name, const char* child, double x,
                      double y, double z, double ax, double ay, double az) {
@@ -62,10 +52,10 @@ v1::RobotDescription make_fish(const v1::FishConfig& cfg) {
   set(body->mutable_z_axis(), 1, 0, 0);
 
   const double root = r + kGap;  // y of a flipper's root
-  add_plate(robot, "flipper_left", chord, span, t, -chord / 2, root + span / 2, h, rho);
-  add_plate(robot, "flipper_right", chord, span, t, -chord / 2, -(root + span / 2), h, rho);
+  add_box(robot, "flipper_left", chord, span, t, -chord / 2, root + span / 2, h, rho);
+  add_box(robot, "flipper_right", chord, span, t, -chord / 2, -(root + span / 2), h, rho);
   const double tail = -cfg.body_length() / 2;
-  add_plate(robot, "caudal", span, t, chord, tail - span / 2, 0, h, rho);
+  add_box(robot, "caudal", span, t, chord, tail - span / 2, 0, h, rho);
   robot.set_torso("body");
   robot.set_self_collision(false);
 

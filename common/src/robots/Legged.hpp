@@ -3,6 +3,7 @@
 // Private to the robot generators: the build shared by the legged robots.
 
 #include <span>
+#include <string>
 
 #include "sinew/v1/robot.pb.h"
 
@@ -12,6 +13,18 @@ inline void set(v1::Vec3* v, double x, double y, double z) {
   v->set_x(x);
   v->set_y(y);
   v->set_z(z);
+}
+
+// A box of size (sx, sy, sz) m centred at (x, y, z), of the density's mass (kg/m^3).
+inline v1::Body* add_box(v1::RobotDescription& robot, const std::string& name, double sx, double sy,
+                         double sz, double x, double y, double z, double density) {
+  auto* b = robot.add_bodies();
+  b->set_name(name);
+  b->set_shape(v1::Body::BOX);
+  set(b->mutable_size(), sx, sy, sz);
+  b->set_mass(density * sx * sy * sz);
+  set(b->mutable_position(), x, y, z);
+  return b;
 }
 
 // A box torso on straight two-segment legs (SI; limits in degrees).
