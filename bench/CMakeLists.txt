@@ -4,6 +4,8 @@ target_include_directories(sinew_bench_eval PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sinew_bench_eval PRIVATE sinew_sim benchmark::benchmark Eigen3::Eigen)
 # BM_DragOneBody times the drag model's function itself (worker/src/sim/Water.hpp).
 target_include_directories(sinew_bench_eval PRIVATE ${PROJECT_SOURCE_DIR}/worker/src)
+# The hopper and the amphibian are measured as their shipped configs run them.
+target_compile_definitions(sinew_bench_eval PRIVATE SINEW_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 
 # Random-genome survey: how far random DMM genomes move the robot, how many
 # blow up, and how fast it runs (docs/physics.md).

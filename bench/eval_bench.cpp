@@ -3,8 +3,8 @@
 // 12-joint chapter 8 worm under the SC hybrid with every sensor and
 // evolved-size networks (about 1,000 links, 100 hidden neurons), full
 // evaluation against physics alone, of the chapter 3 fish (120 s in water)
-// against the same fish without water, and of the chapter 5 hopper
-// (docs/performance.md).
+// against the same fish without water, of the chapter 5 hopper and of the
+// chapter 4 amphibian on land and in water (docs/performance.md).
 //
 //   sinew_bench_eval [--set KEY=VALUE ...] [Google Benchmark flags]
 //
@@ -24,6 +24,7 @@
 #include "sim/Model.hpp"
 #include "sim/Water.hpp"
 #include "sinew/common/Random.hpp"
+#include "sinew/common/Scenario.hpp"
 #include "sinew/worker/Simulation.hpp"
 
 namespace {
@@ -211,18 +212,20 @@ void run_network(benchmark::State& state, const NetworkFixture& f, bool physics_
   state.counters["links"] = static_cast<double>(f.genomes[0].neat().links_size());
 }
 
-// The chapter 5 hopper as configs/chapter5 runs it (10 s, exact stepper),
-// treatment 3 (actuated tail) and 5 (evolved tail): random genomes, physics
-// alone (the nominal shape, every servo at 0), and the controller at rest
-// (frequencies and phases 0, every power 1: the sinusoids hold the standing
-// pose, and the shape is still rebuilt from each genome).
+// The scenario of a shipped config, e.g. "chapter5/hopper_no_tail.yaml".
+sinew::v1::ScenarioConfig shipped(const std::string& config) {
+  return sinew::bench::scenario_from_file(std::string(SINEW_CONFIGS_DIR) + "/" + config,
+                                          overrides());
+}
+
+// The chapter 5 hopper as configs/chapter5 runs it (10 s, exact stepper,
+// stop fudge 0.1), treatment 3 (actuated tail) and 5 (evolved tail): random
+// genomes, physics alone (the nominal shape, every servo at 0), and the
+// controller at rest (frequencies and phases 0, every power 1: the sinusoids
+// hold the standing pose, and the shape is still rebuilt from each genome).
 struct HopperFixture {
   explicit HopperFixture(const char* treatment)
-      : scenario(sinew::bench::scenario_from_yaml(
-            std::string("scenario:\n  duration: 10\n  control_period: 0.01\n"
-                        "  physics: {stepper: exact}\n  robot: {hopper: {treatment: ") +
-                treatment + "}}\n  controller: {sinusoid: {}}\n",
-            overrides())),
+      : scenario(shipped(std::string("chapter5/hopper_") + treatment + ".yaml")),
         compiled((sinew::worker::init_physics(), sinew::worker::compile(scenario))) {
     for (int i = 0; i < kGenomes; ++i)
       genomes.push_back(
@@ -260,6 +263,46 @@ void BM_HopperAtRest(benchmark::State& state) {
 }
 void BM_HopperEvolvedTailFull(benchmark::State& state) {
   run_genomes(state, *hopper("evolved_tail").compiled, hopper("evolved_tail").genomes, false);
+}
+
+// The chapter 4 amphibian as configs/chapter4 runs it (10 s, exact
+// stepper), on land and in water: random genomes that meet table 4.1's
+// constraints (drawn until one does, as the GA's first generation is), and
+// physics alone (the arms held at 0, the fins still passive).
+struct AmphibianFixture {
+  explicit AmphibianFixture(const char* medium)
+      : scenario(shipped(std::string("chapter4/") + medium + ".yaml")),
+        compiled((sinew::worker::init_physics(), sinew::worker::compile(scenario))) {
+    const sinew::GeneLayout layout = sinew::gene_layout(scenario);
+    for (std::uint64_t seed = 4000; genomes.size() < kGenomes; ++seed) {
+      sinew::v1::Genome g = sinew::bench::random_genome(scenario, seed);
+      if (sinew::broken_constraint(
+              layout, {g.genes().data(), static_cast<std::size_t>(g.genes_size())}) == nullptr)
+        genomes.push_back(std::move(g));
+    }
+  }
+  sinew::v1::ScenarioConfig scenario;
+  std::shared_ptr<const sinew::worker::CompiledScenario> compiled;
+  std::vector<sinew::v1::Genome> genomes;
+};
+
+const AmphibianFixture& amphibian(const char* medium) {
+  static const AmphibianFixture land("land");
+  static const AmphibianFixture water("water");
+  return std::strcmp(medium, "water") == 0 ? water : land;
+}
+
+void BM_AmphibianLandFull(benchmark::State& state) {
+  run_genomes(state, *amphibian("land").compiled, amphibian("land").genomes, false);
+}
+void BM_AmphibianLandPhysicsOnly(benchmark::State& state) {
+  run_genomes(state, *amphibian("land").compiled, amphibian("land").genomes, true);
+}
+void BM_AmphibianWaterFull(benchmark::State& state) {
+  run_genomes(state, *amphibian("water").compiled, amphibian("water").genomes, false);
+}
+void BM_AmphibianWaterPhysicsOnly(benchmark::State& state) {
+  run_genomes(state, *amphibian("water").compiled, amphibian("water").genomes, true);
 }
 
 void BM_HexapodScFull(benchmark::State& state) {
@@ -337,6 +380,10 @@ BENCHMARK(BM_HopperFull)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_HopperPhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_HopperAtRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_HopperEvolvedTailFull)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_AmphibianLandFull)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_AmphibianLandPhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_AmphibianWaterFull)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_AmphibianWaterPhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_PhysicsOnly)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ControllerAtRest)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_HexapodScFull)->Unit(benchmark::kMillisecond)->MinTime(2.0);
