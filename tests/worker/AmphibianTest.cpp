@@ -313,11 +313,19 @@ TEST(Amphibian, GoldenResultInBothMedia) {
   EXPECT_EQ(metric(r, "water_distance"), kGoldenWater);
 }
 
-// 500 random feasible genomes, 1 s in each medium: none blows up.
+// 500 random feasible genomes, 1 s in each medium: none blows up. That is
+// 6 s in the release suite; the sanitizer build, some 30 times slower, runs
+// the first 25 of them for memory errors (as the fish's survey does).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::uint64_t kSurveyedAmphibians = 25;
+#else
+constexpr std::uint64_t kSurveyedAmphibians = 500;
+#endif
+
 TEST(Amphibian, SurveyOf500RandomGenomesHasNoBlowUp) {
   const auto model = compile(amphibian("both", 1.0));
   int unstable = 0, moved = 0;
-  for (std::uint64_t s = 0; s < 500; ++s) {
+  for (std::uint64_t s = 0; s < kSurveyedAmphibians; ++s) {
     const auto r = evaluate(*model, feasible_genome(1000 + s), s);
     unstable += r.outcome() == v1::OUTCOME_UNSTABLE;
     ASSERT_NE(r.outcome(), v1::OUTCOME_INVALID_GENOME) << r.error();
@@ -325,8 +333,9 @@ TEST(Amphibian, SurveyOf500RandomGenomesHasNoBlowUp) {
     moved += metric(r, "land_distance") > 0.001 && metric(r, "water_distance") > 0.001;
   }
   EXPECT_EQ(unstable, 0);
-  std::printf("survey: %d of 500 moved over 1 mm in both media\n", moved);
-  EXPECT_GT(moved, 100);
+  std::printf("survey: %d of %d moved over 1 mm in both media\n", moved,
+              static_cast<int>(kSurveyedAmphibians));
+  EXPECT_GT(moved, static_cast<int>(kSurveyedAmphibians) / 5);
   EXPECT_EQ(physics_warnings(), 0);
 }
 
