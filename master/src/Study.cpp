@@ -249,7 +249,14 @@ void check_study_directory(const fs::path& dir, const std::vector<StudyRun>& run
     return;
   if (!fs::is_directory(dir, ec))
     throw ConfigError(dir.string() + ": is a file, not a study directory; give another --out");
-  if (fs::is_empty(dir, ec) || fs::exists(dir / "plan.yaml", ec))
+  if (fs::exists(dir / "plan.yaml", ec))
+    return;
+  // Empty, or holding only the cut-short plan of a study killed while
+  // writing it: a study that has not begun.
+  bool only_plan_tmp = true;
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    only_plan_tmp = only_plan_tmp && entry.path().filename() == "plan.yaml.tmp";
+  if (only_plan_tmp)
     return;
   for (const StudyRun& run : runs) {
     if (fs::exists(run.dir / "config.yaml", ec))

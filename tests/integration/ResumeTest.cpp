@@ -307,6 +307,18 @@ TEST(StudyResume, AnOutDirectoryOfOtherFilesIsRefused) {
   ASSERT_EQ(study.exit_code, 0) << study.err;
   EXPECT_THAT(read_file(dir / "study" / "plan.yaml"), HasSubstr("name: \"small\""));
   EXPECT_EQ(run_program(study_args(plan, dir / "study")).exit_code, 0);
+
+  // Killed while writing its plan, a study leaves only a cut-short
+  // plan.yaml.tmp: the same command begins it.
+  fs::create_directories(dir / "cut");
+  std::ofstream(dir / "cut" / "plan.yaml.tmp") << "name: \"sm";
+  const auto cut = run_program(study_args(plan, dir / "cut"));
+  ASSERT_EQ(cut.exit_code, 0) << cut.err;
+  EXPECT_THAT(read_file(dir / "cut" / "plan.yaml"), HasSubstr("name: \"small\""));
+  EXPECT_FALSE(fs::exists(dir / "cut" / "plan.yaml.tmp"));
+  // Beside another file, it is still not a study.
+  std::ofstream(dir / "mine" / "plan.yaml.tmp") << "name: \"sm";
+  EXPECT_EQ(run_program(study_args(plan, dir / "mine"), std::chrono::seconds(30)).exit_code, 2);
 }
 
 // The chapter 5 GA (ring selection, single-point crossover) with the hopper,
