@@ -38,10 +38,16 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return out;
 }
 
+void append_csv_number(std::string& out, double v) {
+  char buf[32];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, ptr);
+}
+
 std::string csv_number(double v) {
-  char buf[64];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, ptr);
+  std::string out;
+  append_csv_number(out, v);
+  return out;
 }
 
 CsvTable read_csv(const std::filesystem::path& file) {

@@ -228,12 +228,6 @@ std::uintmax_t offset_of_generation(const fs::path& path, const std::string& hea
   return offset;
 }
 
-void append_number(std::string& out, double v) {
-  char buf[32];
-  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, ptr);
-}
-
 void append_integer(std::string& out, std::uint64_t v) {
   char buf[24];
   const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
@@ -286,16 +280,16 @@ void RunRecorder::individuals(std::uint32_t generation, std::span<const v1::Geno
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     out += outcome;
     out += ',';
-    append_number(out, r.fitness());
+    append_csv_number(out, r.fitness());
     for (double g : genomes[i]->genes()) {
       out += ',';
-      append_number(out, g);
+      append_csv_number(out, g);
     }
     for (const std::string& name : individual_metrics_) {
       out += ',';
       for (const auto& m : r.metrics()) {
         if (m.name() == name) {
-          append_number(out, m.value());
+          append_csv_number(out, m.value());
           break;
         }
       }

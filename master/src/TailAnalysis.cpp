@@ -55,8 +55,8 @@ const v1::HopperConfig& driven_tail_hopper(const v1::ExperimentConfig& config,
 }
 
 // One run's final generation, from its checkpoint.
-void add_run(const fs::path& run, const std::string& name, std::vector<TailRow>& rows) {
-  const v1::ExperimentConfig config = load_run_config(run);
+void add_run(const fs::path& run, const v1::ExperimentConfig& config, const std::string& name,
+             std::vector<TailRow>& rows) {
   const v1::HopperConfig& hopper = driven_tail_hopper(config, run);
   const auto checkpoint = read_checkpoint(run / "checkpoint.pb");
   if (!checkpoint)
@@ -152,7 +152,8 @@ std::vector<TailRow> analyse_tails(const fs::path& dir, double top_fraction) {
   std::vector<TailRow> rows;
   std::string treatment;
   for (const fs::path& run : find_runs(dir)) {
-    const auto t = load_run_config(run).scenario().robot().hopper().treatment();
+    const v1::ExperimentConfig config = load_run_config(run);
+    const auto t = config.scenario().robot().hopper().treatment();
     const std::string name = v1::HopperConfig::Treatment_Name(t);
     if (!treatment.empty() && name != treatment) {
       throw ConfigError(dir.string() + ": runs of two treatments (" + treatment + " and " + name +
@@ -160,7 +161,7 @@ std::vector<TailRow> analyse_tails(const fs::path& dir, double top_fraction) {
     }
     treatment = name;
     const fs::path rel = run == dir ? run.filename() : fs::relative(run, dir);
-    add_run(run, rel.generic_string(), rows);
+    add_run(run, config, rel.generic_string(), rows);
   }
   mark_top(rows, top_fraction);
   return rows;

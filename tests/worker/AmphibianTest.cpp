@@ -316,11 +316,7 @@ TEST(Amphibian, GoldenResultInBothMedia) {
 // 500 random feasible genomes, 1 s in each medium: none blows up. That is
 // 6 s in the release suite; the sanitizer build, some 30 times slower, runs
 // the first 25 of them for memory errors (as the fish's survey does).
-#if defined(__SANITIZE_ADDRESS__)
-constexpr std::uint64_t kSurveyedAmphibians = 25;
-#else
-constexpr std::uint64_t kSurveyedAmphibians = 500;
-#endif
+constexpr std::uint64_t kSurveyedAmphibians = test::kSanitizerBuild ? 25 : 500;
 
 TEST(Amphibian, SurveyOf500RandomGenomesHasNoBlowUp) {
   const auto model = compile(amphibian("both", 1.0));

@@ -18,6 +18,15 @@
 
 namespace sinew::test {
 
+// The sanitizer build runs evaluations 30 to 80 times slower: its random
+// surveys evaluate their first few genomes, for memory errors; the release
+// suite runs them whole.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitizerBuild = true;
+#else
+inline constexpr bool kSanitizerBuild = false;
+#endif
+
 // An experiment config's scenario, compiled for the worker (generators run).
 inline v1::ScenarioConfig scenario_from_yaml(const std::string& yaml,
                                              const std::vector<std::string>& overrides = {}) {

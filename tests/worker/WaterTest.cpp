@@ -308,11 +308,7 @@ TEST(Water, TheFishStaysStableAtTheExtremesOfTheSchema) {
 // in the trial 4 flow: none blows up, and most move it.
 // The survey is 500 genomes in the release suite (3 s there); the sanitizer
 // build, some 80 times slower, runs the first 25 of them for memory errors.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr std::uint64_t kSurveyedFish = 25;
-#else
-constexpr std::uint64_t kSurveyedFish = 500;
-#endif
+constexpr std::uint64_t kSurveyedFish = test::kSanitizerBuild ? 25 : 500;
 
 TEST(Water, FiveHundredRandomFishGenomesNeverBlowUp) {
   const auto scenario = fish_scenario({"scenario.duration=3", "scenario.water.flow.kind=constant",

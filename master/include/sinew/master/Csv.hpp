@@ -27,7 +27,9 @@ std::vector<std::string> split_csv_line(const std::string& line);
 // Reads a CSV file. Throws sinew::Error naming the file if it cannot be opened.
 CsvTable read_csv(const std::filesystem::path& file);
 
-// The shortest text that reads back as the same double, for a CSV cell.
+// The shortest text that reads back as the same double, for a CSV cell;
+// append_csv_number adds it to `out` without a string of its own.
 std::string csv_number(double v);
+void append_csv_number(std::string& out, double v);
 
 }  // namespace sinew::master
