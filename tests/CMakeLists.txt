@@ -35,7 +35,7 @@ if(SINEW_BUILD_INTEGRATION_TESTS)
   # In-process evolution with real physics: links both sides, as only tests may.
   sinew_test(test_evolution evolution sinew_master sinew_sim)
   # Real processes on loopback.
-  sinew_test(test_integration integration sinew_common PkgConfig::ZMQ)
+  sinew_test(test_integration integration sinew_common sinew_curve PkgConfig::ZMQ)
   foreach(t test_evolution test_integration)
     if(TARGET ${t})
       add_dependencies(${t} sinew sinew-worker sinew-eval)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <thread>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
@@ -32,6 +33,13 @@ class ZapHandler {
     thread_.join();
   }
   std::uint64_t refused() const { return refused_; }
+  // Refuses a key at every later handshake: a worker dropped for its
+  // results cannot come back on a new socket with the same key.
+  void refuse(const std::string& z85) {
+    const std::lock_guard lock(mutex_);
+    if (refused_keys_.size() < 65536)
+      refused_keys_.insert(z85);
+  }
 
  private:
   void serve() {
@@ -46,22 +54,30 @@ class ZapHandler {
         const std::string version = req.size() > 0 ? req[0].to_string() : "";
         const std::string id = req.size() > 1 ? req[1].to_string() : "";
         bool ok = false;
+        std::string key;
         if (req.size() >= 7 && version == "1.0" && req[5].to_string() == "CURVE" &&
             req[6].size() == 32) {
           char z85[41] = {};
           zmq_z85_encode(z85, static_cast<const std::uint8_t*>(req[6].data()), 32);
-          ok = allowed_.contains(z85);
+          key = z85;
+          const bool dropped = is_refused(key);
+          ok = allowed_.contains(key) && !dropped;
           if (!ok) {
             ++refused_;
-            spdlog::warn("refused a worker with an unknown CURVE key {}", z85);
+            if (dropped)
+              spdlog::warn("refused a worker with CURVE key {}: dropped earlier in this run", key);
+            else
+              spdlog::warn("refused a worker with an unknown CURVE key {}", key);
           }
         }
+        // The user id (the key) comes with every message of the connection.
+        const std::string user_id = ok ? key : std::string();
         std::array<zmq::const_buffer, 6> reply = {
             zmq::buffer(std::string_view("1.0")),
             zmq::buffer(id),
             zmq::buffer(std::string_view(ok ? "200" : "400")),
             zmq::buffer(std::string_view(ok ? "OK" : "key not allowed")),
-            zmq::buffer(std::string_view("")),
+            zmq::buffer(user_id),
             zmq::buffer(std::string_view(""))};
         (void)zmq::send_multipart(socket_, reply);
       } catch (const zmq::error_t& e) {
@@ -71,8 +87,15 @@ class ZapHandler {
     }
   }
 
+  bool is_refused(const std::string& z85) {
+    const std::lock_guard lock(mutex_);
+    return refused_keys_.contains(z85);
+  }
+
   zmq::socket_t socket_;
   std::set<std::string> allowed_;
+  std::mutex mutex_;
+  std::set<std::string> refused_keys_;  // guarded by mutex_
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> refused_{0};
   std::thread thread_;
@@ -313,6 +336,11 @@ void Dispatcher::act_on_drops() {
     const Session& s = sessions_.at(identity);
     if (refused_.size() < 65536)
       refused_.insert(identity);  // bounded: a flood of liars cannot grow memory for ever
+    if (zap_ && !s.curve_key.empty() && s.curve_key != options_.curve_own_key) {
+      zap_->refuse(s.curve_key);  // and not back on a new socket either
+      if (drop_log_budget())
+        spdlog::warn("CURVE key {} refused for the rest of the run", s.curve_key);
+    }
     if (drop.calibration) {
       log_refusal(s, drop.why);
       send_reject(identity, "refused for the rest of this run: it sent " + drop.why +
@@ -527,12 +555,20 @@ void Dispatcher::poll_once(std::chrono::milliseconds timeout) {
                                      " frames instead of 3, dropped");
       continue;
     }
-    handle_message(identity, frames[1].to_string_view(), frames[2].to_string_view());
+    handle_message(identity, frames[1].to_string_view(), frames[2].to_string_view(),
+                   curve_user_id(frames[1]));
   }
 }
 
+std::string Dispatcher::curve_user_id(const zmq::message_t& frame) const {
+  if (!zap_)
+    return {};
+  const char* id = zmq_msg_gets(frame.handle(), "User-Id");
+  return id ? std::string(id) : std::string();
+}
+
 void Dispatcher::handle_message(const std::string& identity, std::string_view header,
-                                std::string_view body) {
+                                std::string_view body, std::string curve_key) {
   DispatcherStats& stats = ledger_.stats();
   v1::Envelope env;
   const DecodeStatus status = decode_envelope(
@@ -561,7 +597,7 @@ void Dispatcher::handle_message(const std::string& identity, std::string_view he
     return;
   }
   if (env.has_hello()) {
-    on_hello(identity, env.hello());
+    on_hello(identity, env.hello(), std::move(curve_key));
     return;
   }
   auto it = sessions_.find(identity);
@@ -597,7 +633,8 @@ void Dispatcher::handle_message(const std::string& identity, std::string_view he
   }
 }
 
-void Dispatcher::on_hello(const std::string& identity, const v1::Hello& hello) {
+void Dispatcher::on_hello(const std::string& identity, const v1::Hello& hello,
+                          std::string curve_key) {
   if (hello.protocol_version() != kProtocolVersion) {
     if (reject_budget()) {
       send_reject(identity, "protocol version " + std::to_string(hello.protocol_version()) +
@@ -627,6 +664,7 @@ void Dispatcher::on_hello(const std::string& identity, const v1::Hello& hello) {
   s.last_seen = Clock::now();
   s.last_sent = s.last_seen;
   s.fingerprint = sanitized(hello.fingerprint());
+  s.curve_key = std::move(curve_key);
   if (session_log_budget()) {
     spdlog::info("worker {} joined (host {}, pid {}, {} slot{})", s.worker_id, s.host, s.pid,
                  hello.slots(), hello.slots() == 1 ? "" : "s");

@@ -208,6 +208,7 @@ class MasterPool {
         // Local workers get a key pair of their own for this run.
         local_keys_ = generate_curve_keypair();
         opts_.curve_allowed_keys.insert(local_keys_.public_key);
+        opts_.curve_own_key = local_keys_.public_key;
       }
     }
     opts_.on_tick = [this] {

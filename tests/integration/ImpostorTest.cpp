@@ -1,14 +1,16 @@
 // Impostors: scripted peers that speak the real protocol, join a real run
 // beside its honest local workers, and try to change it in plaintext: by
 // answering with results no honest worker sends, by answering for a session
-// that ended, and by holding tasks they never answer. The run's outputs are
-// those of an undisturbed run.
+// that ended, and by holding tasks they never answer; and, with CURVE, by
+// coming back with a key that was dropped. The run's outputs are those of an
+// undisturbed run.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -16,6 +18,7 @@
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
 
+#include "sinew/common/Curve.hpp"
 #include "sinew/common/Protocol.hpp"
 #include "support/Forged.hpp"
 #include "support/Process.hpp"
@@ -49,13 +52,24 @@ std::vector<std::string> run_args(const fs::path& out, int generations,
   return a;
 }
 
+// The keys of a scripted peer that speaks CURVE.
+struct PeerKeys {
+  std::string master_public;
+  CurveKeyPair own;
+};
+
 // One scripted peer's connection: a DEALER that says hello and heartbeats.
 class Connection {
  public:
   Connection(zmq::context_t& ctx, const std::string& endpoint, const std::string& id,
-             const std::atomic<bool>& stop)
+             const std::atomic<bool>& stop, const PeerKeys* keys = nullptr)
       : socket_(ctx, zmq::socket_type::dealer), id_(id), stop_(stop) {
     socket_.set(zmq::sockopt::linger, 0);
+    if (keys) {
+      socket_.set(zmq::sockopt::curve_serverkey, keys->master_public);
+      socket_.set(zmq::sockopt::curve_publickey, keys->own.public_key);
+      socket_.set(zmq::sockopt::curve_secretkey, keys->own.secret_key);
+    }
     socket_.connect(endpoint);
     hello();
   }
@@ -72,6 +86,7 @@ class Connection {
         zmq::buffer(kProtocolHeader.data(), kProtocolHeader.size()), zmq::buffer(body)};
     (void)zmq::send_multipart(socket_, frames, zmq::send_flags::dontwait);
   }
+  bool stopped() const { return stop_; }
   // The next message from the master (heartbeating meanwhile), or nullopt.
   std::optional<v1::Envelope> next(std::chrono::milliseconds timeout) {
     const auto end = Clock::now() + timeout;
@@ -107,11 +122,11 @@ class Connection {
 // Runs `script` with fresh connections until the master's run ends (or a
 // bound is reached); it gets each connection and returns false to stop.
 void impostor(const std::string& endpoint, const std::atomic<bool>& stop,
-              const std::function<bool(Connection&)>& script) {
+              const std::function<bool(Connection&)>& script, const PeerKeys* keys) {
   zmq::context_t ctx(1);
   const auto end = Clock::now() + 120s;
   while (!stop && Clock::now() < end) {
-    Connection c(ctx, endpoint, "impostor", stop);
+    Connection c(ctx, endpoint, "impostor", stop, keys);
     if (!script(c))
       return;
   }
@@ -121,7 +136,7 @@ void impostor(const std::string& endpoint, const std::atomic<bool>& stop,
 // without it.
 void expect_unchanged(const fs::path& dir, int generations,
                       const std::function<bool(Connection&)>& script,
-                      std::vector<std::string> extra = {}) {
+                      std::vector<std::string> extra = {}, const PeerKeys* keys = nullptr) {
   const auto reference = run_program(run_args(dir / "reference", generations, extra));
   ASSERT_EQ(reference.exit_code, 0) << reference.err;
   const std::string endpoint = loopback_endpoint(53);
@@ -129,7 +144,7 @@ void expect_unchanged(const fs::path& dir, int generations,
   args.insert(args.end(), {"--bind", endpoint});
   Background master(args, dir / "master.log");
   std::atomic<bool> stop{false};
-  std::thread peer([&] { impostor(endpoint, stop, script); });
+  std::thread peer([&] { impostor(endpoint, stop, script, keys); });
   const int code = master.wait(180s);
   stop = true;
   peer.join();
@@ -172,6 +187,57 @@ TEST(Impostor, InvalidResultsChangeNothingAndTheLiarIsDropped) {
                    {"--set", "dispatch.max_attempts=1"});
   EXPECT_GE(lies.load(), 3);
   EXPECT_GE(refused.load(), 2);
+}
+
+TEST(Impostor, ADroppedCurveKeyIsRefusedOnEveryNewSocket) {
+  const fs::path dir = scratch_dir("impostor-curve");
+  for (const char* name : {"master", "liar"}) {
+    const auto r = run_program({sinew(), "keygen", (dir / name).string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  std::ofstream(dir / "allowed.txt") << read_file(dir / "liar.pub");
+  const PeerKeys keys{read_curve_secret(dir / "master.key").public_key,
+                      read_curve_secret(dir / "liar.key")};
+  std::atomic<int> sockets{0};
+  std::atomic<int> welcomed{0};
+  std::atomic<int> dropped{0};
+  // An allowed key on a host gone bad: it answers with NaNs until dropped,
+  // then comes back on new sockets with the same key.
+  expect_unchanged(
+      dir, 4,
+      [&](Connection& c) {
+        ++sockets;
+        const bool after_drop = dropped > 0;  // then it waits 2 s for a welcome
+        const auto until = Clock::now() + (after_drop ? 2s : 60s);
+        while (Clock::now() < until && !c.stopped()) {
+          auto env = c.next(100ms);
+          if (!env)
+            continue;
+          if (env->has_goodbye())
+            return false;
+          if (env->has_welcome() && ++welcomed > 1)
+            return false;
+          if (env->has_reject()) {
+            ++dropped;
+            return true;
+          }
+          if (env->has_task()) {
+            v1::Envelope answer;
+            *answer.mutable_result() = forged(env->task(), 0);
+            c.send(answer);
+          }
+        }
+        return after_drop && sockets < 4;  // three new sockets after the drop
+      },
+      {"--set", "dispatch.max_attempts=1", "--curve-key", (dir / "master.key").string(),
+       "--allow-workers", (dir / "allowed.txt").string()},
+      &keys);
+  EXPECT_EQ(dropped.load(), 1);
+  EXPECT_EQ(welcomed.load(), 1) << "the dropped key was welcomed again";
+  EXPECT_GE(sockets.load(), 2);  // it came back at least once
+  const std::string log = read_file(dir / "attacked" / "log.txt");
+  EXPECT_THAT(log, HasSubstr("refused for the rest of the run"));
+  EXPECT_THAT(log, HasSubstr("dropped earlier in this run"));
 }
 
 TEST(Impostor, ForgedResultsFromAnEndedSessionAreDropped) {

@@ -19,6 +19,7 @@
 namespace zmq {
 class context_t;
 class socket_t;
+class message_t;
 }  // namespace zmq
 
 namespace sinew::master {
@@ -43,6 +44,9 @@ struct DispatcherOptions {
   bool curve = false;
   std::string curve_secret_key;              // the master's, Z85
   std::set<std::string> curve_allowed_keys;  // workers' public keys, Z85
+  // The key the master's own local workers share: never refused, since a
+  // drop of one of them must not lock out the others.
+  std::string curve_own_key;
 };
 
 // The load-balancing broker inside the master (DESIGN.md, "Master and worker
@@ -128,14 +132,19 @@ class Dispatcher final : public TaskPool {
     Clock::time_point last_sent;
     std::set<std::uint64_t> scenarios;  // hashes of the scenarios it was sent
     v1::BuildFingerprint fingerprint;   // from its hello, printable
+    std::string curve_key;              // Z85, the key its handshake proved (CURVE only)
   };
 
   // One round of service: give out tasks, read messages, check liveness
   // and deadlines.
   void serve_once(std::chrono::milliseconds timeout);
   void poll_once(std::chrono::milliseconds timeout);
-  void handle_message(const std::string& identity, std::string_view header, std::string_view body);
-  void on_hello(const std::string& identity, const v1::Hello& hello);
+  // The CURVE key a message's connection proved at its handshake ("" in
+  // plaintext): the ZAP handler sets it as the connection's user id.
+  std::string curve_user_id(const zmq::message_t& frame) const;
+  void handle_message(const std::string& identity, std::string_view header, std::string_view body,
+                      std::string curve_key);
+  void on_hello(const std::string& identity, const v1::Hello& hello, std::string curve_key);
   void on_result(const std::string& identity, Session& session, v1::Result result);
   // Sends a task the ledger gave a session, with its scenario the first
   // time that session sees it.
