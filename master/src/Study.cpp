@@ -47,17 +47,20 @@ struct RunRow {
   std::uint64_t seed = 0;
   double best = 0, mean_last = 0, height = 0;
   int best_generation = 0, connections = 0, hidden = 0;
+  bool network = false;  // a NEAT champion: connections and hidden nodes mean something
   std::vector<double> best_curve, mean_curve;
 };
 
 // The pairwise Wilcoxon rank-sum tests of comparison.md: treatments of the
 // same group (sweep value) against each other, all pairs without a sweep.
 // `sample(name, measure)` gives a treatment's finished runs' values of
-// measure 0 (best fitness), 1 (connections) or 2 (hidden nodes). Each
-// column's p-values are Holm-adjusted over the tests of the table.
+// measure 0 (best fitness), 1 (connections) or 2 (hidden nodes); the last
+// two only for `networks` (a GA's genomes have none). Each column's
+// p-values are Holm-adjusted over the tests of the table.
 std::string comparison_table(
     const std::vector<std::string>& order, const std::map<std::string, std::string>& group_of,
-    const std::function<std::vector<double>(const std::string&, int)>& sample) {
+    const std::function<std::vector<double>(const std::string&, int)>& sample, bool networks) {
+  const int measures = networks ? 3 : 1;
   struct Test {
     std::string a, b;
     std::size_t na = 0, nb = 0;
@@ -69,7 +72,7 @@ std::string comparison_table(
       if (group_of.at(order[i]) != group_of.at(order[j]))
         continue;
       Test t{order[i], order[j], sample(order[i], 0).size(), sample(order[j], 0).size(), {}};
-      for (int m = 0; m < 3; ++m)
+      for (int m = 0; m < measures; ++m)
         t.p[m] = stats::rank_sum_p(sample(t.a, m), sample(t.b, m));
       tests.push_back(t);
     }
@@ -87,29 +90,30 @@ std::string comparison_table(
   // Tests that cannot tell anything (a side with under 2 runs) are left out of the family.
   std::vector<double> family[3];
   for (const auto& t : tests)
-    for (int m = 0; m < 3 && t.na >= 2 && t.nb >= 2; ++m)
+    for (int m = 0; m < measures && t.na >= 2 && t.nb >= 2; ++m)
       family[m].push_back(t.p[m]);
   std::vector<double> adjusted[3];
-  for (int m = 0; m < 3; ++m)
+  for (int m = 0; m < measures; ++m)
     adjusted[m] = stats::holm(family[m]);
   if (tests.empty())
     return "";
   const bool grouped = !group_of.at(order.front()).empty();
-  std::string md =
-      "\nWilcoxon rank-sum tests (two-sided; exact without ties), " +
-      std::string(grouped ? "between treatments of the same sweep value, " : "") +
-      "p-values Holm-adjusted over the " + std::to_string(family[0].size()) + " test" +
-      (family[0].size() == 1 ? "" : "s") +
-      " of each column. n/a: a treatment with fewer than 2 finished runs. "
-      "Smallest p: the lowest p-value the test can reach with these runs (before "
-      "adjustment).\n\n| treatments | runs | best fitness | connections | hidden nodes "
-      "| smallest p |\n| --- | --- | --- | --- | --- | --- |\n";
+  std::string md = "\nWilcoxon rank-sum tests (two-sided; exact without ties), " +
+                   std::string(grouped ? "between treatments of the same sweep value, " : "") +
+                   "p-values Holm-adjusted over the " + std::to_string(family[0].size()) + " test" +
+                   (family[0].size() == 1 ? "" : "s") +
+                   " of each column. n/a: a treatment with fewer than 2 finished runs. "
+                   "Smallest p: the lowest p-value the test can reach with these runs (before "
+                   "adjustment).\n\n| treatments | runs | best fitness" +
+                   std::string(networks ? " | connections | hidden nodes" : "") +
+                   " | smallest p |\n| --- | --- | --- " +
+                   std::string(networks ? "| --- | --- " : "") + "| --- |\n";
   std::size_t k = 0;
   for (const auto& t : tests) {
     const bool testable = t.na >= 2 && t.nb >= 2;
     md += "| " + t.a + " vs " + t.b + " | " + std::to_string(t.na) + " vs " + std::to_string(t.nb) +
           " | ";
-    for (int m = 0; m < 3; ++m)
+    for (int m = 0; m < measures; ++m)
       md += (testable ? fmt(adjusted[m][k], 3) : std::string("n/a")) + " | ";
     md += (testable ? fmt(stats::rank_sum_min_p(t.na, t.nb), 3) : std::string("n/a")) + " |\n";
     k += testable;
@@ -299,6 +303,7 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
     r.best_generation = static_cast<int>(top.generation);
     r.connections = top.best_size ? top.best_size->connections : 0;
     r.hidden = top.best_size ? top.best_size->hidden_nodes : 0;
+    r.network = top.best_size.has_value();
     r.height = top.best_mean_torso_height;
     r.mean_last = r.mean_curve.back();
     rows.push_back(std::move(r));
@@ -356,18 +361,23 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
   const auto height_of = [](const RunRow& r) { return r.height; };
   static_assert(std::is_same_v<decltype(+best_of), decltype(+links_of)>);
 
+  // Connections and hidden nodes only where some champion is a network.
+  const bool networks =
+      std::any_of(rows.begin(), rows.end(), [](const RunRow& r) { return r.network; });
   std::string md = "# Study summary\n\n";
   md +=
-      "Finished runs only. Best fitness of each run (the best individual of any generation), by "
-      "treatment; "
-      "the champion's enabled connections, hidden nodes and mean torso height (m).\n\n";
-  md +=
-      "| treatment | runs | best fitness mean | 95% CI | median | max | connections | hidden "
-      "nodes | torso height |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+      "Finished runs only. Best fitness of each run (the best individual of any generation), "
+      "by treatment; the champion's " +
+      std::string(networks ? "enabled connections, hidden nodes and " : "") +
+      "mean torso height (m).\n\n";
+  md += "| treatment | runs | best fitness mean | 95% CI | median | max" +
+        std::string(networks ? " | connections | hidden nodes" : "") +
+        " | torso height |\n| --- | --- | --- | --- | --- | --- " +
+        std::string(networks ? "| --- | --- " : "") + "| --- |\n";
   for (const auto& name : order) {
     const auto b = values(name, best_of);
     if (b.empty()) {
-      md += "| " + name + " | 0 | | | | | | | |\n";
+      md += "| " + name + " | 0 | | | | " + std::string(networks ? "| | " : "") + "| |\n";
       continue;
     }
     const auto s = stats::summarize(b);
@@ -375,16 +385,20 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
     md += "| " + name + " | " + std::to_string(s.n) + " | " + fmt(s.mean) + " | " +
           (s.n < 2 ? std::string("n/a") : "+-" + fmt(s.ci95, 3)) + " | " + fmt(s.median) + " | " +
           fmt(*std::max_element(b.begin(), b.end())) + " | " +
-          fmt(stats::summarize(values(name, links_of)).mean) + " | " +
-          fmt(stats::summarize(values(name, hidden_of)).mean) + " | " +
+          (networks ? fmt(stats::summarize(values(name, links_of)).mean) + " | " +
+                          fmt(stats::summarize(values(name, hidden_of)).mean) + " | "
+                    : std::string()) +
           fmt(stats::summarize(values(name, height_of)).mean, 3) + " |\n";
   }
   std::map<std::string, std::string> group_of;
   for (const auto& run : runs)
     group_of[run.treatment] = run.group;
-  md += comparison_table(order, group_of, [&](const std::string& name, int measure) {
-    return values(name, measure == 0 ? +best_of : measure == 1 ? +links_of : +hidden_of);
-  });
+  md += comparison_table(
+      order, group_of,
+      [&](const std::string& name, int measure) {
+        return values(name, measure == 0 ? +best_of : measure == 1 ? +links_of : +hidden_of);
+      },
+      networks);
   std::ofstream(out_dir / "comparison.md", std::ios::binary) << md;
   return md;
 }

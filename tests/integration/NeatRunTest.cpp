@@ -447,7 +447,13 @@ TEST_P(StudyPlans, RunOnceEachAndSummarise) {
   const auto summary = csv(out / "summary.csv");
   EXPECT_EQ(static_cast<int>(summary.size()) - 1, p.runs);
   EXPECT_TRUE(fs::exists(out / "curves.csv"));
-  EXPECT_THAT(read_file(out / "comparison.md"), HasSubstr("| treatment |"));
+  const std::string comparison = read_file(out / "comparison.md");
+  EXPECT_THAT(comparison, HasSubstr("| treatment |"));
+  // Network sizes are tabled where some champion is a network, and only there.
+  bool networks = false;
+  for (std::size_t row = 1; row < summary.size(); ++row)
+    networks = networks || std::stoi(column(summary, row, "best_connections")) > 0;
+  EXPECT_EQ(comparison.find("connections") != std::string::npos, networks) << comparison;
 }
 
 INSTANTIATE_TEST_SUITE_P(Configs, StudyPlans, ::testing::ValuesIn(study_plans()),
