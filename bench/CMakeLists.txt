@@ -45,3 +45,8 @@ endif()
 add_executable(sinew_bench_worker worker_bench.cpp bench_support.cpp)
 target_include_directories(sinew_bench_worker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sinew_bench_worker PRIVATE sinew_worker_loop benchmark::benchmark)
+
+# The master's recording: individuals.csv rows per second (docs/performance.md,
+# "Recording every individual").
+add_executable(sinew_bench_recorder recorder_bench.cpp)
+target_link_libraries(sinew_bench_recorder PRIVATE sinew_master benchmark::benchmark)
