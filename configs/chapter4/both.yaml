@@ -34,9 +34,9 @@ scenario:
   medium: both
   water:
     depth: 1
-  amphibious:
-    land_reference: 0.5
-    water_reference: 0.5
+  amphibious:  # the best distances of the reduced study's land and water runs (docs/study-amphibian.md)
+    land_reference: 0.359
+    water_reference: 0.135
   robot:
     amphibian: {}
   controller:

@@ -29,7 +29,7 @@ scenario:
   medium: water
   water:
     depth: 1
-  amphibious:
+  amphibious:  # used by treatment 3 only (both.yaml)
     land_reference: 0.5
     water_reference: 0.5
   robot:

@@ -7,3 +7,4 @@ replicates: 5
 treatments:
   - {name: land, config: ../chapter4/land.yaml, set: [generations=40, ga.population=50]}
   - {name: water, config: ../chapter4/water.yaml, set: [generations=40, ga.population=50]}
+  - {name: both, config: ../chapter4/both.yaml, set: [generations=40, ga.population=50]}

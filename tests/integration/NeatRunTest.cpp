@@ -217,7 +217,7 @@ const std::vector<Plan>& study_plans() {
            3},
       Plan{"studies/amphibian_reduced.plan.yaml",
            {"--set", "ga.population=4", "--set", "scenario.duration=0.2"},
-           2},
+           3},
       Plan{"studies/chapter6_reduced.plan.yaml", {"--set", "scenario.duration=0.2"}, 2},
       Plan{"chapter7/quadruped.plan.yaml", neat_short(4), 3},
       Plan{"chapter7/hexapod.plan.yaml", neat_short(4), 3},
