@@ -222,7 +222,8 @@ const std::vector<Plan>& study_plans() {
       Plan{"chapter7/quadruped.plan.yaml", neat_short(4), 3},
       Plan{"chapter7/hexapod.plan.yaml", neat_short(4), 3},
       Plan{"chapter8/worm.plan.yaml", neat_short(4), 36},
-      Plan{"studies/hexapod_reduced.plan.yaml", neat_short(4), 3}};
+      Plan{"studies/hexapod_reduced.plan.yaml", neat_short(4), 3},
+      Plan{"studies/worm_reduced.plan.yaml", neat_short(4), 12}};
   return plans;
 }
 
