@@ -232,6 +232,43 @@ TEST(Amphibian, PassiveFinsSwimForwardsWhereNearlyRigidOnesDoNot) {
   EXPECT_GT(metric(passive, "final_torso_x"), 2 * std::abs(metric(rigid, "final_torso_x")));
 }
 
+// The arms start at their controller's first target, mid-stroke: an arm
+// that starts at 0 and is sent to 69.5 degrees sweeps through one free
+// power stroke, which carried the reduced study's water champions further
+// than swimming did (docs/study-amphibian.md). With start_at_first_target
+// off the robot starts at 0, as it did.
+TEST(Amphibian, ArmsStartAtTheirFirstTargetSoAStrokeOfOneDegreeGoesNowhere) {
+  //                 fin h  fin w  body   arm    fric  f    hi  lo  f     hi  lo
+  const auto still = genome({0.05, 0.03, 0.045, 0.03, 1.0, 0.5, 70, 69, 0.44, 70, 69});
+  auto scenario = amphibian("water", 10.0);
+  EvaluationTrace trace;
+  EvaluationOptions options;
+  options.trace = &trace;
+  const auto posed = evaluate(*compile(scenario), still, 1, options);
+  ASSERT_EQ(posed.outcome(), v1::OUTCOME_OK) << posed.error();
+  const auto axes = static_cast<std::size_t>(trace.motor_axes);
+  for (std::size_t arm : {0u, 1u}) {
+    EXPECT_NEAR(trace.angle[arm], 69.5 * M_PI / 180, 0.01) << "arm " << arm;  // after one step
+    EXPECT_NEAR(trace.target[arm], 69.5 * M_PI / 180, 1e-12) << "arm " << arm;
+  }
+  EXPECT_NEAR(trace.angle[2], 0.0, 0.01);  // the fins hang as they did, from the turned arms
+  EXPECT_LT(metric(posed, "distance"), 0.01);
+  ASSERT_GT(axes, 3u);
+
+  scenario.mutable_robot()->mutable_amphibian()->set_start_at_first_target(false);
+  const auto from_zero = evaluate(*compile(scenario), still, 1);
+  ASSERT_EQ(from_zero.outcome(), v1::OUTCOME_OK) << from_zero.error();
+  EXPECT_GT(metric(from_zero, "distance"), 0.05);  // the free stroke
+
+  // A real stroke still swims: the posed start takes nothing from it.
+  const auto swims =
+      evaluate(*compile(amphibian("water", 10.0)),
+               genome({0.03, 0.02, 0.045, 0.03, 1.0, 0.5, 60, -60, 0.5, 60, -60}), 1);
+  ASSERT_EQ(swims.outcome(), v1::OUTCOME_OK) << swims.error();
+  EXPECT_GT(metric(swims, "distance"), 5 * metric(posed, "distance"));
+  EXPECT_EQ(physics_warnings(), 0);
+}
+
 TEST(Amphibian, AmphibiousFitnessIsEquation41) {
   EXPECT_EQ(amphibious_fitness(0, 0), 0.0);
   EXPECT_EQ(amphibious_fitness(1, 1), 9.0);
@@ -296,9 +333,9 @@ TEST(Amphibian, GenomesThatBreakTable41OrItsConstraintsAreInvalid) {
 }
 
 // See GoldenResultInBothMedia.
-constexpr double kGoldenFitness = 0.0017693380349096347;
-constexpr double kGoldenLand = 0.0080652235163530071;
-constexpr double kGoldenWater = 0.0001755076303191304;
+constexpr double kGoldenFitness = 3.4568468009164848e-05;
+constexpr double kGoldenLand = 0.00074969436520649804;
+constexpr double kGoldenWater = 0.00021330226251442257;
 
 // Golden values: one random feasible genome, 2 s in both media. Any change
 // to the amphibian's shape, its fins, the builder, the water or the physics
@@ -331,7 +368,10 @@ TEST(Amphibian, SurveyOf500RandomGenomesHasNoBlowUp) {
   EXPECT_EQ(unstable, 0);
   std::printf("survey: %d of %d moved over 1 mm in both media\n", moved,
               static_cast<int>(kSurveyedAmphibians));
-  EXPECT_GT(moved, static_cast<int>(kSurveyedAmphibians) / 5);
+  // Starting mid-stroke, a slow genome has not finished its first stroke in
+  // 1 s; a tenth still moves in both media (a fifth did when every arm's
+  // first move was a free stroke from 0).
+  EXPECT_GT(moved, static_cast<int>(kSurveyedAmphibians) / 10);
   EXPECT_EQ(physics_warnings(), 0);
 }
 

@@ -150,6 +150,10 @@ class CompiledScenario {
     double water_reference = 1.0;  // m (medium both)
   };
   std::optional<Amphibian> amphibian;
+  // Before the first step, turn each driven hinge to the controller's first
+  // target (World::pose); else every joint starts at 0 (the amphibian's
+  // start_at_first_target).
+  bool start_posed = false;
 };
 
 // Replaces out's bodies, joints, torso and their counts by the robot's,

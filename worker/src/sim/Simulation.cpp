@@ -185,6 +185,10 @@ v1::Result run_model(const CompiledScenario& model, const v1::Genome& genome, st
   // seed it from the evaluation seed before anything touches the world.
   dRandSetSeed(static_cast<unsigned long>(mix64(seed) >> 32));
   World world(model);
+  if (model.start_posed && kind == ControllerKind::kSinusoid && !options.physics_only) {
+    sine.targets(0.0, buf.targets.data());
+    world.pose(buf.targets.data());
+  }
   std::optional<Recorder> recorder;  // only when asked for: none, no cost
   if (options.recording != nullptr)
     recorder.emplace(model, options.recording_rate, world, *options.recording);
@@ -305,6 +309,7 @@ v1::Result run_amphibian(const CompiledScenario& scenario, const v1::Genome& gen
     CompiledScenario model = scenario;
     std::vector<SineDrive> drives;
     compile_robot(make_amphibian(a.robot, genes, medium, &drives), model);
+    model.start_posed = a.robot.start_at_first_target();
     model.water = land ? WaterModel{} : compile_water(a.water, model.physics.gravity, model.bodies);
     v1::Result part = run_model(model, genome, seed, options, drives);
     const char* name = land ? "land" : "water";

@@ -220,6 +220,47 @@ void World::read_angles(double* angles) const {
   }
 }
 
+void World::pose(const double* targets) {
+  // Which bodies hang below each body, through any joint.
+  std::vector<std::vector<int>> below(bodies_.size());
+  for (const JointModel& jm : model_.joints)
+    below[static_cast<std::size_t>(jm.parent)].push_back(jm.child);
+  std::vector<int> subtree;
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    const JointModel& jm = model_.joints[i];
+    if (jm.type != v1::Joint::HINGE || jm.axes == 0 || jm.passive || jm.velocity)
+      continue;
+    const double angle = std::clamp(targets[jm.first_axis], jm.lo[0], jm.hi[0]);
+    if (angle == 0.0)
+      continue;
+    dVector3 anchor, axis;
+    dJointGetHingeAnchor(joints_[i], anchor);
+    dJointGetHingeAxis(joints_[i], axis);
+    // ODE's hinge angle grows as the child turns backwards about the axis
+    // (the parent forwards): turn the child by -angle.
+    dQuaternion turn;
+    dQFromAxisAndAngle(turn, axis[0], axis[1], axis[2], -angle);
+    dMatrix3 r;
+    dQtoR(turn, r);
+    subtree.assign(1, jm.child);
+    for (std::size_t k = 0; k < subtree.size(); ++k) {
+      for (int next : below[static_cast<std::size_t>(subtree[k])])
+        subtree.push_back(next);
+    }
+    for (int b : subtree) {
+      dBodyID body = bodies_[static_cast<std::size_t>(b)];
+      const dReal* p = dBodyGetPosition(body);
+      const double d[3] = {p[0] - anchor[0], p[1] - anchor[1], p[2] - anchor[2]};
+      dBodySetPosition(body, anchor[0] + r[0] * d[0] + r[1] * d[1] + r[2] * d[2],
+                       anchor[1] + r[4] * d[0] + r[5] * d[1] + r[6] * d[2],
+                       anchor[2] + r[8] * d[0] + r[9] * d[1] + r[10] * d[2]);
+      dQuaternion turned;
+      dQMultiply0(turned, turn, dBodyGetQuaternion(body));
+      dBodySetQuaternion(body, turned);
+    }
+  }
+}
+
 void World::actuate(const double* targets, const double* angles) {
   const double gain = 1.0 / model_.control.control_period;  // 1/s
   for (std::size_t i = 0; i < joints_.size(); ++i) {

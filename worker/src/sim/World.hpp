@@ -38,6 +38,12 @@ class World {
   // Joint angles, rad, one per motor axis (model.motor_axes).
   void read_angles(double* angles) const;
 
+  // Turns each driven hinge (servo, not passive or velocity) to its target
+  // (rad, one per motor axis, clamped to its limits) by rotating the
+  // bodies on its child side about its axis, parents first; at rest. Call
+  // before the first step.
+  void pose(const double* targets);
+
   // Velocity servo on every motor axis: speed (target - angle) / control
   // period, within +-max_speed, under the joint's max_force.
   void actuate(const double* targets, const double* angles);
