@@ -35,8 +35,8 @@ scenario:
   water:
     depth: 1
   amphibious:  # the best distances of the reduced study's land and water runs (docs/study-amphibian.md)
-    land_reference: 0.359
-    water_reference: 0.135
+    land_reference: 0.408
+    water_reference: 0.0812
   robot:
     amphibian: {}
   controller:
