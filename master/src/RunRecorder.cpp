@@ -49,8 +49,12 @@ long count_rows_before(const fs::path& path, std::uint32_t generation) {
 
 }  // namespace
 
+fs::path atomic_temporary(const fs::path& path) {
+  return path.string() + ".tmp";
+}
+
 void write_file_atomically(const fs::path& path, const std::string& text) {
-  const std::string tmp = path.string() + ".tmp";
+  const std::string tmp = atomic_temporary(path).string();
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0)
     throw Error(tmp + ": cannot create: " + std::strerror(errno));

@@ -259,7 +259,8 @@ void check_study_directory(const fs::path& dir, const std::vector<StudyRun>& run
   // writing it: a study that has not begun.
   bool only_plan_tmp = true;
   for (const auto& entry : fs::directory_iterator(dir, ec))
-    only_plan_tmp = only_plan_tmp && entry.path().filename() == "plan.yaml.tmp";
+    only_plan_tmp =
+        only_plan_tmp && entry.path().filename() == atomic_temporary("plan.yaml").filename();
   if (only_plan_tmp)
     return;
   for (const StudyRun& run : runs) {

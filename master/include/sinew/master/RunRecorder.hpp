@@ -19,6 +19,9 @@ namespace sinew::master {
 // disk, renamed over the old one. A crash leaves the old file or the new
 // one. Throws sinew::Error naming the file.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
+// The temporary file write_file_atomically writes before renaming it over
+// `path`; a process killed in between leaves it behind.
+std::filesystem::path atomic_temporary(const std::filesystem::path& path);
 
 // A champion record as the JSON of champions/*.json.
 std::string champion_json(const v1::ChampionRecord& record);
