@@ -229,8 +229,8 @@ TEST(Impostor, ADroppedCurveKeyIsRefusedOnEveryNewSocket) {
         }
         return after_drop && sockets < 4;  // three new sockets after the drop
       },
-      {"--set", "dispatch.max_attempts=1", "--curve-key", (dir / "master.key").string(),
-       "--allow-workers", (dir / "allowed.txt").string()},
+      {"--curve-key", (dir / "master.key").string(), "--allow-workers",
+       (dir / "allowed.txt").string()},
       &keys);
   EXPECT_EQ(dropped.load(), 1);
   EXPECT_EQ(welcomed.load(), 1) << "the dropped key was welcomed again";
