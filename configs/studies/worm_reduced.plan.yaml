@@ -1,4 +1,4 @@
-# A reduced chapter 8 study (docs/study-worm.md has a 3-replicate run): SC, IC and
+# A reduced chapter 8 study (docs/study-worm.md has its results): SC, IC and
 # ANN-only worms of 3, 6, 9 and 12 joints, 5 replicates each, population 30
 # and 50 generations instead of 1 to 12 joints x 120 x 1,000 x 20; about half
 # an hour on two quiet cores.
