@@ -256,6 +256,41 @@ TEST(Water, ASymmetricStrokeGivesNoThrustAnAsymmetricOneDoes) {
   EXPECT_LT(std::abs(lin[0]), 1e-3 * lin[1]);
 }
 
+// Can the fish beat the chapter 3 flow at all? With drag only, thrust comes
+// from the fin's return strokes towards the axis being faster than its
+// outward strokes. The best such stroke the servo allows (out at half its
+// top speed, back at its top speed, to both sides) must push harder than
+// the water pulls on the whole fish held still against the trial 1 flow;
+// docs/physics.md, "Limits", quotes both numbers.
+TEST(Water, TheCaudalFinCanOutpushTheChapter3Flow) {
+  const v1::ScenarioConfig scenario = fish_scenario();
+  const v1::FishConfig& fish = scenario.robot().fish();
+  const auto model = compile(scenario);
+  const double amplitude = fish.caudal_limit_deg() * kPi / 180;
+  const double fast = fish.caudal_max_speed(), slow = fast / 2;
+  const double out = amplitude / slow, back = amplitude / fast, half = out + back;
+  // 0 -> +amplitude slowly, back to 0 fast, then the same to -amplitude.
+  auto stroke = [&](double t) {
+    double s = std::fmod(t + 2 * half, 2 * half);
+    const double side = s < half ? 1.0 : -1.0;
+    s = std::fmod(s, half);
+    return side * (s < out ? slow * s : amplitude - fast * (s - out));
+  };
+  const double thrust = fin_impulse(*model, stroke, 2 * half)[0] / (2 * half);
+
+  const double flow = scenario.water().flow().speed();  // the configs' 2 cm/s
+  double drag = 0.0;
+  for (const BodyWater& body : model->water.bodies) {
+    Vec6 u;
+    u << flow, 0, 0, 0, 0, 0;  // the fish still, the water coming from its front
+    Vec6 f = Vec6::Zero();
+    drag_wrench(model->water, body, u, 0.0, nullptr, 0.0, f);
+    drag -= f[0];
+  }
+  EXPECT_NEAR(drag, 1.96e-3, 0.05e-3);  // N
+  EXPECT_GT(thrust, 1.5 * drag) << "thrust " << thrust << " N";
+}
+
 // The implicit drag never adds kinetic energy, for every body of the fish
 // at speeds far beyond any it reaches and the largest coefficients the
 // schema allows; explicit drag would (dt c |v| / m >= 2).
