@@ -258,6 +258,7 @@ void compile_amphibian(const v1::ScenarioConfig& scenario, CompiledScenario& out
       a.robot, amphibian_nominal(), a.land ? AmphibianMedium::kLand : AmphibianMedium::kWater);
   check_scenario(nominal, "");
   compile_robot(nominal.robot().description(), out);
+  out.start_posed = a.robot.start_at_first_target();
   out.amphibian = std::move(a);
 }
 

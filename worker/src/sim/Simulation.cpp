@@ -309,7 +309,6 @@ v1::Result run_amphibian(const CompiledScenario& scenario, const v1::Genome& gen
     CompiledScenario model = scenario;
     std::vector<SineDrive> drives;
     compile_robot(make_amphibian(a.robot, genes, medium, &drives), model);
-    model.start_posed = a.robot.start_at_first_target();
     model.water = land ? WaterModel{} : compile_water(a.water, model.physics.gravity, model.bodies);
     v1::Result part = run_model(model, genome, seed, options, drives);
     const char* name = land ? "land" : "water";

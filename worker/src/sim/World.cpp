@@ -250,10 +250,11 @@ void World::pose(const double* targets) {
     for (int b : subtree) {
       dBodyID body = bodies_[static_cast<std::size_t>(b)];
       const dReal* p = dBodyGetPosition(body);
-      const double d[3] = {p[0] - anchor[0], p[1] - anchor[1], p[2] - anchor[2]};
-      dBodySetPosition(body, anchor[0] + r[0] * d[0] + r[1] * d[1] + r[2] * d[2],
-                       anchor[1] + r[4] * d[0] + r[5] * d[1] + r[6] * d[2],
-                       anchor[2] + r[8] * d[0] + r[9] * d[1] + r[10] * d[2]);
+      const dVector3 d = {p[0] - anchor[0], p[1] - anchor[1], p[2] - anchor[2]};
+      dVector3 turned_d;
+      dMultiply0_331(turned_d, r, d);
+      dBodySetPosition(body, anchor[0] + turned_d[0], anchor[1] + turned_d[1],
+                       anchor[2] + turned_d[2]);
       dQuaternion turned;
       dQMultiply0(turned, turn, dBodyGetQuaternion(body));
       dBodySetQuaternion(body, turned);
