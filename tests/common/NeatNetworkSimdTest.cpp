@@ -426,6 +426,52 @@ TEST(NeatNetworkSimd, EveryQuadSizeAndOutOfRangeLaneEqualsTheReference) {
   }
 }
 
+// The vector sigmoids scale exp's table entry by adding to its exponent
+// and evaluate exp in two passes over a level: every argument of exp's
+// range, densely and at both ends and their neighbours (where the result
+// is smallest and largest, and where a lane goes the scalar way), equals
+// the reference. Output o sums one link of weight w_o from an input of 1,
+// so its sum is w_o exactly.
+TEST(NeatNetworkSimd, TheSigmoidEqualsTheReferenceOverExpsWholeRange) {
+  std::vector<double> sums;
+  for (const double edge : {708.0 / 4.9, -709.0 / 4.9}) {
+    double below = edge;
+    double above = edge;
+    for (int k = 0; k < 8; ++k) {
+      sums.push_back(below);
+      sums.push_back(above);
+      below = std::nextafter(below, -1e9);
+      above = std::nextafter(above, 1e9);
+    }
+  }
+  for (int i = 0; i <= 2000; ++i)
+    sums.push_back(-144.7 + 289.4 * i / 2000.0);  // x = -4.9 s over [-709, 709]
+  sums.push_back(0.0);
+  sums.push_back(-0.0);
+  sums.push_back(1e-300);
+  sums.push_back(-1e-300);
+  sums.push_back(1.0);
+  ASSERT_NE(sums.size() % 4, 0U);  // a last, partial quad
+  const auto outputs = static_cast<std::uint32_t>(sums.size());
+  Genome g = seed_genome(1, outputs, v1::NeatNeuronGene::SIGMOID_STEEPENED);
+  g.links.clear();
+  for (std::uint32_t o = 0; o < outputs; ++o)
+    g.links.push_back({o, 0, 2 + o, sums[o], false, true});
+  ASSERT_EQ(validate(g), "");
+  const double in = 1.0;
+  for (const auto mode :
+       {v1::NeatNetworkConfig::SYNCHRONOUS, v1::NeatNetworkConfig::FEED_FORWARD}) {
+    Reference reference(g, mode, 1.0);
+    reference.activate(&in);
+    for (const Simd simd : available()) {
+      Network net(g, {mode, 1.0});
+      net.set_simd(simd);
+      net.activate(&in);
+      ASSERT_TRUE(same_bits(net.values(), reference.values())) << name(simd) << " mode " << mode;
+    }
+  }
+}
+
 TEST(NeatNetworkSimd, DispatchFollowsTheCpu) {
 #if defined(__x86_64__)
   __builtin_cpu_init();

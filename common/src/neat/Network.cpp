@@ -385,10 +385,11 @@ Network::Network(const Genome& g, Options options) : options_(options) {
                                            std::max(row_links[4 * q + 2], row_links[4 * q + 3]));
     steps_[q + 1] = steps_[q] + longest;
   }
-  slots_ = fixed + order_.size() + 1;
+  rows_at_ = (fixed + 3) / 4 * 4;
+  slots_ = (rows_at_ + order_.size() + 1 + 3) / 4 * 4;
   const auto zero = static_cast<std::uint32_t>(slots_ - 1);
   const auto slot_of = [&](std::uint32_t v) {
-    return v < fixed ? v : static_cast<std::uint32_t>(fixed + row_of[v]);
+    return v < fixed ? v : static_cast<std::uint32_t>(rows_at_ + row_of[v]);
   };
   source_.assign(4 * std::size_t{steps_.back()}, zero);
   weight_.assign(source_.size(), 0.0);
@@ -466,10 +467,9 @@ void Network::reset() {
 
 std::span<const double> Network::values() const {
   const double* const current = values_.data() + current_;
-  const std::size_t fixed = inputs_ + 1;
   for (std::size_t p = 0; p < order_.size(); ++p) {
     if (order_[p] != kPadding)
-      ordered_[order_[p]] = current[fixed + p];
+      ordered_[order_[p]] = current[rows_at_ + p];
   }
   return ordered_;
 }
@@ -497,7 +497,7 @@ void Network::activate(const double* inputs) {
   }
   const Kernels& kernels = *kernels_;
   double* const sums = sums_.data();
-  double* const rows = write + inputs_ + 1;
+  double* const rows = write + rows_at_;
   for (const Level& lv : levels_) {
     kernels.sums(read, source_.data(), weight_.data(), steps_.data(), lv.quad_begin, lv.quad_end,
                  sums);

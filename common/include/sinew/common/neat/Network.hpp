@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <new>
 #include <span>
 #include <vector>
 
@@ -132,6 +133,22 @@ class Network {
     std::uint32_t quad_end = 0;
   };
 
+  // Storage the kernels read 32 bytes at a time, on 64-byte boundaries so
+  // that no aligned quad of it straddles a cache line.
+  template <class T>
+  struct CacheAligned {
+    using value_type = T;
+    CacheAligned() = default;
+    template <class U>
+    explicit CacheAligned(const CacheAligned<U>&) {}
+    T* allocate(std::size_t n) {
+      return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{64}));
+    }
+    void deallocate(T* p, std::size_t) { ::operator delete (p, std::align_val_t{64}); }
+    friend bool operator==(const CacheAligned&, const CacheAligned&) { return true; }
+  };
+  using Doubles = std::vector<double, CacheAligned<double>>;
+
   // Rows: each level's computed neurons, by transfer function, then by
   // link count, padded to a multiple of 4 rows (padding rows have no links
   // and belong to no group). Quad q is rows 4q .. 4q+3; its links are the
@@ -144,21 +161,23 @@ class Network {
   std::vector<Level> levels_;                // in evaluation order
   std::vector<std::uint32_t> steps_;         // quads + 1 offsets
   std::vector<std::uint32_t> source_;        // per slot: index into the values read, see values_
-  std::vector<double> weight_;               // per slot
-  std::vector<double> sums_;                 // per row: the weighted sum of this activation
+  Doubles weight_;                           // per slot
+  Doubles sums_;                             // per row: the weighted sum of this activation
   std::vector<std::uint32_t> output_slots_;  // per output: its value's index in a buffer
   std::size_t links_ = 0;                    // enabled links
   static constexpr std::uint32_t kPadding = 0xffffffffU;
   // Two buffers of slots_ values each: the inputs and the bias (inputs_ +
-  // 1), then one value per row (row p at inputs_ + 1 + p, so that a
-  // level's transfer functions store their results side by side), then a
-  // 0 (the zero slot, at slots_ - 1). Synchronous: the buffers take turns
+  // 1), unused slots up to rows_at_, then one value per row (row p at
+  // rows_at_ + p, so that a level's transfer functions store their results
+  // side by side, each quad of rows on a 32-byte boundary), then unused
+  // slots and a 0 (the zero slot, at slots_ - 1). Synchronous: the buffers take turns
   // as previous and current (sources relative to the previous buffer), so
   // nothing is copied. Feed-forward: the first buffer is current, the
   // second previous (a source below slots_ reads the current value, one
   // at slots_ + i the previous value of slot i).
-  std::vector<double> values_;
-  std::size_t slots_ = 0;
+  Doubles values_;
+  std::size_t rows_at_ = 0;  // row 0's slot: inputs_ + 1 rounded up to a multiple of 4
+  std::size_t slots_ = 0;    // a multiple of 4
   std::size_t current_ = 0;  // offset of the current buffer: 0 or slots_
   // Every neuron's value in the genome's order: the inputs, the bias and
   // the outputs after each activation, the hidden neurons when values()
