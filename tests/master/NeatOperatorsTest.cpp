@@ -434,6 +434,45 @@ TEST(NeatCrossover, IdenticalParentsGiveTheParent) {
   }
 }
 
+// NEAT 1.2.1's two matings differ on a matching gene disabled in a parent:
+// mate_multipoint copies the gene of the parent it takes, then disables it
+// with 75%, so a gene disabled in both parents stays disabled and one
+// disabled in one parent is disabled with 0.75 + 0.25 / 2; mate_multipoint_avg
+// starts the averaged gene enabled, so either way it is enabled with 25%.
+TEST(NeatCrossover, StanleyKeepsAGeneDisabledInTheParentItComesFrom) {
+  const Settings s = stanley_settings();
+  Rng rng(29);
+  const Genome seed = seed_genome(2, 1, kSigmoid);
+  InnovationHistory h(seed);
+  Genome split = seed;
+  ASSERT_TRUE(add_neuron(split, h, s, rng));
+  const auto off = std::find_if(split.links.begin(), split.links.end(),
+                                [](const LinkGene& l) { return !l.enabled; });
+  ASSERT_NE(off, split.links.end());
+  const std::uint32_t innovation = off->innovation;
+  Genome other = split;  // the same genes, the split link enabled
+  for (LinkGene& l : other.links)
+    l.enabled = true;
+  const auto enabled_share = [&](const Genome& mom, const Genome& dad, bool average,
+                                 bool keep_disabled) {
+    const int rounds = 4000;
+    int enabled = 0;
+    for (int r = 0; r < rounds; ++r) {
+      const Genome baby = crossover(mom, 1.0, dad, 1.0, {average, false, 0.75, keep_disabled}, rng);
+      for (const LinkGene& l : baby.links)
+        enabled += l.innovation == innovation && l.enabled ? 1 : 0;
+    }
+    return static_cast<double>(enabled) / rounds;
+  };
+  // Disabled in both parents.
+  EXPECT_EQ(enabled_share(split, split, false, true), 0.0);
+  EXPECT_NEAR(enabled_share(split, split, true, true), 0.25, 0.03);
+  EXPECT_NEAR(enabled_share(split, split, false, false), 0.25, 0.03);  // MultiNEAT's reading
+  // Disabled in one parent: the taken gene is the disabled one half the time.
+  EXPECT_NEAR(enabled_share(split, other, false, true), 0.125, 0.03);
+  EXPECT_NEAR(enabled_share(split, other, true, true), 0.25, 0.03);
+}
+
 TEST(NeatCrossover, UnmatchedGenesComeFromTheFitterParent) {
   const Settings s = multineat_settings(0.0);
   Rng rng(17);

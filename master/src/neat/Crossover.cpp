@@ -30,8 +30,10 @@ Genome crossover(const Genome& mom, double mom_fitness, const Genome& dad, doubl
       } else if (rng.uniform() >= 0.5) {
         gene = *pd;
       }
-      if (!pm->enabled || !pd->enabled)
-        gene.enabled = !rng.chance(options.disable_rate);
+      if (!pm->enabled || !pd->enabled) {
+        const bool taken_enabled = options.average || !options.keep_disabled || gene.enabled;
+        gene.enabled = !rng.chance(options.disable_rate) && taken_enabled;
+      }
       baby.links.push_back(gene);
       ++pm;
       ++pd;

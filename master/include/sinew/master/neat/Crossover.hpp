@@ -15,6 +15,11 @@ struct CrossoverOptions {
   // Stanley's rule: a matching gene disabled in either parent is disabled
   // in the baby with this probability (one uniform), else enabled.
   double disable_rate = 0.0;
+  // NEAT 1.2.1's mate_multipoint (Stanley): a matching gene taken from one
+  // parent keeps that parent's enabled flag, so the disable_rate draw can
+  // only turn it off: a gene disabled in both parents stays disabled. An
+  // averaged gene (mate_multipoint_avg) starts enabled, as without this.
+  bool keep_disabled = false;
 };
 
 // NEAT crossover of two valid genomes of the same shape (inputs, outputs).
