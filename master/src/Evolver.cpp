@@ -1,6 +1,7 @@
 #include "sinew/master/Evolver.hpp"
 
 #include <algorithm>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -85,15 +86,7 @@ class NeatEvolver final : public Evolver {
   // two, the parent's if it cloned one, then mutation, except for a leader
   // NEAT carried over unchanged, which keeps its parameters too.
   void breed(std::span<const double> fitness, Rng& rng) override {
-    std::vector<std::uint32_t> species_of(population_.genomes.size());
-    for (const neat::Species& sp : population_.species) {
-      for (std::uint32_t m : sp.members)
-        species_of[m] = sp.id;
-    }
     neat_.epoch(population_, fitness, rng, &lineage_);  // the lineage draws nothing
-    bred_by_.resize(lineage_.size());
-    for (std::size_t i = 0; i < lineage_.size(); ++i)
-      bred_by_[i] = species_of[lineage_[i].mom];
     if (dmm_)
       genes_ = follow_lineage(lineage_, genes_, *dmm_, rng);
   }
@@ -113,7 +106,24 @@ class NeatEvolver final : public Evolver {
     return {static_cast<int>(enabled), static_cast<int>(g.hidden_count())};
   }
   int species() const override { return static_cast<int>(population_.species.size()); }
-  std::span<const std::uint32_t> bred_by() const override { return bred_by_; }
+  std::vector<std::uint64_t> neat_genome_ids() const override {
+    std::vector<std::uint64_t> ids(population_.genomes.size());
+    if (population_.generation == 0) {
+      std::iota(ids.begin(), ids.end(), std::uint64_t{1});
+      return ids;
+    }
+    std::vector<const neat::Species*> founded;
+    for (const neat::Species& sp : population_.species)
+      founded.push_back(&sp);
+    std::sort(founded.begin(), founded.end(),
+              [](const neat::Species* a, const neat::Species* b) { return a->id < b->id; });
+    std::uint64_t next = 0;
+    for (const neat::Species* sp : founded) {
+      for (std::uint32_t m : sp->members)
+        ids[m] = next++;
+    }
+    return ids;
+  }
   std::size_t champion_to_test(std::span<const double> fitness) override {
     return neat::champion_to_test(population_, fitness);
   }
@@ -138,7 +148,6 @@ class NeatEvolver final : public Evolver {
       throw Error("checkpoint: no NEAT state in a NEAT run's checkpoint");
     population_ = neat::from_proto(cp.neat());
     check_population(cp, population_.genomes.size());
-    bred_by_.clear();
     genes_.clear();
     if (dmm_) {
       for (const auto& g : cp.population())
@@ -152,7 +161,6 @@ class NeatEvolver final : public Evolver {
   neat::Population population_;
   std::vector<ga::Genes> genes_;  // DMM parameters, per individual (hybrids)
   std::vector<neat::Parents> lineage_;
-  std::vector<std::uint32_t> bred_by_;  // species id of each individual's mother
 };
 
 }  // namespace

@@ -202,7 +202,7 @@ Study resolve(const StudySpec& spec, const std::filesystem::path& dir) {
 struct RunResult {
   bool solved = false;
   std::uint64_t evaluations = 0;  // genomes evaluated up to and including the solving generation
-  std::uint64_t neat_evaluations = 0;  // as NEAT 1.2.1 counts them (neat_winner_id)
+  std::uint64_t neat_evaluations = 0;  // as NEAT 1.2.1 counts them (Evolver::neat_genome_ids)
   std::uint32_t generations = 0;       // generations evaluated
   std::size_t hidden = 0;              // hidden neurons of the solver
   std::size_t links = 0;               // enabled links of the solver
@@ -225,21 +225,6 @@ std::ptrdiff_t neat_winner(v1::BenchmarkTaskConfig::Kind kind, std::ptrdiff_t te
   return kind == v1::BenchmarkTaskConfig::DOUBLE_POLE ? first : last;
 }
 
-// NEAT 1.2.1's genome id of individual `i`, which its experiments add to
-// pop x (generation - 1): in the first generation the position from 1, then
-// the position among its species' offspring from 0 (Species::reproduce
-// numbers them so). Sinew breeds species by species as NEAT does, so that
-// is i less the first index bred by the same species (`bred_by`: the
-// species id each individual was bred by; empty in generation 0).
-std::uint64_t neat_winner_id(std::size_t i, std::span<const std::uint32_t> bred_by) {
-  if (bred_by.empty())
-    return i + 1;
-  std::size_t first = i;
-  while (first > 0 && bred_by[first - 1] == bred_by[i])
-    --first;
-  return i - first;
-}
-
 // What one generation of a run says about the run (RunLoop's record stage
 // calls it): its evaluations so far, and whether and how it solved the task.
 void observe(const Study& study, std::uint64_t seed, const master::GenerationView& g,
@@ -249,21 +234,30 @@ void observe(const Study& study, std::uint64_t seed, const master::GenerationVie
   r.evaluations += n;
   r.epoch_seconds += g.breed_seconds;
   r.species = static_cast<std::size_t>(g.evolver->species());
-  std::ptrdiff_t first = -1;
-  std::ptrdiff_t last = -1;
+  // NEAT 1.2.1's genome ids: its experiments walk the population in this
+  // order, so its first and last solvers are those of the lowest and highest id.
+  const std::vector<std::uint64_t> neat_id = g.evolver->neat_genome_ids();
+  const auto id_of = [&](std::size_t i) { return neat_id.empty() ? i : neat_id[i]; };
+  std::ptrdiff_t first = -1;  // Sinew's first solver (its size is reported)
+  std::ptrdiff_t neat_first = -1;
+  std::ptrdiff_t neat_last = -1;
   std::ptrdiff_t champion = -1;
   if (g.solve_test != nullptr) {  // one champion a generation, NEAT 1.2.1's rule
     ++r.solve_tests;
     if (metric(*g.solve_test, "solved", 0.0) == 1.0) {
-      first = last = champion = g.solve_test->id().individual();
+      first = neat_first = neat_last = champion = g.solve_test->id().individual();
       r.generalization = static_cast<std::uint32_t>(metric(*g.solve_test, "generalization", 0.0));
     }
   } else {
     for (std::size_t i = 0; i < n; ++i) {
-      if (metric(g.results[i], "solved", 0.0) == 1.0) {
-        first = first < 0 ? static_cast<std::ptrdiff_t>(i) : first;
-        last = static_cast<std::ptrdiff_t>(i);
-      }
+      if (metric(g.results[i], "solved", 0.0) != 1.0)
+        continue;
+      const auto at = static_cast<std::ptrdiff_t>(i);
+      first = first < 0 ? at : first;
+      if (neat_first < 0 || id_of(i) < id_of(static_cast<std::size_t>(neat_first)))
+        neat_first = at;
+      if (neat_last < 0 || id_of(i) > id_of(static_cast<std::size_t>(neat_last)))
+        neat_last = at;
     }
   }
   if (g_trace) {
@@ -288,9 +282,8 @@ void observe(const Study& study, std::uint64_t seed, const master::GenerationVie
   r.hidden = static_cast<std::size_t>(size.hidden_nodes);
   r.links = static_cast<std::size_t>(size.connections);
   const auto winner =
-      static_cast<std::size_t>(neat_winner(study.task.rules.kind, champion, first, last));
-  r.neat_evaluations =
-      static_cast<std::uint64_t>(n) * g.generation + neat_winner_id(winner, g.evolver->bred_by());
+      static_cast<std::size_t>(neat_winner(study.task.rules.kind, champion, neat_first, neat_last));
+  r.neat_evaluations = static_cast<std::uint64_t>(n) * g.generation + id_of(winner);
 }
 
 // One run of the study, through the run loop every front end uses

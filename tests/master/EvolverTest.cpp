@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 #include "sinew/common/Config.hpp"
@@ -143,6 +145,50 @@ TEST(Evolver, HybridGenomesCarryNetworkAndMuscles) {
   EXPECT_EQ(g.id(), g.neat().id());
   EXPECT_EQ(e->genome_size(3).hidden_nodes, 0);
   EXPECT_EQ(e->genome_size(3).connections, 32 * 48);
+}
+
+// NEAT 1.2.1's genome ids (sinew-neat-bench counts evaluations with them):
+// the position from 1 in generation 0; after an epoch the position from 0
+// with the population grouped by species in founding order (species id),
+// members in the order they joined (ascending index, as babies join in
+// breeding order).
+TEST(Evolver, NeatGenomeIdsGroupThePopulationBySpeciesInFoundingOrder) {
+  const auto config = parse_experiment(
+      "neat: {population: 40, compatibility_threshold: 0.3, dynamic_compatibility: false}\n"
+      "scenario:\n"
+      "  robot: {hexapod: {}}\n"
+      "  controller: {network: {mapping: ann}}\n",
+      "test.yaml");
+  auto e = make_evolver(config, compile_scenario(config.scenario()));
+  Rng rng(5);
+  e->initialize(rng);
+  std::vector<std::uint64_t> first(e->size());
+  std::iota(first.begin(), first.end(), std::uint64_t{1});
+  EXPECT_EQ(e->neat_genome_ids(), first);
+  std::size_t reordered = 0;
+  for (int gen = 0; gen < 4; ++gen) {
+    e->breed(some_fitness(e->size(), static_cast<std::uint64_t>(gen)), rng);
+    const std::vector<std::uint64_t> ids = e->neat_genome_ids();
+    ASSERT_EQ(ids.size(), e->size());
+    v1::RunCheckpoint cp;
+    e->save(cp);
+    ASSERT_GE(cp.neat().species_size(), 2) << "the test needs several species";
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> by_species;  // (species id, index)
+    for (const auto& sp : cp.neat().species()) {
+      for (std::uint32_t m : sp.members())
+        by_species.emplace_back(sp.id(), m);
+    }
+    std::sort(by_species.begin(), by_species.end());
+    for (std::size_t k = 0; k < by_species.size(); ++k)
+      EXPECT_EQ(ids[by_species[k].second], k) << "generation " << gen + 1;
+    for (std::size_t i = 0; i < ids.size(); ++i)
+      reordered += ids[i] != i ? 1 : 0;
+  }
+  EXPECT_GT(reordered, 0u) << "the ids never differed from the breeding order";
+  const auto ga_config = parse_experiment("ga: {population: 20}\n", "test.yaml");
+  auto ga = make_evolver(ga_config, compile_scenario(ga_config.scenario()));
+  ga->initialize(rng);
+  EXPECT_TRUE(ga->neat_genome_ids().empty());
 }
 
 TEST(Evolver, AnnOnlyGenomesHaveNoMuscles) {

@@ -54,10 +54,13 @@ class Evolver {
   virtual std::size_t champion_to_test(std::span<const double> fitness) = 0;
   // The current generation's species by id and size (empty for the GA).
   virtual std::vector<SpeciesSize> species_sizes() const = 0;
-  // NEAT: the id of the species (of the generation before) whose offspring
-  // each individual of the current generation is, as NEAT breeds species by
-  // species. Empty in generation 0, after restore() and for the GA.
-  virtual std::span<const std::uint32_t> bred_by() const { return {}; }
+  // NEAT: each individual's genome id as NEAT 1.2.1 numbers the generation
+  // its experiments evaluate: in generation 0 the position from 1; after an
+  // epoch the position from 0 in the population grouped by species, the
+  // species in the order they were founded (by id) and each one's members
+  // in the order they joined it (Population::epoch renumbers so). Empty for
+  // the GA.
+  virtual std::vector<std::uint64_t> neat_genome_ids() const { return {}; }
 
   // The current generation's state into cp (population, and NEAT's
   // species and innovations); restore() reads it back.
