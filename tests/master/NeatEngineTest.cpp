@@ -243,6 +243,37 @@ TEST(NeatEngine, SameSeedSameRun) {
   }
 }
 
+// stanley.multipoint_keeps_disabled reaches the crossover: off (the
+// default) is the run without the key, on changes it, and on keeps more
+// links disabled (a gene disabled in both parents is never enabled again by
+// a multipoint mating).
+TEST(NeatEngine, MultipointKeepsDisabledReachesTheCrossover) {
+  const auto run = [](const v1::NeatConfig& config, std::size_t& disabled) {
+    const Neat neat(config, 2, 1);
+    Rng rng(42);
+    Population p = neat.initial_population(rng);
+    disabled = 0;
+    for (int gen = 0; gen < 25; ++gen) {
+      neat.epoch(p, evaluate(p), rng);
+      for (const Genome& g : p.genomes)
+        disabled += static_cast<std::size_t>(std::count_if(
+            g.links.begin(), g.links.end(), [](const LinkGene& l) { return !l.enabled; }));
+    }
+    return state_bytes(p, rng);
+  };
+  v1::NeatConfig on = stanley_config();
+  on.mutable_stanley()->set_multipoint_keeps_disabled(true);
+  v1::NeatConfig off = stanley_config();
+  off.mutable_stanley()->set_multipoint_keeps_disabled(false);
+  std::size_t disabled_default = 0;
+  std::size_t disabled_off = 0;
+  std::size_t disabled_on = 0;
+  const std::string by_default = run(stanley_config(), disabled_default);
+  EXPECT_EQ(run(off, disabled_off), by_default);
+  EXPECT_NE(run(on, disabled_on), by_default);
+  EXPECT_GT(disabled_on, disabled_off);
+}
+
 // Stop after `stop` generations, save, restore from the bytes in a fresh
 // engine, carry on: the same bytes as a run that never stopped.
 TEST(NeatEngine, CheckpointResumeIsExact) {

@@ -322,7 +322,9 @@ class Epoch {
     const bool average = !rng_.chance(s_.multipoint_prob);
     const double disable_rate = s_.stanley_rules() ? kStanleyDisableRate : 0.0;
     return crossover(p_.genomes[mom], f_[mom], p_.genomes[dad], f_[dad],
-                     {average, take_all, disable_rate, s_.stanley_rules()}, rng_);
+                     {average, take_all, disable_rate,
+                      s_.stanley_rules() && s_.stanley.multipoint_keeps_disabled()},
+                     rng_);
   }
 
   // MultiNEAT: mated with crossover_rate (never in a species of one; the
