@@ -144,57 +144,60 @@ constexpr double kExpMin = -708.0;
 constexpr double kSteep = 4.9;
 
 // The first half of y = 1 / (1 + e^(-4.9 s)) lane by lane, by the
-// operations of Network.cpp's SSE2 kernel: e^x = 2^(k / 64) e^r, so r and
-// the table's 2^((k & 63) / 64) scaled by 2^(k >> 6) (by adding k >> 6 to
-// its exponent: exact, as every e^x in range is a normal number, so the
-// product with e^r rounds as exp_inline's (table x e^r) x 2^(k >> 6) does).
-// Returns the lanes whose argument is in exp's range, all ones.
-SINEW_AVX2 [[gnu::always_inline]] inline __m256d reduce4(__m256d s, __m256d& r, __m256d& scaled) {
+// operations of Network.cpp's SSE2 kernel: x = -4.9 s = (k / 64) ln 2 + r,
+// r and k into r and ki. Returns the lanes whose argument is in exp's
+// range, all ones.
+SINEW_AVX2 [[gnu::always_inline]] inline __m256d reduce4(__m256d s, double* r, std::int64_t* ki) {
   const __m256d x = _mm256_mul_pd(s, _mm256_set1_pd(-kSteep));
   const __m256d in_range = _mm256_and_pd(_mm256_cmp_pd(x, _mm256_set1_pd(kExpMax), _CMP_LE_OQ),
                                          _mm256_cmp_pd(x, _mm256_set1_pd(kExpMin), _CMP_GE_OQ));
   const __m256d shift = _mm256_set1_pd(kShift);
   const __m256d shifted = _mm256_add_pd(_mm256_mul_pd(x, _mm256_set1_pd(kInvLn2N)), shift);
   const __m256d k = _mm256_sub_pd(shifted, shift);
-  const __m256i ki = _mm256_sub_epi64(_mm256_castpd_si256(shifted), _mm256_castpd_si256(shift));
-  r = _mm256_sub_pd(_mm256_sub_pd(x, _mm256_mul_pd(k, _mm256_set1_pd(kLn2HiN))),
-                    _mm256_mul_pd(k, _mm256_set1_pd(kLn2LoN)));
-  // The table by four loads, not vgatherqpd: 3% faster on this EPYC
-  // (docs/performance.md, "NEAT").
-  alignas(32) std::int64_t j[4];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(j), _mm256_and_si256(ki, _mm256_set1_epi64x(63)));
-  const __m256d table = _mm256_insertf128_pd(
-      _mm256_castpd128_pd256(
-          _mm_loadh_pd(_mm_load_sd(detail::kExp2Table + j[0]), detail::kExp2Table + j[1])),
-      _mm_loadh_pd(_mm_load_sd(detail::kExp2Table + j[2]), detail::kExp2Table + j[3]), 1);
-  // (k >> 6) << 52, the arithmetic shift made logical by a bias of 1023 x 64.
-  const __m256i power = _mm256_slli_epi64(
-      _mm256_sub_epi64(_mm256_srli_epi64(_mm256_add_epi64(ki, _mm256_set1_epi64x(1023 * 64)), 6),
-                       _mm256_set1_epi64x(1023)),
-      52);
-  scaled = _mm256_castsi256_pd(_mm256_add_epi64(_mm256_castpd_si256(table), power));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(ki),
+                     _mm256_sub_epi64(_mm256_castpd_si256(shifted), _mm256_castpd_si256(shift)));
+  _mm256_store_pd(r, _mm256_sub_pd(_mm256_sub_pd(x, _mm256_mul_pd(k, _mm256_set1_pd(kLn2HiN))),
+                                   _mm256_mul_pd(k, _mm256_set1_pd(kLn2LoN))));
   return in_range;
 }
 
-// The second half: y = 1 / (1 + scaled x e^r), e^r by exp_inline's
-// polynomial in Horner's order.
-SINEW_AVX2 [[gnu::always_inline]] inline __m256d finish4(__m256d r, __m256d scaled) {
+// The second half: y = 1 / (1 + (table x 2^(k >> 6)) x e^r), e^r by
+// exp_inline's polynomial in Horner's order. The table entry is scaled
+// by adding k >> 6 to its exponent: exact, as every e^x in range is a
+// normal number, so the product rounds as exp_inline's (table x e^r) x
+// 2^(k >> 6) does. Its index is read back from memory, not extracted
+// from a register: the loads are idle here, the vector units are not.
+SINEW_AVX2 [[gnu::always_inline]] inline __m256d finish4(const double* r_in,
+                                                         const std::int64_t* ki_in) {
   const __m256d one = _mm256_set1_pd(1.0);
+  const __m256d r = _mm256_load_pd(r_in);
   __m256d poly =
       _mm256_add_pd(_mm256_set1_pd(1.0 / 24.0), _mm256_mul_pd(r, _mm256_set1_pd(1.0 / 120.0)));
   poly = _mm256_add_pd(_mm256_set1_pd(1.0 / 6.0), _mm256_mul_pd(r, poly));
   poly = _mm256_add_pd(_mm256_set1_pd(0.5), _mm256_mul_pd(r, poly));
   poly = _mm256_add_pd(one, _mm256_mul_pd(r, poly));
   poly = _mm256_add_pd(one, _mm256_mul_pd(r, poly));
+  const double* const table = detail::kExp2Table;
+  const __m256d entry = _mm256_insertf128_pd(
+      _mm256_castpd128_pd256(
+          _mm_loadh_pd(_mm_load_sd(table + (ki_in[0] & 63)), table + (ki_in[1] & 63))),
+      _mm_loadh_pd(_mm_load_sd(table + (ki_in[2] & 63)), table + (ki_in[3] & 63)), 1);
+  // (k >> 6) << 52, the arithmetic shift made logical by a bias of 1023 x 64.
+  const __m256i ki = _mm256_load_si256(reinterpret_cast<const __m256i*>(ki_in));
+  const __m256i power = _mm256_slli_epi64(
+      _mm256_sub_epi64(_mm256_srli_epi64(_mm256_add_epi64(ki, _mm256_set1_epi64x(1023 * 64)), 6),
+                       _mm256_set1_epi64x(1023)),
+      52);
+  const __m256d scaled = _mm256_castsi256_pd(_mm256_add_epi64(_mm256_castpd_si256(entry), power));
   return _mm256_div_pd(one, _mm256_add_pd(one, _mm256_mul_pd(scaled, poly)));
 }
 
 // Both halves of four lanes.
 SINEW_AVX2 [[gnu::always_inline]] inline __m256d sigmoid4(__m256d s, __m256d& y) {
-  __m256d r;
-  __m256d scaled;
-  const __m256d in_range = reduce4(s, r, scaled);
-  y = finish4(r, scaled);
+  alignas(32) double r[4];
+  alignas(32) std::int64_t ki[4];
+  const __m256d in_range = reduce4(s, r, ki);
+  y = finish4(r, ki);
   return in_range;
 }
 
@@ -212,22 +215,19 @@ SINEW_AVX2 void sigmoid_steepened_avx2(const double* sums, double* out, std::uin
   std::uint32_t p = begin;
   // In chunks of up to kChunk lanes, the first halves of the whole chunk,
   // then the second halves: each lane's long chain of dependent operations
-  // cut in two, so the core keeps more lanes in flight (8% faster on this
-  // EPYC than one pass, docs/performance.md).
+  // cut in two, so the core keeps more lanes in flight, and the second
+  // halves' table loads use load ports the divisions leave idle
+  // (docs/performance.md, "NEAT").
   constexpr std::uint32_t kChunk = 128;
   alignas(32) double r[kChunk];
-  alignas(32) double scaled[kChunk];
+  alignas(32) std::int64_t ki[kChunk];
   while (p + 4 <= end) {
     const std::uint32_t n = std::min(kChunk, (end - p) & ~3u);
-    for (std::uint32_t i = 0; i < n; i += 4) {
-      __m256d ri;
-      __m256d si;
-      all_in_range = _mm256_and_pd(all_in_range, reduce4(_mm256_loadu_pd(sums + p + i), ri, si));
-      _mm256_store_pd(r + i, ri);
-      _mm256_store_pd(scaled + i, si);
-    }
     for (std::uint32_t i = 0; i < n; i += 4)
-      _mm256_storeu_pd(out + p + i, finish4(_mm256_load_pd(r + i), _mm256_load_pd(scaled + i)));
+      all_in_range =
+          _mm256_and_pd(all_in_range, reduce4(_mm256_loadu_pd(sums + p + i), r + i, ki + i));
+    for (std::uint32_t i = 0; i < n; i += 4)
+      _mm256_storeu_pd(out + p + i, finish4(r + i, ki + i));
     p += n;
   }
   if (p < end) {
