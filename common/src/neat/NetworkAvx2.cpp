@@ -4,7 +4,10 @@
 // or in the headers can leak AVX2 code into the baseline binary); Network
 // calls them only when __builtin_cpu_supports("avx2"). No FMA: each lane
 // does exactly the IEEE operations of the scalar and SSE2 kernels in
-// Network.cpp, in the same order, so all three give the same bits.
+// Network.cpp, in the same order, so all three give the same bits; the one
+// exception, exp's scaling by 2^(k >> 6) done as an integer add to the
+// exponent before the last multiplication instead of a multiplication
+// after it, is exact (see finish4) and so gives the same bits too.
 
 #include <algorithm>
 #include <cstdint>
