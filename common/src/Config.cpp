@@ -4,8 +4,10 @@
 #include <google/protobuf/message.h>
 #include <yaml-cpp/yaml.h>
 
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -566,6 +568,61 @@ void materialize_defaults(pb::Message& msg) {
       case FD::CPPTYPE_STRING:
         refl->SetString(&msg, field, refl->GetString(msg, field));
         break;
+    }
+  }
+}
+
+namespace {
+
+bool holds_default(const pb::Message& msg, const FD* field) {
+  const auto* refl = msg.GetReflection();
+  switch (field->cpp_type()) {
+    case FD::CPPTYPE_DOUBLE:
+      return std::bit_cast<std::uint64_t>(refl->GetDouble(msg, field)) ==
+             std::bit_cast<std::uint64_t>(field->default_value_double());
+    case FD::CPPTYPE_FLOAT:
+      return std::bit_cast<std::uint32_t>(refl->GetFloat(msg, field)) ==
+             std::bit_cast<std::uint32_t>(field->default_value_float());
+    case FD::CPPTYPE_INT32:
+      return refl->GetInt32(msg, field) == field->default_value_int32();
+    case FD::CPPTYPE_INT64:
+      return refl->GetInt64(msg, field) == field->default_value_int64();
+    case FD::CPPTYPE_UINT32:
+      return refl->GetUInt32(msg, field) == field->default_value_uint32();
+    case FD::CPPTYPE_UINT64:
+      return refl->GetUInt64(msg, field) == field->default_value_uint64();
+    case FD::CPPTYPE_BOOL:
+      return refl->GetBool(msg, field) == field->default_value_bool();
+    case FD::CPPTYPE_ENUM:
+      return refl->GetEnumValue(msg, field) == field->default_value_enum()->number();
+    case FD::CPPTYPE_STRING:
+      return refl->GetString(msg, field) == field->default_value_string();
+    case FD::CPPTYPE_MESSAGE:
+      return false;
+  }
+  return false;
+}
+
+}  // namespace
+
+void clear_defaults(pb::Message& msg) {
+  const auto* desc = msg.GetDescriptor();
+  const auto* refl = msg.GetReflection();
+  for (int i = 0; i < desc->field_count(); ++i) {
+    const FD* field = desc->field(i);
+    if (field->is_repeated()) {
+      if (field->cpp_type() == FD::CPPTYPE_MESSAGE) {
+        for (int k = 0; k < refl->FieldSize(msg, field); ++k)
+          clear_defaults(*refl->MutableRepeatedMessage(&msg, field, k));
+      }
+      continue;
+    }
+    if (!refl->HasField(msg, field))
+      continue;
+    if (field->cpp_type() == FD::CPPTYPE_MESSAGE) {
+      clear_defaults(*refl->MutableMessage(&msg, field));
+    } else if (field->containing_oneof() == nullptr && holds_default(msg, field)) {
+      refl->ClearField(&msg, field);
     }
   }
 }

@@ -7,6 +7,7 @@
 
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
+#include "sinew/common/Scenario.hpp"
 #include "sinew/master/RunLoop.hpp"
 #include "sinew/master/RunRecorder.hpp"
 #include "sinew/v1/checkpoint.pb.h"
@@ -41,6 +42,33 @@ v1::ExperimentConfig load_run_config(const fs::path& dir) {
   return load_experiment(dir / "config.yaml");
 }
 
+std::uint64_t config_identity(v1::ExperimentConfig config) {
+  config.clear_generations();
+  clear_defaults(config);
+  std::string bytes;
+  if (!config.SerializeToString(&bytes))
+    throw Error("cannot serialise the config to hash it");
+  return fnv1a(bytes);
+}
+
+bool belongs_to(const v1::RunCheckpoint& checkpoint, const v1::ExperimentConfig& config) {
+  if (checkpoint.config_hash() == config_identity(config))
+    return true;
+  v1::ExperimentConfig every_value = config;
+  every_value.clear_generations();
+  return checkpoint.config_hash() == fnv1a(message_to_yaml(every_value));
+}
+
+void require_belongs(const v1::RunCheckpoint& checkpoint, const v1::ExperimentConfig& config,
+                     const fs::path& dir) {
+  if (!belongs_to(checkpoint, config)) {
+    throw Error((dir / "checkpoint.pb").string() + ": belongs to another config than " +
+                (dir / "config.yaml").string() +
+                " (a value in config.yaml was changed, or a key's default changed since the "
+                "run was written)");
+  }
+}
+
 v1::ExperimentConfig extend_run(const fs::path& dir, v1::ExperimentConfig config, int generations) {
   if (generations < config.generations()) {
     throw ConfigError("--generations " + std::to_string(generations) + ": the run in " +
@@ -49,6 +77,8 @@ v1::ExperimentConfig extend_run(const fs::path& dir, v1::ExperimentConfig config
   }
   if (generations == config.generations())
     return config;
+  if (const auto checkpoint = read_checkpoint(dir / "checkpoint.pb"))
+    require_belongs(*checkpoint, config, dir);
   config.set_generations(generations);
   write_file_atomically(dir / "config.yaml", message_to_yaml(config));
   spdlog::info("{}: extended to {} generations", dir.string(), generations);

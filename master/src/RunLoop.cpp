@@ -16,14 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Of everything but `generations`: a finished run extended to more
-// generations (--resume DIR --generations N) keeps its checkpoints, since the
-// generations before N do not depend on N.
-std::uint64_t config_hash(v1::ExperimentConfig config) {
-  config.clear_generations();
-  return fnv1a(message_to_yaml(config));
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -42,7 +34,7 @@ RunLoop::RunLoop(const v1::ExperimentConfig& config, const RunOptions& options, 
       scenario_hash_(scenario_hash),
       scenario_(compile_scenario(config.scenario())),
       evolver_(make_evolver(config_, scenario_)),
-      config_hash_(config_hash(config_)),
+      config_hash_(config_identity(config_)),
       total_(static_cast<std::uint32_t>(config.generations())),
       trials_(static_cast<std::uint32_t>(config.trials())),
       champion_tested_(config.scenario().has_task() &&
@@ -71,10 +63,7 @@ void RunLoop::start() {
     return;
   }
   recorded_ = *checkpoint;
-  if (recorded_.config_hash() != config_hash_) {
-    throw Error(checkpoint_path.string() + ": belongs to another config than " +
-                (dir / "config.yaml").string());
-  }
+  require_belongs(recorded_, config_, dir);
   try {
     evolver_->restore(recorded_);
     rng_.set_state(recorded_.rng_state());

@@ -209,12 +209,10 @@ RunState run_state(const StudyRun& run) {
   if (!fs::exists(run.dir / "config.yaml"))
     return RunState::kNew;
   if (read_text(run.dir / "config.yaml") != message_to_yaml(run.config)) {
+    // Other text: another config, a shorter run, or one written before a
+    // key was added (at its default: the same config).
     const v1::ExperimentConfig stored = load_run_config(run.dir);
-    v1::ExperimentConfig a = stored;
-    v1::ExperimentConfig b = run.config;
-    a.clear_generations();
-    b.clear_generations();
-    if (message_to_yaml(a) != message_to_yaml(b)) {
+    if (config_identity(stored) != config_identity(run.config)) {
       throw Error(run.dir.string() +
                   ": holds a run of another config (the plan or an override changed); give "
                   "another --out or remove it");
@@ -224,7 +222,8 @@ RunState run_state(const StudyRun& run) {
                         " generations; --generations can only extend it (give " +
                         std::to_string(stored.generations()) + " or more)");
     }
-    return RunState::kShorter;
+    if (stored.generations() < run.config.generations())
+      return RunState::kShorter;
   }
   // A run directory is resumable from the moment it has its config.yaml:
   // from its checkpoint, or from generation 0 if it has none yet.

@@ -174,6 +174,49 @@ TEST_F(Resume, ExtendsAFinishedRunAsIfStartedLonger) {
   EXPECT_EQ(read_file(*reference_ / "checkpoint.pb"), read_file(dir / "checkpoint.pb"));
 }
 
+// Runs 5 of the reference's 8 generations into `dir`, then rewrites one line
+// of its config.yaml.
+void run_five_and_edit(const fs::path& dir, const std::string& line, const std::string& by) {
+  auto args = run_args(dir);
+  args[std::find(args.begin(), args.end(), "--generations") - args.begin() + 1] = "5";
+  ASSERT_EQ(run_program(args).exit_code, 0);
+  std::string yaml = read_file(dir / "config.yaml");
+  const auto at = yaml.find(line);
+  ASSERT_NE(at, std::string::npos) << yaml;
+  yaml.replace(at, line.size(), by);
+  std::ofstream(dir / "config.yaml") << yaml;
+}
+
+TEST_F(Resume, AConfigWrittenBeforeAKeyExistedResumes) {
+  // An earlier version's config.yaml lacks the keys added since; read back,
+  // they take their defaults, and the run is the same run (that its
+  // checkpoint's hash does not see them: ConfigIdentity tests).
+  const fs::path dir = scratch_dir("resume-older-config") / "run";
+  run_five_and_edit(dir, "  tournament_size: 2\n", "");  // 2 is the default
+  const auto r =
+      run_program({sinew(), "run", "--resume", dir.string(), "--generations", "8", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(expect_same_outputs(*reference_, dir), 2 + 9);
+  EXPECT_EQ(read_file(*reference_ / "checkpoint.pb"), read_file(dir / "checkpoint.pb"));
+}
+
+TEST_F(Resume, AChangedValueIsRefusedAndNothingIsWritten) {
+  const fs::path dir = scratch_dir("resume-changed-config") / "run";
+  run_five_and_edit(dir, "  mutation_rate: 0.025\n", "  mutation_rate: 0.03\n");
+  const std::string yaml = read_file(dir / "config.yaml");
+  const std::string checkpoint = read_file(dir / "checkpoint.pb");
+  for (const char* generations : {"5", "8"}) {
+    SCOPED_TRACE(generations);
+    const auto r = run_program(
+        {sinew(), "run", "--resume", dir.string(), "--generations", generations, "--quiet"});
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_THAT(r.err, HasSubstr("checkpoint.pb: belongs to another config than"));
+    EXPECT_EQ(read_file(dir / "config.yaml"), yaml);  // not extended to 8
+    EXPECT_EQ(read_file(dir / "checkpoint.pb"), checkpoint);
+    EXPECT_EQ(csv_rows(dir / "generations.csv"), 5);
+  }
+}
+
 TEST_F(Resume, RefusesWhatItCannotResume) {
   const fs::path dir = scratch_dir("resume-bad");
   const auto none = run_program({sinew(), "run", "--resume", (dir / "missing").string()});

@@ -39,6 +39,12 @@ void validate_ranges(const google::protobuf::Message& msg, const std::string& wh
 // message printed shows every value in force. Unset oneofs stay unset.
 void materialize_defaults(google::protobuf::Message& msg);
 
+// Clears every singular field that holds its default value, recursively
+// (the undoing of materialize_defaults), keeping which sub-messages and
+// oneof members are set: what is left is what differs from the schema's
+// defaults, so a key added later with a default does not change it.
+void clear_defaults(google::protobuf::Message& msg);
+
 // YAML text of a message: every set field, numbers in shortest round-trip
 // form, so that parsing the text gives back an identical message.
 std::string message_to_yaml(const google::protobuf::Message& msg);

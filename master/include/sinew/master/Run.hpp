@@ -86,9 +86,27 @@ v1::ExperimentConfig load_run_config(const std::filesystem::path& dir);
 
 // `config` (the run in `dir`'s) with `generations` generations, saved as the
 // run's config.yaml, so a finished run continues as if started with that many.
-// Throws ConfigError if `generations` is below the run's.
+// Throws ConfigError if `generations` is below the run's, and sinew::Error if
+// the run's checkpoint belongs to another config; config.yaml is then left
+// as it was.
 v1::ExperimentConfig extend_run(const std::filesystem::path& dir, v1::ExperimentConfig config,
                                 int generations);
+
+// Which config a run's checkpoints belong to: a hash of everything but
+// `generations` (a finished run extended keeps its checkpoints), and only of
+// the values that differ from the schema's defaults, so a key that a later
+// version adds, at its default, leaves the runs made before it resumable.
+std::uint64_t config_identity(v1::ExperimentConfig config);
+
+// Whether `checkpoint` belongs to `config`: by config_identity, or by the
+// hash that checkpoints written before it carry (of the YAML of every value,
+// so they resume under the same schema they were written with).
+bool belongs_to(const v1::RunCheckpoint& checkpoint, const v1::ExperimentConfig& config);
+
+// Throws sinew::Error naming the checkpoint and config.yaml of the run in
+// `dir` unless `checkpoint` belongs to `config`.
+void require_belongs(const v1::RunCheckpoint& checkpoint, const v1::ExperimentConfig& config,
+                     const std::filesystem::path& dir);
 
 // The checkpoint in `file`, or nothing if there is none yet. Throws
 // sinew::Error naming the file if it is empty, truncated or damaged.
