@@ -25,6 +25,7 @@ neat:
   recurrent_loop_prob: 0.5    # mutate_add_link: randfloat() > 0.5 tries a loop
   interspecies_mating_rate: 0.001  # interspecies_mate_rate
   link_tries: 20              # newlink_tries
+  innovations_forever: false  # NEAT 1.2.1 empties its innovation list every generation
   stanley:
     c1: 1.0                   # excess_coeff
     c2: 1.0                   # disjoint_coeff

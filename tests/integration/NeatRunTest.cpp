@@ -338,10 +338,10 @@ TEST(NeatRun, BenchmarkTaskStopsWhenSolved) {
 // The double pole without velocities: `sinew run` solve-tests one champion a
 // generation by NEAT 1.2.1's rule (not every genome), as sinew-neat-bench
 // does, so the two solve a seed at the same generation after the same
-// evaluations, and the solver replays. Seed 1 solves in 14 generations of
+// evaluations, and the solver replays. Seed 37 solves in 9 generations of
 // 1000 (a few seconds).
 TEST(NeatRun, DoublePoleWithoutVelocitiesIsSolvedWhereTheBenchSolvesIt) {
-  const std::string seed = "1";
+  const std::string seed = "37";
   const fs::path out = scratch_dir("neat-dpnv") / "run";
   const auto r = run_program(run_args(config("benchmarks/double_pole_no_velocities.yaml"), out,
                                       {"--workers", "2", "--seed", seed}));

@@ -277,7 +277,9 @@ TEST(NeatEngine, MultipointKeepsDisabledReachesTheCrossover) {
 // Stop after `stop` generations, save, restore from the bytes in a fresh
 // engine, carry on: the same bytes as a run that never stopped.
 TEST(NeatEngine, CheckpointResumeIsExact) {
-  for (const v1::NeatConfig& config : {multineat_config(), stanley_config()}) {
+  v1::NeatConfig one_generation = stanley_config();
+  one_generation.set_innovations_forever(false);
+  for (const v1::NeatConfig& config : {multineat_config(), stanley_config(), one_generation}) {
     constexpr int kTotal = 30;
     for (int stop : {0, 1, 13}) {
       const Neat neat(config, 2, 1);
@@ -304,7 +306,8 @@ TEST(NeatEngine, CheckpointResumeIsExact) {
       for (int gen = stop; gen < kTotal; ++gen)
         resumed_engine.epoch(q, evaluate(q), resumed_rng);
       EXPECT_EQ(state_bytes(q, resumed_rng), uninterrupted)
-          << "vocabulary " << (config.has_stanley() ? "stanley" : "multineat") << ", stop " << stop;
+          << "vocabulary " << (config.has_stanley() ? "stanley" : "multineat")
+          << ", innovations_forever " << config.innovations_forever() << ", stop " << stop;
     }
   }
 }

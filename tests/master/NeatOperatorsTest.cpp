@@ -103,6 +103,24 @@ TEST(NeatInnovationHistory, SameSplitSameNeuronUnlessTheGenomeHasIt) {
   EXPECT_EQ(h.split_count(), 2u);
 }
 
+TEST(NeatInnovationHistory, ForgottenLinksAndSplitsGetNewNumbers) {
+  // NEAT 1.2.1 (innovations_forever: false): the list lives one generation.
+  const Genome g = seed_genome(2, 1, kSigmoid);
+  InnovationHistory h(g);
+  const std::uint32_t loop = h.link(3, 3);
+  const auto split = h.split(0, 3, g);
+  h.forget();
+  EXPECT_EQ(h.link_count(), 0u);
+  EXPECT_EQ(h.split_count(), 0u);
+  const std::uint32_t again = h.link(3, 3);
+  EXPECT_NE(again, loop);
+  EXPECT_EQ(again, split.out_link + 1);  // the counters go on
+  EXPECT_EQ(h.link(3, 3), again);        // and match again within the generation
+  const auto split_again = h.split(0, 3, g);
+  EXPECT_EQ(split_again.neuron, split.neuron + 1);
+  EXPECT_EQ(h.split(0, 3, g).neuron, split_again.neuron);
+}
+
 TEST(NeatInnovationHistory, ProtoRoundTripIsExact) {
   Genome g = seed_genome(3, 2, kSigmoid);
   InnovationHistory h(g);
@@ -439,6 +457,24 @@ TEST(NeatCrossover, IdenticalParentsGiveTheParent) {
 // with 75%, so a gene disabled in both parents stays disabled and one
 // disabled in one parent is disabled with 0.75 + 0.25 / 2; mate_multipoint_avg
 // starts the averaged gene enabled, so either way it is enabled with 25%.
+TEST(NeatCrossover, OneLinkPerNeuronPairWhenNumbersLiveOneGeneration) {
+  // Two genomes grew the same self-loop in different generations, so under
+  // different numbers; a baby taking the unmatched genes of both keeps one.
+  const Genome seed = seed_genome(2, 1, kSigmoid);
+  Genome mom = seed;
+  Genome dad = seed;
+  mom.links.push_back({10, 3, 3, 0.5, true, true});
+  dad.links.push_back({20, 3, 3, -0.5, true, true});
+  Rng rng(3);
+  for (int r = 0; r < 50; ++r) {
+    const Genome kept = crossover(mom, 1.0, dad, 1.0, {false, true, 0.0, false, true}, rng);
+    ASSERT_EQ(kept.links.size(), seed.links.size() + 1);
+    EXPECT_EQ(kept.links.back().innovation, 10u);  // the first of the pair
+    const Genome both = crossover(mom, 1.0, dad, 1.0, {false, true, 0.0, false, false}, rng);
+    EXPECT_EQ(both.links.size(), seed.links.size() + 2);
+  }
+}
+
 TEST(NeatCrossover, StanleyKeepsAGeneDisabledInTheParentItComesFrom) {
   const Settings s = stanley_settings();
   Rng rng(29);

@@ -1,6 +1,32 @@
 #include "sinew/master/neat/Crossover.hpp"
 
+#include <algorithm>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
 namespace sinew::neat {
+namespace {
+
+// Drops every link that joins the same neurons as an earlier one.
+void keep_first_link_per_pair(std::vector<LinkGene>& links) {
+  std::vector<std::pair<std::uint64_t, std::size_t>> pairs;
+  pairs.reserve(links.size());
+  for (std::size_t k = 0; k < links.size(); ++k)
+    pairs.emplace_back((static_cast<std::uint64_t>(links[k].from) << 32) | links[k].to, k);
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<bool> repeated(links.size(), false);
+  for (std::size_t k = 1; k < pairs.size(); ++k)
+    repeated[pairs[k].second] = pairs[k].first == pairs[k - 1].first;
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    if (!repeated[k])
+      links[kept++] = links[k];
+  }
+  links.resize(kept);
+}
+
+}  // namespace
 
 Genome crossover(const Genome& mom, double mom_fitness, const Genome& dad, double dad_fitness,
                  const CrossoverOptions& options, Rng& rng) {
@@ -47,6 +73,9 @@ Genome crossover(const Genome& mom, double mom_fitness, const Genome& dad, doubl
       ++pd;
     }
   }
+
+  if (options.one_link_per_pair)
+    keep_first_link_per_pair(baby.links);
 
   if (!options.take_all) {
     baby.neurons = better.neurons;

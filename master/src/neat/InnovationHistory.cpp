@@ -38,6 +38,11 @@ InnovationHistory::Split InnovationHistory::split(std::uint32_t from, std::uint3
   return s;
 }
 
+void InnovationHistory::forget() {
+  links_.clear();
+  splits_.clear();
+}
+
 std::size_t InnovationHistory::split_count() const {
   std::size_t n = 0;
   for (const auto& [k, v] : splits_)

@@ -323,7 +323,8 @@ class Epoch {
     const double disable_rate = s_.stanley_rules() ? kStanleyDisableRate : 0.0;
     return crossover(p_.genomes[mom], f_[mom], p_.genomes[dad], f_[dad],
                      {average, take_all, disable_rate,
-                      s_.stanley_rules() && s_.stanley.multipoint_keeps_disabled()},
+                      s_.stanley_rules() && s_.stanley.multipoint_keeps_disabled(),
+                      !s_.shared.innovations_forever()},
                      rng_);
   }
 
@@ -473,6 +474,8 @@ void Neat::epoch(Population& population, std::span<const double> fitness, Rng& r
   }
   if (lineage != nullptr)
     lineage->clear();
+  if (!settings_.shared.innovations_forever())
+    population.innovations.forget();  // NEAT 1.2.1 empties its list after each generation
   Epoch e(settings_, population, fitness, rng, lineage);
   e.rank();
   e.update_species();

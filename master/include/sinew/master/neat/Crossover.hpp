@@ -20,6 +20,11 @@ struct CrossoverOptions {
   // only turn it off: a gene disabled in both parents stays disabled. An
   // averaged gene (mate_multipoint_avg) starts enabled, as without this.
   bool keep_disabled = false;
+  // Innovations matched within a generation only (innovations_forever
+  // false): the parents may join one neuron pair by links of different
+  // numbers; the baby keeps the first (lowest numbered) of them, as NEAT
+  // 1.2.1's crossovers skip a gene that repeats a link already taken.
+  bool one_link_per_pair = false;
 };
 
 // NEAT crossover of two valid genomes of the same shape (inputs, outputs).

@@ -38,6 +38,11 @@ class InnovationHistory {
   // a new neuron with two new links.
   Split split(std::uint32_t from, std::uint32_t to, const Genome& genome);
 
+  // NEAT 1.2.1's list, emptied after each generation: forgets every link
+  // and split recorded, keeping the counters, so what is made again gets
+  // new numbers.
+  void forget();
+
   std::uint32_t next_neuron() const { return next_neuron_; }
   std::uint32_t next_innovation() const { return next_innovation_; }
   std::size_t link_count() const { return links_.size(); }
