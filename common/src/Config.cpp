@@ -522,21 +522,32 @@ void validate_ranges(const pb::Message& msg, const std::string& where) {
   check_ranges(msg, where, "");
 }
 
-void materialize_defaults(pb::Message& msg) {
+namespace {
+
+// Hands every message of `msg`'s repeated message fields to `recurse`, and
+// every singular field to `visit`.
+template <typename Visit>
+void for_each_field(pb::Message& msg, void (*recurse)(pb::Message&), Visit visit) {
   const auto* desc = msg.GetDescriptor();
   const auto* refl = msg.GetReflection();
   for (int i = 0; i < desc->field_count(); ++i) {
     const FD* field = desc->field(i);
-    if (field->is_repeated()) {
-      if (field->cpp_type() == FD::CPPTYPE_MESSAGE) {
-        for (int k = 0; k < refl->FieldSize(msg, field); ++k) {
-          materialize_defaults(*refl->MutableRepeatedMessage(&msg, field, k));
-        }
-      }
-      continue;
+    if (!field->is_repeated()) {
+      visit(field);
+    } else if (field->cpp_type() == FD::CPPTYPE_MESSAGE) {
+      for (int k = 0; k < refl->FieldSize(msg, field); ++k)
+        recurse(*refl->MutableRepeatedMessage(&msg, field, k));
     }
+  }
+}
+
+}  // namespace
+
+void materialize_defaults(pb::Message& msg) {
+  const auto* refl = msg.GetReflection();
+  for_each_field(msg, materialize_defaults, [&](const FD* field) {
     if (field->containing_oneof() != nullptr && !refl->HasField(msg, field))
-      continue;
+      return;
     switch (field->cpp_type()) {
       case FD::CPPTYPE_MESSAGE:
         materialize_defaults(*refl->MutableMessage(&msg, field));
@@ -569,7 +580,7 @@ void materialize_defaults(pb::Message& msg) {
         refl->SetString(&msg, field, refl->GetString(msg, field));
         break;
     }
-  }
+  });
 }
 
 namespace {
@@ -606,25 +617,16 @@ bool holds_default(const pb::Message& msg, const FD* field) {
 }  // namespace
 
 void clear_defaults(pb::Message& msg) {
-  const auto* desc = msg.GetDescriptor();
   const auto* refl = msg.GetReflection();
-  for (int i = 0; i < desc->field_count(); ++i) {
-    const FD* field = desc->field(i);
-    if (field->is_repeated()) {
-      if (field->cpp_type() == FD::CPPTYPE_MESSAGE) {
-        for (int k = 0; k < refl->FieldSize(msg, field); ++k)
-          clear_defaults(*refl->MutableRepeatedMessage(&msg, field, k));
-      }
-      continue;
-    }
+  for_each_field(msg, clear_defaults, [&](const FD* field) {
     if (!refl->HasField(msg, field))
-      continue;
+      return;
     if (field->cpp_type() == FD::CPPTYPE_MESSAGE) {
       clear_defaults(*refl->MutableMessage(&msg, field));
     } else if (field->containing_oneof() == nullptr && holds_default(msg, field)) {
       refl->ClearField(&msg, field);
     }
-  }
+  });
 }
 
 std::string message_to_yaml(const pb::Message& msg) {
