@@ -17,7 +17,7 @@ RUN apt-get update \
       cmake ninja-build g++ pkg-config \
       libode-dev libeigen3-dev libzmq3-dev cppzmq-dev libsodium-dev \
       libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev \
-      libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libcpp-httplib-dev \
+      libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libcpp-httplib-dev libboost-dev \
  && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /src

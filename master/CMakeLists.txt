@@ -16,6 +16,7 @@ target_link_libraries(sinew_evolution PUBLIC sinew_common)
 add_library(sinew_run STATIC
     ${src}/Calibration.cpp
     ${src}/Csv.cpp
+    ${src}/FinAnalysis.cpp
     ${src}/InProcessPool.cpp
     ${src}/Report.cpp
     ${src}/Run.cpp
@@ -28,6 +29,10 @@ add_library(sinew_run STATIC
     ${src}/TaskPool.cpp)
 target_include_directories(sinew_run PUBLIC include PRIVATE src)
 target_link_libraries(sinew_run PUBLIC sinew_evolution)
+# Statistics (Stats.cpp): Student's t and Fisher's F from Boost.Math, least
+# squares from Eigen; both header-only.
+find_package(Boost 1.74 REQUIRED)
+target_link_libraries(sinew_run PRIVATE Boost::headers Eigen3::Eigen)
 
 add_library(sinew_transport STATIC ${src}/Dispatcher.cpp ${src}/Ledger.cpp
     ${src}/LedgerCalibration.cpp ${src}/LocalWorkers.cpp)

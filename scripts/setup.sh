@@ -11,6 +11,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libode-dev libeigen3-dev libzmq3-dev cppzmq-dev libsodium-dev
   libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
+  libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev clang-format
   nlohmann-json3-dev libcpp-httplib-dev
   iproute2 nftables

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <fstream>
 #include <optional>
 
@@ -40,6 +41,22 @@ v1::ExperimentConfig load_run_config(const fs::path& dir) {
     throw ConfigError(dir.string() + ": not a run directory (no config.yaml to resume from)");
   }
   return load_experiment(dir / "config.yaml");
+}
+
+std::vector<fs::path> find_runs(const fs::path& dir) {
+  if (!fs::is_directory(dir))
+    throw ConfigError(dir.string() + ": not a directory");
+  if (fs::exists(dir / "config.yaml"))
+    return {dir};
+  std::vector<fs::path> runs;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_directory() && fs::exists(entry.path() / "config.yaml"))
+      runs.push_back(entry.path());
+  }
+  std::sort(runs.begin(), runs.end());
+  if (runs.empty())
+    throw ConfigError(dir.string() + ": no run directory (config.yaml) in it");
+  return runs;
 }
 
 std::uint64_t config_identity(v1::ExperimentConfig config) {

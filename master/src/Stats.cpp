@@ -1,6 +1,9 @@
 #include "sinew/master/Stats.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
+#include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -23,6 +26,25 @@ double t975(int df) {
 
 double normal_cdf(double z) {
   return 0.5 * std::erfc(-z / std::sqrt(2.0));
+}
+
+// Two-sided p of the normal approximation: `diff` is the statistic less its
+// mean, moved `correction` towards 0 (R's continuity correction), over `sd`.
+double two_sided_normal_p(double diff, double correction, double sd) {
+  if (sd <= 0)
+    return 1.0;
+  const double z = (diff - (diff > 0 ? correction : diff < 0 ? -correction : 0.0)) / sd;
+  return std::min(1.0, 2.0 * std::min(normal_cdf(z), 1.0 - normal_cdf(z)));
+}
+
+// Two-sided p from an exact distribution given as counts per statistic
+// value: the tail on the statistic's side of the middle, doubled, at most 1.
+double two_sided_exact_p(const std::vector<double>& counts, std::size_t statistic, bool upper) {
+  const double total = std::accumulate(counts.begin(), counts.end(), 0.0);
+  const auto at = counts.begin() + static_cast<std::ptrdiff_t>(statistic);
+  const double tail =
+      upper ? std::accumulate(at, counts.end(), 0.0) : std::accumulate(counts.begin(), at + 1, 0.0);
+  return std::min(1.0, 2.0 * tail / total);
 }
 
 }  // namespace
@@ -101,26 +123,10 @@ double rank_sum_p(std::span<const double> a, std::span<const double> b) {
         }
       }
     }
-    const auto& dist = f[n1][n2];
-    const double total = std::accumulate(dist.begin(), dist.end(), 0.0);
-    const auto u = static_cast<std::size_t>(std::llround(w));
-    double p;
-    if (w > d1 * d2 / 2) {
-      p = std::accumulate(dist.begin() + static_cast<std::ptrdiff_t>(u), dist.end(), 0.0) / total;
-    } else {
-      p = std::accumulate(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(u) + 1, 0.0) /
-          total;
-    }
-    return std::min(1.0, 2.0 * p);
+    return two_sided_exact_p(f[n1][n2], static_cast<std::size_t>(std::llround(w)), w > d1 * d2 / 2);
   }
-  const double mean = d1 * d2 / 2;
   const double var = d1 * d2 / 12 * ((d1 + d2 + 1) - tie_term / ((d1 + d2) * (d1 + d2 - 1)));
-  if (var <= 0)
-    return 1.0;
-  const double diff = w - mean;
-  const double correction = diff > 0 ? 0.5 : diff < 0 ? -0.5 : 0.0;
-  const double z = (diff - correction) / std::sqrt(var);
-  return std::min(1.0, 2.0 * std::min(normal_cdf(z), 1.0 - normal_cdf(z)));
+  return two_sided_normal_p(w - d1 * d2 / 2, 0.5, var > 0 ? std::sqrt(var) : 0.0);
 }
 
 double rank_sum_min_p(std::size_t n1, std::size_t n2) {
@@ -177,6 +183,108 @@ std::vector<double> holm(std::span<const double> p) {
     adjusted[order[k]] = running;
   }
   return adjusted;
+}
+
+PairedT paired_t(std::span<const double> a, std::span<const double> b) {
+  PairedT r;
+  if (a.size() != b.size() || a.size() < 2)
+    return r;
+  std::vector<double> d(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    d[i] = a[i] - b[i];
+  const Summary s = summarize(d);
+  r.n = s.n;
+  r.df = s.n - 1;
+  r.mean_difference = s.mean;
+  if (s.sd == 0) {
+    r.t = s.mean == 0 ? 0.0 : std::copysign(INFINITY, s.mean);
+    r.p = s.mean == 0 ? 1.0 : 0.0;
+    return r;
+  }
+  r.t = s.mean / (s.sd / std::sqrt(static_cast<double>(s.n)));
+  const boost::math::students_t_distribution<double> t(r.df);
+  r.p = std::min(1.0, 2.0 * boost::math::cdf(boost::math::complement(t, std::abs(r.t))));
+  return r;
+}
+
+double signed_rank_p(std::span<const double> a, std::span<const double> b) {
+  if (a.size() != b.size())
+    return 1.0;
+  std::vector<double> d;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i] != b[i])
+      d.push_back(a[i] - b[i]);
+  }
+  const std::size_t n = d.size();
+  if (n == 0)
+    return 1.0;
+  std::sort(d.begin(), d.end(), [](double x, double y) { return std::abs(x) < std::abs(y); });
+  double v = 0.0;         // the sum of the midranks of the positive differences
+  double tie_term = 0.0;  // sum of t^3 - t over groups of equal magnitude
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i;
+    while (j < n && std::abs(d[j]) == std::abs(d[i]))
+      ++j;
+    const double t = static_cast<double>(j - i);
+    tie_term += t * t * t - t;
+    for (std::size_t k = i; k < j; ++k) {
+      if (d[k] > 0)
+        v += 0.5 * static_cast<double>(i + 1 + j);
+    }
+    i = j;
+  }
+  const double dn = static_cast<double>(n);
+  const double mean = dn * (dn + 1) / 4;
+  if (tie_term == 0 && n < 50) {
+    // counts[s]: subsets of the ranks 1..n summing to s.
+    std::vector<double> counts(n * (n + 1) / 2 + 1, 0.0);
+    counts[0] = 1.0;
+    for (std::size_t rank = 1; rank <= n; ++rank) {
+      for (std::size_t s = counts.size() - 1; s >= rank; --s)
+        counts[s] += counts[s - rank];
+    }
+    return two_sided_exact_p(counts, static_cast<std::size_t>(std::llround(v)), v > mean);
+  }
+  const double var = dn * (dn + 1) * (2 * dn + 1) / 24 - tie_term / 48;
+  return two_sided_normal_p(v - mean, 0.5, var > 0 ? std::sqrt(var) : 0.0);
+}
+
+QuadraticFit quadratic_fit(std::span<const double> x, std::span<const double> y) {
+  QuadraticFit fit;
+  fit.n = static_cast<int>(std::min(x.size(), y.size()));
+  std::vector<double> distinct(x.begin(), x.begin() + fit.n);
+  std::sort(distinct.begin(), distinct.end());
+  if (x.size() != y.size() || fit.n < 4 ||
+      std::unique(distinct.begin(), distinct.end()) - distinct.begin() < 3)
+    return fit;
+  const Eigen::Index n = fit.n;
+  Eigen::MatrixXd design(n, 3);
+  Eigen::VectorXd target(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double xi = x[static_cast<std::size_t>(i)];
+    design.row(i) << 1.0, xi, xi * xi;
+    target(i) = y[static_cast<std::size_t>(i)];
+  }
+  const Eigen::Vector3d c = design.colPivHouseholderQr().solve(target);
+  fit.fitted = true;
+  fit.c0 = c(0);
+  fit.c1 = c(1);
+  fit.c2 = c(2);
+  const double rss = (target - design * c).squaredNorm();
+  const double tss = (target.array() - target.mean()).matrix().squaredNorm();
+  if (tss <= 0)
+    return fit;  // y is constant: nothing to explain
+  fit.r2 = 1.0 - rss / tss;
+  const double df_residual = static_cast<double>(n - 3);
+  if (rss <= 0) {
+    fit.f = INFINITY;
+    fit.p = 0.0;
+    return fit;
+  }
+  fit.f = ((tss - rss) / 2.0) / (rss / df_residual);
+  const boost::math::fisher_f_distribution<double> f(2.0, df_residual);
+  fit.p = boost::math::cdf(boost::math::complement(f, fit.f));
+  return fit;
 }
 
 }  // namespace sinew::stats

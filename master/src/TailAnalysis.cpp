@@ -22,23 +22,6 @@ const char* kTailHeader =
     "run,generation,individual,fitness,top,leg_frequency_hz,tail_frequency_hz,frequency_ratio,"
     "coupling,tail_length_body_lengths,tail_length_m,tail_mass_share,tail_inertia_kg_m2";
 
-// The run directories at or below `dir`, in path order.
-std::vector<fs::path> find_runs(const fs::path& dir) {
-  if (!fs::is_directory(dir))
-    throw ConfigError(dir.string() + ": not a directory");
-  if (fs::exists(dir / "config.yaml"))
-    return {dir};
-  std::vector<fs::path> runs;
-  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    if (entry.is_directory() && fs::exists(entry.path() / "config.yaml"))
-      runs.push_back(entry.path());
-  }
-  std::sort(runs.begin(), runs.end());
-  if (runs.empty())
-    throw ConfigError(dir.string() + ": no run directory (config.yaml) in it");
-  return runs;
-}
-
 // The hopper's config of a run with a driven tail, or ConfigError naming it.
 const v1::HopperConfig& driven_tail_hopper(const v1::ExperimentConfig& config,
                                            const fs::path& run) {

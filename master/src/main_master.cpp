@@ -28,6 +28,7 @@
 #include "sinew/master/Calibration.hpp"
 #include "sinew/master/Dashboard.hpp"
 #include "sinew/master/Dispatcher.hpp"
+#include "sinew/master/FinAnalysis.hpp"
 #include "sinew/master/LocalWorkers.hpp"
 #include "sinew/master/Report.hpp"
 #include "sinew/master/Run.hpp"
@@ -697,6 +698,20 @@ int main(int argc, char** argv) {
   tails_cmd->add_option("--top", tails_top,
                         "Fraction of the individuals, by fitness, that is the top (default 0.1)");
 
+  std::string fins_dir, fins_out;
+  auto* fins_cmd = app.add_subcommand(
+      "fins",
+      "The amphibian's fins and strokes, as the dissertation's section 4.3 analyses them: each "
+      "treatment's champions, water against land fins, the paired test of the water against the "
+      "land frequency, and the water frequency's regression on fin area (docs/study-amphibian.md)");
+  fins_cmd
+      ->add_option("dir", fins_dir,
+                   "An amphibian run, or a study directory holding its treatments' runs (e.g. "
+                   "studies/amphibian-reduced)")
+      ->required();
+  fins_cmd->add_option("-o,--out", fins_out,
+                       "CSV file of every final individual (default: DIR/fins.csv)");
+
   auto* keys_cmd = app.add_subcommand(
       "keys", "Print every config key (type, default, range, unit, meaning) as Markdown");
 
@@ -740,6 +755,14 @@ int main(int argc, char** argv) {
           tails_out.empty() ? fs::path(tails_dir) / "tails.csv" : fs::path(tails_out);
       sinew::master::write_tail_csv(csv, rows);
       std::cout << sinew::master::tail_summary(rows) << "\nwrote " << csv.string() << " ("
+                << rows.size() << " individuals)\n";
+      return 0;
+    }
+    if (*fins_cmd) {
+      const auto rows = sinew::master::analyse_fins(fins_dir);
+      const fs::path csv = fins_out.empty() ? fs::path(fins_dir) / "fins.csv" : fs::path(fins_out);
+      sinew::master::write_fin_csv(csv, rows);
+      std::cout << sinew::master::fin_summary(rows) << "\nwrote " << csv.string() << " ("
                 << rows.size() << " individuals)\n";
       return 0;
     }

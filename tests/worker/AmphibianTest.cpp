@@ -269,6 +269,40 @@ TEST(Amphibian, ArmsStartAtTheirFirstTargetSoAStrokeOfOneDegreeGoesNowhere) {
   EXPECT_EQ(physics_warnings(), 0);
 }
 
+// In still water under quadratic drag, with the robot neutrally buoyant and
+// touching nothing and the servos far from their limits, every force scales
+// with the square of the speed, so the motion at frequency f is the motion at
+// 1 Hz played f times as fast: two strokes go as far, and pitch the body as
+// much, at 0.25 Hz as at 1 Hz. Then the distance in 10 s depends on the
+// frequency only through how many strokes fit in it, and the pitch that every
+// stroke of fins hanging below the centre adds (docs/study-amphibian.md).
+// Linear drag (a force proportional to the speed) breaks the scaling.
+TEST(Amphibian, InStillWaterTwoStrokesGoAsFarAtAnyFrequencyUnderQuadraticDrag) {
+  const auto two_strokes = [](const std::string& law, double f) {
+    auto scenario = amphibian("water", 2.0 / f);
+    scenario.mutable_water()->set_drag_law(law == "linear" ? v1::WaterConfig::LINEAR
+                                                           : v1::WaterConfig::QUADRATIC);
+    EvaluationTrace trace;
+    EvaluationOptions options;
+    options.trace = &trace;
+    //                       fin h  fin w  body   arm   fric  f    hi  lo   f  hi   lo
+    const auto g = genome({0.05, 0.03, 0.045, 0.03, 0.85, 1.0, 70, -70, f, 70, -30});
+    const auto r = evaluate(*compile(scenario), g, 1, options);
+    EXPECT_EQ(r.outcome(), v1::OUTCOME_OK) << r.error();
+    return std::pair{metric(r, "final_torso_x"), trace.torso_up.back()};
+  };
+  const auto [slow_x, slow_up] = two_strokes("quadratic", 0.25);
+  const auto [fast_x, fast_up] = two_strokes("quadratic", 1.0);
+  EXPECT_GT(slow_x, 0.02);
+  EXPECT_NEAR(fast_x / slow_x, 1.0, 0.08);
+  EXPECT_LT(slow_up, 0.8) << "two strokes pitch the body by more than 35 degrees";
+  EXPECT_NEAR(fast_up, slow_up, 0.06);
+  const auto [linear_slow_x, linear_slow_up] = two_strokes("linear", 0.25);
+  const auto [linear_fast_x, linear_fast_up] = two_strokes("linear", 1.0);
+  EXPECT_GT(linear_slow_x / linear_fast_x, 1.5) << "linear drag: a slow stroke goes further";
+  EXPECT_EQ(physics_warnings(), 0);
+}
+
 TEST(Amphibian, AmphibiousFitnessIsEquation41) {
   EXPECT_EQ(amphibious_fitness(0, 0), 0.0);
   EXPECT_EQ(amphibious_fitness(1, 1), 9.0);

@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "sinew/master/BatchEvaluator.hpp"
 #include "sinew/v1/checkpoint.pb.h"
@@ -83,6 +84,11 @@ void prepare_run_directory(const std::filesystem::path& dir, const v1::Experimen
 // Loads a run directory's resolved config, for --resume. Throws
 // ConfigError naming the directory if it holds no run (no config.yaml).
 v1::ExperimentConfig load_run_config(const std::filesystem::path& dir);
+
+// The run directories (holding config.yaml) at or below `dir`, in path
+// order: `dir` itself if it is a run. Throws ConfigError naming `dir` if it is
+// not a directory or holds no run.
+std::vector<std::filesystem::path> find_runs(const std::filesystem::path& dir);
 
 // `config` (the run in `dir`'s) with `generations` generations, saved as the
 // run's config.yaml, so a finished run continues as if started with that many.

@@ -1,0 +1,286 @@
+#include "sinew/master/FinAnalysis.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "sinew/common/Error.hpp"
+#include "sinew/master/Csv.hpp"
+#include "sinew/master/Run.hpp"
+#include "sinew/master/Stats.hpp"
+
+namespace sinew::master {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kFinHeader =
+    "run,medium,generation,individual,fitness,champion,fin_height_m,fin_width_m,fin_area_m2,"
+    "body_width_m,arm_width_m,fin_friction,land_frequency_hz,land_high_deg,land_low_deg,"
+    "water_frequency_hz,water_high_deg,water_low_deg";
+
+std::string medium_name(v1::ScenarioConfig::Medium medium) {
+  std::string name = v1::ScenarioConfig::Medium_Name(medium);
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return name;
+}
+
+double fin_area(const AmphibianGenes& g) {
+  return g.fin_height * g.fin_width;
+}
+
+// One run's final generation, from its checkpoint, its fittest marked.
+void add_run(const fs::path& run, const std::string& name, std::vector<FinRow>& rows) {
+  const v1::ExperimentConfig config = load_run_config(run);
+  if (!config.scenario().robot().has_amphibian())
+    throw ConfigError(run.string() + ": not an amphibian run (scenario.robot.amphibian)");
+  const auto checkpoint = read_checkpoint(run / "checkpoint.pb");
+  if (!checkpoint)
+    throw Error(run.string() + ": no checkpoint.pb yet (the run has not recorded a generation)");
+  const std::size_t first = rows.size();
+  for (int i = 0; i < checkpoint->population_size(); ++i) {
+    const auto& genes = checkpoint->population(i).genes();
+    FinRow r;
+    std::string error;
+    if (!decode_amphibian(config.scenario().robot().amphibian(),
+                          {genes.data(), static_cast<std::size_t>(genes.size())}, r.genes, error)) {
+      throw Error(run.string() + "/checkpoint.pb: individual " + std::to_string(i) + ": " + error);
+    }
+    r.run = name;
+    r.medium = medium_name(config.scenario().medium());
+    r.generation = static_cast<int>(checkpoint->generation());
+    r.individual = i;
+    r.fitness = i < checkpoint->fitness_size() ? checkpoint->fitness(i) : 0.0;
+    rows.push_back(r);
+  }
+  if (rows.size() == first)
+    throw Error(run.string() + "/checkpoint.pb: holds no individual");
+  const auto best =
+      std::max_element(rows.begin() + static_cast<std::ptrdiff_t>(first), rows.end(),
+                       [](const FinRow& a, const FinRow& b) { return a.fitness < b.fitness; });
+  best->champion = true;
+}
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+// A p-value as a reader scans it: 3 significant digits, or "< 1e-16".
+std::string p_text(double p) {
+  if (p < 1e-16)
+    return "< 1e-16";
+  std::ostringstream s;
+  s.precision(3);
+  s << p;
+  return s.str();
+}
+
+std::string mean_sd(const std::vector<double>& v, int digits) {
+  if (v.empty())
+    return "";
+  const stats::Summary s = stats::summarize(v);
+  return fixed(s.mean, digits) + " (" + fixed(s.sd, digits) + ")";
+}
+
+std::string mean_of(const std::vector<double>& v, int digits) {
+  return v.empty() ? "" : fixed(stats::summarize(v).mean, digits);
+}
+
+// A gene (or quantity) of the champions of one medium, in display units.
+using Quantity = std::function<double(const AmphibianGenes&)>;
+
+std::vector<double> champions_of(const std::vector<FinRow>& rows, const std::string& medium,
+                                 const Quantity& q) {
+  std::vector<double> v;
+  for (const FinRow& r : rows) {
+    if (r.champion && r.medium == medium)
+      v.push_back(q(r.genes));
+  }
+  return v;
+}
+
+double cm(double m) {
+  return 100.0 * m;
+}
+
+const Quantity kFinHeightCm = [](const AmphibianGenes& g) { return cm(g.fin_height); };
+const Quantity kFinAreaCm2 = [](const AmphibianGenes& g) { return 1e4 * fin_area(g); };
+const Quantity kBodyWidthCm = [](const AmphibianGenes& g) { return cm(g.body_width); };
+const Quantity kWaterHz = [](const AmphibianGenes& g) { return g.water.frequency; };
+const Quantity kLandHz = [](const AmphibianGenes& g) { return g.land.frequency; };
+
+// A line of the champions' table; `controller` says which media have it
+// (a land controller: land and both; a water one: water and both).
+struct TableLine {
+  const char* label;
+  Quantity quantity;
+  int digits;
+  const char* controller = nullptr;  // "land", "water", or nullptr: every medium
+};
+
+// The per-medium table of the champions' genes.
+void gene_table(std::ostringstream& s, const std::vector<FinRow>& rows) {
+  const std::vector<std::string> media{"land", "water", "both"};
+  const std::vector<TableLine> lines{
+      {"fin height (cm)", kFinHeightCm, 2},
+      {"fin width (cm)", [](const AmphibianGenes& g) { return cm(g.fin_width); }, 2},
+      {"fin area (cm^2)", kFinAreaCm2, 2},
+      {"body width (cm)", kBodyWidthCm, 2},
+      {"arm width (cm)", [](const AmphibianGenes& g) { return cm(g.arm_width); }, 2},
+      {"fin friction", [](const AmphibianGenes& g) { return g.fin_friction; }, 2},
+      {"land frequency (Hz)", kLandHz, 2, "land"},
+      {"land stroke, high - low (deg)",
+       [](const AmphibianGenes& g) { return g.land.high_deg - g.land.low_deg; }, 0, "land"},
+      {"water frequency (Hz)", kWaterHz, 2, "water"},
+      {"water stroke, high - low (deg)",
+       [](const AmphibianGenes& g) { return g.water.high_deg - g.water.low_deg; }, 0, "water"},
+  };
+  s << "| champions' mean (sd) | land | water | both |\n| --- | --- | --- | --- |\n| runs |";
+  for (const auto& m : media)
+    s << ' ' << champions_of(rows, m, kLandHz).size() << " |";
+  s << '\n';
+  for (const TableLine& line : lines) {
+    s << "| " << line.label << " |";
+    for (const auto& m : media) {
+      const bool has = !line.controller || m == line.controller || m == "both";
+      s << ' ' << (has ? mean_sd(champions_of(rows, m, line.quantity), line.digits) : "") << " |";
+    }
+    s << '\n';
+  }
+}
+
+// "needs ... runs" when a finding's treatments are missing.
+std::string missing(const std::vector<double>& a, const char* an, const std::vector<double>& b,
+                    const char* bn, std::size_t least) {
+  std::string m;
+  if (a.size() < least)
+    m += an;
+  if (b.size() < least)
+    m += std::string(m.empty() ? "" : " and ") + bn;
+  return m.empty() ? "" : "needs at least " + std::to_string(least) + " " + m + " runs";
+}
+
+// Section 4.3's findings, each beside the dissertation's figure.
+void findings(std::ostringstream& s, const std::vector<FinRow>& rows) {
+  s << "| section 4.3 | dissertation | here | test |\n| --- | --- | --- | --- |\n";
+  const auto land_h = champions_of(rows, "land", kFinHeightCm);
+  const auto water_h = champions_of(rows, "water", kFinHeightCm);
+  if (const auto m = missing(water_h, "water", land_h, "land", 1); !m.empty()) {
+    s << "| water fins' height, share of land fins' | 29% | " << m << " | |\n";
+  } else {
+    const double share = stats::summarize(water_h).mean / stats::summarize(land_h).mean;
+    s << "| water fins' height, share of land fins' | 29% | " << std::lround(100 * share) << "% ("
+      << mean_of(water_h, 2) << " against " << mean_of(land_h, 2)
+      << " cm) | rank-sum p = " << p_text(stats::rank_sum_p(water_h, land_h)) << " |\n";
+  }
+  const auto land_b = champions_of(rows, "land", kBodyWidthCm);
+  const auto water_b = champions_of(rows, "water", kBodyWidthCm);
+  s << "| water bodies against land bodies | water narrower, near the 4.5 cm least | ";
+  if (const auto m = missing(water_b, "water", land_b, "land", 1); !m.empty())
+    s << m << " | |\n";
+  else
+    s << mean_of(water_b, 2) << " against " << mean_of(land_b, 2)
+      << " cm | rank-sum p = " << p_text(stats::rank_sum_p(water_b, land_b)) << " |\n";
+
+  const auto both_w = champions_of(rows, "both", kWaterHz);
+  const auto both_l = champions_of(rows, "both", kLandHz);
+  s << "| treatment 3, water against land frequency | 0.6 against about 1 Hz, paired t-test p < "
+       "0.001 | ";
+  if (both_w.size() < 2) {
+    s << "needs at least 2 both runs | |\n";
+  } else {
+    const stats::PairedT t = stats::paired_t(both_w, both_l);
+    s << mean_of(both_w, 2) << " against " << mean_of(both_l, 2) << " Hz | paired t(" << t.df
+      << ") = " << fixed(t.t, 2) << ", p = " << p_text(t.p)
+      << "; signed-rank p = " << p_text(stats::signed_rank_p(both_w, both_l)) << " |\n";
+  }
+  const auto water_w = champions_of(rows, "water", kWaterHz);
+  s << "| water frequency, treatment 2 against 3 | 0.89 Hz (treatment 2's best) against 0.6; "
+       "distributions differ, p < 0.001 | ";
+  if (const auto m = missing(water_w, "water", both_w, "both", 1); !m.empty())
+    s << m << " | |\n";
+  else
+    s << mean_of(water_w, 2) << " against " << mean_of(both_w, 2)
+      << " Hz | rank-sum p = " << p_text(stats::rank_sum_p(water_w, both_w)) << " |\n";
+  const auto water_a = champions_of(rows, "water", kFinAreaCm2);
+  const auto both_a = champions_of(rows, "both", kFinAreaCm2);
+  s << "| fin area, treatment 2 against 3 | differ, p < 0.001 | ";
+  if (const auto m = missing(water_a, "water", both_a, "both", 1); !m.empty())
+    s << m << " | |\n";
+  else
+    s << mean_of(water_a, 2) << " against " << mean_of(both_a, 2)
+      << " cm^2 | rank-sum p = " << p_text(stats::rank_sum_p(water_a, both_a)) << " |\n";
+
+  // Fig. 4.7: the water frequency on the fin area, over treatments 2 and 3.
+  const auto regression = [&](const char* label, bool champions_only) {
+    std::vector<double> area, hz;
+    for (const FinRow& r : rows) {
+      if ((r.champion || !champions_only) && (r.medium == "water" || r.medium == "both")) {
+        area.push_back(kFinAreaCm2(r.genes));
+        hz.push_back(r.genes.water.frequency);
+      }
+    }
+    const stats::QuadraticFit fit = stats::quadratic_fit(area, hz);
+    s << "| water frequency on fin area A (cm^2), quadratic, " << label
+      << " | R^2 = 0.90, p < 2e-16; larger fins slower | ";
+    if (!fit.fitted) {
+      s << "cannot be fitted (" << fit.n << " points; needs 4, with 3 distinct areas) | |\n";
+      return;
+    }
+    s << "f = " << fixed(fit.c0, 3) << (fit.c1 < 0 ? " - " : " + ") << fixed(std::abs(fit.c1), 4)
+      << " A" << (fit.c2 < 0 ? " - " : " + ") << fixed(std::abs(fit.c2), 5)
+      << " A^2, R^2 = " << fixed(fit.r2, 2) << " (" << fit.n << " points) | F(2, " << fit.n - 3
+      << ") = " << fixed(fit.f, 1) << ", p = " << p_text(fit.p) << " |\n";
+  };
+  regression("treatments 2 and 3, champions", true);
+  regression("treatments 2 and 3, every final individual", false);
+}
+
+}  // namespace
+
+std::vector<FinRow> analyse_fins(const fs::path& dir) {
+  std::vector<FinRow> rows;
+  for (const fs::path& run : find_runs(dir)) {
+    const fs::path rel = run == dir ? run.filename() : fs::relative(run, dir);
+    add_run(run, rel.generic_string(), rows);
+  }
+  return rows;
+}
+
+void write_fin_csv(const fs::path& file, const std::vector<FinRow>& rows) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out)
+    throw ConfigError(file.string() + ": cannot write the CSV file");
+  out << kFinHeader << "\n";
+  for (const FinRow& r : rows) {
+    const AmphibianGenes& g = r.genes;
+    out << r.run << ',' << r.medium << ',' << r.generation << ',' << r.individual << ','
+        << csv_number(r.fitness) << ',' << (r.champion ? 1 : 0);
+    for (double v : {g.fin_height, g.fin_width, fin_area(g), g.body_width, g.arm_width,
+                     g.fin_friction, g.land.frequency, g.land.high_deg, g.land.low_deg,
+                     g.water.frequency, g.water.high_deg, g.water.low_deg})
+      out << ',' << csv_number(v);
+    out << "\n";
+  }
+  if (!out.flush())
+    throw Error(file.string() + ": write failed");
+}
+
+std::string fin_summary(const std::vector<FinRow>& rows) {
+  std::ostringstream s;
+  gene_table(s, rows);
+  s << '\n';
+  findings(s, rows);
+  return s.str();
+}
+
+}  // namespace sinew::master
