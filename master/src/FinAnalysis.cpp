@@ -1,5 +1,7 @@
 #include "sinew/master/FinAnalysis.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -66,22 +68,13 @@ void add_run(const fs::path& run, const std::string& name, std::vector<FinRow>& 
   best->champion = true;
 }
 
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
 // A p-value as a reader scans it: 3 significant digits, or "< 1e-16".
 std::string p_text(double p) {
-  if (p < 1e-16)
-    return "< 1e-16";
-  std::ostringstream s;
-  s.precision(3);
-  s << p;
-  return s.str();
+  return p < 1e-16 ? "< 1e-16" : fmt::format("{:.3g}", p);
+}
+
+std::string fixed(double v, int digits) {
+  return fmt::format("{:.{}f}", v, digits);
 }
 
 std::string mean_sd(const std::vector<double>& v, int digits) {
@@ -158,7 +151,8 @@ void gene_table(std::ostringstream& s, const std::vector<FinRow>& rows) {
   }
 }
 
-// "needs ... runs" when a finding's treatments are missing.
+// "needs at least N ... runs" naming the media with fewer champions than
+// `least`, or "" if both have enough.
 std::string missing(const std::vector<double>& a, const char* an, const std::vector<double>& b,
                     const char* bn, std::size_t least) {
   std::string m;
@@ -169,27 +163,30 @@ std::string missing(const std::vector<double>& a, const char* an, const std::vec
   return m.empty() ? "" : "needs at least " + std::to_string(least) + " " + m + " runs";
 }
 
+// A finding on one quantity of two media's champions, by the rank-sum test;
+// with `share`, the first's mean as a percentage of the second's leads.
+void rank_sum_finding(std::ostringstream& s, const std::vector<FinRow>& rows, const char* label,
+                      const char* dissertation, const Quantity& q, const char* a, const char* b,
+                      const char* unit, bool share = false) {
+  const auto x = champions_of(rows, a, q), y = champions_of(rows, b, q);
+  s << "| " << label << " | " << dissertation << " | ";
+  if (const auto m = missing(x, a, y, b, 1); !m.empty()) {
+    s << m << " | |\n";
+    return;
+  }
+  if (share)
+    s << std::lround(100 * stats::summarize(x).mean / stats::summarize(y).mean) << "% (";
+  s << mean_of(x, 2) << " against " << mean_of(y, 2) << ' ' << unit << (share ? ")" : "")
+    << " | rank-sum p = " << p_text(stats::rank_sum_p(x, y)) << " |\n";
+}
+
 // Section 4.3's findings, each beside the dissertation's figure.
 void findings(std::ostringstream& s, const std::vector<FinRow>& rows) {
   s << "| section 4.3 | dissertation | here | test |\n| --- | --- | --- | --- |\n";
-  const auto land_h = champions_of(rows, "land", kFinHeightCm);
-  const auto water_h = champions_of(rows, "water", kFinHeightCm);
-  if (const auto m = missing(water_h, "water", land_h, "land", 1); !m.empty()) {
-    s << "| water fins' height, share of land fins' | 29% | " << m << " | |\n";
-  } else {
-    const double share = stats::summarize(water_h).mean / stats::summarize(land_h).mean;
-    s << "| water fins' height, share of land fins' | 29% | " << std::lround(100 * share) << "% ("
-      << mean_of(water_h, 2) << " against " << mean_of(land_h, 2)
-      << " cm) | rank-sum p = " << p_text(stats::rank_sum_p(water_h, land_h)) << " |\n";
-  }
-  const auto land_b = champions_of(rows, "land", kBodyWidthCm);
-  const auto water_b = champions_of(rows, "water", kBodyWidthCm);
-  s << "| water bodies against land bodies | water narrower, near the 4.5 cm least | ";
-  if (const auto m = missing(water_b, "water", land_b, "land", 1); !m.empty())
-    s << m << " | |\n";
-  else
-    s << mean_of(water_b, 2) << " against " << mean_of(land_b, 2)
-      << " cm | rank-sum p = " << p_text(stats::rank_sum_p(water_b, land_b)) << " |\n";
+  rank_sum_finding(s, rows, "water fins' height, share of land fins'", "29%", kFinHeightCm, "water",
+                   "land", "cm", true);
+  rank_sum_finding(s, rows, "water bodies against land bodies",
+                   "water narrower, near the 4.5 cm least", kBodyWidthCm, "water", "land", "cm");
 
   const auto both_w = champions_of(rows, "both", kWaterHz);
   const auto both_l = champions_of(rows, "both", kLandHz);
@@ -203,22 +200,11 @@ void findings(std::ostringstream& s, const std::vector<FinRow>& rows) {
       << ") = " << fixed(t.t, 2) << ", p = " << p_text(t.p)
       << "; signed-rank p = " << p_text(stats::signed_rank_p(both_w, both_l)) << " |\n";
   }
-  const auto water_w = champions_of(rows, "water", kWaterHz);
-  s << "| water frequency, treatment 2 against 3 | 0.89 Hz (treatment 2's best) against 0.6; "
-       "distributions differ, p < 0.001 | ";
-  if (const auto m = missing(water_w, "water", both_w, "both", 1); !m.empty())
-    s << m << " | |\n";
-  else
-    s << mean_of(water_w, 2) << " against " << mean_of(both_w, 2)
-      << " Hz | rank-sum p = " << p_text(stats::rank_sum_p(water_w, both_w)) << " |\n";
-  const auto water_a = champions_of(rows, "water", kFinAreaCm2);
-  const auto both_a = champions_of(rows, "both", kFinAreaCm2);
-  s << "| fin area, treatment 2 against 3 | differ, p < 0.001 | ";
-  if (const auto m = missing(water_a, "water", both_a, "both", 1); !m.empty())
-    s << m << " | |\n";
-  else
-    s << mean_of(water_a, 2) << " against " << mean_of(both_a, 2)
-      << " cm^2 | rank-sum p = " << p_text(stats::rank_sum_p(water_a, both_a)) << " |\n";
+  rank_sum_finding(s, rows, "water frequency, treatment 2 against 3",
+                   "0.89 Hz (treatment 2's best) against 0.6; distributions differ, p < 0.001",
+                   kWaterHz, "water", "both", "Hz");
+  rank_sum_finding(s, rows, "fin area, treatment 2 against 3", "differ, p < 0.001", kFinAreaCm2,
+                   "water", "both", "cm^2");
 
   // Fig. 4.7: the water frequency on the fin area, over treatments 2 and 3.
   const auto regression = [&](const char* label, bool champions_only) {

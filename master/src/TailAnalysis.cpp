@@ -1,5 +1,7 @@
 #include "sinew/master/TailAnalysis.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -90,19 +92,7 @@ std::string percent(int count, int of) {
 }
 
 std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
-std::string sci(double v) {
-  std::ostringstream s;
-  s.setf(std::ios::scientific);
-  s.precision(2);
-  s << v;
-  return s.str();
+  return fmt::format("{:.{}f}", v, digits);
 }
 
 struct Group {
@@ -195,8 +185,9 @@ std::string tail_summary(const std::vector<TailRow>& rows) {
     << percent(under(rest.mass_share, 0.15), nr) << " |\n";
   s << "| tail mass share under 5% | " << percent(under(top.mass_share, 0.05), nt) << " | "
     << percent(under(rest.mass_share, 0.05), nr) << " |\n";
-  s << "| tail moment of inertia, median (kg m^2) | " << sci(stats::summarize(top.inertia).median)
-    << " | " << sci(stats::summarize(rest.inertia).median) << " |\n";
+  s << "| tail moment of inertia, median (kg m^2) | "
+    << fmt::format("{:.2e}", stats::summarize(top.inertia).median) << " | "
+    << fmt::format("{:.2e}", stats::summarize(rest.inertia).median) << " |\n";
   s << "| Spearman's rho, inertia against leg frequency | "
     << fixed(stats::spearman(top.inertia, top.leg_frequency), 2) << " | "
     << fixed(stats::spearman(rest.inertia, rest.leg_frequency), 2) << " |\n\n";

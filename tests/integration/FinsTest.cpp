@@ -11,8 +11,8 @@
 #include <map>
 #include <sstream>
 
-#include "sinew/v1/checkpoint.pb.h"
 #include "support/Process.hpp"
+#include "support/RunFiles.hpp"
 #include "support/TestPaths.hpp"
 
 namespace sinew::test {
@@ -27,33 +27,6 @@ Finished amphibian_run(const std::string& treatment, const fs::path& out, int se
       {sinew(), "run", (source_dir() / "configs" / "chapter4" / (treatment + ".yaml")).string(),
        "--generations", "2", "--seed", std::to_string(seed), "--set", "ga.population=10", "--set",
        "scenario.duration=0.5", "--workers", "1", "--out", out.string(), "--quiet"});
-}
-
-std::vector<std::map<std::string, std::string>> read_rows(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream h(line);
-  for (std::string cell; std::getline(h, cell, ',');)
-    header.push_back(cell);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream l(line);
-    std::map<std::string, std::string> row;
-    std::size_t i = 0;
-    for (std::string cell; std::getline(l, cell, ',') && i < header.size(); ++i)
-      row[header[i]] = cell;
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-v1::RunCheckpoint checkpoint(const fs::path& run) {
-  v1::RunCheckpoint c;
-  std::ifstream in(run / "checkpoint.pb", std::ios::binary);
-  EXPECT_TRUE(c.ParseFromIstream(&in)) << run;
-  return c;
 }
 
 TEST(Fins, AStudysFinalGenerationsReadBackAgainstTheirCheckpoints) {
@@ -72,13 +45,13 @@ TEST(Fins, AStudysFinalGenerationsReadBackAgainstTheirCheckpoints) {
   EXPECT_THAT(f.out, HasSubstr("paired t(1) = "));
   EXPECT_THAT(f.out, HasSubstr("wrote " + (dir / "fins.csv").string() + " (60 individuals)"));
 
-  const auto rows = read_rows(dir / "fins.csv");
+  const auto rows = read_csv_rows(dir / "fins.csv");
   ASSERT_EQ(rows.size(), 60u);
   std::map<std::string, int> champions;
   std::map<std::string, double> best;
   for (const auto& row : rows) {
     const fs::path run = dir / row.at("run");
-    const auto c = checkpoint(run);
+    const auto c = read_run_checkpoint(run);
     const int i = std::stoi(row.at("individual"));
     const auto& genes = c.population(i).genes();
     EXPECT_EQ(row.at("medium"), run.parent_path().filename().string());
@@ -106,7 +79,7 @@ TEST(Fins, AStudysFinalGenerationsReadBackAgainstTheirCheckpoints) {
   ASSERT_EQ(water.exit_code, 0) << water.err;
   EXPECT_THAT(water.out, HasSubstr("| runs | 0 | 2 | 0 |"));
   EXPECT_THAT(water.out, HasSubstr("needs at least 1 land runs"));
-  EXPECT_EQ(read_rows(dir / "water.csv").size(), 20u);
+  EXPECT_EQ(read_csv_rows(dir / "water.csv").size(), 20u);
 }
 
 TEST(Fins, RefusesOtherRobotsRunsWithoutCheckpointsAndBadInput) {

@@ -10,8 +10,8 @@
 #include <map>
 #include <sstream>
 
-#include "sinew/v1/checkpoint.pb.h"
 #include "support/Process.hpp"
+#include "support/RunFiles.hpp"
 #include "support/TestPaths.hpp"
 
 namespace sinew::test {
@@ -29,33 +29,6 @@ Finished hopper_run(const std::string& treatment, const fs::path& out, int seed)
        "scenario.duration=0.3", "--workers", "1", "--out", out.string(), "--quiet"});
 }
 
-std::vector<std::map<std::string, std::string>> read_rows(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream h(line);
-  for (std::string cell; std::getline(h, cell, ',');)
-    header.push_back(cell);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream l(line);
-    std::map<std::string, std::string> row;
-    std::size_t i = 0;
-    for (std::string cell; std::getline(l, cell, ',') && i < header.size(); ++i)
-      row[header[i]] = cell;
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-v1::RunCheckpoint checkpoint(const fs::path& run) {
-  v1::RunCheckpoint c;
-  std::ifstream in(run / "checkpoint.pb", std::ios::binary);
-  EXPECT_TRUE(c.ParseFromIstream(&in)) << run;
-  return c;
-}
-
 TEST(Tails, FinalGenerationsOfAStudyTreatmentReadBackAgainstTheirCheckpoints) {
   const fs::path dir = scratch_dir("tails");
   for (int seed : {1, 2}) {
@@ -67,12 +40,12 @@ TEST(Tails, FinalGenerationsOfAStudyTreatmentReadBackAgainstTheirCheckpoints) {
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_THAT(t.out, HasSubstr("| individuals | 4 | 36 |"));
   EXPECT_THAT(t.out, HasSubstr("Spearman"));
-  const auto rows = read_rows(dir / "evolved-tail" / "tails.csv");
+  const auto rows = read_csv_rows(dir / "evolved-tail" / "tails.csv");
   ASSERT_EQ(rows.size(), 40u);
   int top = 0;
   double lowest_top = 1e300, highest_rest = -1e300;
   for (const auto& row : rows) {
-    const auto c = checkpoint(dir / "evolved-tail" / row.at("run"));
+    const auto c = read_run_checkpoint(dir / "evolved-tail" / row.at("run"));
     const int i = std::stoi(row.at("individual"));
     const auto& genes = c.population(i).genes();
     EXPECT_EQ(std::stoi(row.at("generation")), 1);
