@@ -68,9 +68,10 @@ void add_run(const fs::path& run, const std::string& name, std::vector<FinRow>& 
   best->champion = true;
 }
 
-// A p-value as a reader scans it: 3 significant digits, or "< 1e-16".
+// A p-value as a reader scans it: "p = " and 3 significant digits, or
+// "p < 1e-16".
 std::string p_text(double p) {
-  return p < 1e-16 ? "< 1e-16" : fmt::format("{:.3g}", p);
+  return p < 1e-16 ? "p < 1e-16" : fmt::format("p = {:.3g}", p);
 }
 
 std::string fixed(double v, int digits) {
@@ -177,7 +178,7 @@ void rank_sum_finding(std::ostringstream& s, const std::vector<FinRow>& rows, co
   if (share)
     s << std::lround(100 * stats::summarize(x).mean / stats::summarize(y).mean) << "% (";
   s << mean_of(x, 2) << " against " << mean_of(y, 2) << ' ' << unit << (share ? ")" : "")
-    << " | rank-sum p = " << p_text(stats::rank_sum_p(x, y)) << " |\n";
+    << " | rank-sum " << p_text(stats::rank_sum_p(x, y)) << " |\n";
 }
 
 // Section 4.3's findings, each beside the dissertation's figure.
@@ -197,8 +198,8 @@ void findings(std::ostringstream& s, const std::vector<FinRow>& rows) {
   } else {
     const stats::PairedT t = stats::paired_t(both_w, both_l);
     s << mean_of(both_w, 2) << " against " << mean_of(both_l, 2) << " Hz | paired t(" << t.df
-      << ") = " << fixed(t.t, 2) << ", p = " << p_text(t.p)
-      << "; signed-rank p = " << p_text(stats::signed_rank_p(both_w, both_l)) << " |\n";
+      << ") = " << fixed(t.t, 2) << ", " << p_text(t.p) << "; signed-rank "
+      << p_text(stats::signed_rank_p(both_w, both_l)) << " |\n";
   }
   rank_sum_finding(s, rows, "water frequency, treatment 2 against 3",
                    "0.89 Hz (treatment 2's best) against 0.6; distributions differ, p < 0.001",
@@ -225,7 +226,7 @@ void findings(std::ostringstream& s, const std::vector<FinRow>& rows) {
     s << "f = " << fixed(fit.c0, 3) << (fit.c1 < 0 ? " - " : " + ") << fixed(std::abs(fit.c1), 4)
       << " A" << (fit.c2 < 0 ? " - " : " + ") << fixed(std::abs(fit.c2), 5)
       << " A^2, R^2 = " << fixed(fit.r2, 2) << " (" << fit.n << " points) | F(2, " << fit.n - 3
-      << ") = " << fixed(fit.f, 1) << ", p = " << p_text(fit.p) << " |\n";
+      << ") = " << fixed(fit.f, 1) << ", " << p_text(fit.p) << " |\n";
   };
   regression("treatments 2 and 3, champions", true);
   regression("treatments 2 and 3, every final individual", false);

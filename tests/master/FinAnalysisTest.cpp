@@ -87,5 +87,18 @@ TEST(FinAnalysis, FindingsWithoutTheirTreatmentsSaySoInsteadOfANumber) {
   EXPECT_THAT(s, Not(HasSubstr("nan")));
 }
 
+// A p-value too small to print as a number reads "p < 1e-16", never "p = 0".
+TEST(FinAnalysis, APValueBelowTheSmallestShownSaysSo) {
+  std::vector<FinRow> rows;
+  for (int i = 0; i < 12; ++i) {
+    const double area = 1.0 + i;  // cm^2: a 1 cm wide fin i + 1 cm tall
+    rows.push_back(champion("water", area, 1.0, 1.0, 1.0 - 0.03 * area + 0.001 * area * area, i));
+  }
+  const std::string s = fin_summary(rows);
+  EXPECT_THAT(s, HasSubstr("R^2 = 1.00 (12 points) | F(2, 9) = "));
+  EXPECT_THAT(s, HasSubstr(", p < 1e-16 |"));
+  EXPECT_THAT(s, Not(HasSubstr("p = 0 ")));
+}
+
 }  // namespace
 }  // namespace sinew::master
