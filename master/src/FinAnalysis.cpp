@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 const char* kFinHeader =
     "run,medium,generation,individual,fitness,champion,fin_height_m,fin_width_m,fin_area_m2,"
     "body_width_m,arm_width_m,fin_friction,land_frequency_hz,land_high_deg,land_low_deg,"
-    "water_frequency_hz,water_high_deg,water_low_deg";
+    "water_frequency_hz,water_high_deg,water_low_deg,terr,aqua";
 
 std::string medium_name(v1::ScenarioConfig::Medium medium) {
   std::string name = v1::ScenarioConfig::Medium_Name(medium);
@@ -66,6 +66,19 @@ void add_run(const fs::path& run, const std::string& name, std::vector<FinRow>& 
       std::max_element(rows.begin() + static_cast<std::ptrdiff_t>(first), rows.end(),
                        [](const FinRow& a, const FinRow& b) { return a.fitness < b.fitness; });
   best->champion = true;
+  if (config.scenario().medium() == v1::ScenarioConfig::BOTH && checkpoint->has_best()) {
+    const auto& b = checkpoint->best();
+    const auto& champion = checkpoint->population(best->individual).genes();
+    if (std::equal(b.genome().genes().begin(), b.genome().genes().end(), champion.begin(),
+                   champion.end())) {
+      for (const auto& m : b.metrics()) {
+        if (m.name() == "terr")
+          best->terr = m.value();
+        if (m.name() == "aqua")
+          best->aqua = m.value();
+      }
+    }
+  }
 }
 
 // A p-value as a reader scans it: "p = " and 3 significant digits, or
@@ -181,26 +194,49 @@ void rank_sum_finding(std::ostringstream& s, const std::vector<FinRow>& rows, co
     << " | rank-sum " << p_text(stats::rank_sum_p(x, y)) << " |\n";
 }
 
+// Treatment 3's paired test of the water against the land frequency over
+// its champions that pass `keep` (all if null).
+void paired_finding(std::ostringstream& s, const std::vector<FinRow>& rows, const char* label,
+                    const std::function<bool(const FinRow&)>& keep) {
+  std::vector<double> water, land;
+  int runs = 0;
+  for (const FinRow& r : rows) {
+    if (r.champion && r.medium == "both") {
+      ++runs;
+      if (!keep || keep(r)) {
+        water.push_back(r.genes.water.frequency);
+        land.push_back(r.genes.land.frequency);
+      }
+    }
+  }
+  s << "| " << label << " | 0.6 against about 1 Hz, paired t-test p < 0.001 | ";
+  if (keep)
+    s << water.size() << " of " << runs << " runs: ";
+  if (water.size() < 2) {
+    s << (keep ? "needs at least 2 such runs" : "needs at least 2 both runs") << " | |\n";
+    return;
+  }
+  const stats::PairedT t = stats::paired_t(water, land);
+  s << mean_of(water, 2) << " against " << mean_of(land, 2) << " Hz | paired t(" << t.df
+    << ") = " << fixed(t.t, 2) << ", " << p_text(t.p) << "; signed-rank "
+    << p_text(stats::signed_rank_p(water, land)) << " |\n";
+}
+
 // Section 4.3's findings, each beside the dissertation's figure.
-void findings(std::ostringstream& s, const std::vector<FinRow>& rows) {
+void findings(std::ostringstream& s, const std::vector<FinRow>& rows, double amphibious_share) {
   s << "| section 4.3 | dissertation | here | test |\n| --- | --- | --- | --- |\n";
   rank_sum_finding(s, rows, "water fins' height, share of land fins'", "29%", kFinHeightCm, "water",
                    "land", "cm", true);
   rank_sum_finding(s, rows, "water bodies against land bodies",
                    "water narrower, near the 4.5 cm least", kBodyWidthCm, "water", "land", "cm");
 
-  const auto both_w = champions_of(rows, "both", kWaterHz);
-  const auto both_l = champions_of(rows, "both", kLandHz);
-  s << "| treatment 3, water against land frequency | 0.6 against about 1 Hz, paired t-test p < "
-       "0.001 | ";
-  if (both_w.size() < 2) {
-    s << "needs at least 2 both runs | |\n";
-  } else {
-    const stats::PairedT t = stats::paired_t(both_w, both_l);
-    s << mean_of(both_w, 2) << " against " << mean_of(both_l, 2) << " Hz | paired t(" << t.df
-      << ") = " << fixed(t.t, 2) << ", " << p_text(t.p) << "; signed-rank "
-      << p_text(stats::signed_rank_p(both_w, both_l)) << " |\n";
-  }
+  paired_finding(s, rows, "treatment 3, water against land frequency", nullptr);
+  paired_finding(
+      s, rows,
+      ("treatment 3's amphibious runs (terr and aqua at least " + fixed(amphibious_share, 2) +
+       "), water against land frequency")
+          .c_str(),
+      [&](const FinRow& r) { return r.terr >= amphibious_share && r.aqua >= amphibious_share; });
   rank_sum_finding(s, rows, "water frequency, treatment 2 against 3",
                    "0.89 Hz (treatment 2's best) against 0.6; distributions differ, p < 0.001",
                    kWaterHz, "water", "both", "Hz");
@@ -256,17 +292,21 @@ void write_fin_csv(const fs::path& file, const std::vector<FinRow>& rows) {
                      g.fin_friction, g.land.frequency, g.land.high_deg, g.land.low_deg,
                      g.water.frequency, g.water.high_deg, g.water.low_deg})
       out << ',' << csv_number(v);
+    for (double v : {r.terr, r.aqua})
+      out << ',' << (std::isnan(v) ? "" : csv_number(v));
     out << "\n";
   }
   if (!out.flush())
     throw Error(file.string() + ": write failed");
 }
 
-std::string fin_summary(const std::vector<FinRow>& rows) {
+std::string fin_summary(const std::vector<FinRow>& rows, double amphibious_share) {
+  if (!(amphibious_share >= 0 && amphibious_share <= 1))
+    throw ConfigError("--amphibious: must be within [0, 1], a share of each reference");
   std::ostringstream s;
   gene_table(s, rows);
   s << '\n';
-  findings(s, rows);
+  findings(s, rows, amphibious_share);
   return s.str();
 }
 

@@ -711,6 +711,12 @@ int main(int argc, char** argv) {
       ->required();
   fins_cmd->add_option("-o,--out", fins_out,
                        "CSV file of every final individual (default: DIR/fins.csv)");
+  double fins_amphibious = sinew::master::kDefaultAmphibiousShare;
+  fins_cmd
+      ->add_option("--amphibious", fins_amphibious,
+                   "Share of each reference (terr and aqua) a treatment 3 champion must reach to "
+                   "count as amphibious in the second paired test (default 0.5)")
+      ->check(CLI::Range(0.0, 1.0));
 
   auto* keys_cmd = app.add_subcommand(
       "keys", "Print every config key (type, default, range, unit, meaning) as Markdown");
@@ -762,8 +768,8 @@ int main(int argc, char** argv) {
       const auto rows = sinew::master::analyse_fins(fins_dir);
       const fs::path csv = fins_out.empty() ? fs::path(fins_dir) / "fins.csv" : fs::path(fins_out);
       sinew::master::write_fin_csv(csv, rows);
-      std::cout << sinew::master::fin_summary(rows) << "\nwrote " << csv.string() << " ("
-                << rows.size() << " individuals)\n";
+      std::cout << sinew::master::fin_summary(rows, fins_amphibious) << "\nwrote " << csv.string()
+                << " (" << rows.size() << " individuals)\n";
       return 0;
     }
     if (*keys_cmd) {

@@ -43,6 +43,11 @@ TEST(Fins, AStudysFinalGenerationsReadBackAgainstTheirCheckpoints) {
   EXPECT_THAT(f.out, HasSubstr("| runs | 2 | 2 | 2 |"));
   EXPECT_THAT(f.out, HasSubstr("| water fins' height, share of land fins' | 29% | "));
   EXPECT_THAT(f.out, HasSubstr("paired t(1) = "));
+  EXPECT_THAT(f.out, HasSubstr("treatment 3's amphibious runs (terr and aqua at least 0.50)"));
+  const auto none = run_program(
+      {sinew(), "fins", dir.string(), "--amphibious", "1", "-o", (dir / "x.csv").string()});
+  ASSERT_EQ(none.exit_code, 0) << none.err;
+  EXPECT_THAT(none.out, HasSubstr("at least 1.00)"));
   EXPECT_THAT(f.out, HasSubstr("wrote " + (dir / "fins.csv").string() + " (60 individuals)"));
 
   const auto rows = read_csv_rows(dir / "fins.csv");
@@ -67,6 +72,22 @@ TEST(Fins, AStudysFinalGenerationsReadBackAgainstTheirCheckpoints) {
     if (row.at("champion") == "1") {
       ++champions[row.at("run")];
       EXPECT_EQ(c.fitness(i), *std::max_element(c.fitness().begin(), c.fitness().end()));
+    }
+    if (row.at("champion") == "1" && row.at("medium") == "both") {
+      // Elitism keeps the run's best: its record's terr and aqua are this genome's.
+      const auto metric = [&](const char* name) {
+        for (const auto& m : c.best().metrics()) {
+          if (m.name() == name)
+            return m.value();
+        }
+        ADD_FAILURE() << "no " << name << " in the best record of " << run;
+        return -1.0;
+      };
+      EXPECT_EQ(std::stod(row.at("terr")), metric("terr"));
+      EXPECT_EQ(std::stod(row.at("aqua")), metric("aqua"));
+    } else {
+      EXPECT_EQ(row.at("terr"), "") << row.at("run") << " " << i;
+      EXPECT_EQ(row.at("aqua"), "");
     }
   }
   EXPECT_EQ(champions.size(), 6u);
@@ -113,6 +134,8 @@ TEST(Fins, RefusesOtherRobotsRunsWithoutCheckpointsAndBadInput) {
       {sinew(), "fins", (dir / "land").string(), "-o", (dir / "nowhere" / "fins.csv").string()}, 2,
       "cannot write the CSV file");
   expect_refused({sinew(), "fins"}, 2, "dir is required");
+  expect_refused({sinew(), "fins", (dir / "land").string(), "--amphibious", "2"}, 2,
+                 "--amphibious");
 }
 
 }  // namespace

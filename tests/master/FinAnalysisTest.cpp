@@ -7,6 +7,7 @@
 
 #include <sstream>
 
+#include "sinew/common/Error.hpp"
 #include "sinew/master/FinAnalysis.hpp"
 #include "sinew/master/Stats.hpp"
 
@@ -39,8 +40,13 @@ TEST(FinAnalysis, SummaryReportsSection43sFindingsWithTheirTests) {
   // Treatment 3: the water controller slower than the land one in each pair.
   const std::vector<double> both_land{1.0, 0.95, 0.9, 1.0, 0.85},
       both_water{0.6, 0.7, 0.5, 0.65, 0.6};
-  for (int i = 0; i < 5; ++i)
+  // Share of each reference (terr, aqua): runs 0, 2 and 4 reach half of both.
+  const double terr[5] = {0.9, 0.2, 0.7, 0.6, 1.0}, aqua[5] = {0.8, 1.0, 0.6, 0.4, 1.0};
+  for (int i = 0; i < 5; ++i) {
     rows.push_back(champion("both", 2.0 + 0.5 * i, 1.0 + 0.2 * i, both_land[i], both_water[i], i));
+    rows.back().terr = terr[i];
+    rows.back().aqua = aqua[i];
+  }
   FinRow ordinary = champion("both", 9.0, 9.0, 0.1, 0.1, 0);
   ordinary.champion = false;  // not a champion: counted only by the all-individuals regression
   rows.push_back(ordinary);
@@ -55,6 +61,14 @@ TEST(FinAnalysis, SummaryReportsSection43sFindingsWithTheirTests) {
   // twice), so the normal approximation: p = 0.05676.
   EXPECT_THAT(s, HasSubstr("0.61 against 0.94 Hz | paired t(4) = -9.73, p = 0.000624; "
                            "signed-rank p = 0.0568 |"));
+  // R: t.test(c(0.6, 0.5, 0.6), c(1.0, 0.9, 0.85), paired = TRUE): t = -7, df = 2,
+  // p = 0.0198; the signed-rank test ties (0.4 twice): p = 0.1736.
+  EXPECT_THAT(s, HasSubstr("| treatment 3's amphibious runs (terr and aqua at least 0.50), water "
+                           "against land frequency | 0.6 against about 1 Hz, paired t-test p < "
+                           "0.001 | 3 of 5 runs: 0.57 against 0.92 Hz | paired t(2) = -7.00, p = "
+                           "0.0198; signed-rank p = 0.174 |"));
+  EXPECT_THAT(fin_summary(rows, 0.95), HasSubstr("1 of 5 runs: needs at least 2 such runs"));
+  EXPECT_THROW(fin_summary(rows, 1.5), ConfigError);
   // The land row has no water controller and the water row no land one.
   EXPECT_THAT(s, HasSubstr("| land frequency (Hz) | 1.00 (0.00) |  | 0.94 (0.07) |"));
   EXPECT_THAT(s, HasSubstr("| water frequency (Hz) |  | 0.86 (0.05) | 0.61 (0.07) |"));

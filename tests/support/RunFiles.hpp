@@ -16,7 +16,8 @@
 
 namespace sinew::test {
 
-// Each line after the header as a map from column name to cell.
+// Each line after the header as a map from column name to cell (empty
+// cells, a trailing one too, as "").
 inline std::vector<std::map<std::string, std::string>> read_csv_rows(
     const std::filesystem::path& csv) {
   std::ifstream in(csv);
@@ -33,6 +34,8 @@ inline std::vector<std::map<std::string, std::string>> read_csv_rows(
     std::size_t i = 0;
     for (std::string cell; std::getline(l, cell, ',') && i < header.size(); ++i)
       row[header[i]] = cell;
+    for (; i < header.size(); ++i)
+      row[header[i]] = "";  // getline drops the empty cell after a trailing comma
     rows.push_back(row);
   }
   return rows;

@@ -10,6 +10,7 @@
 // (docs/study-amphibian.md).
 
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,16 @@ struct FinRow {
   double fitness = 0.0;
   bool champion = false;  // the fittest of its run's final generation (the first of equals)
   AmphibianGenes genes;
+  // Treatment 3's champion: its land and water distances over the references
+  // (the terr and aqua metrics of the run's best record, when that is this
+  // genome, as it is under elitism); NaN otherwise.
+  double terr = std::numeric_limits<double>::quiet_NaN();
+  double aqua = std::numeric_limits<double>::quiet_NaN();
 };
+
+// A treatment 3 champion counts as amphibious when both its terr and its
+// aqua reach this share of their references.
+inline constexpr double kDefaultAmphibiousShare = 0.5;
 
 // Reads `dir` (one run, or a study: every run directory below it, each
 // the amphibian) and returns the final generation of each from its
@@ -41,8 +51,11 @@ void write_fin_csv(const std::filesystem::path& file, const std::vector<FinRow>&
 
 // A Markdown summary of the runs' champions: per medium the mean (sd) of
 // every gene and of the fin area, then each of section 4.3's findings
-// beside the dissertation's figure, with its test. A finding whose
-// treatments are missing says so.
-std::string fin_summary(const std::vector<FinRow>& rows);
+// beside the dissertation's figure, with its test; treatment 3's paired test
+// once over all its runs and once over those whose champion is amphibious
+// (terr and aqua at least `amphibious_share`). A finding whose treatments
+// are missing says so.
+std::string fin_summary(const std::vector<FinRow>& rows,
+                        double amphibious_share = kDefaultAmphibiousShare);
 
 }  // namespace sinew::master
