@@ -7,7 +7,6 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
-#include <map>
 #include <sstream>
 
 #include "sinew/common/Error.hpp"
@@ -34,6 +33,24 @@ std::string medium_name(v1::ScenarioConfig::Medium medium) {
 
 double fin_area(const AmphibianGenes& g) {
   return g.fin_height * g.fin_width;
+}
+
+// A treatment 3 champion's terr and aqua, from the run's best record when
+// that record is the champion's genome (under elitism it is).
+void add_references(const v1::RunCheckpoint& checkpoint, FinRow& champion) {
+  if (!checkpoint.has_best())
+    return;
+  const auto& best = checkpoint.best();
+  const auto& genes = checkpoint.population(champion.individual).genes();
+  if (!std::equal(best.genome().genes().begin(), best.genome().genes().end(), genes.begin(),
+                  genes.end()))
+    return;
+  for (const auto& m : best.metrics()) {
+    if (m.name() == "terr")
+      champion.terr = m.value();
+    if (m.name() == "aqua")
+      champion.aqua = m.value();
+  }
 }
 
 // One run's final generation, from its checkpoint, its fittest marked.
@@ -66,19 +83,8 @@ void add_run(const fs::path& run, const std::string& name, std::vector<FinRow>& 
       std::max_element(rows.begin() + static_cast<std::ptrdiff_t>(first), rows.end(),
                        [](const FinRow& a, const FinRow& b) { return a.fitness < b.fitness; });
   best->champion = true;
-  if (config.scenario().medium() == v1::ScenarioConfig::BOTH && checkpoint->has_best()) {
-    const auto& b = checkpoint->best();
-    const auto& champion = checkpoint->population(best->individual).genes();
-    if (std::equal(b.genome().genes().begin(), b.genome().genes().end(), champion.begin(),
-                   champion.end())) {
-      for (const auto& m : b.metrics()) {
-        if (m.name() == "terr")
-          best->terr = m.value();
-        if (m.name() == "aqua")
-          best->aqua = m.value();
-      }
-    }
-  }
+  if (config.scenario().medium() == v1::ScenarioConfig::BOTH)
+    add_references(*checkpoint, *best);
 }
 
 // A p-value as a reader scans it: "p = " and 3 significant digits, or
