@@ -58,12 +58,10 @@ void add_run(const fs::path& run, const std::string& name, std::vector<FinRow>& 
   const v1::ExperimentConfig config = load_run_config(run);
   if (!config.scenario().robot().has_amphibian())
     throw ConfigError(run.string() + ": not an amphibian run (scenario.robot.amphibian)");
-  const auto checkpoint = read_checkpoint(run / "checkpoint.pb");
-  if (!checkpoint)
-    throw Error(run.string() + ": no checkpoint.pb yet (the run has not recorded a generation)");
+  const v1::RunCheckpoint checkpoint = read_final_generation(run);
   const std::size_t first = rows.size();
-  for (int i = 0; i < checkpoint->population_size(); ++i) {
-    const auto& genes = checkpoint->population(i).genes();
+  for (int i = 0; i < checkpoint.population_size(); ++i) {
+    const auto& genes = checkpoint.population(i).genes();
     FinRow r;
     std::string error;
     if (!decode_amphibian(config.scenario().robot().amphibian(),
@@ -72,9 +70,9 @@ void add_run(const fs::path& run, const std::string& name, std::vector<FinRow>& 
     }
     r.run = name;
     r.medium = medium_name(config.scenario().medium());
-    r.generation = static_cast<int>(checkpoint->generation());
+    r.generation = static_cast<int>(checkpoint.generation());
     r.individual = i;
-    r.fitness = i < checkpoint->fitness_size() ? checkpoint->fitness(i) : 0.0;
+    r.fitness = i < checkpoint.fitness_size() ? checkpoint.fitness(i) : 0.0;
     rows.push_back(r);
   }
   if (rows.size() == first)
@@ -84,7 +82,7 @@ void add_run(const fs::path& run, const std::string& name, std::vector<FinRow>& 
                        [](const FinRow& a, const FinRow& b) { return a.fitness < b.fitness; });
   best->champion = true;
   if (config.scenario().medium() == v1::ScenarioConfig::BOTH)
-    add_references(*checkpoint, *best);
+    add_references(checkpoint, *best);
 }
 
 // A p-value as a reader scans it: "p = " and 3 significant digits, or
@@ -159,7 +157,9 @@ void gene_table(std::ostringstream& s, const std::vector<FinRow>& rows) {
   };
   s << "| champions' mean (sd) | land | water | both |\n| --- | --- | --- | --- |\n| runs |";
   for (const auto& m : media)
-    s << ' ' << champions_of(rows, m, kLandHz).size() << " |";
+    s << ' ' << std::count_if(rows.begin(), rows.end(), [&](const FinRow& r) {
+      return r.champion && r.medium == m;
+    }) << " |";
   s << '\n';
   for (const TableLine& line : lines) {
     s << "| " << line.label << " |";

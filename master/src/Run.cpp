@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <fstream>
 #include <optional>
+#include <utility>
 
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
@@ -122,6 +123,13 @@ std::optional<v1::RunCheckpoint> read_checkpoint(const fs::path& file) {
                 " bytes that do not parse as a checkpoint); restore it or remove the run");
   }
   return cp;
+}
+
+v1::RunCheckpoint read_final_generation(const fs::path& dir) {
+  auto checkpoint = read_checkpoint(dir / "checkpoint.pb");
+  if (!checkpoint)
+    throw Error(dir.string() + ": no checkpoint.pb yet (the run has not recorded a generation)");
+  return std::move(*checkpoint);
 }
 
 RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& evaluator,

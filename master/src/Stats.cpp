@@ -28,6 +28,33 @@ double normal_cdf(double z) {
   return 0.5 * std::erfc(-z / std::sqrt(2.0));
 }
 
+// The midranks of `values`, in their order (1-based; equal values share
+// the mean of their ranks), and the tie term: the sum of t^3 - t over the
+// groups of t equal values (0 without ties).
+struct Midranks {
+  std::vector<double> rank;
+  double tie_term = 0.0;
+};
+Midranks midranks(std::span<const double> values) {
+  const std::size_t n = values.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  Midranks m{std::vector<double>(n), 0.0};
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i;
+    while (j < n && values[order[j]] == values[order[i]])
+      ++j;
+    const double t = static_cast<double>(j - i);
+    m.tie_term += t * t * t - t;
+    for (std::size_t k = i; k < j; ++k)
+      m.rank[order[k]] = 0.5 * static_cast<double>(i + 1 + j);
+    i = j;
+  }
+  return m;
+}
+
 // Two-sided p of the normal approximation: `diff` is the statistic less its
 // mean, moved `correction` towards 0 (R's continuity correction), over `sd`.
 double two_sided_normal_p(double diff, double correction, double sd) {
@@ -73,34 +100,14 @@ double rank_sum_p(std::span<const double> a, std::span<const double> b) {
   const std::size_t n1 = a.size(), n2 = b.size();
   if (n1 == 0 || n2 == 0)
     return 1.0;
-  // Midranks of the pooled sample.
-  std::vector<std::pair<double, int>> pooled;
-  for (double v : a)
-    pooled.push_back({v, 0});
-  for (double v : b)
-    pooled.push_back({v, 1});
-  std::sort(pooled.begin(), pooled.end(),
-            [](const auto& x, const auto& y) { return x.first < y.first; });
-  const std::size_t n = pooled.size();
-  double rank_sum_a = 0.0;
-  double tie_term = 0.0;  // sum of t^3 - t over tie groups
-  bool ties = false;
-  for (std::size_t i = 0; i < n;) {
-    std::size_t j = i;
-    while (j < n && pooled[j].first == pooled[i].first)
-      ++j;
-    const double midrank = 0.5 * static_cast<double>(i + 1 + j);
-    const double t = static_cast<double>(j - i);
-    if (j - i > 1) {
-      ties = true;
-      tie_term += t * t * t - t;
-    }
-    for (std::size_t k = i; k < j; ++k) {
-      if (pooled[k].second == 0)
-        rank_sum_a += midrank;
-    }
-    i = j;
-  }
+  // Midranks of the pooled sample, a first.
+  std::vector<double> pooled(a.begin(), a.end());
+  pooled.insert(pooled.end(), b.begin(), b.end());
+  const Midranks m = midranks(pooled);
+  const double rank_sum_a =
+      std::accumulate(m.rank.begin(), m.rank.begin() + static_cast<std::ptrdiff_t>(n1), 0.0);
+  const double tie_term = m.tie_term;
+  const bool ties = tie_term > 0;
   const double d1 = static_cast<double>(n1), d2 = static_cast<double>(n2);
   const double w = rank_sum_a - d1 * (d1 + 1) / 2;  // U statistic of a
   if (!ties && n1 < 50 && n2 < 50) {
@@ -143,23 +150,7 @@ double spearman(std::span<const double> x, std::span<const double> y) {
   const std::size_t n = x.size();
   if (n != y.size() || n < 3)
     return 0.0;
-  const auto midranks = [n](std::span<const double> v) {
-    std::vector<std::size_t> order(n);
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(),
-              [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
-    std::vector<double> rank(n);
-    for (std::size_t i = 0; i < n;) {
-      std::size_t j = i;
-      while (j < n && v[order[j]] == v[order[i]])
-        ++j;
-      for (std::size_t k = i; k < j; ++k)
-        rank[order[k]] = 0.5 * static_cast<double>(i + 1 + j);
-      i = j;
-    }
-    return rank;
-  };
-  const std::vector<double> rx = midranks(x), ry = midranks(y);
+  const std::vector<double> rx = midranks(x).rank, ry = midranks(y).rank;
   const double mean = 0.5 * static_cast<double>(n + 1);
   double sxy = 0.0, sxx = 0.0, syy = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -218,21 +209,16 @@ double signed_rank_p(std::span<const double> a, std::span<const double> b) {
   const std::size_t n = d.size();
   if (n == 0)
     return 1.0;
-  std::sort(d.begin(), d.end(), [](double x, double y) { return std::abs(x) < std::abs(y); });
-  double v = 0.0;         // the sum of the midranks of the positive differences
-  double tie_term = 0.0;  // sum of t^3 - t over groups of equal magnitude
-  for (std::size_t i = 0; i < n;) {
-    std::size_t j = i;
-    while (j < n && std::abs(d[j]) == std::abs(d[i]))
-      ++j;
-    const double t = static_cast<double>(j - i);
-    tie_term += t * t * t - t;
-    for (std::size_t k = i; k < j; ++k) {
-      if (d[k] > 0)
-        v += 0.5 * static_cast<double>(i + 1 + j);
-    }
-    i = j;
+  std::vector<double> magnitude(n);
+  for (std::size_t i = 0; i < n; ++i)
+    magnitude[i] = std::abs(d[i]);
+  const Midranks m = midranks(magnitude);
+  double v = 0.0;  // the sum of the midranks of the positive differences
+  for (std::size_t i = 0; i < n; ++i) {
+    if (d[i] > 0)
+      v += m.rank[i];
   }
+  const double tie_term = m.tie_term;
   const double dn = static_cast<double>(n);
   const double mean = dn * (dn + 1) / 4;
   if (tie_term == 0 && n < 50) {

@@ -43,12 +43,10 @@ const v1::HopperConfig& driven_tail_hopper(const v1::ExperimentConfig& config,
 void add_run(const fs::path& run, const v1::ExperimentConfig& config, const std::string& name,
              std::vector<TailRow>& rows) {
   const v1::HopperConfig& hopper = driven_tail_hopper(config, run);
-  const auto checkpoint = read_checkpoint(run / "checkpoint.pb");
-  if (!checkpoint)
-    throw Error(run.string() + ": no checkpoint.pb yet (the run has not recorded a generation)");
+  const v1::RunCheckpoint checkpoint = read_final_generation(run);
   const auto& sine = config.scenario().controller().sinusoid();
-  for (int i = 0; i < checkpoint->population_size(); ++i) {
-    const auto& genes = checkpoint->population(i).genes();
+  for (int i = 0; i < checkpoint.population_size(); ++i) {
+    const auto& genes = checkpoint.population(i).genes();
     HopperGenes g;
     std::string error;
     if (!decode_hopper(hopper, sine, {genes.data(), static_cast<std::size_t>(genes.size())}, g,
@@ -57,9 +55,9 @@ void add_run(const fs::path& run, const v1::ExperimentConfig& config, const std:
     }
     TailRow r;
     r.run = name;
-    r.generation = static_cast<int>(checkpoint->generation());
+    r.generation = static_cast<int>(checkpoint.generation());
     r.individual = i;
-    r.fitness = i < checkpoint->fitness_size() ? checkpoint->fitness(i) : 0.0;
+    r.fitness = i < checkpoint.fitness_size() ? checkpoint.fitness(i) : 0.0;
     r.leg_frequency = g.leg_frequency;
     r.tail_frequency = g.tail_frequency;
     r.ratio = g.leg_frequency > 0 ? g.tail_frequency / g.leg_frequency : 0.0;

@@ -118,6 +118,11 @@ void require_belongs(const v1::RunCheckpoint& checkpoint, const v1::ExperimentCo
 // sinew::Error naming the file if it is empty, truncated or damaged.
 std::optional<v1::RunCheckpoint> read_checkpoint(const std::filesystem::path& file);
 
+// The checkpoint of the run in `dir`: its last recorded generation, for the
+// analyses that read it. Throws sinew::Error naming the run if it has none
+// yet, or naming the file if it is damaged.
+v1::RunCheckpoint read_final_generation(const std::filesystem::path& dir);
+
 // Runs an experiment (GA or NEAT) to the end (or until the evaluator is interrupted),
 // writing into a prepared run directory:
 //   generations.csv  one row per generation, deterministic columns only
