@@ -22,7 +22,8 @@ neat:
   dynamic_compatibility: false
   max_weight: 8               # mutate_link_weights' clamp
   recurrent_prob: 0.2         # recur_only_prob (recur_prob 0.05 is never read)
-  recurrent_loop_prob: 0.5    # mutate_add_link: randfloat() > 0.5 tries a loop
+  recurrent_loop_prob: 0.5    # mutate_add_link: randfloat() > 0.5 tries a loop,
+  loop_each_try: true         # drawn again at each of its tries
   interspecies_mating_rate: 0.001  # interspecies_mate_rate
   link_tries: 20              # newlink_tries
   innovations_forever: false  # NEAT 1.2.1 empties its innovation list every generation

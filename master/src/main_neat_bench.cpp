@@ -225,6 +225,38 @@ std::ptrdiff_t neat_winner(v1::BenchmarkTaskConfig::Kind kind, std::ptrdiff_t te
   return kind == v1::BenchmarkTaskConfig::DOUBLE_POLE ? first : last;
 }
 
+// --trace: the generation's best fitness, species and mean genome shape
+// (what docs/neat.md compares with NEAT 1.2.1's population files).
+void print_trace(std::uint64_t seed, const master::GenerationView& g) {
+  const std::size_t n = g.results.size();
+  double best = 0.0;
+  double hidden = 0.0;
+  double links = 0.0;
+  double loops = 0.0;
+  double mean_abs_weight = 0.0;
+  v1::Genome genome;
+  for (std::size_t i = 0; i < n; ++i) {
+    best = std::max(best, g.results[i].fitness());
+    const master::GenomeSize size = g.evolver->genome_size(i);
+    hidden += size.hidden_nodes;
+    links += size.connections;
+    g.evolver->genome(i, genome);
+    double sum = 0.0;
+    for (const v1::NeatLinkGene& l : genome.neat().links()) {
+      sum += std::abs(l.weight());
+      loops += l.from() == l.to() ? 1.0 : 0.0;
+    }
+    if (genome.neat().links_size() > 0)
+      mean_abs_weight += sum / genome.neat().links_size();
+  }
+  const auto count = static_cast<double>(n);
+  std::printf(
+      "seed %llu gen %u: best %.4f, %d species, mean hidden %.2f, mean enabled links %.2f, "
+      "mean self-loops %.2f, mean |weight| %.2f\n",
+      static_cast<unsigned long long>(seed), g.generation, best, g.evolver->species(),
+      hidden / count, links / count, loops / count, mean_abs_weight / count);
+}
+
 // What one generation of a run says about the run (RunLoop's record stage
 // calls it): its evaluations so far, and whether and how it solved the task.
 void observe(const Study& study, std::uint64_t seed, const master::GenerationView& g,
@@ -260,21 +292,8 @@ void observe(const Study& study, std::uint64_t seed, const master::GenerationVie
         neat_last = at;
     }
   }
-  if (g_trace) {
-    double best = 0.0;
-    double hidden = 0.0;
-    double links = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      best = std::max(best, g.results[i].fitness());
-      const master::GenomeSize size = g.evolver->genome_size(i);
-      hidden += size.hidden_nodes;
-      links += size.connections;
-    }
-    std::printf(
-        "seed %llu gen %u: best %.4f, %d species, mean hidden %.2f, mean enabled links %.2f\n",
-        static_cast<unsigned long long>(seed), g.generation, best, g.evolver->species(),
-        hidden / static_cast<double>(n), links / static_cast<double>(n));
-  }
+  if (g_trace)
+    print_trace(seed, g);
   if (first < 0)
     return;
   const master::GenomeSize size = g.evolver->genome_size(static_cast<std::size_t>(first));

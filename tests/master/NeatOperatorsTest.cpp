@@ -235,6 +235,41 @@ TEST(NeatMutation, SelfLoopsWithLoopProbability) {
   EXPECT_EQ(loops, 3);
 }
 
+// The double pole's start genome: every input and the bias already feed the
+// one output, so the only link a recurrent add-link can make is the output's
+// self-loop. Drawn once per mutation (MultiNEAT), a recurrent add-link at
+// loop probability 0.5 makes it half the time; drawn at each of 20 tries
+// (NEAT 1.2.1's mutate_add_link, loop_each_try), nearly always.
+TEST(NeatMutation, LoopEachTryMakesTheOnlyPossibleSelfLoopNearlyAlways) {
+  const auto self_loops_made = [](bool each_try) {
+    v1::NeatConfig c;
+    c.set_recurrent_prob(1.0);
+    c.set_recurrent_loop_prob(0.5);
+    c.set_link_tries(20);
+    c.set_loop_each_try(each_try);
+    c.mutable_stanley();
+    const Settings s = resolve(c);
+    const Genome start = seed_genome(3, 1, kSigmoid);
+    InnovationHistory h(start);
+    Rng rng(11);
+    int made = 0;
+    for (int i = 0; i < 1000; ++i) {
+      Genome g = start;
+      if (add_link(g, h, s, rng)) {
+        EXPECT_EQ(g.links.back().from, g.links.back().to);
+        EXPECT_TRUE(g.links.back().recurrent);
+        EXPECT_EQ(validate(g), "");
+        ++made;
+      }
+    }
+    return made;
+  };
+  const int once = self_loops_made(false);
+  EXPECT_GT(once, 430);
+  EXPECT_LT(once, 570);
+  EXPECT_GE(self_loops_made(true), 995);
+}
+
 TEST(NeatMutation, RemoveLinkLeavesNoDeadEnds) {
   const Settings s = multineat_settings();
   Genome g = seed_genome(2, 1, kSigmoid);

@@ -184,7 +184,9 @@ bool add_neuron(Genome& g, InnovationHistory& history, const Settings& s, Rng& r
 
 bool add_link(Genome& g, InnovationHistory& history, const Settings& s, Rng& rng) {
   const bool recurrent = rng.chance(s.shared.recurrent_prob());
-  const bool loop = recurrent && rng.chance(s.shared.recurrent_loop_prob());
+  // loop_each_try: NEAT 1.2.1 draws "self-loop" at each try, MultiNEAT once.
+  const bool loop_each_try = recurrent && s.shared.loop_each_try();
+  const bool loop = recurrent && !loop_each_try && rng.chance(s.shared.recurrent_loop_prob());
   const auto n = static_cast<std::uint32_t>(g.neurons.size());
   const std::uint32_t sources = g.inputs + 1;  // positions 0 .. inputs are inputs and the bias
   const std::uint32_t first_computed = g.inputs + 1;
@@ -208,7 +210,10 @@ bool add_link(Genome& g, InnovationHistory& history, const Settings& s, Rng& rng
   } else {
     const std::uint32_t hidden = n - fixed;
     for (int attempt = 0; attempt < s.shared.link_tries() && !found; ++attempt) {
-      if (recurrent) {
+      if (loop_each_try && rng.chance(s.shared.recurrent_loop_prob())) {
+        from = to = first_computed + static_cast<std::uint32_t>(rng.below(computed));
+        found = !topology.linked(from, to);
+      } else if (recurrent) {
         from = first_computed + static_cast<std::uint32_t>(rng.below(computed));
         to = first_computed + static_cast<std::uint32_t>(rng.below(computed));
         found = from != to && !topology.linked(from, to) &&
