@@ -2,10 +2,12 @@
 // of drag and buoyancy, the flows, the stability of the implicit drag for
 // every body of the fish, and the chapter 3 fitness.
 
+#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
 #include <cmath>
+#include <fstream>
 #include <iomanip>
 #include <numbers>
 #include <sstream>
@@ -17,6 +19,7 @@
 #include "sinew/common/Random.hpp"
 #include "sinew/common/neat/Genome.hpp"
 #include "sinew/worker/Simulation.hpp"
+#include "support/TestPaths.hpp"
 #include "worker/Fixtures.hpp"
 
 namespace sinew::worker {
@@ -424,6 +427,48 @@ TEST(StationKeeping, ADriftingFishLosesFitnessOverTheSamples) {
   EXPECT_GT(mean, 0.5);
   EXPECT_GT(metric(r, "final_station_distance"), mean);
   EXPECT_NEAR(r.fitness(), 1.0 - mean / 5, 1e-9);  // never beyond the radius here
+}
+
+// docs/study-station.md, "Nine inputs are enough": the trial 1 clock
+// champion with its clock input replaced by two hidden neurons that
+// oscillate by themselves (self-loops 0.857, cross links -+0.031, about 1 Hz):
+// a network of chapter 3's nine inputs. It holds station in the reduced
+// study's trial 1; with the two cross links cut it no longer oscillates and
+// drifts further than a motionless fish. So the nine inputs suffice, and
+// what NEAT's nine-input runs lack is the oscillator.
+TEST(StationKeeping, ANineInputNetworkWithATwoNeuronOscillatorHoldsStation) {
+  const auto config =
+      load_experiment(test::source_dir() / "configs/chapter3/trial1_front.yaml",
+                      {parse_override("scenario.duration=30"),
+                       parse_override("scenario.station_keeping.transient=15"),
+                       parse_override("scenario.station_keeping.reward_radius=0.3")});
+  const auto model = compile(compile_scenario(config.scenario()));
+  std::ifstream in(test::source_dir() /
+                   "docs/results/station-clock/nine-input-oscillator.genome.json");
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  v1::Genome genome;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json, &genome).ok());
+  ASSERT_EQ(genome.neat().inputs(), 9u);
+
+  const v1::Result holding = evaluate(*model, genome, 0);
+  ASSERT_EQ(holding.outcome(), v1::OUTCOME_OK) << holding.error();
+  EXPECT_GT(holding.fitness(), 0.95);
+  EXPECT_LT(metric(holding, "mean_station_distance"), 0.015);  // m
+
+  constexpr std::uint32_t kA = 100000;  // the oscillator's two neurons
+  constexpr std::uint32_t kB = 100001;
+  int cut = 0;
+  for (v1::NeatLinkGene& l : *genome.mutable_neat()->mutable_links()) {
+    if ((l.from() == kA && l.to() == kB) || (l.from() == kB && l.to() == kA)) {
+      l.set_weight(0.0);
+      ++cut;
+    }
+  }
+  ASSERT_EQ(cut, 2);
+  const v1::Result still = evaluate(*model, genome, 0);
+  ASSERT_EQ(still.outcome(), v1::OUTCOME_OK) << still.error();
+  EXPECT_LT(still.fitness(), 0.2);
+  EXPECT_GT(metric(still, "mean_station_distance"), 0.2);
 }
 
 TEST(StationKeeping, ATransientThatLeavesNoSampleIsAConfigError) {
