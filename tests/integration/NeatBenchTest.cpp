@@ -89,6 +89,44 @@ TEST(NeatBench, SameSeedsSameTable) {
   EXPECT_EQ(ra.mean, rb.mean);
 }
 
+// --trace: a line per generation with the population's shape. Generation 0
+// of the double pole without velocities is 1000 copies of the start genome
+// (4 links, no hidden neuron, no self-loop) with weights uniform in +-1, so
+// its mean absolute weight is 0.5 (within sampling noise); self-loops appear
+// only by mutation.
+TEST(NeatBench, TraceGivesEachGenerationsShape) {
+  const auto r = run_program(
+      {neat_bench(), "dpnv", "--seeds", "1", "--generations", "6", "--trace", "--jobs", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  int traced = 0;
+  double last_loops = -1.0;
+  while (std::getline(lines, line)) {
+    unsigned gen = 0;
+    double best = 0, hidden = 0, links = 0, loops = 0, weight = 0;
+    int species = 0;
+    if (std::sscanf(line.c_str(),
+                    "seed 1 gen %u: best %lf, %d species, mean hidden %lf, mean enabled links "
+                    "%lf, mean self-loops %lf, mean |weight| %lf",
+                    &gen, &best, &species, &hidden, &links, &loops, &weight) != 7)
+      continue;
+    EXPECT_EQ(gen, static_cast<unsigned>(traced)) << line;
+    EXPECT_GT(best, 0.0) << line;
+    EXPECT_GE(species, 1) << line;
+    if (gen == 0) {
+      EXPECT_EQ(hidden, 0.0) << line;
+      EXPECT_EQ(links, 4.0) << line;
+      EXPECT_EQ(loops, 0.0) << line;
+      EXPECT_NEAR(weight, 0.5, 0.02) << line;
+    }
+    last_loops = loops;
+    ++traced;
+  }
+  EXPECT_EQ(traced, 6) << r.out;
+  EXPECT_GT(last_loops, 0.0) << r.out;  // add-link makes the output's self-loop
+}
+
 TEST(NeatBench, BadArgumentsAreOneLineErrors) {
   const auto unknown = run_program({neat_bench(), "no-such-study"});
   EXPECT_EQ(unknown.exit_code, 2);
