@@ -577,6 +577,35 @@ void Ledger::check_deadlines(TimePoint now) {
       reindex(ref);
     }
   }
+  while (!lone_votes_.empty() && now - lone_votes_.begin()->first >= options_.liveness_window) {
+    const Ref ref = lone_votes_.begin()->second;
+    lone_votes_.erase(lone_votes_.begin());
+    settle_lone_vote(ref, now);
+  }
+}
+
+void Ledger::settle_lone_vote(Ref ref, TimePoint now) {
+  Batch* b = batch_of(ref);
+  if (b == nullptr || b->results[ref.index])
+    return;  // taken, or settled meanwhile
+  TaskState& t = b->state[ref.index];
+  if (t.votes.size() != 1)
+    return;  // a second opinion came
+  const auto sit = sessions_.find(t.votes.front().session);
+  if (sit == sessions_.end())
+    return;  // its worker is gone: the task waits for another, whose result settles it
+  std::vector<Serial> voters = t.failed_by;
+  voters.push_back(sit->first);
+  if (!t.active.empty() || someone_else_ready(voters)) {
+    // A second opinion is out, or a worker is there to give one; if it
+    // never comes (that worker leaves), look again a window later.
+    lone_votes_.insert({now, ref});
+    return;
+  }
+  v1::Result result = std::move(t.votes.front().result);
+  t.votes.clear();
+  ++stats_.verify_skipped;
+  accept(ref, sit->first, sit->second, std::move(result), now);
 }
 
 Ledger::Clock::duration Ledger::task_deadline() const {
@@ -716,7 +745,7 @@ bool Ledger::settle_vote(Ref ref, Serial serial, const Session& s, v1::Result& r
     return false;
   }
   auto& votes = t.votes;
-  votes.push_back({serial, s.worker_id, result});
+  votes.push_back({serial, s.worker_id, result, now});
   // The value two workers gave, if any.
   const Vote* agreed = nullptr;
   for (std::size_t i = 0; i < votes.size() && agreed == nullptr; ++i) {
@@ -746,9 +775,16 @@ bool Ledger::settle_vote(Ref ref, Serial serial, const Session& s, v1::Result& r
   for (const Vote& v : votes)
     voters.push_back(v.session);
   if (votes.size() == 1 && !someone_else_ready(voters)) {
-    ++stats_.verify_skipped;  // a pool of one: nobody to compare with
-    votes.clear();
-    return true;
+    // A pool of one: nobody to compare with. One of the master's own
+    // workers is taken at its word. A stranger alone (say, a liar that
+    // joined before the master's workers) waits a liveness window for a
+    // second opinion: check_deadlines accepts its result after that.
+    if (s.trusted) {
+      ++stats_.verify_skipped;
+      votes.clear();
+      return true;
+    }
+    lone_votes_.insert({now, ref});
   }
   if (votes.size() == 2) {
     ++stats_.verify_mismatches;

@@ -594,12 +594,68 @@ TEST(Ledger, ALiarIsOutvotedDroppedAndItsOtherResultsAreRedone) {
   }
 }
 
+// A stranger alone (a liar that joined before the master's own workers, as
+// Impostor.VerificationOutvotesAPlausibleLiar once saw) cannot have its
+// results accepted unverified at once: each waits a liveness window for a
+// second opinion, which the workers that join meanwhile give.
+TEST(Ledger, AStrangersLoneVerifiedResultWaitsForTheWorkersThatJoinMeanwhile) {
+  Pool p(options(1.0));
+  const auto batch = p.ledger.submit(tasks(0, 0, 2), 0);
+  p.open(3);  // the liar, first and alone
+  p.serve([](Serial, const v1::Task& t) { return truth(t) + 1.0; }, 3);
+  EXPECT_TRUE(p.ledger.complete().empty());
+  EXPECT_EQ(p.ledger.stats().verify_skipped, 0u);
+  p.now += 900ms;  // within the liveness window
+  p.ledger.check_deadlines(p.now);
+  EXPECT_TRUE(p.ledger.complete().empty());
+  p.open(1);  // the master's workers, late
+  p.open(2);
+  p.serve([](Serial s, const v1::Task& t) { return truth(t) + (s == 3 ? 1.0 : 0.0); });
+  p.now += 2s;
+  p.ledger.check_deadlines(p.now);
+  ASSERT_EQ(p.ledger.complete(), std::vector<Ledger::BatchId>{batch});
+  EXPECT_FALSE(p.ledger.has_session(3));
+  EXPECT_EQ(p.ledger.stats().verify_skipped, 0u);
+  for (const auto& r : p.ledger.take(batch, p.now))
+    EXPECT_EQ(r.fitness(), 2.0 * r.id().individual());
+}
+
+// With nobody to compare with: a stranger's result after a liveness window,
+// one of the master's own workers' at once.
+TEST(Ledger, ALoneResultIsAcceptedUnverifiedAfterAWindowOrAtOnceFromTheMastersOwn) {
+  Pool p(options(1.0));
+  const auto first = p.ledger.submit(tasks(0, 0, 1), 0);
+  p.open(1);
+  const Sent to1 = p.one_to(1);
+  EXPECT_EQ(p.reply(1, to1.task, truth(to1.task)), Ledger::Verdict::kPending);
+  p.now += 999ms;
+  p.ledger.check_deadlines(p.now);
+  EXPECT_TRUE(p.ledger.complete().empty());
+  p.assign();
+  EXPECT_TRUE(p.sent_to(1).empty());  // it has given its opinion
+  p.now += 1ms;
+  p.ledger.check_deadlines(p.now);
+  ASSERT_EQ(p.ledger.complete(), std::vector<Ledger::BatchId>{first});
+  EXPECT_EQ(p.ledger.take(first, p.now)[0].fitness(), truth(to1.task));
+  EXPECT_EQ(p.ledger.stats().verify_skipped, 1u);
+
+  const auto second = p.ledger.submit(tasks(0, 1, 1), 0);
+  p.open(2);
+  p.ledger.trust(2);
+  p.ledger.end(1, Ledger::Ending::kGoodbye, p.now);
+  const Sent to2 = p.one_to(2);
+  EXPECT_EQ(p.reply(2, to2.task, truth(to2.task)), Ledger::Verdict::kAccepted);
+  EXPECT_EQ(p.ledger.complete(), std::vector<Ledger::BatchId>{second});
+  EXPECT_EQ(p.ledger.stats().verify_skipped, 2u);
+}
+
 TEST(Ledger, AVerifiedTaskWhoseOnlyProvenWorkerHasVotedGoesToANewcomer) {
   // The deadlock fixed in c9b71c9: a second opinion waits for a proven
   // worker only while one that has not given its opinion is there.
   Pool p(options(1.0));
   p.open(1);
-  p.prove(1, 9);  // alone: its result is accepted unverified
+  p.ledger.trust(1);  // one of the master's own workers
+  p.prove(1, 9);      // alone: its result is accepted unverified
   EXPECT_EQ(p.ledger.stats().verify_skipped, 1u);
   const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
   p.open(2);  // a second worker makes verification possible

@@ -121,7 +121,10 @@ struct LedgerOptions {
 // - verify_fraction: a chosen share of tasks is evaluated by two sessions
 //   (the second a proven one while one may still give its opinion); a
 //   disagreement goes to a third; the outvoted worker is dropped and every
-//   result it gave in the open batches is evaluated again.
+//   result it gave in the open batches is evaluated again. With no other
+//   worker there, one of the master's own workers is taken at its word; a
+//   stranger's result waits a liveness window for a second opinion (the
+//   master's own workers may still be starting), then is accepted.
 // - Calibration: a session opened after calibrate() gets no task until it
 //   has answered every calibration task with the reference's bits; one
 //   that answers other bits, an invalid result or an error, or that does
@@ -194,7 +197,8 @@ class Ledger {
   Verdict result(Serial session, v1::Result result, TimePoint now);
   // Gives queued tasks (then backups) to sessions with credit left.
   void assign(TimePoint now, const Send& send);
-  // Puts back tasks unanswered past their deadline.
+  // Puts back tasks unanswered past their deadline, and accepts a verified
+  // task's lone result that has waited a liveness window for a second.
   void check_deadlines(TimePoint now);
 
   // Complete batches not yet taken, in submission order.
@@ -274,6 +278,7 @@ class Ledger {
     Serial session = 0;
     std::string worker_id;
     v1::Result result;
+    TimePoint at;
   };
 
   // Everything the ledger knows about one task.
@@ -352,6 +357,7 @@ class Ledger {
   void on_worker_error(Ref ref, Serial serial, Session& s, const v1::Result& result, TimePoint now);
   bool settle_vote(Ref ref, Serial serial, const Session& s, v1::Result& result, TimePoint now);
   void punish_liar(Serial serial, const std::string& worker_id, Ref ref, TimePoint now);
+  void settle_lone_vote(Ref ref, TimePoint now);
   void drop(Serial serial, const std::string& why, TimePoint now);
   void warn_if_near_liveness(const Session& s, double wall_seconds);
   void finish(Ref ref);  // a task got its result (or was scored failed)
@@ -369,7 +375,8 @@ class Ledger {
   std::map<QueuePos, Ref> queue_;
   std::int64_t next_back_ = 0;
   std::int64_t next_front_ = -1;
-  std::set<std::pair<TimePoint, Ref>> in_flight_;  // held tasks by their latest send
+  std::set<std::pair<TimePoint, Ref>> in_flight_;   // held tasks by their latest send
+  std::set<std::pair<TimePoint, Ref>> lone_votes_;  // verified tasks with one vote, nobody to ask
   std::map<Serial, Session> sessions_;
   std::set<Serial> hungry_;   // sessions with credit left
   std::vector<Serial> turn_;  // assign's sessions still taking (kept for its capacity)
