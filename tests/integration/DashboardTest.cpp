@@ -15,6 +15,7 @@
 #include <optional>
 #include <random>
 #include <thread>
+#include <vector>
 
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"
@@ -89,9 +90,12 @@ TEST(Dashboard, ServesTheRunAsItGoesAndStrangersChangeNothing) {
   const fs::path dir = scratch_dir("dashboard-live");
   const int port = test_port(41);
   const int generations = 12;
-  Background run(
-      quick_run(dir / "live", generations, 2, {"--dashboard", "127.0.0.1:" + std::to_string(port)}),
-      dir / "live.log");
+  // Evaluations four times the quick run's (about 12 s on an idle 2-core
+  // machine, where the quick run's 3 s ended before the checks below did).
+  const std::vector<std::string> slower = {"--set", "scenario.duration=20"};
+  auto live = slower;
+  live.insert(live.end(), {"--dashboard", "127.0.0.1:" + std::to_string(port)});
+  Background run(quick_run(dir / "live", generations, 2, live), dir / "live.log");
 
   const auto first = wait_for_generation(port, 1, 120s);
   ASSERT_TRUE(first) << read_file(dir / "live.log");
@@ -161,7 +165,7 @@ TEST(Dashboard, ServesTheRunAsItGoesAndStrangersChangeNothing) {
   EXPECT_EQ((*workers)["dispatch"]["messages_malformed"], 0);
 
   ASSERT_EQ(run.wait(180s), 0) << read_file(dir / "live.log");
-  const auto plain = run_program(quick_run(dir / "plain", generations, 2));
+  const auto plain = run_program(quick_run(dir / "plain", generations, 2, slower));
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
   EXPECT_EQ(read_file(dir / "live" / "generations.csv"),
             read_file(dir / "plain" / "generations.csv"));
