@@ -391,14 +391,19 @@ bool Ledger::voted(Ref ref, Serial serial) {
                      [serial](const Vote& v) { return v.session == serial; });
 }
 
+std::vector<Ledger::Serial> Ledger::opinions_given(const TaskState& t) {
+  std::vector<Serial> sessions = t.failed_by;
+  for (const Vote& v : t.votes)
+    sessions.push_back(v.session);
+  return sessions;
+}
+
 bool Ledger::proven_for(Ref ref, TimePoint now) {
   // A proven session that may still give this task its opinion: one that
   // has neither voted on it nor failed it, or one that failed it but may
   // take it again (no one else is there).
   const TaskState& t = *state_of(ref);
-  std::vector<Serial> excluded = t.failed_by;
-  for (const Vote& v : t.votes)
-    excluded.push_back(v.session);
+  const std::vector<Serial> excluded = opinions_given(t);
   std::size_t excluded_proven = 0;
   for (Serial e : distinct(excluded))
     excluded_proven += ready_proven(e) ? 1 : 0;
@@ -594,9 +599,7 @@ void Ledger::settle_lone_vote(Ref ref, TimePoint now) {
   const auto sit = sessions_.find(t.votes.front().session);
   if (sit == sessions_.end())
     return;  // its worker is gone: the task waits for another, whose result settles it
-  std::vector<Serial> voters = t.failed_by;
-  voters.push_back(sit->first);
-  if (!t.active.empty() || someone_else_ready(voters)) {
+  if (!t.active.empty() || someone_else_ready(opinions_given(t))) {
     // A second opinion is out, or a worker is there to give one; if it
     // never comes (that worker leaves), look again a window later.
     lone_votes_.insert({now, ref});
@@ -745,7 +748,7 @@ bool Ledger::settle_vote(Ref ref, Serial serial, const Session& s, v1::Result& r
     return false;
   }
   auto& votes = t.votes;
-  votes.push_back({serial, s.worker_id, result, now});
+  votes.push_back({serial, s.worker_id, result});
   // The value two workers gave, if any.
   const Vote* agreed = nullptr;
   for (std::size_t i = 0; i < votes.size() && agreed == nullptr; ++i) {
@@ -771,10 +774,7 @@ bool Ledger::settle_vote(Ref ref, Serial serial, const Session& s, v1::Result& r
       punish_liar(liar, worker_id, ref, now);
     return true;
   }
-  std::vector<Serial> voters = t.failed_by;
-  for (const Vote& v : votes)
-    voters.push_back(v.session);
-  if (votes.size() == 1 && !someone_else_ready(voters)) {
+  if (votes.size() == 1 && !someone_else_ready(opinions_given(t))) {
     // A pool of one: nobody to compare with. One of the master's own
     // workers is taken at its word. A stranger alone (say, a liar that
     // joined before the master's workers) waits a liveness window for a

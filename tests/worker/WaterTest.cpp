@@ -7,7 +7,6 @@
 
 #include <Eigen/LU>
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <numbers>
 #include <sstream>
@@ -19,6 +18,7 @@
 #include "sinew/common/Random.hpp"
 #include "sinew/common/neat/Genome.hpp"
 #include "sinew/worker/Simulation.hpp"
+#include "support/Process.hpp"
 #include "support/TestPaths.hpp"
 #include "worker/Fixtures.hpp"
 
@@ -443,11 +443,12 @@ TEST(StationKeeping, ANineInputNetworkWithATwoNeuronOscillatorHoldsStation) {
                        parse_override("scenario.station_keeping.transient=15"),
                        parse_override("scenario.station_keeping.reward_radius=0.3")});
   const auto model = compile(compile_scenario(config.scenario()));
-  std::ifstream in(test::source_dir() /
-                   "docs/results/station-clock/nine-input-oscillator.genome.json");
-  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   v1::Genome genome;
-  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json, &genome).ok());
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(
+                  test::read_file(test::source_dir() /
+                                  "docs/results/station-clock/nine-input-oscillator.genome.json"),
+                  &genome)
+                  .ok());
   ASSERT_EQ(genome.neat().inputs(), 9u);
 
   const v1::Result holding = evaluate(*model, genome, 0);

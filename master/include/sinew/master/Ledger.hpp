@@ -278,7 +278,6 @@ class Ledger {
     Serial session = 0;
     std::string worker_id;
     v1::Result result;
-    TimePoint at;
   };
 
   // Everything the ledger knows about one task.
@@ -348,6 +347,8 @@ class Ledger {
   bool error_charges(Ref ref, const Session& s, TimePoint now);
   bool may_give(Ref ref, Serial serial, const Session& s, TimePoint now);
   bool voted(Ref ref, Serial serial);
+  // The sessions that failed the task or voted on it.
+  static std::vector<Serial> opinions_given(const TaskState& t);
   bool proven_for(Ref ref, TimePoint now);
   bool eligible(Ref ref, Serial serial, const Session& s, TimePoint now);
   bool give(Serial serial, Session& s, Ref ref, bool backup, TimePoint now, const Send& send);
