@@ -274,6 +274,56 @@ TEST(NeatEngine, MultipointKeepsDisabledReachesTheCrossover) {
   EXPECT_GT(disabled_on, disabled_off);
 }
 
+// stanley.joined_babies_breed (NEAT 1.2.1's Species::reproduce): babies
+// that join a species before it breeds become its parents, so they are
+// mutated again within one epoch and species split faster. Off (the
+// default) is the run without the key; with one species there is nothing
+// to join before it breeds, so on changes nothing; with many, the species
+// count grows faster over the first epochs (NEAT 1.2.1's trace on the double
+// pole: 14, 44 and 91 species after 1, 2 and 3 epochs, Sinew without the
+// key 9.5, 26 and 57; docs/neat.md).
+TEST(NeatEngine, JoinedBabiesBreedSplitsSpeciesFaster) {
+  const auto run = [](v1::NeatConfig config, std::uint64_t seed, double& species) {
+    config.set_population(300);
+    const Neat neat(config, 2, 1);
+    Rng rng(seed);
+    Population p = neat.initial_population(rng);
+    species = 0.0;
+    for (int gen = 0; gen < 4; ++gen) {
+      neat.epoch(p, evaluate(p), rng);
+      expect_invariants(neat, p);
+      species += static_cast<double>(p.species.size());
+    }
+    return state_bytes(p, rng);
+  };
+  v1::NeatConfig split = stanley_config();  // NEAT 1.2.1's p2nv distance
+  split.set_compatibility_threshold(4.0);
+  split.mutable_stanley()->set_c3(3.0);
+  split.mutable_stanley()->set_weight_mut_power(1.8);
+  v1::NeatConfig one = split;
+  one.set_compatibility_threshold(1e6);
+  double off_species = 0.0;
+  double on_species = 0.0;
+  double ignored = 0.0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    v1::NeatConfig on = split;
+    on.mutable_stanley()->set_joined_babies_breed(true);
+    v1::NeatConfig off = split;
+    off.mutable_stanley()->set_joined_babies_breed(false);
+    double s_off = 0.0;
+    double s_on = 0.0;
+    const std::string by_default = run(split, seed, ignored);
+    EXPECT_EQ(run(off, seed, s_off), by_default);
+    EXPECT_NE(run(on, seed, s_on), by_default);
+    off_species += s_off;
+    on_species += s_on;
+    v1::NeatConfig one_on = one;
+    one_on.mutable_stanley()->set_joined_babies_breed(true);
+    EXPECT_EQ(run(one_on, seed, ignored), run(one, seed, ignored));
+  }
+  EXPECT_GT(on_species, 1.1 * off_species) << on_species << " against " << off_species;
+}
+
 // Stop after `stop` generations, save, restore from the bytes in a fresh
 // engine, carry on: the same bytes as a run that never stopped.
 TEST(NeatEngine, CheckpointResumeIsExact) {

@@ -33,13 +33,14 @@ DistanceCoefficients coefficients(const Settings& s) {
 }
 
 // Genome `index` joins the first species whose representative is within
-// the threshold, or founds a new one.
-void speciate(std::vector<Species>& species, const Genome& genome, std::uint32_t index,
-              const DistanceCoefficients& c, double threshold, std::uint32_t& next_species_id) {
-  for (Species& s : species) {
-    if (compatible(genome, s.representative, c, threshold)) {
-      s.members.push_back(index);
-      return;
+// the threshold, or founds a new one; returns the species' position.
+std::size_t speciate(std::vector<Species>& species, const Genome& genome, std::uint32_t index,
+                     const DistanceCoefficients& c, double threshold,
+                     std::uint32_t& next_species_id) {
+  for (std::size_t i = 0; i < species.size(); ++i) {
+    if (compatible(genome, species[i].representative, c, threshold)) {
+      species[i].members.push_back(index);
+      return i;
     }
   }
   Species founded;
@@ -47,6 +48,7 @@ void speciate(std::vector<Species>& species, const Genome& genome, std::uint32_t
   founded.representative = genome;
   founded.members.push_back(index);
   species.push_back(std::move(founded));
+  return species.size() - 1;
 }
 
 // The parents of a species: its best floor(fraction x size + 1) members
@@ -214,7 +216,8 @@ class Epoch {
   // champion's species), then babies. Every one, the leader's copy too, joins
   // the first species whose leader it is compatible with (the species of
   // this generation, best first, then those founded since), so species merge
-  // as the threshold rises.
+  // as the threshold rises. With stanley.joined_babies_breed a baby that
+  // joins a species yet to breed is one of that species' parents.
   void reproduce() {
     const std::size_t total = static_cast<std::size_t>(s_.shared.population());
     next_.reserve(total);
@@ -226,6 +229,9 @@ class Epoch {
     parents_.resize(p_.species.size());
     for (std::size_t i = 0; i < p_.species.size(); ++i)
       parents_[i] = parent_count(p_.species[i], s_.parent_fraction);
+    const bool joined_breed = s_.stanley_rules() && s_.stanley.joined_babies_breed();
+    joined_.assign(joined_breed ? p_.species.size() : 0, {});
+    stand_in_.clear();
 
     for (std::size_t si = 0; si < p_.species.size(); ++si) {
       std::uint32_t count = counts_[si];
@@ -246,8 +252,13 @@ class Epoch {
           lineage_->push_back(last_);
         const auto index = static_cast<std::uint32_t>(next_.size());
         next_.push_back(std::move(baby));
-        speciate(next_species_, next_.back(), index, coefficients_, p_.compatibility_threshold,
-                 p_.next_species_id);
+        const std::size_t joined = speciate(next_species_, next_.back(), index, coefficients_,
+                                            p_.compatibility_threshold, p_.next_species_id);
+        if (joined_breed) {
+          stand_in_.push_back(last_.mom);
+          if (joined > si && joined < joined_.size())
+            joined_[joined].push_back(index);
+        }
       }
     }
 
@@ -318,10 +329,37 @@ class Epoch {
     return o >= si ? o + 1 : o;
   }
 
+  // A parent: a genome of the generation being bred, or (Stanley, with
+  // joined_babies_breed) a baby of this epoch, unevaluated, so of fitness 0
+  // as in NEAT 1.2.1; in the lineage a baby stands in by its first parent.
+  struct Parent {
+    std::uint32_t index = 0;
+    bool baby = false;
+    bool operator==(const Parent&) const = default;
+  };
+  const Genome& genome(Parent p) const { return p.baby ? next_[p.index] : p_.genomes[p.index]; }
+  double fitness(Parent p) const { return p.baby ? 0.0 : f_[p.index]; }
+  std::uint32_t lineage_index(Parent p) const { return p.baby ? stand_in_[p.index] : p.index; }
+
+  // Stanley: uniform among the species' parents and the babies that joined
+  // it before it bred (one draw).
+  Parent stanley_parent(std::size_t si) {
+    const std::size_t k = parents_[si];
+    const std::size_t joined = joined_.empty() ? 0 : joined_[si].size();
+    const std::size_t r = rng_.below(k + joined);
+    if (r < k)
+      return {p_.species[si].members[r], false};
+    return {joined_[si][r - k], true};
+  }
+
   Genome mate(std::uint32_t mom, std::uint32_t dad, bool take_all) {
+    return mate(Parent{mom, false}, Parent{dad, false}, take_all);
+  }
+
+  Genome mate(Parent mom, Parent dad, bool take_all) {
     const bool average = !rng_.chance(s_.multipoint_prob);
     const double disable_rate = s_.stanley_rules() ? kStanleyDisableRate : 0.0;
-    return crossover(p_.genomes[mom], f_[mom], p_.genomes[dad], f_[dad],
+    return crossover(genome(mom), fitness(mom), genome(dad), fitness(dad),
                      {average, take_all, disable_rate,
                       s_.stanley_rules() && s_.stanley.multipoint_keeps_disabled(),
                       !s_.shared.innovations_forever()},
@@ -373,24 +411,25 @@ class Epoch {
   // its parents are the same genome or at distance 0.
   Genome stanley_baby(std::size_t si) {
     const Species& s = p_.species[si];
-    const std::uint32_t mom = parent(si);
-    if (s.members.size() == 1 || rng_.chance(s_.stanley.mutate_only_prob())) {
-      Genome baby = p_.genomes[mom];
-      last_ = {mom, mom, false};
+    const Parent mom = stanley_parent(si);
+    const bool alone = s.members.size() == 1 && (joined_.empty() || joined_[si].empty());
+    if (alone || rng_.chance(s_.stanley.mutate_only_prob())) {
+      Genome baby = genome(mom);
+      last_ = {lineage_index(mom), lineage_index(mom), false};
       mutate(baby, p_.innovations, s_, rng_);
       return baby;
     }
-    std::uint32_t dad = 0;
+    Parent dad;
     if (p_.species.size() > 1 && rng_.chance(s_.shared.interspecies_mating_rate())) {
-      dad = p_.species[other_species(si)].members.front();
+      dad = {p_.species[other_species(si)].members.front(), false};
     } else {
-      dad = parent(si);
+      dad = stanley_parent(si);
     }
     Genome baby = mate(mom, dad, false);
-    last_ = {mom, dad, false};
+    last_ = {lineage_index(mom), lineage_index(dad), false};
     const bool unmutated = rng_.chance(s_.stanley.mate_only_prob());
     if (!unmutated || mom == dad ||
-        compatibility_distance(p_.genomes[mom], p_.genomes[dad], coefficients_) == 0.0) {
+        compatibility_distance(genome(mom), genome(dad), coefficients_) == 0.0) {
       mutate(baby, p_.innovations, s_, rng_);
     }
     return baby;
@@ -426,6 +465,10 @@ class Epoch {
   std::vector<std::size_t> drawn_;     // a tournament's draws
   std::vector<Genome> next_;           // the next generation
   std::vector<Species> next_species_;
+  // Stanley, joined_babies_breed: per species of this generation, the babies
+  // (in next_) that joined it before it bred; per baby, its first parent.
+  std::vector<std::vector<std::uint32_t>> joined_;
+  std::vector<std::uint32_t> stand_in_;
 };
 
 }  // namespace
