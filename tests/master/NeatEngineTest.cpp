@@ -329,7 +329,10 @@ TEST(NeatEngine, JoinedBabiesBreedSplitsSpeciesFaster) {
 TEST(NeatEngine, CheckpointResumeIsExact) {
   v1::NeatConfig one_generation = stanley_config();
   one_generation.set_innovations_forever(false);
-  for (const v1::NeatConfig& config : {multineat_config(), stanley_config(), one_generation}) {
+  v1::NeatConfig joined = stanley_config();
+  joined.mutable_stanley()->set_joined_babies_breed(true);
+  for (const v1::NeatConfig& config :
+       {multineat_config(), stanley_config(), one_generation, joined}) {
     constexpr int kTotal = 30;
     for (int stop : {0, 1, 13}) {
       const Neat neat(config, 2, 1);
