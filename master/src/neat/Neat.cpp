@@ -292,8 +292,8 @@ class Epoch {
     return m;
   }
 
-  // A parent of species `si`: uniform among its parents (one draw), or,
-  // under MultiNEAT with tournament_size T > 1, MultiNEAT 2024's
+  // MultiNEAT: a parent of species `si`, uniform among its parents (one
+  // draw), or, with tournament_size T > 1, MultiNEAT 2024's
   // `Species::GetIndividual`: a species of one gives its member, of two
   // either by a coin; else T members are drawn uniformly from the whole
   // species (not only its parents), with replacement, and ranked best
@@ -301,7 +301,7 @@ class Epoch {
   // (a roulette over T, T - 1, .., 1).
   std::uint32_t parent(std::size_t si) {
     const std::vector<std::uint32_t>& members = p_.species[si].members;
-    const int t = s_.stanley_rules() ? 1 : s_.multineat.tournament_size();
+    const int t = s_.multineat.tournament_size();
     if (t <= 1)
       return members[rng_.below(parents_[si])];
     if (members.size() <= 2)
