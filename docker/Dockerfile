@@ -26,6 +26,7 @@ WORKDIR /src
 COPY CMakeLists.txt CMakePresets.json ./
 COPY proto/ proto/
 COPY common/ common/
+COPY tasks/ tasks/
 COPY master/ master/
 COPY worker/ worker/
 
