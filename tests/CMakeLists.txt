@@ -95,3 +95,10 @@ endif()
 # The algorithms and the run loop link without ZeroMQ (master/CMakeLists.txt,
 # sinew-no-sockets): the program exists only if that holds.
 add_test(NAME NoSocketsInEvolutionOrRunLoop COMMAND sinew-no-sockets)
+
+# The image build (docker/Dockerfile) gets every folder and file this build
+# reads, and .dockerignore keeps none of them out: a static check in a second,
+# without docker, since the end-to-end docker test (tests/docker/compose_test.sh,
+# docs/docker.md) is not part of CI.
+add_test(NAME DockerBuildContext
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docker/build_context_test.sh ${PROJECT_SOURCE_DIR})
