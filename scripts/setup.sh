@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev clang-format
   nlohmann-json3-dev libcpp-httplib-dev
   iproute2 nftables
+  python3
 )
 for option in "$@"; do
   case $option in

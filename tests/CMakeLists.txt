@@ -85,6 +85,17 @@ if(SINEW_BUILD_INTEGRATION_TESTS)
   set_tests_properties(SlurmCluster PROPERTIES TIMEOUT 240)
 endif()
 
+# docs/findings.md and docs/parameters.md against the committed studies'
+# outputs (docs/results/) and against `sinew config` of every config they
+# audit: scripts/findings.py --check (python3, standard library; about 2 s).
+if(SINEW_BUILD_INTEGRATION_TESTS)
+  find_program(SINEW_PYTHON3 python3 REQUIRED)
+  add_test(NAME FindingsPageMatchesStudies
+           COMMAND ${SINEW_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/findings.py --check
+                   --sinew $<TARGET_FILE:sinew>)
+  set_tests_properties(FindingsPageMatchesStudies PROPERTIES TIMEOUT 120)
+endif()
+
 # The water tests check the drag model's functions (worker/src/sim/Water.hpp)
 # directly, besides whole evaluations.
 if(TARGET test_worker)
