@@ -791,6 +791,13 @@ class Findings:
 
 # ------------------------------------------------------------- budget follow-ups
 
+def expect_text(expect, label):
+    if expect in ("same", "differ"):
+        return "alike" if expect == "same" else "differ"
+    hi, lo = expect.split(">")
+    return f"{label(hi)} above {label(lo)}"
+
+
 def budget_sections(findings, results):
     out = []
     for b in findings.claims.get("budget", []):
@@ -806,16 +813,14 @@ def budget_sections(findings, results):
                        f"gives each one's figures.")
             out.append("")
             continue
-        out.append(b.get("intro", ""))
-        out.append("")
         for group in b["group"]:
             studies = [Study(f"{b['folder']}/{p.name}", p, b["population"], b["dissertation"],
                              b.get("labels")) for p in levels]
             label = studies[0].label
             header = ["generations", "evaluations (share)"] + \
                 [f"{label(t)} mean best" for t in group["treatments"]]
-            for x, y in group["pairs"]:
-                header += [f"gap {label(x)} - {label(y)}", "p (Holm)"]
+            for (x, y), expect in zip(group["pairs"], group["expect"]):
+                header += [f"gap {label(x)} - {label(y)}", "p (Holm)", f"verdict ({expect_text(expect, label)})"]
             if group.get("label"):
                 out.append(f"**{group['label']}**")
                 out.append("")
@@ -825,10 +830,18 @@ def budget_sections(findings, results):
                 gens, reps, share = s.budget(group["treatments"])
                 cells = [f"{gens:,}", f"{s.population} x {gens:,} x {reps} ({pct(share)})"]
                 cells += [num(mean(s.values(t, "best_fitness"))) for t in group["treatments"]]
-                for x, y in group["pairs"]:
+                for (x, y), expect in zip(group["pairs"], group["expect"]):
                     xa, xb = s.values(x, "best_fitness"), s.values(y, "best_fitness")
                     p, ph = rank_sum_p(xa, xb), s.holm_p(x, y, "best_fitness")
-                    cells += [f"{mean(xa) - mean(xb):+.3f}", f"{pval(p)} ({pval(ph)})"]
+                    if expect == "same":
+                        v = same_verdict(p, ph, min(len(xa), len(xb)), s.dissertation["replicates"])
+                    elif expect == "differ":
+                        v = direction_verdict(True, p, ph)
+                    else:
+                        hi, lo = expect.split(">")
+                        v = direction_verdict(mean(s.values(hi, "best_fitness")) >
+                                              mean(s.values(lo, "best_fitness")), p, ph)
+                    cells += [f"{mean(xa) - mean(xb):+.3f}", f"{pval(p)} ({pval(ph)})", v]
                 out.append("| " + " | ".join(cells) + " |")
             out.append("")
     return out
@@ -1079,6 +1092,7 @@ def main():
     for e in errors:
         print(f"findings: warning: {e}", file=sys.stderr)
     for path, text in outputs.items():
+        path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(text)
         print(f"findings: wrote {path}")
     return 1 if errors else 0
