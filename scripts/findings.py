@@ -892,9 +892,9 @@ def render_findings(findings):
         "",
         "## Verdicts per chapter",
         "",
-        "Primary rows only; secondary rows (another reading of a primary claim, or a figure "
-        "only a study page gives) and variants (a Sinew setup the dissertation did not run) "
-        "are counted apart.",
+        "Primary rows only; secondary rows (another reading of a primary claim) and variants "
+        "(a Sinew setup the dissertation did not run) are listed apart. Chapter 8's rows are "
+        "table 8.2's cells at the four joint counts the study ran.",
         "",
         "| chapter | " + " | ".join(VERDICTS) + " | secondary and variant rows |",
         "| --- | " + " | ".join("---" for _ in VERDICTS) + " | --- |",
