@@ -8,17 +8,21 @@
 //   sinew_bench_worker [Google Benchmark flags]
 //
 // Counters: results_per_s (wall time), worker_cpu_us (CPU time of the
-// worker's evaluating thread per result) and process_cpu_us (CPU time of
-// the whole process per result: worker, scripted master and both sides'
+// worker's own threads per result: the one that owns its socket, the one
+// that evaluates and its watchdog) and process_cpu_us (CPU time of the
+// whole process per result: worker, scripted master and both sides'
 // ZeroMQ threads).
 
 #include <benchmark/benchmark.h>
+#include <dirent.h>
 #include <pthread.h>
 #include <time.h>
 
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <fstream>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,6 +44,31 @@ double seconds_of(clockid_t clock) {
   ::clock_gettime(clock, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
+
+// CPU seconds of this process's threads named in `names` (/proc/self/task,
+// and each thread's CPU clock, as pthread_getcpuclockid makes it).
+double threads_cpu(const std::set<std::string>& names) {
+  double total = 0;
+  DIR* tasks = ::opendir("/proc/self/task");
+  if (tasks == nullptr)
+    return 0;
+  while (dirent* e = ::readdir(tasks)) {
+    const int tid = std::atoi(e->d_name);
+    if (tid <= 0)
+      continue;
+    std::ifstream comm(std::string("/proc/self/task/") + e->d_name + "/comm");
+    std::string name;
+    std::getline(comm, name);
+    if (names.contains(name))
+      total += seconds_of(static_cast<clockid_t>((~static_cast<unsigned>(tid) << 3) | 6));
+  }
+  ::closedir(tasks);
+  return total;
+}
+
+// The worker loop's threads: the one run_worker runs on (named here), its
+// evaluation thread and its watchdog.
+const std::set<std::string> kWorkerThreads = {"bench-worker", "sinew-evaluate", "sinew-watchdog"};
 
 // The chapter 6 quadruped evaluated for one physics step (5 ms).
 v1::ScenarioConfig one_step_scenario() {
@@ -132,9 +161,10 @@ void BM_WorkerOneStepTasks(benchmark::State& state) {
   options.endpoint = master.endpoint();
   options.id = "bench";
   options.stop = &stop;
-  std::thread worker([&] { worker::run_worker(options); });
-  clockid_t worker_clock{};
-  pthread_getcpuclockid(worker.native_handle(), &worker_clock);
+  std::thread worker([&] {
+    ::pthread_setname_np(::pthread_self(), "bench-worker");
+    worker::run_worker(options);
+  });
   if (!master.welcome()) {
     state.SkipWithError("the worker did not say hello");
   } else {
@@ -144,7 +174,7 @@ void BM_WorkerOneStepTasks(benchmark::State& state) {
       master.next_result();
       master.send_task();
     }
-    const double worker0 = seconds_of(worker_clock);
+    const double worker0 = threads_cpu(kWorkerThreads);
     const double process0 = seconds_of(CLOCK_PROCESS_CPUTIME_ID);
     for (auto _ : state) {
       if (!master.next_result()) {
@@ -155,7 +185,7 @@ void BM_WorkerOneStepTasks(benchmark::State& state) {
     }
     const double n = static_cast<double>(state.iterations());
     state.counters["results_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
-    state.counters["worker_cpu_us"] = 1e6 * (seconds_of(worker_clock) - worker0) / n;
+    state.counters["worker_cpu_us"] = 1e6 * (threads_cpu(kWorkerThreads) - worker0) / n;
     state.counters["process_cpu_us"] = 1e6 * (seconds_of(CLOCK_PROCESS_CPUTIME_ID) - process0) / n;
     for (int i = 0; i < credit; ++i)  // the tasks still out, so the worker is idle
       master.next_result();

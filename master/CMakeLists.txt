@@ -18,6 +18,7 @@ add_library(sinew_run STATIC
     ${src}/Csv.cpp
     ${src}/FinAnalysis.cpp
     ${src}/InProcessPool.cpp
+    ${src}/Provenance.cpp
     ${src}/Report.cpp
     ${src}/Run.cpp
     ${src}/RunLoop.cpp

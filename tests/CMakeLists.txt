@@ -1,19 +1,28 @@
 # One test binary per component; a test file per source file inside each.
 include(GoogleTest)
 
+# sinew_test(NAME DIR [SERIAL] LIBS...): SERIAL tests run alone, nothing else
+# beside them (they load the machine on purpose).
 function(sinew_test name dir)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "SERIAL" "" "")
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(srcs)
     add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/support/TestPaths.cpp
                            ${CMAKE_CURRENT_SOURCE_DIR}/support/Process.cpp)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
+    target_link_libraries(${name} PRIVATE ${arg_UNPARSED_ARGUMENTS} GTest::gtest
+                                          GTest::gtest_main GTest::gmock)
     target_compile_definitions(${name} PRIVATE
         SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         SINEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    # The longest test takes about 30 s on a loaded machine: one that hangs
-    # fails after 240 s rather than holding CI for long.
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
+    # The longest test takes about 30 s on a loaded machine (a serial one,
+    # 2 minutes): one that hangs fails after 240 s (480 s) rather than
+    # holding CI for long.
+    if(arg_SERIAL)
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 480 RUN_SERIAL TRUE)
+    else()
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
+    endif()
   endif()
 endfunction()
 
@@ -36,7 +45,9 @@ if(SINEW_BUILD_INTEGRATION_TESTS)
   sinew_test(test_evolution evolution sinew_master sinew_sim)
   # Real processes on loopback.
   sinew_test(test_integration integration sinew_common sinew_curve PkgConfig::ZMQ)
-  foreach(t test_evolution test_integration)
+  # Runs under a machine its tests load themselves (busy loops): alone.
+  sinew_test(test_load load SERIAL sinew_common)
+  foreach(t test_evolution test_integration test_load)
     if(TARGET ${t})
       add_dependencies(${t} sinew sinew-worker sinew-eval)
     endif()

@@ -5,7 +5,8 @@ add_library(sinew_sim STATIC ${SINEW_SIM_SOURCES})
 target_include_directories(sinew_sim PUBLIC include PRIVATE src)
 target_link_libraries(sinew_sim PUBLIC sinew_common sinew_tasks PRIVATE PkgConfig::ODE Eigen3::Eigen)
 
-add_library(sinew_worker_loop STATIC src/WorkerLoop.cpp)
+add_library(sinew_worker_loop STATIC src/WorkerLoop.cpp src/Evaluator.cpp src/ScenarioCache.cpp
+    src/Watchdog.cpp src/Handshake.cpp)
 target_include_directories(sinew_worker_loop PUBLIC include PRIVATE src)
 target_link_libraries(sinew_worker_loop PUBLIC sinew_sim sinew_curve PkgConfig::ZMQ Threads::Threads)
 

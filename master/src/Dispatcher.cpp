@@ -239,6 +239,10 @@ std::vector<v1::Result> Dispatcher::take(BatchId batch) {
   return ledger_.take(batch, Clock::now());
 }
 
+std::vector<std::uint64_t> Dispatcher::sources(BatchId batch) const {
+  return ledger_.answered_by(batch);
+}
+
 void Dispatcher::serve_once(std::chrono::milliseconds timeout) {
   const auto send = [this](std::uint64_t serial, const v1::Task& task, std::uint32_t attempt,
                            bool) { return send_task(serial, task, attempt); };
@@ -297,6 +301,7 @@ bool Dispatcher::send_task(std::uint64_t serial, const v1::Task& task, std::uint
     if (session_log_budget())
       spdlog::info("worker {} left ({})", s.worker_id,
                    Ledger::to_string(Ledger::Ending::kUnreachable));
+    remember_ended(s, Clock::now());
     forget(serial);
     return false;
   }
@@ -319,11 +324,69 @@ void Dispatcher::end_session(const std::string& identity, Ledger::Ending why) {
   auto it = sessions_.find(identity);
   if (it == sessions_.end())
     return;
-  ledger_.end(it->second.serial, why, Clock::now());
+  const auto now = Clock::now();
+  ledger_.end(it->second.serial, why, now);
   if (session_log_budget())
     spdlog::info("worker {} left ({})", it->second.worker_id, Ledger::to_string(why));
+  if (why == Ledger::Ending::kSilent || why == Ledger::Ending::kUnreachable ||
+      why == Ledger::Ending::kHelloAgain)
+    remember_ended(it->second, now);
   identities_.erase(it->second.serial);
   sessions_.erase(it);
+}
+
+void Dispatcher::remember_ended(const Session& s, Clock::time_point now) {
+  // A death told late (a supervisor's next process says hello after the
+  // silence) is still evidence: remember the session for a while.
+  const auto window = 2 * std::chrono::milliseconds(options_.config.heartbeat_interval_ms()) *
+                      options_.config.liveness();
+  std::erase_if(recently_ended_, [&](const Ended& e) { return now - e.at > window; });
+  if (recently_ended_.size() < 4096)
+    recently_ended_.push_back({s.serial, s.worker_id, s.host, s.pid, s.curve_key, now});
+}
+
+std::optional<std::uint64_t> Dispatcher::session_of_process(const std::string& host,
+                                                            std::uint32_t pid,
+                                                            const std::string* worker_id,
+                                                            const std::string* curve_key) const {
+  const auto same = [&](const std::string& h, std::uint32_t p, const std::string& id,
+                        const std::string& key) {
+    return h == host && p == pid && (worker_id == nullptr || id == *worker_id) &&
+           (curve_key == nullptr || key == *curve_key);
+  };
+  for (const auto& [identity, s] : sessions_) {
+    if (same(s.host, s.pid, s.worker_id, s.curve_key))
+      return s.serial;
+  }
+  for (auto it = recently_ended_.rbegin(); it != recently_ended_.rend(); ++it) {
+    if (same(it->host, it->pid, it->worker_id, it->curve_key))
+      return it->serial;
+  }
+  return std::nullopt;
+}
+
+void Dispatcher::on_death(std::uint64_t serial, const std::string& what) {
+  std::erase_if(recently_ended_, [serial](const Ended& e) { return e.serial == serial; });
+  const auto id = identities_.find(serial);
+  const std::string worker_id =
+      id != identities_.end() ? sessions_.at(id->second).worker_id : std::string();
+  if (!ledger_.died(serial, what, Clock::now()))
+    return;
+  if (id != identities_.end()) {
+    if (session_log_budget())
+      spdlog::info("worker {} left ({}: {})", worker_id, Ledger::to_string(Ledger::Ending::kDied),
+                   what);
+    forget(serial);
+  }
+}
+
+bool Dispatcher::worker_died(const std::string& host, std::uint32_t pid, const std::string& what) {
+  const auto serial = session_of_process(host, pid, nullptr, nullptr);
+  if (!serial)
+    return false;
+  on_death(*serial, what);
+  act_on_drops();
+  return true;
 }
 
 void Dispatcher::act_on_drops() {
@@ -617,12 +680,19 @@ void Dispatcher::handle_message(const std::string& identity, std::string_view he
       on_result(identity, session, std::move(*env.mutable_result()));
       break;
     case v1::Envelope::kHeartbeat:
-      ledger_.heartbeat(session.serial);
+      ledger_.heartbeat(session.serial,
+                        env.heartbeat().has_evaluating() ? &env.heartbeat().evaluating() : nullptr);
       break;
     case v1::Envelope::kGoodbye:
       if (session_log_budget()) {
         spdlog::info("worker {} said goodbye: {}", session.worker_id,
                      sanitized(env.goodbye().reason(), 200));
+      }
+      if (env.goodbye().has_abandoned()) {
+        ledger_.abandoned(session.serial, env.goodbye().abandoned(), Clock::now());
+        act_on_drops();
+        if (!sessions_.contains(identity))
+          break;  // the ledger ended it (a calibration task it could not finish)
       }
       end_session(identity, Ledger::Ending::kGoodbye);
       break;
@@ -656,6 +726,16 @@ void Dispatcher::on_hello(const std::string& identity, const v1::Hello& hello,
   // The same socket saying hello again: its old session ends, and with it
   // every claim it had on a task.
   end_session(identity, Ledger::Ending::kHelloAgain);
+  if (hello.has_predecessor()) {
+    // A supervisor's new process, telling how the one it replaces ended.
+    // Believed only of a session of the same worker id, host and CURVE key.
+    const std::string worker_id = sanitized(hello.worker_id(), 128);
+    if (const auto dead = session_of_process(sanitized(hello.host(), 128),
+                                             hello.predecessor().pid(), &worker_id, &curve_key)) {
+      on_death(*dead, sanitized(hello.predecessor().ended(), 100));
+      act_on_drops();
+    }
+  }
   Session s;
   s.serial = next_serial_++;
   s.worker_id = sanitized(hello.worker_id(), 128);
@@ -681,6 +761,8 @@ void Dispatcher::on_hello(const std::string& identity, const v1::Hello& hello,
   w->set_run_id(options_.run_id);
   w->set_heartbeat_interval_ms(static_cast<std::uint32_t>(options_.config.heartbeat_interval_ms()));
   w->set_liveness(static_cast<std::uint32_t>(options_.config.liveness()));
+  w->set_evaluation_cpu_limit_ms(
+      static_cast<std::uint32_t>(options_.config.evaluation_cpu_limit_ms()));
   send(identity, env);
 }
 

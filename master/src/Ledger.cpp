@@ -52,6 +52,8 @@ std::size_t TaskKeyHash::operator()(const TaskKey& k) const noexcept {
 LedgerOptions LedgerOptions::from(const v1::DispatchConfig& config, double first_deadline_s) {
   LedgerOptions o;
   o.max_attempts = static_cast<std::uint32_t>(config.max_attempts());
+  o.max_silent_losses = static_cast<std::uint32_t>(config.max_silent_losses());
+  o.evaluation_cpu_limit = std::chrono::milliseconds(config.evaluation_cpu_limit_ms());
   o.prefetch = static_cast<std::uint32_t>(config.prefetch());
   o.queue_s = config.queue_ms() / 1000.0;
   o.verify_fraction = config.verify_fraction();
@@ -73,6 +75,8 @@ const char* Ledger::to_string(Ending why) {
       return "silent past its liveness";
     case Ending::kUnreachable:
       return "unreachable";
+    case Ending::kDied:
+      return "its process died";
   }
   return "ended";
 }
@@ -265,25 +269,34 @@ void Ledger::finish(Ref ref) {
     complete_.insert(ref.batch);
 }
 
-void Ledger::requeue(Ref ref, const std::string& why, bool charge) {
+void Ledger::requeue(Ref ref, const std::string& why, Cost cost) {
   Batch& b = *batch_of(ref);
   TaskState& t = b.state[ref.index];
   if (b.results[ref.index] || t.queued)
     return;  // settled, or already waiting for a worker
   t.active.clear();
+  t.overdue = false;
   reindex(ref);
-  if (!charge && t.attempts > 0)
-    --t.attempts;  // never started: this attempt does not count
-  if (t.attempts >= options_.max_attempts) {
+  if (cost == Cost::kAttempt) {
+    ++t.charges;
+    t.evidence = why;
+  }
+  if (cost == Cost::kSilentLoss)
+    ++t.silent_losses;
+  const bool out_of_attempts = t.charges >= options_.max_attempts;
+  if (out_of_attempts || t.silent_losses >= options_.max_silent_losses) {
     v1::Result failed;
     *failed.mutable_id() = b.tasks[ref.index].id();
     failed.set_outcome(v1::OUTCOME_FAILED);
     failed.set_fitness(0.0);
-    failed.set_error(std::string("gave up after ") + std::to_string(t.attempts) +
-                     " attempts; last: " + why);
+    failed.set_error(out_of_attempts
+                         ? "gave up after " + std::to_string(t.charges) +
+                               " attempts; last: " + t.evidence
+                         : "gave up after " + std::to_string(t.silent_losses) +
+                               " workers went silent while evaluating it; last: " + why);
     b.results[ref.index] = std::move(failed);
     ++stats_.tasks_failed;
-    spdlog::warn("{} scored failed after {} attempts ({})", describe(ref), t.attempts, why);
+    spdlog::warn("{} scored failed ({})", describe(ref), b.results[ref.index]->error());
     finish(ref);
     return;
   }
@@ -301,19 +314,40 @@ void Ledger::open(Serial serial, std::uint32_t slots, std::string worker_id, Tim
   refresh(serial, s, now);
 }
 
-void Ledger::heartbeat(Serial serial) {
-  if (auto it = sessions_.find(serial); it != sessions_.end())
-    ++it->second.heartbeats;
+void Ledger::heartbeat(Serial serial, const v1::TaskId* evaluating) {
+  auto it = sessions_.find(serial);
+  if (it == sessions_.end())
+    return;
+  Session& s = it->second;
+  ++s.heartbeats;
+  s.evaluating.reset();
+  s.evaluating_calibration = false;
+  if (evaluating == nullptr)
+    return;
+  if (evaluating->generation() == kCalibrationGeneration) {
+    s.evaluating_calibration = s.calibration_sent.has_value();
+    return;
+  }
+  // Only a task it holds: a worker names what it evaluates, not what it may claim.
+  auto key = keys_.find(TaskKey::of(*evaluating));
+  if (key != keys_.end() && s.outstanding.contains(key->second))
+    s.evaluating = key->second;
 }
 
-bool Ledger::charges(const Session& s, Ref ref, Ending why) {
-  if (why == Ending::kGoodbye || why == Ending::kDropped)
-    return false;  // a clean stop, or a worker dropped for its answers, is not the task's fault
-  if (s.results_ok > 0)
+bool Ledger::counts(const Session& s, Ref ref) {
+  if (s.results_ok > 0 || s.trusted)
     return true;
   // An unproven worker's first loss of a task is forgiven: it may be a
   // stranger, not a genome that kills workers.
   return state_of(ref)->unproven_losses++ > 0;
+}
+
+std::optional<Ledger::Ref> Ledger::lost_task(const Session& s, const std::vector<Ref>& held) const {
+  if (s.evaluating && std::find(held.begin(), held.end(), *s.evaluating) != held.end())
+    return s.evaluating;
+  if (held.size() == 1)
+    return held.front();
+  return std::nullopt;
 }
 
 void Ledger::end(Serial serial, Ending why, TimePoint now) {
@@ -322,13 +356,17 @@ void Ledger::end(Serial serial, Ending why, TimePoint now) {
     return;
   Session& s = it->second;
   ++stats_.workers_expired;
-  // Only a worker that died holding one task tells which task it was
-  // running. One holding several may have been running any of them (it
-  // has slots, or its last result died with it), so none is charged; each
-  // goes out alone from now on, where a genome that kills its worker is
-  // charged every time and runs out of attempts, and the tasks that
-  // happened to share a worker with it are never charged. A task another
-  // session still holds (a backup copy) stays with it.
+  if (why == Ending::kDied)
+    ++stats_.workers_died;
+  // The tasks it held alone (a task another session still holds, a backup
+  // copy, stays with it). The one it lost (the one its heartbeats named,
+  // else its only one) is charged an attempt if its process died, a silent
+  // loss if it went silent or was cut off; the others go back at no cost.
+  // A session lost holding several and naming none may have been running
+  // any of them, so none is charged; each goes out alone from now on, where
+  // a genome that kills its worker is charged every time and runs out of
+  // attempts (or silent losses), and the tasks that happened to share a
+  // worker with it are never charged.
   std::vector<Ref> held;
   for (Ref ref : s.outstanding) {
     const auto& active = state_of(ref)->active;
@@ -337,14 +375,26 @@ void Ledger::end(Serial serial, Ending why, TimePoint now) {
       held.push_back(ref);
   }
   const bool clean = why == Ending::kGoodbye || why == Ending::kDropped;
+  const std::optional<Ref> lost = clean ? std::nullopt : lost_task(s, held);
+  std::optional<Ref> silently_lost;
   for (Ref ref : held) {
     release(ref, serial);
     TaskState& t = *state_of(ref);
     if (!t.active.empty())
       continue;
-    if (held.size() > 1 && !clean)
+    Cost cost = Cost::kNothing;
+    if (ref == lost && counts(s, ref)) {
+      cost = why == Ending::kDied ? Cost::kAttempt : Cost::kSilentLoss;
+      if (cost == Cost::kSilentLoss)
+        silently_lost = ref;
+    } else if (!lost && held.size() > 1) {
       t.suspect = true;
-    requeue(ref, to_string(why), held.size() == 1 && charges(s, ref, why));
+    }
+    requeue(ref, to_string(why), cost);
+  }
+  if (why == Ending::kSilent || why == Ending::kUnreachable || why == Ending::kHelloAgain) {
+    prune_obituaries(now);
+    obituaries_[serial] = {now, silently_lost};
   }
   s.outstanding.clear();
   s.suspects.clear();
@@ -354,6 +404,74 @@ void Ledger::end(Serial serial, Ending why, TimePoint now) {
     --proven_;
   forget_calibration(serial, s, why);
   sessions_.erase(it);
+}
+
+void Ledger::prune_obituaries(TimePoint now) {
+  std::erase_if(obituaries_, [&](const auto& entry) {
+    return now - entry.second.ended > 2 * options_.liveness_window;
+  });
+}
+
+bool Ledger::died(Serial serial, const std::string& what, TimePoint now) {
+  if (auto open = sessions_.find(serial); open != sessions_.end()) {
+    if (log_budget(now))
+      spdlog::warn("worker {} died ({})", open->second.worker_id, what);
+    end(serial, Ending::kDied, now);
+    return true;
+  }
+  prune_obituaries(now);
+  auto it = obituaries_.find(serial);
+  if (it == obituaries_.end())
+    return false;
+  const std::optional<Ref> lost = it->second.lost;
+  obituaries_.erase(it);
+  ++stats_.workers_died;
+  if (lost)
+    charge_after_silence(*lost, what);
+  return true;
+}
+
+void Ledger::charge_after_silence(Ref ref, const std::string& what) {
+  Batch* b = batch_of(ref);
+  if (b == nullptr || b->results[ref.index])
+    return;  // settled meanwhile
+  TaskState& t = b->state[ref.index];
+  if (t.silent_losses > 0)
+    --t.silent_losses;
+  const std::string why = "its process died (" + what + ")";
+  if (t.charges + 1 < options_.max_attempts || !t.queued) {
+    ++t.charges;  // a worker holds it again, or it has attempts left: its next loss decides
+    t.evidence = why;
+    return;
+  }
+  dequeue(ref);
+  requeue(ref, why, Cost::kAttempt);
+}
+
+void Ledger::abandoned(Serial serial, const v1::TaskId& task, TimePoint now) {
+  auto sit = sessions_.find(serial);
+  if (sit == sessions_.end())
+    return;
+  Session& s = sit->second;
+  if (task.generation() == kCalibrationGeneration) {
+    end(serial, Ending::kDied, now);  // forget_calibration() charges its check
+    return;
+  }
+  auto key = keys_.find(TaskKey::of(task));
+  if (key == keys_.end() || !s.outstanding.contains(key->second))
+    return;  // not a task it holds: its goodbye blames nothing
+  const Ref ref = key->second;
+  ++stats_.evaluations_hung;
+  if (log_budget(now)) {
+    spdlog::warn("worker {} abandoned {}: its evaluation used more than {} ms of CPU time",
+                 s.worker_id, describe(ref), options_.evaluation_cpu_limit.count());
+  }
+  unhold(serial, s, ref, now);
+  release(ref, serial);
+  if (state_of(ref)->active.empty()) {
+    requeue(ref, "its evaluation used more CPU time than dispatch.evaluation_cpu_limit_ms",
+            counts(s, ref) ? Cost::kAttempt : Cost::kNothing);
+  }
 }
 
 bool Ledger::ready_proven(Serial serial) const {
@@ -470,7 +588,9 @@ bool Ledger::give(Serial serial, Session& s, Ref ref, bool backup, TimePoint now
                   const Send& send) {
   Batch& b = *batch_of(ref);
   TaskState& t = b.state[ref.index];
-  const std::uint32_t attempt = backup ? t.attempts - 1 : t.attempts;
+  // TaskId.attempt: the evidence against the task so far (0 on a first
+  // send, and after losses that cost it nothing).
+  const std::uint32_t attempt = t.charges;
   if (!send(serial, b.tasks[ref.index], attempt, backup)) {
     end(serial, Ending::kUnreachable, now);
     return false;
@@ -485,7 +605,7 @@ bool Ledger::give(Serial serial, Session& s, Ref ref, bool backup, TimePoint now
   if (backup) {
     ++stats_.backups_sent;
   } else {
-    ++t.attempts;
+    ++t.sends;
     ++stats_.tasks_sent;
   }
   return true;
@@ -532,21 +652,26 @@ void Ledger::assign_backups(TimePoint now, const Send& send) {
   }
   if (idle.empty())
     return;
-  // A worker is silent while it evaluates (docs/protocol.md), so one that
-  // has sent two heartbeats since it was sent a task holds the task without
-  // working on it: a straggler, or a peer that takes tasks and never
-  // answers. A silent holder is presumed to be evaluating; the liveness
-  // window covers it. A suspect task, or one already lost once, is never
-  // copied (it may kill the worker it goes to), nor a task out twice.
-  // Only tasks in flight are looked at, oldest first.
+  // A worker's heartbeats name the task it is evaluating (docs/protocol.md),
+  // so one that has sent two heartbeats since it was sent a task, naming
+  // another or none, holds the task without working on it: a straggler, a
+  // task queued behind a long evaluation, or a peer that takes tasks and
+  // never answers. A task past its deadline that its holder is still
+  // evaluating (overdue) is copied too: a slow worker's work goes to a fast
+  // one. A suspect task, or one already lost once, is never copied (it may
+  // kill the worker it goes to), nor a task out twice. Only tasks in flight
+  // are looked at, oldest first.
   std::vector<Ref> late;
   for (const auto& [sent_at, ref] : in_flight_) {
     const TaskState& t = *state_of(ref);
-    if (t.active.size() != 1 || t.suspect || t.attempts > 1 || t.unproven_losses > 0)
+    if (t.active.size() != 1 || t.suspect || t.sends > 1 || t.unproven_losses > 0)
       continue;
     const Holder& h = t.active.front();
     auto holder = sessions_.find(h.session);
-    if (holder != sessions_.end() && holder->second.heartbeats >= h.heartbeats_before + 2)
+    if (holder == sessions_.end())
+      continue;
+    const Session& hs = holder->second;
+    if (t.overdue || (hs.heartbeats >= h.heartbeats_before + 2 && hs.evaluating != ref))
       late.push_back(ref);
   }
   for (Serial serial : idle) {
@@ -570,13 +695,30 @@ void Ledger::check_deadlines(TimePoint now) {
   while (!in_flight_.empty() && now - in_flight_.begin()->first >= deadline) {
     const Ref ref = in_flight_.begin()->second;
     TaskState& t = *state_of(ref);
+    // A worker that says it is evaluating the task keeps it: a long
+    // evaluation is not lost work, and its deadline starts again. Once
+    // turnarounds have been measured (the deadline is ten times their
+    // mean), it is a straggler, and its task may go to an idle worker as a
+    // backup; before, the deadline is a guess, and no copy goes out.
+    const bool in_hand = std::any_of(t.active.begin(), t.active.end(), [&](const Holder& h) {
+      auto it = sessions_.find(h.session);
+      return it != sessions_.end() && it->second.evaluating == ref;
+    });
+    if (in_hand) {
+      ++stats_.deadlines_kept;
+      t.overdue = turnarounds_ > 0;
+      in_flight_.erase(in_flight_.begin());
+      t.in_flight = now;
+      in_flight_.insert({now, ref});
+      continue;
+    }
     // The workers may still answer; the first valid result wins either way.
     for (const Holder& h : t.active) {
       if (auto it = sessions_.find(h.session); it != sessions_.end())
         unhold(h.session, it->second, ref, now);
     }
     ++stats_.deadlines_missed;
-    requeue(ref, "deadline passed");
+    requeue(ref, "deadline passed", Cost::kNothing);
     if (t.in_flight) {
       t.active.clear();
       reindex(ref);
@@ -657,7 +799,7 @@ Ledger::Verdict Ledger::result(Serial serial, v1::Result result, TimePoint now) 
     ++stats_.results_invalid;
     release(ref, serial);
     if (t.active.empty())
-      requeue(ref, "invalid result", false);
+      requeue(ref, "invalid result", Cost::kNothing);
     drop(serial, why + " for " + describe(ref), now);
     return Verdict::kInvalid;
   }
@@ -672,7 +814,7 @@ Ledger::Verdict Ledger::result(Serial serial, v1::Result result, TimePoint now) 
     ++turnarounds_;
     mean_turnaround_s_ += (turnaround - mean_turnaround_s_) / static_cast<double>(turnarounds_);
   }
-  warn_if_near_liveness(s, result.wall_seconds());
+  warn_if_near_cpu_limit(s, result.wall_seconds());
   if (t.verify) {
     const bool again = voted(ref, serial);
     if (!settle_vote(ref, serial, s, result, now))
@@ -705,19 +847,19 @@ void Ledger::accept(Ref ref, Serial serial, Session& s, v1::Result result, TimeP
   finish(ref);
 }
 
-void Ledger::warn_if_near_liveness(const Session& s, double wall_seconds) {
-  // A worker is silent while it evaluates, so an evaluation longer than the
-  // liveness window loses its worker's session and is retried, and fails
-  // for good after max_attempts. Say so once, while there is still margin.
-  const double window_s = std::chrono::duration<double>(options_.liveness_window).count();
-  if (warned_near_liveness_ || !(wall_seconds > 0.5 * window_s))
+void Ledger::warn_if_near_cpu_limit(const Session& s, double wall_seconds) {
+  // An evaluation that uses more CPU time than the limit is ended as hung
+  // by its worker's watchdog and charged an attempt. Its wall time is at
+  // least its CPU time: say so once, while there is still margin.
+  const double limit_s = std::chrono::duration<double>(options_.evaluation_cpu_limit).count();
+  if (warned_near_cpu_limit_ || !(wall_seconds > 0.5 * limit_s))
     return;
-  warned_near_liveness_ = true;
+  warned_near_cpu_limit_ = true;
   spdlog::warn(
-      "an evaluation took {:.2f} s on worker {}, over half of the {:.2f} s a worker may stay "
-      "silent (dispatch.liveness x dispatch.heartbeat_interval_ms); longer ones lose their worker "
-      "and are retried: raise either key",
-      wall_seconds, s.worker_id, window_s);
+      "an evaluation took {:.2f} s on worker {}, over half of the {:.2f} s of CPU time an "
+      "evaluation may use before its worker ends it as hung (dispatch.evaluation_cpu_limit_ms): "
+      "raise it",
+      wall_seconds, s.worker_id, limit_s);
 }
 
 void Ledger::on_worker_error(Ref ref, Serial serial, Session& s, const v1::Result& result,
@@ -736,7 +878,8 @@ void Ledger::on_worker_error(Ref ref, Serial serial, Session& s, const v1::Resul
   // The worker is charged, not the task, while a worker that has not
   // failed it is there to take it; when every worker has failed it, each
   // failure counts and the task is scored failed after max_attempts.
-  requeue(ref, "worker error: " + error, error_charges(ref, s, now));
+  requeue(ref, "worker error: " + error,
+          error_charges(ref, s, now) ? Cost::kAttempt : Cost::kNothing);
 }
 
 bool Ledger::settle_vote(Ref ref, Serial serial, const Session& s, v1::Result& result,
@@ -792,11 +935,13 @@ bool Ledger::settle_vote(Ref ref, Serial serial, const Session& s, v1::Result& r
                  votes[0].worker_id, votes[1].worker_id, describe(ref));
   }
   if (t.active.empty())
-    requeue(ref, "verification", false);
+    requeue(ref, "verification", Cost::kNothing);
   return false;
 }
 
 void Ledger::punish_liar(Serial serial, const std::string& worker_id, Ref ref, TimePoint now) {
+  if (std::find(liars_.begin(), liars_.end(), serial) == liars_.end())
+    liars_.push_back(serial);
   if (log_budget(now)) {
     spdlog::warn(
         "worker {} gave a result for {} that two other workers contradict: dropped, and its "
@@ -819,7 +964,7 @@ void Ledger::punish_liar(Serial serial, const std::string& worker_id, Ref ref, T
         --b.done;
         complete_.erase(id);
         ++stats_.results_redone;
-        requeue(other, "redone", false);
+        requeue(other, "redone", Cost::kNothing);
       }
     }
   }
@@ -834,6 +979,23 @@ void Ledger::drop(Serial serial, const std::string& why, TimePoint now) {
 std::vector<Ledger::Drop> Ledger::take_drops() {
   std::vector<Drop> out;
   out.swap(drops_);
+  return out;
+}
+
+std::vector<Ledger::Serial> Ledger::answered_by(BatchId batch) const {
+  auto it = batches_.find(batch);
+  if (it == batches_.end() || it->second.done < it->second.tasks.size())
+    throw Error("batch " + std::to_string(batch) + " is not complete");
+  std::vector<Serial> out;
+  out.reserve(it->second.state.size());
+  for (const TaskState& t : it->second.state)
+    out.push_back(t.answered_by);
+  return out;
+}
+
+std::vector<Ledger::Serial> Ledger::take_liars() {
+  std::vector<Serial> out;
+  out.swap(liars_);
   return out;
 }
 

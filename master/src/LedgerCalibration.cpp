@@ -63,10 +63,11 @@ void Ledger::begin_vetting(Serial serial, Session& s) {
 
 void Ledger::forget_calibration(Serial serial, const Session& s, Ending why) {
   vetting_.erase(serial);
-  // A worker that dies evaluating a calibration task is charged to it, as
-  // a task is charged; one that kills max_attempts workers would keep
-  // every worker out, so the run goes on without it (warned once).
-  const bool lost = why == Ending::kSilent || why == Ending::kUnreachable;
+  // A worker that dies (or hangs) evaluating a calibration task is charged
+  // to it, as a task is charged; one that kills max_attempts workers would
+  // keep every worker out, so the run goes on without it (warned once).
+  // Silence is no evidence: the task goes to the next session.
+  const bool lost = why == Ending::kDied;
   if (s.vetting && s.calibration_sent && lost && s.passed < checks_.size() &&
       ++check_losses_[s.passed] == options_.max_attempts) {
     abandoned_[s.passed] = true;
@@ -215,14 +216,15 @@ void Ledger::refuse(Serial serial, const std::string& why, TimePoint now) {
 }
 
 void Ledger::check_calibrations(TimePoint now) {
-  // A worker is silent while it evaluates, so one that holds its
-  // calibration task past the deadline (heartbeating) is not evaluating it;
-  // a silent one expires by the liveness rule.
+  // A worker's heartbeats say what it evaluates, so one that holds its
+  // calibration task past the deadline without saying it evaluates it is
+  // not evaluating it; one that says so keeps it (a long evaluation); a
+  // silent one expires by the liveness rule.
   const auto deadline = task_deadline();
   std::vector<Serial> late;
   for (Serial serial : vetting_) {
     const Session& s = sessions_.at(serial);
-    if (s.calibration_sent && now - *s.calibration_sent >= deadline)
+    if (s.calibration_sent && now - *s.calibration_sent >= deadline && !s.evaluating_calibration)
       late.push_back(serial);
   }
   for (Serial serial : late) {

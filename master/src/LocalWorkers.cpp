@@ -84,20 +84,25 @@ void LocalWorkers::start(int count) {
   spdlog::info("started {} local worker{} ({})", count, count == 1 ? "" : "s", binary_.string());
 }
 
-void LocalWorkers::reap() {
+std::vector<LocalWorkers::Exit> LocalWorkers::reap() {
+  std::vector<Exit> exits;
   for (std::size_t i = 0; i < pids_.size(); ++i) {
     if (pids_[i] == 0)
       continue;
     int status = 0;
     if (::waitpid(pids_[i], &status, WNOHANG) == pids_[i]) {
       const bool signalled = WIFSIGNALED(status);
-      spdlog::warn("local worker {} exited ({} {}); starting it again", i,
-                   signalled ? "signal" : "status",
-                   signalled ? WTERMSIG(status) : WEXITSTATUS(status));
+      const std::string what =
+          std::string(signalled ? "killed by signal " : "exited with status ") +
+          std::to_string(signalled ? WTERMSIG(status) : WEXITSTATUS(status));
+      spdlog::warn("local worker {} {}; starting it again", i, what);
+      if (!killed_.erase(pids_[i]))
+        exits.push_back({pids_[i], what});  // not one this master killed itself
       ++restarts_;
       pids_[i] = spawn(static_cast<int>(i));
     }
   }
+  return exits;
 }
 
 void LocalWorkers::kill_silent(pid_t pid) {
@@ -109,6 +114,7 @@ void LocalWorkers::kill_silent(pid_t pid) {
       "local worker {} (pid {}) is silent past its liveness; killing it so that a fresh "
       "one takes its place",
       it - pids_.begin(), pid);
+  killed_.insert(pid);
   ::kill(pid, SIGKILL);
 }
 

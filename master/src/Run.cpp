@@ -147,7 +147,9 @@ RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& ev
       run.interrupt();
       break;
     }
-    run.deliver(std::move(results), sample());
+    for (const std::uint64_t liar : evaluator.take_liars())
+      run.undo(liar);
+    run.deliver(std::move(results), sample(), evaluator.last_sources());
   }
   return run.summary();
 }

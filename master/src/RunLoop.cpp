@@ -1,8 +1,12 @@
 #include "sinew/master/RunLoop.hpp"
 
+#include <fmt/format.h>
+#include <google/protobuf/util/json_util.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
@@ -40,9 +44,14 @@ RunLoop::RunLoop(const v1::ExperimentConfig& config, const RunOptions& options, 
       champion_tested_(config.scenario().has_task() &&
                        sinew::champion_tested(config.scenario().task().kind())),
       rng_(evolution_seed(config.seed())),
+      provenance_on_(config.dispatch().verify_fraction() > 0 && !options.out_dir.empty()),
       session_start_(Clock::now()) {
   start();
   make_tasks();
+}
+
+const std::vector<v1::Task>& RunLoop::batch() const {
+  return partial_ ? pending_ : batch_source();
 }
 
 // Stage "start": generation 0, or the state a checkpoint saved. A run
@@ -144,7 +153,33 @@ void RunLoop::make_tasks() {
     }
   }
   in_solve_test_ = false;
+  take_kept_results();
   master_seconds_ = seconds_since(start);
+}
+
+void RunLoop::take_kept_results() {
+  partial_ = false;
+  if (!provenance_on_)
+    return;
+  const std::vector<v1::Task>& all = batch_source();
+  results_in_hand_.assign(all.size(), std::nullopt);
+  sources_in_hand_.assign(all.size(), 0);
+  pending_index_.clear();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (const Provenance::Kept* kept = provenance_.find(all[i])) {
+      results_in_hand_[i] = kept->result;
+      *results_in_hand_[i]->mutable_id() = all[i].id();
+      sources_in_hand_[i] = kept->source;
+      partial_ = true;
+    } else {
+      pending_index_.push_back(i);
+    }
+  }
+  pending_.clear();
+  if (partial_) {
+    for (const std::size_t i : pending_index_)
+      pending_.push_back(all[i]);
+  }
 }
 
 void RunLoop::submitted(const PoolSample& pool) {
@@ -154,13 +189,61 @@ void RunLoop::submitted(const PoolSample& pool) {
   }
 }
 
-void RunLoop::deliver(std::vector<v1::Result> results, const PoolSample& pool) {
+void RunLoop::deliver(std::vector<v1::Result> results, const PoolSample& pool,
+                      std::span<const std::uint64_t> sources) {
   if (finished_)
     throw Error("a finished run was given results");
   if (results.size() != batch().size()) {
     throw Error("generation " + std::to_string(generation_) + " got " +
                 std::to_string(results.size()) + " results for " + std::to_string(batch().size()) +
                 " tasks");
+  }
+  const auto source_of = [&](std::size_t j) { return j < sources.size() ? sources[j] : 0; };
+  if (partial_) {
+    for (std::size_t j = 0; j < results.size(); ++j) {
+      results_in_hand_[pending_index_[j]] = std::move(results[j]);
+      sources_in_hand_[pending_index_[j]] = source_of(j);
+    }
+  } else if (provenance_on_) {
+    for (std::size_t j = 0; j < results.size(); ++j)
+      sources_in_hand_[j] = source_of(j);
+  }
+  if (partial_) {
+    results.clear();
+    for (auto& r : results_in_hand_)
+      results.push_back(std::move(*r));
+  }
+  apply(std::move(results), pool);
+  // Batches whose results were all kept from before going back need no pool.
+  while (!finished_ && batch().empty()) {
+    std::vector<v1::Result> kept;
+    for (auto& r : results_in_hand_)
+      kept.push_back(std::move(*r));
+    apply(std::move(kept), pool);
+  }
+}
+
+void RunLoop::undo(std::uint64_t source) {
+  if (!provenance_on_ || finished_)
+    return;
+  if (const auto first = provenance_.forget_liar(source))
+    go_back_to_ = std::min(go_back_to_.value_or(*first), *first);
+}
+
+void RunLoop::apply(std::vector<v1::Result> results, const PoolSample& pool) {
+  if (provenance_on_) {
+    // Before this generation is recorded, recorded_ is the state before it.
+    provenance_.note_sources(generation_, sources_in_hand_,
+                             recorded_.has_generation() ? &recorded_ : nullptr);
+    const std::vector<v1::Task>& all = batch_source();
+    for (std::size_t i = 0; i < all.size(); ++i)
+      provenance_.keep(generation_, all[i], results[i], sources_in_hand_[i]);
+  }
+  if (go_back_to_) {
+    const std::uint32_t to = *go_back_to_;
+    go_back_to_.reset();
+    go_back(to);
+    return;
   }
   if (in_solve_test_) {
     v1::Result test = std::move(results[0]);
@@ -177,6 +260,82 @@ void RunLoop::deliver(std::vector<v1::Result> results, const PoolSample& pool) {
     return;
   }
   record(std::nullopt);
+}
+
+// Stage "go back": the nearest state kept at or before `generation`
+// (before the liar's first result), restored as a resume restores a
+// checkpoint; the run's files are cut there as a resumed run's are; then
+// that generation's batch again, with the results kept of honest workers.
+void RunLoop::go_back(std::uint32_t generation) {
+  const std::uint32_t from = generation_;
+  const auto [to, state] = provenance_.point_at_or_before(generation);
+  restore(state);
+  provenance_.went_back_to(to);
+  const fs::path& dir = options_.out_dir;
+  recorder_.reset();
+  recorder_.emplace(dir, config_.has_neat(), to);
+  open_individuals();
+  std::error_code ec;
+  for (std::uint32_t g = to; g <= from; ++g)
+    fs::remove(dir / "champions" / fmt::format("gen_{:05d}.json", g), ec);
+  // champions/solver.json holds the last solver: one found at or after `to`
+  // belongs to the history undone.
+  if (std::ifstream solver(dir / "champions" / "solver.json"); solver) {
+    std::stringstream text;
+    text << solver.rdbuf();
+    v1::ChampionRecord record;
+    if (!google::protobuf::util::JsonStringToMessage(text.str(), &record).ok() ||
+        record.generation() >= to)
+      fs::remove(dir / "champions" / "solver.json", ec);
+  }
+  if (state) {
+    recorder_->best(best_);
+    recorder_->checkpoint(*state);
+  } else {
+    fs::remove(dir / "champions" / "best.json", ec);
+    fs::remove(dir / "checkpoint.pb", ec);  // a resume starts from generation 0, as it would
+  }
+  first_ = std::min(first_, to);
+  ++summary_.went_back;
+  summary_.generations_redone += from - to;
+  log_of(options_).warn(
+      "a worker proven to have lied gave results to generation {}: {} goes back from generation "
+      "{} to generation {} and goes on without it ({} results of other workers kept for reuse)",
+      generation, dir.string(), from, to, provenance_.results_kept());
+  make_tasks();
+}
+
+// The run's state as it was before generation `state`'s next one (or at its
+// start), as start() restores a checkpoint.
+void RunLoop::restore(const Provenance::State& state) {
+  evolver_ = make_evolver(config_, scenario_);
+  finished_ = false;
+  in_solve_test_ = false;
+  summary_.interrupted = false;
+  summary_.solved = false;
+  if (!state) {
+    rng_ = Rng(evolution_seed(config_.seed()));
+    evolver_->initialize(rng_);
+    recorded_.Clear();
+    fitness_.clear();
+    generation_ = 0;
+    evaluations_ = 0;
+    best_.Clear();
+    summary_.best_fitness = 0.0;
+    summary_.best_generation = 0;
+    summary_.generations_done = 0;
+    return;
+  }
+  recorded_ = *state;
+  evolver_->restore(recorded_);
+  rng_.set_state(recorded_.rng_state());
+  fitness_.assign(recorded_.fitness().begin(), recorded_.fitness().end());
+  generation_ = recorded_.generation() + 1;
+  evaluations_ = recorded_.evaluations();
+  best_ = recorded_.best();
+  summary_.best_fitness = best_.fitness();
+  summary_.best_generation = best_.generation();
+  summary_.generations_done = generation_;
 }
 
 // Stage "combine": one result per individual from its trials. Failures go
@@ -222,6 +381,7 @@ void RunLoop::make_solve_test() {
   test.set_solve_test(true);
   solve_test_.assign(1, std::move(test));
   in_solve_test_ = true;
+  take_kept_results();
 }
 
 v1::ChampionRecord RunLoop::champion_record(std::uint32_t individual,

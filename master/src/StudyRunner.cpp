@@ -62,7 +62,9 @@ class Scheduler {
     }
     try {
       for (open_runs(); !open_.empty(); open_runs()) {
-        for (TaskPool::BatchId batch : pool_.wait(std::chrono::milliseconds(200)))
+        const std::vector<TaskPool::BatchId> done = pool_.wait(std::chrono::milliseconds(200));
+        undo_liars();
+        for (TaskPool::BatchId batch : done)
           on_batch_done(batch);
         progress(false);
       }
@@ -138,6 +140,15 @@ class Scheduler {
     open_.emplace(batch, std::move(open));
   }
 
+  // Stage "undo": workers proven to have lied are undone in every open run
+  // (RunLoop::undo); a run already finished keeps its results.
+  void undo_liars() {
+    for (const std::uint64_t liar : pool_.take_liars()) {
+      for (auto& [batch, open] : open_)
+        open.loop->undo(liar);
+    }
+  }
+
   // Stage "deliver": a run's batch is in; it records and breeds at once,
   // and its next batch goes to the pool while the others are still out.
   void on_batch_done(TaskPool::BatchId batch) {
@@ -147,9 +158,10 @@ class Scheduler {
     Open open = std::move(it->second);
     open_.erase(it);
     try {
+      const std::vector<std::uint64_t> sources = pool_.sources(batch);
       std::vector<v1::Result> results = pool_.take(batch);
       outcome_.evaluations += results.size();
-      open.loop->deliver(std::move(results), sample());
+      open.loop->deliver(std::move(results), sample(), sources);
     } catch (const Error& e) {
       fail(open.run, e.what());
       return;

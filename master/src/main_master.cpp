@@ -212,9 +212,11 @@ class MasterPool {
         opts_.curve_own_key = local_keys_.public_key;
       }
     }
-    opts_.on_tick = [this] {
-      if (local_)
-        local_->reap();
+    opts_.on_tick = [this, host = host_name()] {
+      if (local_) {
+        for (const master::LocalWorkers::Exit& e : local_->reap())
+          dispatcher_->worker_died(host, static_cast<std::uint32_t>(e.pid), e.what);
+      }
       if (dashboard_ != nullptr)
         dashboard_->publish_dispatch(*dispatcher_);
     };

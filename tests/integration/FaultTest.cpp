@@ -186,27 +186,30 @@ TEST(Faults, GenomeThatCrashesItsWorkerIsScoredFailedAndTheRunGoesOn) {
 
 TEST(Faults, GenomeThatHangsItsWorkerIsScoredFailedAndTheRunGoesOn) {
   const fs::path dir = scratch_dir("hang-genome");
-  // Two genomes of the first generation never finish their evaluation.
+  // Two genomes of the first generation never finish their evaluation; an
+  // evaluation may use 0.6 s of CPU time here.
   const std::vector<std::string> hang = {"--set", "scenario.fault_injection.hang_worker=true",
-                                         "--set", "scenario.fault_injection.crash_gene_above=0.85"};
-  // `sinew run`'s one local worker: the master, finding it silent past its
-  // liveness window (0.5 s here), kills it and starts another.
+                                         "--set", "scenario.fault_injection.crash_gene_above=0.85",
+                                         "--set", "dispatch.evaluation_cpu_limit_ms=600"};
+  // `sinew run`'s one local worker: its watchdog abandons the hung
+  // evaluation (telling the master which task it was) and ends the process,
+  // and the master starts another.
   const auto local = run_program(run_args(dir / "local", 1, 1, hang), std::chrono::seconds(120));
   ASSERT_EQ(local.exit_code, 0) << local.err;
   const int failed = column_sum(dir / "local" / "generations.csv", "failed");
   EXPECT_EQ(failed, 2);
   EXPECT_EQ(csv_rows(dir / "local" / "failures.csv"), failed);
   EXPECT_THAT(read_file(dir / "local" / "failures.csv"),
-              HasSubstr("gave up after 3 attempts; last: silent past its liveness"));
+              HasSubstr("gave up after 3 attempts; last: its evaluation used more CPU time than "
+                        "dispatch.evaluation_cpu_limit_ms"));
   EXPECT_THAT(read_file(dir / "local" / "log.txt"),
-              HasSubstr("is silent past its liveness; killing it"));
-  // A worker elsewhere, which the master cannot kill: its own watchdog ends
-  // the hung process and its supervisor starts another.
+              HasSubstr("local worker 0 exited with status 3; starting it again"));
+  // A worker elsewhere, the same way under its supervisor.
   auto [master, supervisor] = master_and_supervisor(dir, run_args(dir / "external", 0, 1, hang), 1);
   ASSERT_EQ(master->wait(120s), 0) << read_file(dir / "master.log");
   expect_same_outputs(dir / "local", dir / "external");
   const std::string log = read_file(dir / "supervisor.log");
-  EXPECT_THAT(log, HasSubstr("longer than the master waits for a silent worker (600 ms); this "
+  EXPECT_THAT(log, HasSubstr("more than its limit (dispatch.evaluation_cpu_limit_ms = 600); this "
                              "process stops"));
   EXPECT_THAT(log, HasSubstr("evaluation process 0 exited with status 3; starting it again"));
   supervisor->signal(SIGTERM);

@@ -413,8 +413,9 @@ class DyingWorkers {
 TEST(Dispatcher, AWorkerDyingWithSeveralTasksChargesOnlyTheOneThatKillsIt) {
   // A death shows at once (the master's next send fails); the long liveness
   // window keeps a starved test thread from being taken for a dead worker.
+  // Nobody reports these deaths, so each is a silent loss, not an attempt.
   DispatcherOptions o = options(50, 20);
-  o.config.set_max_attempts(1);  // one charge fails a task: any misplaced blame shows
+  o.config.set_max_silent_losses(1);  // one loss fails a task: any misplaced blame shows
   Dispatcher d(o, scenario());
   DyingWorkers workers(d.endpoint(), 5);
   const auto tasks = make_tasks(10);
@@ -422,7 +423,7 @@ TEST(Dispatcher, AWorkerDyingWithSeveralTasksChargesOnlyTheOneThatKillsIt) {
   for (std::uint32_t i = 0; i < 10; ++i) {
     if (i == 5) {
       EXPECT_EQ(results[i].outcome(), v1::OUTCOME_FAILED);
-      EXPECT_NE(results[i].error().find("gave up after 1 attempts"), std::string::npos)
+      EXPECT_NE(results[i].error().find("gave up after 1 workers went silent"), std::string::npos)
           << results[i].error();
     } else {
       EXPECT_EQ(results[i].outcome(), v1::OUTCOME_OK) << "individual " << i << " was blamed";
@@ -458,8 +459,10 @@ FakeWorker::Answer taking(double wall_seconds) {
   };
 }
 
-TEST(Dispatcher, EvaluationsNearTheLivenessWindowAreWarnedOfOnce) {
-  Dispatcher d(options(50, 4), scenario());  // a worker may stay silent 0.2 s
+TEST(Dispatcher, EvaluationsNearTheCpuLimitAreWarnedOfOnce) {
+  DispatcherOptions o = options(50, 4);
+  o.config.set_evaluation_cpu_limit_ms(200);
+  Dispatcher d(o, scenario());
   const auto tasks = make_tasks(6);
   {
     CapturedLog log;
@@ -472,9 +475,9 @@ TEST(Dispatcher, EvaluationsNearTheLivenessWindowAreWarnedOfOnce) {
   d.evaluate(tasks);
   d.evaluate(tasks);
   const std::string text = log.text();
-  EXPECT_NE(text.find("an evaluation took 0.15 s on worker fake, over half of the 0.20 s a "
-                      "worker may stay silent (dispatch.liveness x "
-                      "dispatch.heartbeat_interval_ms)"),
+  EXPECT_NE(text.find("an evaluation took 0.15 s on worker fake, over half of the 0.20 s of "
+                      "CPU time an evaluation may use before its worker ends it as hung "
+                      "(dispatch.evaluation_cpu_limit_ms)"),
             std::string::npos)
       << text;
   EXPECT_EQ(text.find("over half of"), text.rfind("over half of")) << "warned more than once";
@@ -795,6 +798,198 @@ TEST(Dispatcher, ASilentButHeartbeatingWorkerDoesNotDelayTheBatch) {
   EXPECT_GE(d.stats().backups_sent, 1u);
   EXPECT_LT(took, 10s) << "the batch waited for the silent worker's deadline";
   EXPECT_EQ(d.stats().deadlines_missed, 0u);
+}
+
+// A worker process as the master sees it, driven step by step from the
+// test's thread (the dispatcher serves between the steps): its host, pid
+// and id, and optionally the process it replaces.
+struct Process {
+  zmq::socket_t socket;
+
+  Process(zmq::context_t& ctx, const std::string& endpoint, const std::string& id,
+          std::uint32_t pid, std::optional<std::uint32_t> replaces = std::nullopt,
+          const std::string& ended = "killed by signal 6")
+      : socket(ctx, zmq::socket_type::dealer) {
+    socket.set(zmq::sockopt::linger, 0);
+    socket.connect(endpoint);
+    v1::Envelope hello;
+    auto* h = hello.mutable_hello();
+    h->set_protocol_version(kProtocolVersion);
+    h->set_worker_id(id);
+    h->set_host("box");
+    h->set_pid(pid);
+    h->set_slots(1);
+    if (replaces) {
+      h->mutable_predecessor()->set_pid(*replaces);
+      h->mutable_predecessor()->set_ended(ended);
+    }
+    send(socket, hello);
+  }
+  // The next task sent to it, serving the dispatcher meanwhile (at most 3 s).
+  std::optional<v1::Task> next_task(Dispatcher& d) {
+    for (int i = 0; i < 300; ++i) {
+      d.serve_for(10ms);
+      std::vector<zmq::message_t> frames;
+      while (zmq::recv_multipart(socket, std::back_inserter(frames), zmq::recv_flags::dontwait)) {
+        v1::Envelope env;
+        if (decode_envelope(frames[0].to_string_view(), frames[1].to_string_view(), 1 << 22, env) ==
+                DecodeStatus::kOk &&
+            env.has_task())
+          return env.task();
+        frames.clear();
+      }
+    }
+    return std::nullopt;
+  }
+  void beat(const v1::TaskId* evaluating) {
+    v1::Envelope env;
+    if (evaluating != nullptr)
+      *env.mutable_heartbeat()->mutable_evaluating() = *evaluating;
+    else
+      env.mutable_heartbeat();
+    send(socket, env);
+  }
+  void answer(const v1::Task& task, double fitness) {
+    v1::Envelope env;
+    *env.mutable_result() = ok(task, fitness);
+    send(socket, env);
+  }
+};
+
+// Serves until the batch is complete (at most 5 s) and takes it.
+std::vector<v1::Result> finish(Dispatcher& d, TaskPool::BatchId batch);
+
+// Makes the process a proven worker (an unproven one's first loss of a task
+// is forgiven) by having it answer a task of a batch of its own; with a
+// result seen, the task deadline is min_task_deadline_ms.
+void prove(Dispatcher& d, Process& p) {
+  std::vector<v1::Task> proof = make_tasks(1, 77);
+  const auto batch = d.submit(proof, 0);
+  const auto task = p.next_task(d);
+  ASSERT_TRUE(task);
+  p.answer(*task, 0.0);
+  ASSERT_EQ(finish(d, batch).size(), 1u);
+}
+
+// Serves until the batch is complete (at most 5 s) and takes it.
+std::vector<v1::Result> finish(Dispatcher& d, TaskPool::BatchId batch) {
+  for (int i = 0; i < 500; ++i) {
+    const auto done = d.wait(10ms);
+    if (std::find(done.begin(), done.end(), batch) != done.end())
+      return d.take(batch);
+  }
+  return {};
+}
+
+DispatcherOptions one_charge_fails() {
+  DispatcherOptions o = options(50, 20);
+  o.config.set_max_attempts(1);
+  o.config.set_min_task_deadline_ms(60000);
+  return o;
+}
+
+TEST(Dispatcher, ASupervisorsNextProcessTellsOfADeathAndTheTaskIsCharged) {
+  Dispatcher d(one_charge_fails(), scenario());
+  zmq::context_t ctx(1);
+  auto first = std::make_unique<Process>(ctx, d.endpoint(), "box/0", 111);
+  prove(d, *first);
+  const auto batch = d.submit(make_tasks(1), 0);
+  const auto task = first->next_task(d);
+  ASSERT_TRUE(task);
+  first.reset();  // it dies, task in hand
+  // Another worker's process claiming that death is not believed...
+  Process stranger(ctx, d.endpoint(), "elsewhere/0", 200, 111);
+  d.serve_for(100ms);
+  EXPECT_EQ(d.stats().workers_died, 0u);
+  // ...its supervisor's next process is.
+  Process next(ctx, d.endpoint(), "box/0", 112, 111);
+  const auto results = finish(d, batch);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].outcome(), v1::OUTCOME_FAILED);
+  EXPECT_NE(results[0].error().find("gave up after 1 attempts; last: its process died"),
+            std::string::npos)
+      << results[0].error();
+  EXPECT_EQ(d.stats().workers_died, 1u);
+}
+
+TEST(Dispatcher, ADeathReportedOfALocalProcessChargesItsTask) {
+  Dispatcher d(one_charge_fails(), scenario());
+  zmq::context_t ctx(1);
+  Process worker(ctx, d.endpoint(), "local-0", 321);
+  prove(d, worker);
+  const auto batch = d.submit(make_tasks(1), 0);
+  ASSERT_TRUE(worker.next_task(d));
+  EXPECT_FALSE(d.worker_died("box", 999, "killed by signal 9")) << "no such process";
+  EXPECT_TRUE(d.worker_died("box", 321, "killed by signal 11"));
+  const auto results = finish(d, batch);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].outcome(), v1::OUTCOME_FAILED);
+  EXPECT_NE(results[0].error().find("its process died"), std::string::npos) << results[0].error();
+}
+
+TEST(Dispatcher, AWorkerThatGoesSilentCostsItsTaskNoAttempt) {
+  DispatcherOptions o = one_charge_fails();
+  o.config.set_liveness(4);  // 0.2 s
+  Dispatcher d(o, scenario());
+  zmq::context_t ctx(1);
+  auto silent = std::make_unique<Process>(ctx, d.endpoint(), "a", 1);
+  prove(d, *silent);
+  const auto batch = d.submit(make_tasks(1), 0);
+  ASSERT_TRUE(silent->next_task(d));
+  silent.reset();
+  Process b(ctx, d.endpoint(), "b", 2);
+  const auto task = b.next_task(d);
+  ASSERT_TRUE(task) << "the silent worker's task never came back";
+  EXPECT_EQ(task->id().attempt(), 0u);
+  b.answer(*task, 3.0);
+  const auto results = finish(d, batch);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].outcome(), v1::OUTCOME_OK);
+  EXPECT_EQ(results[0].fitness(), 3.0);
+}
+
+TEST(Dispatcher, AWorkerStillEvaluatingPastTheDeadlineKeepsItsTask) {
+  DispatcherOptions o = options(50, 4);  // silent for 0.2 s: dead
+  o.config.set_min_task_deadline_ms(300);
+  Dispatcher d(o, scenario());
+  zmq::context_t ctx(1);
+  Process worker(ctx, d.endpoint(), "a", 1);
+  prove(d, worker);
+  const auto batch = d.submit(make_tasks(1), 0);
+  const auto task = worker.next_task(d);
+  ASSERT_TRUE(task);
+  // A one-second evaluation, five deadlines long, its heartbeats naming it.
+  for (int i = 0; i < 50; ++i) {
+    worker.beat(&task->id());
+    d.serve_for(20ms);
+  }
+  worker.answer(*task, 5.0);
+  const auto results = finish(d, batch);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].fitness(), 5.0);
+  EXPECT_EQ(d.stats().deadlines_missed, 0u);
+  EXPECT_GE(d.stats().deadlines_kept, 1u);
+  EXPECT_EQ(d.stats().workers_expired, 0u);
+}
+
+TEST(Dispatcher, AnAbandonedTaskIsChargedAndTheWorkersSessionEnds) {
+  Dispatcher d(one_charge_fails(), scenario());
+  zmq::context_t ctx(1);
+  Process worker(ctx, d.endpoint(), "a", 1);
+  prove(d, worker);
+  const auto batch = d.submit(make_tasks(1), 0);
+  const auto task = worker.next_task(d);
+  ASSERT_TRUE(task);
+  v1::Envelope bye;
+  bye.mutable_goodbye()->set_reason("hung");
+  *bye.mutable_goodbye()->mutable_abandoned() = task->id();
+  send(worker.socket, bye);
+  const auto results = finish(d, batch);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].outcome(), v1::OUTCOME_FAILED);
+  EXPECT_NE(results[0].error().find("CPU time"), std::string::npos) << results[0].error();
+  EXPECT_EQ(d.stats().evaluations_hung, 1u);
+  EXPECT_EQ(d.workers(), 0);
 }
 
 TEST(Dispatcher, VerificationCatchesAPlausibleLiarAndRedoesItsResults) {

@@ -388,7 +388,7 @@ TEST(Ledger, APassedDeadlineSendsTheTaskAgainAndTheFirstResultWins) {
   p.assign();
   ASSERT_EQ(p.sent.size(), 1u);
   const Sent again = p.sent.front();
-  EXPECT_EQ(again.attempt, 1u);
+  EXPECT_EQ(again.attempt, 0u);  // a missed deadline is no evidence against the task
   // The first worker was late, not lost: its answer still counts.
   EXPECT_EQ(p.reply(1, to1.task, 5.0), Ledger::Verdict::kAccepted);
   EXPECT_EQ(p.reply(again.session, again.task, 5.0), Ledger::Verdict::kDuplicate);
@@ -403,8 +403,8 @@ TEST(Ledger, ATaskWhoseHolderHeartbeatsInsteadOfAnsweringGetsABackup) {
   p.open(2);
   p.assign();
   EXPECT_TRUE(p.sent.empty()) << "a silent holder is presumed to be evaluating";
-  p.ledger.heartbeat(1);
-  p.ledger.heartbeat(1);
+  p.ledger.heartbeat(1, nullptr);
+  p.ledger.heartbeat(1, nullptr);
   p.now += 100ms;  // well before the deadline
   const Sent to2 = p.one_to(2);
   EXPECT_TRUE(to2.backup);
@@ -415,6 +415,215 @@ TEST(Ledger, ATaskWhoseHolderHeartbeatsInsteadOfAnsweringGetsABackup) {
   EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 8.0);
 }
 
+TEST(Ledger, AWorkerThatSaysItIsEvaluatingATaskKeepsItPastItsDeadline) {
+  Pool p;
+  const auto batch = p.ledger.submit(tasks(0, 0, 1), 0);
+  p.open(1);
+  const Sent to1 = p.one_to(1);
+  p.open(2);
+  p.prove(2, 9);
+  p.assign();
+  // A long evaluation: its heartbeats name it, well past the deadline.
+  for (int beat = 0; beat < 10; ++beat) {
+    p.ledger.heartbeat(1, &to1.task.id());
+    p.now += 500ms;
+    p.ledger.check_deadlines(p.now);
+  }
+  EXPECT_EQ(p.ledger.stats().deadlines_missed, 0u);
+  EXPECT_GE(p.ledger.stats().deadlines_kept, 1u);
+  p.assign();
+  // Not lost work: it is still the holder's, at no cost. The idle worker
+  // was given a copy (a backup), the same attempt.
+  const auto to2 = p.sent_to(2);
+  ASSERT_EQ(to2.size(), 1u);
+  EXPECT_TRUE(to2[0].backup);
+  EXPECT_EQ(to2[0].attempt, 0u);
+  EXPECT_EQ(p.reply(1, to1.task, 4.0), Ledger::Verdict::kAccepted);
+  EXPECT_EQ(p.reply(2, to2[0].task, 4.0), Ledger::Verdict::kDuplicate);
+  EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 4.0);
+}
+
+TEST(Ledger, BeforeAnyTurnaroundIsMeasuredALongEvaluationGetsNoBackup) {
+  Pool p;
+  p.ledger.submit(tasks(0, 0, 1), 0);
+  p.open(1);
+  const Sent to1 = p.one_to(1);
+  p.open(2);  // idle, and would take a copy
+  for (int beat = 0; beat < 10; ++beat) {
+    p.ledger.heartbeat(1, &to1.task.id());
+    p.now += 500ms;  // past the first deadline (1 s) five times
+    p.ledger.check_deadlines(p.now);
+    p.assign();
+  }
+  EXPECT_GE(p.ledger.stats().deadlines_kept, 1u);
+  EXPECT_TRUE(p.sent.empty()) << "the first deadline is a guess: no copy of a task in hand";
+}
+
+TEST(Ledger, AHolderEvaluatingItsTaskGetsNoBackupBeforeTheDeadline) {
+  Pool p;
+  p.ledger.submit(tasks(0, 0, 1), 0);
+  p.open(1);
+  const Sent to1 = p.one_to(1);
+  p.open(2);
+  for (int beat = 0; beat < 4; ++beat)
+    p.ledger.heartbeat(1, &to1.task.id());
+  p.now += 100ms;
+  p.assign();
+  EXPECT_TRUE(p.sent.empty()) << "a busy holder is not a straggler";
+  EXPECT_EQ(p.ledger.stats().backups_sent, 0u);
+}
+
+TEST(Ledger, SilenceCostsATaskNoAttemptButEnoughSilentLossesEndIt) {
+  LedgerOptions o = options();
+  o.max_silent_losses = 4;
+  Pool p(o);
+  const auto batch = p.ledger.submit(tasks(0, 0, 1), 1);
+  Serial next = 1;
+  // Four workers, one after another, go silent (or are cut off, or say
+  // hello again) while evaluating it: each is a silent loss, none an attempt.
+  const Ledger::Ending endings[] = {Ledger::Ending::kSilent, Ledger::Ending::kUnreachable,
+                                    Ledger::Ending::kHelloAgain, Ledger::Ending::kSilent};
+  for (int i = 0; i < 4; ++i) {
+    const Serial s = next++;
+    p.open(s);
+    p.prove(s, 9);
+    const Sent to = p.one_to(s);
+    EXPECT_EQ(to.task.id().individual(), 0u);
+    p.ledger.heartbeat(s, &to.task.id());
+    p.ledger.end(s, endings[i], p.now);
+    if (i < 3) {
+      EXPECT_TRUE(p.ledger.complete().empty()) << "scored failed after " << i + 1 << " losses";
+    }
+  }
+  ASSERT_EQ(p.ledger.complete(), std::vector<Ledger::BatchId>{batch});
+  const auto results = p.ledger.take(batch, p.now);
+  EXPECT_EQ(results[0].outcome(), v1::OUTCOME_FAILED);
+  EXPECT_NE(results[0].error().find("gave up after 4 workers went silent while evaluating it"),
+            std::string::npos)
+      << results[0].error();
+}
+
+TEST(Ledger, ATaskLostToSilenceBeforeItsAttemptsRunOutIsEvaluatedNormally) {
+  Pool p;  // max_attempts 3, max_silent_losses 5
+  const auto batch = p.ledger.submit(tasks(0, 0, 1), 1);
+  for (Serial s = 1; s <= 4; ++s) {  // more losses than max_attempts
+    p.open(s);
+    p.prove(s, 9);
+    (void)p.one_to(s);
+    p.ledger.end(s, Ledger::Ending::kSilent, p.now);
+  }
+  p.open(5);
+  p.prove(5, 9);
+  const Sent to5 = p.one_to(5);
+  EXPECT_EQ(to5.attempt, 0u);  // its fifth send, with nothing against it
+  EXPECT_EQ(p.reply(5, to5.task, 7.0), Ledger::Verdict::kAccepted);
+  EXPECT_EQ(p.ledger.take(batch, p.now)[0].fitness(), 7.0);
+}
+
+TEST(Ledger, ADeathChargesTheTaskItsHeartbeatNamedAndNoneOfTheOthers) {
+  Pool p;
+  p.open(1, 2);
+  p.prove(1, 9);
+  const auto batch = p.ledger.submit(tasks(0, 0, 3), 1);
+  p.assign();
+  const auto held = p.sent_to(1);
+  ASSERT_EQ(held.size(), 3u);
+  p.ledger.heartbeat(1, &held[1].task.id());
+  p.ledger.end(1, Ledger::Ending::kDied, p.now);
+  // The others are not suspects: a new worker with slots gets them together.
+  p.open(2, 2);
+  p.prove(2, 9);
+  p.assign();
+  EXPECT_EQ(p.sent_to(2).size(), 3u);
+  p.ledger.end(2, Ledger::Ending::kGoodbye, p.now);
+  // Two more deaths naming individual 1 score it failed; the rest pass.
+  for (Serial s = 3; s <= 4; ++s) {
+    p.open(s);
+    p.prove(s, 9);
+    for (int round = 0; round < 3; ++round) {
+      p.assign();
+      for (const Sent& sent : p.sent_to(s)) {
+        if (sent.task.id().individual() == 1) {
+          p.ledger.heartbeat(s, &sent.task.id());
+          p.ledger.end(s, Ledger::Ending::kDied, p.now);
+          break;
+        }
+        p.reply(s, sent.task, truth(sent.task));
+      }
+      if (!p.ledger.has_session(s))
+        break;
+    }
+  }
+  p.open(5);
+  p.serve([](Serial, const v1::Task& t) { return truth(t); });
+  ASSERT_EQ(p.ledger.complete(), std::vector<Ledger::BatchId>{batch});
+  const auto results = p.ledger.take(batch, p.now);
+  EXPECT_EQ(results[0].outcome(), v1::OUTCOME_OK);
+  EXPECT_EQ(results[1].outcome(), v1::OUTCOME_FAILED);
+  EXPECT_NE(results[1].error().find("gave up after 3 attempts"), std::string::npos)
+      << results[1].error();
+  EXPECT_EQ(results[2].outcome(), v1::OUTCOME_OK);
+}
+
+TEST(Ledger, ADeathToldAfterTheSilenceTurnsTheSilentLossIntoAnAttempt) {
+  Pool p;  // max_attempts 3
+  const auto batch = p.ledger.submit(tasks(0, 0, 1), 1);
+  for (Serial s = 1; s <= 3; ++s) {
+    p.open(s);
+    p.prove(s, 9);
+    (void)p.one_to(s);
+    p.ledger.end(s, Ledger::Ending::kSilent, p.now);
+    p.now += 100ms;  // its supervisor's next process says how it ended
+    EXPECT_TRUE(p.ledger.died(s, "killed by signal 6", p.now));
+  }
+  ASSERT_EQ(p.ledger.complete(), std::vector<Ledger::BatchId>{batch});
+  const auto results = p.ledger.take(batch, p.now);
+  EXPECT_EQ(results[0].outcome(), v1::OUTCOME_FAILED);
+  EXPECT_NE(results[0].error().find("gave up after 3 attempts; last: its process died (killed "
+                                    "by signal 6)"),
+            std::string::npos)
+      << results[0].error();
+  // Long after a silence, a death says nothing.
+  p.open(9);
+  p.now += 10s;
+  EXPECT_FALSE(p.ledger.died(1, "killed by signal 9", p.now));
+}
+
+TEST(Ledger, AnAbandonedTaskIsChargedAndTheWorkersOtherTasksAreNot) {
+  Pool p;
+  p.open(1, 1);
+  p.prove(1, 9);
+  const auto batch = p.ledger.submit(tasks(0, 0, 2), 1);
+  p.assign();
+  const auto held = p.sent_to(1);
+  ASSERT_EQ(held.size(), 2u);  // 1 slot + prefetch 1
+  p.ledger.abandoned(1, held[0].task.id(), p.now);
+  EXPECT_EQ(p.ledger.stats().evaluations_hung, 1u);
+  p.ledger.end(1, Ledger::Ending::kGoodbye, p.now);
+  p.open(2);
+  p.prove(2, 9);
+  // Two more hangs of individual 0 end it; individual 1 is evaluated.
+  for (int hang = 0; hang < 2; ++hang) {
+    for (int round = 0; round < 3; ++round) {
+      p.assign();
+      for (const Sent& sent : p.sent_to(2)) {
+        if (sent.task.id().individual() == 0)
+          p.ledger.abandoned(2, sent.task.id(), p.now);
+        else
+          p.reply(2, sent.task, truth(sent.task));
+      }
+    }
+  }
+  ASSERT_EQ(p.ledger.complete(), std::vector<Ledger::BatchId>{batch});
+  const auto results = p.ledger.take(batch, p.now);
+  EXPECT_EQ(results[0].outcome(), v1::OUTCOME_FAILED);
+  EXPECT_NE(results[0].error().find("gave up after 3 attempts; last: its evaluation used more CPU "
+                                    "time than dispatch.evaluation_cpu_limit_ms"),
+            std::string::npos)
+      << results[0].error();
+  EXPECT_EQ(results[1].outcome(), v1::OUTCOME_OK);
+}
+
 TEST(Ledger, TasksLostTogetherGoOutAloneAndOnlyTheKillerIsCharged) {
   Pool p;
   p.open(1, 2);
@@ -422,7 +631,7 @@ TEST(Ledger, TasksLostTogetherGoOutAloneAndOnlyTheKillerIsCharged) {
   const auto batch = p.ledger.submit(tasks(0, 0, 3), 1);
   p.assign();
   ASSERT_EQ(p.sent_to(1).size(), 3u);  // 2 slots + prefetch 1
-  p.ledger.end(1, Ledger::Ending::kSilent, p.now);
+  p.ledger.end(1, Ledger::Ending::kDied, p.now);
   EXPECT_EQ(p.ledger.stats().tasks_requeued, 3u);
   p.open(2, 2);
   p.prove(2, 9);
@@ -440,7 +649,7 @@ TEST(Ledger, TasksLostTogetherGoOutAloneAndOnlyTheKillerIsCharged) {
       EXPECT_EQ(n, 1) << "a suspect went out with another task";
     for (const Sent& s : out) {
       if (s.task.id().individual() == 1) {
-        p.ledger.end(s.session, Ledger::Ending::kSilent, p.now);
+        p.ledger.end(s.session, Ledger::Ending::kDied, p.now);
         ++killed;
         p.open(next, 2);
         p.prove(next, 9);
@@ -455,7 +664,7 @@ TEST(Ledger, TasksLostTogetherGoOutAloneAndOnlyTheKillerIsCharged) {
   const auto results = p.ledger.take(batch, p.now);
   EXPECT_EQ(results[0].outcome(), v1::OUTCOME_OK);
   EXPECT_EQ(results[1].outcome(), v1::OUTCOME_FAILED);
-  EXPECT_NE(results[1].error().find("gave up after 3 attempts; last: silent past its liveness"),
+  EXPECT_NE(results[1].error().find("gave up after 3 attempts; last: its process died"),
             std::string::npos)
       << results[1].error();
   EXPECT_EQ(results[2].outcome(), v1::OUTCOME_OK);
@@ -939,12 +1148,15 @@ TEST(Ledger, ACalibrationTaskThatKillsItsWorkersIsAbandonedAndTheRunGoesOn) {
   for (Serial s : {1, 2, 3}) {
     p.open(s);
     (void)calibration_of(p, s);
-    // A goodbye is no death: not charged.
-    p.ledger.end(s, s == 1 ? Ledger::Ending::kGoodbye : Ledger::Ending::kSilent, p.now);
+    // A goodbye, or silence, is no death: not charged.
+    p.ledger.end(s, s == 1 ? Ledger::Ending::kGoodbye : Ledger::Ending::kDied, p.now);
   }
   p.open(4);
   (void)calibration_of(p, 4);
-  p.ledger.end(4, Ledger::Ending::kUnreachable, p.now);  // the third death
+  p.ledger.end(4, Ledger::Ending::kSilent, p.now);
+  p.open(6);
+  (void)calibration_of(p, 6);
+  p.ledger.end(6, Ledger::Ending::kDied, p.now);  // the third death
   p.open(5);
   p.assign_calibrations();
   EXPECT_TRUE(p.sent_to(5).empty()) << "sent the abandoned calibration task";

@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <cstring>
 #include <iostream>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -42,14 +43,17 @@ int run_one(const sinew::worker::WorkerOptions& opts) {
 
 // --processes N: N evaluation processes under one supervisor, so a machine
 // needs one command. A child that crashes (a genome that kills it, an OOM
-// kill) or ends itself on a hung evaluation (status 3) is started again; one
-// that the master rejected for good is not.
+// kill) or ends itself on a hung evaluation (status 3) is started again, and
+// tells the master in its hello how the one it replaces ended: evidence
+// against the task that one was evaluating. One that the master rejected for
+// good is not started again.
 // SIGINT/SIGTERM reach the children, which finish their evaluation and stop.
 int supervise(sinew::worker::WorkerOptions opts, int processes) {
   std::vector<pid_t> pids(static_cast<std::size_t>(processes), 0);
   const std::string base_id = opts.id;
-  auto start = [&](std::size_t k) {
+  auto start = [&](std::size_t k, std::optional<sinew::worker::WorkerOptions::Predecessor> before) {
     opts.id = base_id + "/" + std::to_string(k);
+    opts.predecessor = std::move(before);
     const pid_t pid = ::fork();
     if (pid == 0) {
       ::prctl(PR_SET_PDEATHSIG, SIGTERM);
@@ -61,7 +65,7 @@ int supervise(sinew::worker::WorkerOptions opts, int processes) {
     pids[k] = pid > 0 ? pid : 0;
   };
   for (std::size_t k = 0; k < pids.size(); ++k) {
-    start(k);
+    start(k, std::nullopt);
   }
   spdlog::info("supervising {} evaluation process{}", processes, processes == 1 ? "" : "es");
   int rejected = 0;
@@ -94,13 +98,14 @@ int supervise(sinew::worker::WorkerOptions opts, int processes) {
       ++rejected;  // rejected by the master: its reason is in the log
       continue;
     }
-    spdlog::warn("evaluation process {} {} {}; starting it again", k,
-                 WIFSIGNALED(status) ? "killed by signal" : "exited with status",
-                 WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status));
+    const std::string ended =
+        std::string(WIFSIGNALED(status) ? "killed by signal " : "exited with status ") +
+        std::to_string(WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status));
+    spdlog::warn("evaluation process {} {}; starting it again", k, ended);
     // Pace restarts so a genome that kills every process cannot spin the CPU.
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     if (!g_stop.load()) {
-      start(k);
+      start(k, sinew::worker::WorkerOptions::Predecessor{static_cast<std::uint32_t>(pid), ended});
     }
   }
   return rejected == processes ? 1 : 0;
@@ -141,6 +146,15 @@ int main(int argc, char** argv) {
                "TEST ONLY: flip the lowest mantissa bit of every fitness, as a worker of another "
                "build might (the master's calibration refuses it)")
       ->group("");
+  app.add_option("--test-lie-every", opts.test_lie_every,
+                 "TEST ONLY: multiply the fitness of every Nth evaluation by 1.3, as a plausible "
+                 "liar would (the master's verification catches it)")
+      ->group("")
+      ->check(sinew::cli::integer_range(1, 1000000));
+  app.add_option("--test-lie-after", opts.test_lie_after,
+                 "TEST ONLY: with --test-lie-every, tell the truth for this many evaluations first")
+      ->group("")
+      ->check(sinew::cli::integer_range(0, 100000000));
   app.add_option("--test-fingerprint", opts.test_fingerprint,
                  "TEST ONLY: claim FIELD=VALUE in this worker's build fingerprint (e.g. "
                  "compiler=gcc-1.0)")

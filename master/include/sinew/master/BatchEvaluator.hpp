@@ -27,6 +27,14 @@ class BatchEvaluator {
   // over slots) since the evaluator started, for pool utilisation (busy
   // worker time over wall time); 0 if it does not count them.
   virtual double busy_seconds() const { return 0.0; }
+
+  // The worker that gave each result of the last evaluate(), [i] for
+  // results[i] (0: none known); empty if the evaluator does not tell.
+  virtual std::vector<std::uint64_t> last_sources() const { return {}; }
+  // Workers proven to have lied since the last call (dispatch.verify_fraction),
+  // named as last_sources() names them: a run undoes their results
+  // (RunLoop::undo).
+  virtual std::vector<std::uint64_t> take_liars() { return {}; }
 };
 
 // Thrown out of evaluate() when the run is asked to stop (SIGINT/SIGTERM).

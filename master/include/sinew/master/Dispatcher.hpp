@@ -78,6 +78,8 @@ class Dispatcher final : public TaskPool {
   BatchId submit(std::vector<v1::Task> tasks, std::uint64_t priority) override;
   std::vector<BatchId> wait(std::chrono::milliseconds timeout) override;
   std::vector<v1::Result> take(BatchId batch) override;
+  std::vector<std::uint64_t> sources(BatchId batch) const override;
+  std::vector<std::uint64_t> take_liars() override { return ledger_.take_liars(); }
   double busy_seconds() const override;
   int workers() const override;
 
@@ -106,6 +108,13 @@ class Dispatcher final : public TaskPool {
 
   // Tells every known worker the run is over.
   void say_goodbye(const std::string& reason);
+
+  // Evidence that the worker process `pid` on `host` died (`what`: how, as
+  // its supervisor saw it, e.g. "killed by signal 6"): its session ends and
+  // the task it was evaluating is charged an attempt (docs/protocol.md).
+  // One that went silent shortly before has its silent loss made an attempt.
+  // False if no session, open or recently ended, is of that process.
+  bool worker_died(const std::string& host, std::uint32_t pid, const std::string& what);
 
   // Calibration (docs/reliability.md, "Determinism across machines"):
   // every worker that joins from now on first evaluates `tasks` (their
@@ -151,6 +160,14 @@ class Dispatcher final : public TaskPool {
   bool send_task(std::uint64_t serial, const v1::Task& task, std::uint32_t attempt);
   // Ends a session in the ledger and forgets it.
   void end_session(const std::string& identity, Ledger::Ending why);
+  // The session, open or recently ended in silence, of a worker process;
+  // with worker_id or curve_key given, only one of that id or key.
+  std::optional<std::uint64_t> session_of_process(const std::string& host, std::uint32_t pid,
+                                                  const std::string* worker_id,
+                                                  const std::string* curve_key) const;
+  void remember_ended(const Session& s, Clock::time_point now);
+  // A death reported of a session: the ledger charges it; the transport forgets it.
+  void on_death(std::uint64_t serial, const std::string& what);
   // Refuses the sockets of workers the ledger dropped, and tells them why.
   void act_on_drops();
   // Records references the ledger settled and logs the workers it admitted.
@@ -179,6 +196,16 @@ class Dispatcher final : public TaskPool {
   std::map<std::string, Session> sessions_;                    // by socket identity
   std::unordered_map<std::uint64_t, std::string> identities_;  // by serial
   std::set<std::string> refused_;  // sockets dropped for invalid results
+  // Sessions that ended in silence, for two liveness windows (bounded).
+  struct Ended {
+    std::uint64_t serial = 0;
+    std::string worker_id;
+    std::string host;
+    std::uint32_t pid = 0;
+    std::string curve_key;
+    Clock::time_point at;
+  };
+  std::vector<Ended> recently_ended_;
   std::uint64_t next_serial_ = 1;
   Clock::time_point last_liveness_check_{};
   Clock::time_point last_problem_log_{};

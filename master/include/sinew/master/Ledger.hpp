@@ -26,8 +26,12 @@ struct DispatcherStats {
   std::uint64_t workers_rejected = 0;
   std::uint64_t workers_expired = 0;
   std::uint64_t tasks_requeued = 0;
-  std::uint64_t tasks_failed = 0;       // gave up after max_attempts
-  std::uint64_t deadlines_missed = 0;   // tasks sent again because the first went unanswered
+  std::uint64_t tasks_failed = 0;      // gave up after max_attempts (or max_silent_losses)
+  std::uint64_t deadlines_missed = 0;  // tasks sent again because the first went unanswered
+  std::uint64_t deadlines_kept =
+      0;  // tasks past their deadline kept by a worker still evaluating them
+  std::uint64_t workers_died = 0;       // sessions ended by evidence that their process died
+  std::uint64_t evaluations_hung = 0;   // tasks a worker's CPU watchdog abandoned
   std::uint64_t workers_dropped = 0;    // sent invalid results: refused for the rest of the run
   std::uint64_t worker_errors = 0;      // OUTCOME_INTERNAL_ERROR answers (charged to the worker)
   std::uint64_t backups_sent = 0;       // copies of a straggler's task sent to an idle worker
@@ -72,7 +76,11 @@ struct TaskKeyHash {
 };
 
 struct LedgerOptions {
+  // Evidence against a task (its worker died or hung evaluating it, or every
+  // worker failed it) that scores it failed; and, apart, the times its
+  // worker may go silent or be cut off while evaluating it.
   std::uint32_t max_attempts = 3;
+  std::uint32_t max_silent_losses = 5;
   // Tasks a proven worker holds beyond its slots: enough for queue_s of its
   // evaluations (from the times it reports), at least 1 and at most
   // prefetch; queue_s 0 means always prefetch.
@@ -82,6 +90,8 @@ struct LedgerOptions {
   // How long a worker may stay silent (heartbeat interval x liveness): a
   // task a stranger alone failed waits this long for another worker.
   std::chrono::milliseconds liveness_window{10000};
+  // The CPU time a worker's watchdog lets one evaluation use.
+  std::chrono::milliseconds evaluation_cpu_limit{600000};
   std::chrono::milliseconds min_task_deadline{30000};
   // A task's deadline before any result has been seen (then ten times the
   // mean turnaround): one wall second per simulated second.
@@ -105,19 +115,32 @@ struct LedgerOptions {
 //   turn, so a short queue spreads over every worker.
 // - Holders are sessions: only a session that was sent a task may answer
 //   it, and an ended session's claims end with it.
-// - A session ending while it holds one task charges that task an attempt
-//   (an unproven session's first loss of a task is forgiven); one holding
-//   several charges none and makes each a suspect, which from then on goes
-//   out alone. A task out of attempts is scored failed.
+// - Only evidence against a task costs it an attempt: its worker's process
+//   died while evaluating it (its supervisor saw it: end(kDied), died()), or
+//   the worker's CPU watchdog abandoned it (abandoned()), or every worker
+//   there failed it. The task charged is the one the session last said it
+//   was evaluating (heartbeats name it), else the one task it held; a
+//   session lost holding several and naming none charges none and makes
+//   each a suspect, which from then on goes out alone. An unproven
+//   session's first loss of a task is forgiven. A task out of attempts is
+//   scored failed.
+// - A session that goes silent, is cut off or says hello again costs its
+//   tasks nothing: they go back to the queue. The task it was evaluating (or
+//   its one task) counts a silent loss; max_silent_losses of them score it
+//   failed, so a task that silences every worker it touches still ends. A
+//   death reported within two liveness windows of the silence turns that
+//   silent loss into an attempt.
 // - A task lost once by an unproven worker waits for a proven one while one
 //   is there.
 // - An invalid result drops its worker for the rest of the run, uncharged
 //   to the task. OUTCOME_INTERNAL_ERROR charges the worker: the task goes to
 //   a worker that has not failed it while one is there; a worker that
 //   failed a task another evaluated is dropped.
-// - A task unanswered past its deadline goes out again; when the queue is
-//   empty, a task whose holder heartbeats instead of evaluating is copied
-//   to an idle worker (a backup). The first valid result wins.
+// - A task unanswered past its deadline goes out again at no cost, unless a
+//   holder's heartbeats say it is evaluating it: then it stays, and becomes
+//   a candidate for a backup. When the queue is empty, such a task, or one
+//   whose holder heartbeats twice without evaluating it, is copied to an
+//   idle worker (a backup). The first valid result wins.
 // - verify_fraction: a chosen share of tasks is evaluated by two sessions
 //   (the second a proven one while one may still give its opinion); a
 //   disagreement goes to a third; the outvoted worker is dropped and every
@@ -141,8 +164,11 @@ class Ledger {
   using Serial = std::uint64_t;  // a session, unique for the pool's life
   using BatchId = std::uint64_t;
 
-  // Why a session ended: a goodbye or a drop blames none of its tasks.
-  enum class Ending { kGoodbye, kDropped, kHelloAgain, kSilent, kUnreachable };
+  // Why a session ended. Only kDied (its process died: a supervisor saw
+  // it) is evidence against the task it was evaluating; silence, a lost
+  // connection or a new hello count a silent loss; a goodbye or a drop
+  // blames none of its tasks.
+  enum class Ending { kGoodbye, kDropped, kHelloAgain, kSilent, kUnreachable, kDied };
   static const char* to_string(Ending why);
 
   // What a result did.
@@ -184,8 +210,17 @@ class Ledger {
 
   // Sessions, as the transport sees them come and go.
   void open(Serial session, std::uint32_t slots, std::string worker_id, TimePoint now);
-  void heartbeat(Serial session);
+  // A heartbeat, naming the task the worker is evaluating (nullptr: none).
+  void heartbeat(Serial session, const v1::TaskId* evaluating);
   void end(Serial session, Ending why, TimePoint now);
+  // Evidence that the session's worker process died (`what`: how, as its
+  // supervisor saw it): an open session ends as kDied; one that ended in
+  // silence within two liveness windows has its silent loss made an
+  // attempt. False if the session is unknown or long gone.
+  bool died(Serial session, const std::string& what, TimePoint now);
+  // The session's worker abandoned `task` (its CPU watchdog fired): the
+  // task is charged an attempt; the session then ends (a goodbye).
+  void abandoned(Serial session, const v1::TaskId& task, TimePoint now);
   bool has_session(Serial session) const { return sessions_.contains(session); }
   int sessions() const { return static_cast<int>(sessions_.size()); }
 
@@ -209,6 +244,13 @@ class Ledger {
   std::vector<v1::Result> take(BatchId batch, TimePoint now);
   // Workers dropped since the last call.
   std::vector<Drop> take_drops();
+  // The session whose result each task of a complete batch has, [i] for
+  // tasks[i] (0: none, as for a task scored failed). Throws sinew::Error for
+  // a batch that is not complete.
+  std::vector<Serial> answered_by(BatchId batch) const;
+  // Sessions outvoted by two others (verify_fraction) since the last call:
+  // their results in batches already taken are for the runs to undo.
+  std::vector<Serial> take_liars();
 
   DispatcherStats& stats() { return stats_; }
   const DispatcherStats& stats() const { return stats_; }
@@ -282,11 +324,15 @@ class Ledger {
 
   // Everything the ledger knows about one task.
   struct TaskState {
-    std::uint32_t attempts = 0;     // attempts started
-    std::vector<Holder> active;     // sessions holding it now
-    std::vector<Serial> holders;    // every session sent it
-    std::vector<Serial> failed_by;  // sessions that answered it with an error
-    TimePoint first_failure{};      // when a worker first failed it
+    std::uint32_t sends = 0;          // times sent (backups aside): numbers TaskId.attempt
+    std::uint32_t charges = 0;        // evidence against it: max_attempts of it score it failed
+    std::uint32_t silent_losses = 0;  // workers gone silent evaluating it
+    std::string evidence;             // of the last charge, for the failure's reason
+    bool overdue = false;             // past its deadline with a worker still evaluating it
+    std::vector<Holder> active;       // sessions holding it now
+    std::vector<Serial> holders;      // every session sent it
+    std::vector<Serial> failed_by;    // sessions that answered it with an error
+    TimePoint first_failure{};        // when a worker first failed it
     std::uint32_t unproven_losses = 0;
     bool suspect = false;  // lost with other tasks by a worker that died: goes out alone
     bool verify = false;   // chosen for verification
@@ -309,12 +355,14 @@ class Ledger {
   struct Session {
     std::uint32_t slots = 1;
     std::string worker_id;
-    std::uint64_t results_ok = 0;  // valid results delivered; 0 means on probation
-    std::uint64_t heartbeats = 0;  // received: a worker is silent while it evaluates
-    std::set<Ref> outstanding;     // tasks it holds
-    std::set<Ref> suspects;        // the suspect ones among them: it gets no more until it answers
-    std::size_t busy = 0;          // slots in use: min(outstanding, slots)
-    double evaluation_s = 0.0;     // moving average of the evaluation times it reports
+    std::uint64_t results_ok = 0;         // valid results delivered; 0 means on probation
+    std::uint64_t heartbeats = 0;         // received
+    std::optional<Ref> evaluating;        // the held task its last heartbeat named
+    bool evaluating_calibration = false;  // its last heartbeat named its calibration task
+    std::set<Ref> outstanding;            // tasks it holds
+    std::set<Ref> suspects;     // the suspect ones among them: it gets no more until it answers
+    std::size_t busy = 0;       // slots in use: min(outstanding, slots)
+    double evaluation_s = 0.0;  // moving average of the evaluation times it reports
     // Calibration: gets no task while vetting.
     bool vetting = false;
     bool trusted = false;
@@ -340,8 +388,16 @@ class Ledger {
   void reindex(Ref ref);                 // after a change to its holders
   void enqueue(Ref ref, bool front);
   void dequeue(Ref ref);
-  void requeue(Ref ref, const std::string& why, bool charge = true);
-  bool charges(const Session& s, Ref ref, Ending why);
+  // What a loss costs the task put back.
+  enum class Cost { kNothing, kAttempt, kSilentLoss };
+  void requeue(Ref ref, const std::string& why, Cost cost);
+  // Whether a session's loss of a task counts against it (an unproven
+  // session's first loss of a task is forgiven).
+  bool counts(const Session& s, Ref ref);
+  // The task a session lost when it ended holding `held`: the one its last
+  // heartbeat named, else its only one.
+  std::optional<Ref> lost_task(const Session& s, const std::vector<Ref>& held) const;
+  void charge_after_silence(Ref ref, const std::string& what);
   bool ready_proven(Serial serial) const;
   bool someone_else_ready(const std::vector<Serial>& excluded) const;
   bool error_charges(Ref ref, const Session& s, TimePoint now);
@@ -360,7 +416,8 @@ class Ledger {
   void punish_liar(Serial serial, const std::string& worker_id, Ref ref, TimePoint now);
   void settle_lone_vote(Ref ref, TimePoint now);
   void drop(Serial serial, const std::string& why, TimePoint now);
-  void warn_if_near_liveness(const Session& s, double wall_seconds);
+  void prune_obituaries(TimePoint now);
+  void warn_if_near_cpu_limit(const Session& s, double wall_seconds);
   void finish(Ref ref);  // a task got its result (or was scored failed)
   bool log_budget(TimePoint now);
   void begin_vetting(Serial serial, Session& s);
@@ -384,11 +441,19 @@ class Ledger {
   std::size_t proven_ = 0;    // sessions with a valid result behind them
   std::set<BatchId> complete_;
   std::vector<Drop> drops_;
+  std::vector<Serial> liars_;  // proven since take_liars()
+  // Sessions that ended in silence, for a while: a death reported late
+  // turns the silent loss of the task they were evaluating into an attempt.
+  struct Obituary {
+    TimePoint ended;
+    std::optional<Ref> lost;
+  };
+  std::map<Serial, Obituary> obituaries_;
   BatchId next_batch_ = 1;
   DispatcherStats stats_;
   double mean_turnaround_s_ = 0.0;  // running mean of send-to-result time
   std::uint64_t turnarounds_ = 0;
-  bool warned_near_liveness_ = false;
+  bool warned_near_cpu_limit_ = false;
   // Busy slot-seconds: integrated at every change of the slots in use.
   double busy_s_ = 0.0;
   std::size_t busy_slots_ = 0;

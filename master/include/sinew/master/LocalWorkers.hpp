@@ -3,6 +3,7 @@
 #include <sys/types.h>
 
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -28,8 +29,15 @@ class LocalWorkers {
   LocalWorkers& operator=(const LocalWorkers&) = delete;
 
   void start(int count);
-  // Collects exited workers and starts replacements; cheap, call often.
-  void reap();
+  // A worker that exited on its own (not killed by kill_silent()): the
+  // evidence the master needs to charge the task it was evaluating.
+  struct Exit {
+    pid_t pid = 0;
+    std::string what;  // "killed by signal 6", "exited with status 3"
+  };
+  // Collects exited workers and starts replacements; returns those that
+  // exited on their own. Cheap, call often.
+  std::vector<Exit> reap();
   // Kills (SIGKILL) the worker with this pid, if it is one of ours, so that
   // reap() starts another: for a worker the master found silent past its
   // liveness (stopped, or blocked without using CPU time, which its own
@@ -48,6 +56,7 @@ class LocalWorkers {
   std::filesystem::path log_dir_;
   std::vector<std::string> extra_args_;
   std::vector<pid_t> pids_;  // index = worker number; 0 if not running
+  std::set<pid_t> killed_;   // by kill_silent(), not yet reaped
   int restarts_ = 0;
 };
 

@@ -73,6 +73,10 @@ struct RunSummary {
   std::uint32_t best_generation = 0;
   bool interrupted = false;
   bool solved = false;  // the last generation had a solver (benchmark tasks)
+  // Times the run went back to undo a worker proven to have lied, and the
+  // generations it did again for it (docs/reliability.md, "A liar undone").
+  int went_back = 0;
+  std::uint32_t generations_redone = 0;
 };
 
 // Creates the run directory, or throws sinew::Error naming it if it cannot be

@@ -9,6 +9,7 @@
 
 #include "sinew/common/Random.hpp"
 #include "sinew/master/Evolver.hpp"
+#include "sinew/master/Provenance.hpp"
 #include "sinew/master/Run.hpp"
 #include "sinew/master/RunRecorder.hpp"
 #include "sinew/v1/checkpoint.pb.h"
@@ -34,6 +35,8 @@ struct PoolSample {
 //   combine     trials into one result per individual; failures noted
 //   solve test  champion-tested tasks: a second batch of one  -> deliver()
 //   record      CSV rows, champions, the checkpoint, timings, progress
+//   go back     a worker proven to have lied gave results to a generation
+//               recorded: the run returns to that generation  <- undo()
 //
 // The loop never evaluates anything itself: it hands out a batch and waits
 // to be given its results, so one front end runs it alone
@@ -54,16 +57,29 @@ class RunLoop {
 
   bool finished() const { return finished_; }
   // The batch the run waits for: a generation's tasks (individual i's trial
-  // k is task i x trials + k) or its champion's solve test. Empty once finished.
-  const std::vector<v1::Task>& batch() const { return in_solve_test_ ? solve_test_ : tasks_; }
+  // k is task i x trials + k) or its champion's solve test, but for those
+  // whose results it kept from before it went back (undo()). Never empty
+  // until the run is finished.
+  const std::vector<v1::Task>& batch() const;
   // The generation the batch belongs to (a study serves the oldest first).
   std::uint32_t generation() const { return generation_; }
 
-  // The results of batch(), results[i] for batch()[i]. Runs the stages up
-  // to the next batch: combine, the solve test's batch if one is due, else
-  // record, breed and make_tasks. Throws sinew::Error if every evaluation
-  // of a generation failed (nothing to select from).
-  void deliver(std::vector<v1::Result> results, const PoolSample& pool = {});
+  // The results of batch(), results[i] for batch()[i], and the workers
+  // that gave them, sources[i] for results[i] (as the pool names them; empty
+  // if it does not). Runs the stages up to the next batch: combine, the
+  // solve test's batch if one is due, else record, breed and make_tasks;
+  // or, after undo(), go back. Throws sinew::Error if every evaluation of a
+  // generation failed (nothing to select from).
+  void deliver(std::vector<v1::Result> results, const PoolSample& pool = {},
+               std::span<const std::uint64_t> sources = {});
+  // The worker `source` (as deliver()'s sources name it) was proven to have
+  // lied (dispatch.verify_fraction): the run forgets its results and, at the
+  // next deliver(), goes back to the first generation it gave a result to
+  // (its files cut there) and goes on without it, reusing the results it
+  // keeps of the others. Its outputs then equal an honest run's. Nothing if
+  // the run is finished, keeps no provenance (verify_fraction 0, or no run
+  // directory) or never had a result of that worker.
+  void undo(std::uint64_t source);
   // The front end sent batch() to be evaluated (timings.csv measures a
   // batch from here to its deliver()).
   void submitted(const PoolSample& pool = {});
@@ -89,6 +105,19 @@ class RunLoop {
   void make_solve_test();
   void record(const std::optional<v1::Result>& solve_test);
   void keep_state(std::uint32_t gen);
+  // The stages after a batch's results, full (every task of batch_source()).
+  void apply(std::vector<v1::Result> results, const PoolSample& pool);
+  // The tasks the batch in hand is made of: the generation's, or its solve test.
+  const std::vector<v1::Task>& batch_source() const {
+    return in_solve_test_ ? solve_test_ : tasks_;
+  }
+  // Fills results_in_hand_ with the results kept for the batch in hand, and
+  // pending_ with the tasks left to evaluate.
+  void take_kept_results();
+  // Stage "go back" (undo()): the run returns to the nearest state kept at
+  // or before `generation`, its files cut there.
+  void go_back(std::uint32_t generation);
+  void restore(const Provenance::State& state);
   v1::ChampionRecord champion_record(std::uint32_t individual, const v1::Result& result) const;
 
   v1::ExperimentConfig config_;
@@ -116,6 +145,19 @@ class RunLoop {
   std::vector<v1::Task> tasks_;       // the generation's
   std::vector<v1::Task> solve_test_;  // its champion's solve test, when due
   bool in_solve_test_ = false;
+
+  // Provenance (dispatch.verify_fraction > 0 and a run directory): where
+  // results came from, to undo a liar. Off, the batch is batch_source().
+  bool provenance_on_ = false;
+  Provenance provenance_;
+  std::optional<std::uint32_t> go_back_to_;  // set by undo(), acted on by deliver()
+  // Of the batch in hand: results kept from before going back, by task;
+  // their sources; and the tasks left to evaluate (batch() when any was kept).
+  std::vector<std::optional<v1::Result>> results_in_hand_;
+  std::vector<std::uint64_t> sources_in_hand_;
+  std::vector<std::size_t> pending_index_;
+  std::vector<v1::Task> pending_;
+  bool partial_ = false;             // some results of the batch in hand were kept
   std::vector<v1::Result> results_;  // combined, individual order
   std::size_t trial_results_ = 0;    // evaluations of the generation
 

@@ -49,11 +49,19 @@ class TaskPool : public BatchEvaluator {
   // The results of a complete batch, results[i] for its tasks[i], ids as
   // submitted; the pool forgets the batch.
   virtual std::vector<v1::Result> take(BatchId batch) = 0;
+  // The worker that gave each result of a complete batch not yet taken,
+  // [i] for tasks[i] (0: none, as for a task scored failed); empty if the
+  // pool does not tell (an in-process pool).
+  virtual std::vector<std::uint64_t> sources(BatchId) const { return {}; }
 
   // busy_seconds() (BatchEvaluator): a pool counts them, for utilisation.
 
   // BatchEvaluator: submit at priority 0, wait until complete, take.
   std::vector<v1::Result> evaluate(std::span<const v1::Task> tasks) override;
+  std::vector<std::uint64_t> last_sources() const override { return last_sources_; }
+
+ private:
+  std::vector<std::uint64_t> last_sources_;  // of evaluate()'s batch
 };
 
 }  // namespace sinew::master
