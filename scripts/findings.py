@@ -809,7 +809,7 @@ def budget_sections(findings, results):
         out.append("")
         if not levels:
             out.append(f"No budget follow-up is committed yet: `scripts/budget-studies.sh {b['script_name']}` "
-                       f"writes them to `docs/results/{b['folder']}/gN/`, and this section then "
+                       f"writes them to `docs/results/{b['folder']}`, a folder per budget, and this section then "
                        f"gives each one's figures.")
             out.append("")
             continue

@@ -223,7 +223,11 @@ const std::vector<Plan>& study_plans() {
       Plan{"chapter7/hexapod.plan.yaml", neat_short(4), 3},
       Plan{"chapter8/worm.plan.yaml", neat_short(4), 36},
       Plan{"studies/hexapod_reduced.plan.yaml", neat_short(4), 3},
-      Plan{"studies/worm_reduced.plan.yaml", neat_short(4), 12}};
+      Plan{"studies/worm_reduced.plan.yaml", neat_short(4), 12},
+      Plan{"studies/worm_budget.plan.yaml", neat_short(4), 6},
+      Plan{"studies/hopper_budget.plan.yaml",
+           {"--set", "ga.population=4", "--set", "scenario.duration=0.2"},
+           2}};
   return plans;
 }
 
