@@ -37,8 +37,8 @@
 #include "sinew/common/Protocol.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
-#include "sinew/master/Dashboard.hpp"
-#include "sinew/master/Dispatcher.hpp"
+#include "sinew/master/dashboard/Dashboard.hpp"
+#include "sinew/master/dispatch/Dispatcher.hpp"
 
 namespace sinew::bench {
 namespace {
@@ -90,7 +90,7 @@ struct Workload {
   std::vector<v1::Task> tasks;
 };
 
-// Tasks as the run loop makes them (master/src/Run.cpp): id, genome, seed.
+// Tasks as the run loop makes them (master/src/run/Run.cpp): id, genome, seed.
 v1::Task make_task(std::uint32_t generation, std::uint32_t individual, const v1::Genome& genome) {
   v1::Task t;
   t.mutable_id()->set_generation(generation);
@@ -490,7 +490,7 @@ Measurement measure(int connections, Workload& w, const Options& o) {
       dashboard = std::make_unique<master::Dashboard>(dash);
       d_opts.on_tick = [&] {
         if (published != nullptr)
-          dashboard->publish_dispatch(*published);
+          dashboard->publish_pool(published->snapshot());
       };
     }
     master::Dispatcher d(d_opts, w.scenario);

@@ -18,8 +18,8 @@
 #include "sinew/common/Random.hpp"
 #include "sinew/common/neat/Genome.hpp"
 #include "sinew/common/neat/Network.hpp"
-#include "sinew/master/neat/Mutation.hpp"
-#include "sinew/master/neat/Neat.hpp"
+#include "sinew/master/evolution/neat/Mutation.hpp"
+#include "sinew/master/evolution/neat/Neat.hpp"
 
 namespace {
 

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "sinew/common/Random.hpp"
-#include "sinew/master/RunRecorder.hpp"
+#include "sinew/master/run/RunRecorder.hpp"
 
 namespace {
 

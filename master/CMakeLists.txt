@@ -1,74 +1,76 @@
-# The master, in three layers (docs/architecture.md), each its own library
-# so the build keeps them apart:
-#   sinew_evolution  populations and their operators (GA, NEAT, hybrids):
-#                    pure functions of their state and an Rng
-#   sinew_run        the run loop and everything a run or study writes and
-#                    reads, over any TaskPool; statistics and reports
-#   sinew_transport  the ZeroMQ dispatcher (a TaskPool) and local workers
-# Neither of the first two links ZeroMQ; sinew-no-sockets (below) proves it.
+# The master, in folders that show its layers (docs/architecture.md), each
+# folder one library with one job; the arrows between them run downward only
+# (tests/layering/check_layers.py checks every #include):
+#
+#   app        the command line: one file per command
+#   dashboard  the live HTTP view of a running master
+#   dispatch   the ZeroMQ transport: sessions, the fault ledger, local workers
+#   study      studies: plans, many runs on one pool, summaries and tests
+#   analysis   the dissertation's analyses of finished runs (fins, tails)
+#   report     HTML reports of runs and studies
+#   run        one run: its loop in named stages and its directory
+#   evolution  populations and their operators (GA, NEAT): pure functions of state and an Rng
+#   pool       where a generation's tasks are evaluated: the interface, and in process
+#   stats      statistics of samples
+#
+# Nothing below dispatch links ZeroMQ; sinew-no-sockets (below) proves it.
 # The master never links ODE.
-set(src ${CMAKE_CURRENT_SOURCE_DIR}/src)
-file(GLOB SINEW_EVOLUTION_SOURCES CONFIGURE_DEPENDS ${src}/ga/*.cpp ${src}/neat/*.cpp)
-add_library(sinew_evolution STATIC ${src}/Evolver.cpp ${SINEW_EVOLUTION_SOURCES})
-target_include_directories(sinew_evolution PUBLIC include PRIVATE src)
-target_link_libraries(sinew_evolution PUBLIC sinew_common)
+set(master_include ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set(master_src ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
-add_library(sinew_run STATIC
-    ${src}/Calibration.cpp
-    ${src}/Csv.cpp
-    ${src}/FinAnalysis.cpp
-    ${src}/InProcessPool.cpp
-    ${src}/Provenance.cpp
-    ${src}/Report.cpp
-    ${src}/Run.cpp
-    ${src}/RunLoop.cpp
-    ${src}/RunRecorder.cpp
-    ${src}/Stats.cpp
-    ${src}/Study.cpp
-    ${src}/StudyRunner.cpp
-    ${src}/TailAnalysis.cpp
-    ${src}/TaskPool.cpp)
-target_include_directories(sinew_run PUBLIC include PRIVATE src)
-target_link_libraries(sinew_run PUBLIC sinew_evolution)
-# Statistics (Stats.cpp): Student's t and Fisher's F from Boost.Math, least
-# squares from Eigen; both header-only.
+# sinew_master_library(NAME FOLDER [PUBLIC libs...] [PRIVATE libs...]): the
+# library of one folder, every .cpp of master/src/FOLDER (and below).
+function(sinew_master_library name folder)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "PUBLIC;PRIVATE")
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${master_src}/${folder}/*.cpp)
+  add_library(${name} STATIC ${sources})
+  target_include_directories(${name} PUBLIC ${master_include} PRIVATE ${master_src})
+  target_link_libraries(${name} PUBLIC ${arg_PUBLIC} PRIVATE ${arg_PRIVATE})
+endfunction()
+
 find_package(Boost 1.74 REQUIRED)
-target_link_libraries(sinew_run PRIVATE Boost::headers Eigen3::Eigen)
+find_package(nlohmann_json 3 REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
-add_library(sinew_transport STATIC ${src}/Dispatcher.cpp ${src}/Ledger.cpp
-    ${src}/LedgerCalibration.cpp ${src}/LocalWorkers.cpp)
-target_include_directories(sinew_transport PUBLIC include PRIVATE src)
-target_link_libraries(sinew_transport PUBLIC sinew_run sinew_curve PkgConfig::ZMQ Threads::Threads)
+sinew_master_library(sinew_stats stats PUBLIC sinew_common PRIVATE Boost::headers Eigen3::Eigen)
+sinew_master_library(sinew_evolution evolution PUBLIC sinew_common)
+sinew_master_library(sinew_pool pool PUBLIC sinew_common)
+sinew_master_library(sinew_run run PUBLIC sinew_evolution sinew_pool sinew_stats)
+sinew_master_library(sinew_study study PUBLIC sinew_run)
+sinew_master_library(sinew_analysis analysis PUBLIC sinew_run)
+sinew_master_library(sinew_report report PUBLIC sinew_study PRIVATE nlohmann_json::nlohmann_json)
+sinew_master_library(sinew_dispatch dispatch PUBLIC sinew_pool sinew_curve PkgConfig::ZMQ
+                     Threads::Threads)
+# The dashboard: an HTTP server (Debian's cpp-httplib) on a thread of its own.
+sinew_master_library(sinew_dashboard dashboard PUBLIC sinew_report
+                     PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 
-# All of the master, for its programs and tests.
+# All of the master but its command line, for its programs, tests and benchmarks.
 add_library(sinew_master INTERFACE)
-target_link_libraries(sinew_master INTERFACE sinew_transport)
+target_link_libraries(sinew_master INTERFACE sinew_study sinew_analysis sinew_report sinew_dispatch
+                                             sinew_dashboard)
 
 # The algorithms and the run loop never see a socket, and the build says so:
-# this program links every object of sinew_evolution and sinew_run (whole
-# archives, not only what main uses) without ZeroMQ or the transport, so
-# one call from them into libzmq or the Dispatcher fails the build.
+# this program links every object of the folders below dispatch (whole
+# archives, not only what main uses) without ZeroMQ or the transport, so one
+# call from them into libzmq or the Dispatcher fails the build.
 add_executable(sinew-no-sockets cmake/NoSockets.cpp)
 target_link_libraries(sinew-no-sockets PRIVATE
-    -Wl,--whole-archive $<TARGET_FILE:sinew_run> $<TARGET_FILE:sinew_evolution>
-    -Wl,--no-whole-archive sinew_common)
-add_dependencies(sinew-no-sockets sinew_run sinew_evolution)
+    -Wl,--whole-archive $<TARGET_FILE:sinew_report> $<TARGET_FILE:sinew_analysis>
+    $<TARGET_FILE:sinew_study> $<TARGET_FILE:sinew_run> $<TARGET_FILE:sinew_evolution>
+    $<TARGET_FILE:sinew_pool> $<TARGET_FILE:sinew_stats> -Wl,--no-whole-archive
+    sinew_common Boost::headers nlohmann_json::nlohmann_json)
+add_dependencies(sinew-no-sockets sinew_report sinew_analysis sinew_study sinew_run
+                 sinew_evolution sinew_pool sinew_stats)
 
-# The live dashboard (docs/dashboard.md): an HTTP server (Debian's
-# cpp-httplib) on a thread of its own, in front of the run; the layers
-# above never link it.
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-add_library(sinew_dashboard STATIC ${src}/Dashboard.cpp)
-target_include_directories(sinew_dashboard PUBLIC include PRIVATE src)
-target_link_libraries(sinew_dashboard PUBLIC sinew_transport
-    PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
-
-add_executable(sinew src/main_master.cpp)
-target_link_libraries(sinew PRIVATE sinew_master sinew_dashboard sinew_cli)
-
-# NEAT's benchmark studies, in process (docs/neat.md). The tasks are plain
-# C++ without ODE, so linking them here keeps the master free of physics.
-add_executable(sinew-neat-bench src/main_neat_bench.cpp)
+# The command line (app/): sinew, and NEAT's benchmark studies in process
+# (docs/neat.md; the tasks are plain C++ without ODE, so linking them here
+# keeps the master free of physics).
+add_executable(sinew ${master_src}/app/main.cpp)
+target_include_directories(sinew PRIVATE ${master_src})
+target_link_libraries(sinew PRIVATE sinew_master sinew_cli)
+add_executable(sinew-neat-bench ${master_src}/app/neat_bench.cpp)
+target_include_directories(sinew-neat-bench PRIVATE ${master_src})
 target_link_libraries(sinew-neat-bench PRIVATE sinew_run sinew_tasks sinew_cli)
 target_compile_definitions(sinew-neat-bench PRIVATE
     SINEW_BENCHMARK_CONFIGS="${PROJECT_SOURCE_DIR}/configs/benchmarks")
@@ -78,8 +80,6 @@ target_compile_definitions(sinew-neat-bench PRIVATE
 # (scripts/setup.sh runs `npm ci`) are built into the program, so a report
 # is one file that opens offline, from a build folder or an installed copy.
 option(SINEW_REPORT "Build the report's page and browser libraries into sinew (needs web/node_modules)" ON)
-find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(sinew_run PRIVATE nlohmann_json::nlohmann_json)
 set(SINEW_WEB_DIR ${PROJECT_SOURCE_DIR}/web)
 set(report_assets "")
 set(report_files "")
@@ -114,5 +114,4 @@ add_custom_command(
   DEPENDS ${report_files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedAssets.cmake
   COMMENT "Embedding the report's page and libraries"
   VERBATIM)
-file(GLOB report_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cpp)
-target_sources(sinew_run PRIVATE ${report_sources} ${report_source})
+target_sources(sinew_report PRIVATE ${report_source})

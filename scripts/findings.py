@@ -59,7 +59,7 @@ class FindingsError(Exception):
 
 
 # ---------------------------------------------------------------- statistics
-# The rank-sum test is Sinew's own (master/src/Stats.cpp, as R's wilcox.test):
+# The rank-sum test is Sinew's own (master/src/stats/Stats.cpp, as R's wilcox.test):
 # exact without ties below 50 a side, else the normal approximation with the
 # tie correction and a continuity correction of 0.5.
 

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "sinew/common/Scenario.hpp"
-#include "sinew/master/InProcessPool.hpp"
+#include "sinew/master/pool/InProcessPool.hpp"
 #include "sinew/worker/Simulation.hpp"
 
 namespace sinew::test {

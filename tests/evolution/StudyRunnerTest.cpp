@@ -9,8 +9,8 @@
 
 #include "evolution/PhysicsPool.hpp"
 #include "sinew/common/Config.hpp"
-#include "sinew/master/Run.hpp"
-#include "sinew/master/StudyRunner.hpp"
+#include "sinew/master/run/Run.hpp"
+#include "sinew/master/study/StudyRunner.hpp"
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"
 

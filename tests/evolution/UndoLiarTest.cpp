@@ -10,7 +10,7 @@
 
 #include "evolution/PhysicsPool.hpp"
 #include "sinew/common/Config.hpp"
-#include "sinew/master/Run.hpp"
+#include "sinew/master/run/Run.hpp"
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"
 

@@ -7,8 +7,8 @@
 
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
-#include "sinew/master/Calibration.hpp"
-#include "sinew/master/Ledger.hpp"
+#include "sinew/master/dispatch/Ledger.hpp"
+#include "sinew/master/run/Calibration.hpp"
 #include "support/TestPaths.hpp"
 
 namespace sinew::master {

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sinew/common/Error.hpp"
-#include "sinew/master/Dashboard.hpp"
+#include "sinew/master/dashboard/Dashboard.hpp"
 #include "support/TestPaths.hpp"
 
 namespace sinew::master {

@@ -27,7 +27,7 @@
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Protocol.hpp"
 #include "sinew/common/Scenario.hpp"
-#include "sinew/master/Dispatcher.hpp"
+#include "sinew/master/dispatch/Dispatcher.hpp"
 #include "support/Forged.hpp"
 
 namespace sinew::master {

@@ -12,7 +12,7 @@
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Scenario.hpp"
-#include "sinew/master/Evolver.hpp"
+#include "sinew/master/evolution/Evolver.hpp"
 
 namespace sinew::master {
 namespace {

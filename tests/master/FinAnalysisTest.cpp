@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "sinew/common/Error.hpp"
-#include "sinew/master/FinAnalysis.hpp"
-#include "sinew/master/Stats.hpp"
+#include "sinew/master/analysis/FinAnalysis.hpp"
+#include "sinew/master/stats/Stats.hpp"
 
 namespace sinew::master {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "sinew/common/Dmm.hpp"
 #include "sinew/common/Error.hpp"
-#include "sinew/master/ga/GeneticAlgorithm.hpp"
+#include "sinew/master/evolution/ga/GeneticAlgorithm.hpp"
 
 namespace sinew::ga {
 namespace {

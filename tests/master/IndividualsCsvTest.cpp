@@ -12,7 +12,7 @@
 
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Results.hpp"
-#include "sinew/master/RunRecorder.hpp"
+#include "sinew/master/run/RunRecorder.hpp"
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"
 

@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "sinew/common/Error.hpp"
-#include "sinew/master/Ledger.hpp"
+#include "sinew/master/dispatch/Ledger.hpp"
 
 namespace sinew::master {
 namespace {

@@ -10,8 +10,8 @@
 
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Random.hpp"
-#include "sinew/master/neat/Champion.hpp"
-#include "sinew/master/neat/Neat.hpp"
+#include "sinew/master/evolution/neat/Champion.hpp"
+#include "sinew/master/evolution/neat/Neat.hpp"
 
 namespace sinew::neat {
 namespace {

@@ -13,7 +13,7 @@
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Random.hpp"
 #include "sinew/common/neat/Network.hpp"
-#include "sinew/master/neat/Neat.hpp"
+#include "sinew/master/evolution/neat/Neat.hpp"
 
 namespace sinew::neat {
 namespace {

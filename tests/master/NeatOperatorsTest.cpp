@@ -12,11 +12,11 @@
 #include "sinew/common/Random.hpp"
 #include "sinew/common/neat/Genome.hpp"
 #include "sinew/common/neat/Network.hpp"
-#include "sinew/master/neat/Crossover.hpp"
-#include "sinew/master/neat/Distance.hpp"
-#include "sinew/master/neat/InnovationHistory.hpp"
-#include "sinew/master/neat/Mutation.hpp"
-#include "sinew/master/neat/Settings.hpp"
+#include "sinew/master/evolution/neat/Crossover.hpp"
+#include "sinew/master/evolution/neat/Distance.hpp"
+#include "sinew/master/evolution/neat/InnovationHistory.hpp"
+#include "sinew/master/evolution/neat/Mutation.hpp"
+#include "sinew/master/evolution/neat/Settings.hpp"
 
 namespace sinew::neat {
 namespace {

@@ -11,7 +11,7 @@
 #include <set>
 
 #include "sinew/common/Error.hpp"
-#include "sinew/master/Report.hpp"
+#include "sinew/master/report/Report.hpp"
 #include "sinew/v1/replay.pb.h"
 #include "sinew/v1/wire.pb.h"
 #include "support/Process.hpp"

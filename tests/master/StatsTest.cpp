@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "sinew/master/Stats.hpp"
+#include "sinew/master/stats/Stats.hpp"
 
 namespace sinew::stats {
 namespace {

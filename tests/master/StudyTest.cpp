@@ -7,7 +7,7 @@
 #include <set>
 
 #include "sinew/common/Error.hpp"
-#include "sinew/master/Study.hpp"
+#include "sinew/master/study/Study.hpp"
 #include "sinew/v1/checkpoint.pb.h"
 #include "support/TestPaths.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sinew/master/TailAnalysis.hpp"
+#include "sinew/master/analysis/TailAnalysis.hpp"
 
 namespace sinew::master {
 namespace {

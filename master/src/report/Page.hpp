@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sinew/master/Csv.hpp"
+#include "sinew/master/run/Csv.hpp"
 #include "sinew/v1/wire.pb.h"
 
 namespace sinew::master::report {

@@ -9,7 +9,7 @@
 
 #include "report/Page.hpp"
 #include "sinew/common/Error.hpp"
-#include "sinew/master/Stats.hpp"
+#include "sinew/master/stats/Stats.hpp"
 
 namespace sinew::master::report {
 namespace {
