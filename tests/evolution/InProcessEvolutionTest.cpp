@@ -12,6 +12,7 @@
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/master/run/Run.hpp"
+#include "sinew/master/run/RunDirectory.hpp"
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"
 

@@ -10,6 +10,7 @@
 #include "evolution/PhysicsPool.hpp"
 #include "sinew/common/Config.hpp"
 #include "sinew/master/run/Run.hpp"
+#include "sinew/master/run/RunDirectory.hpp"
 #include "sinew/master/study/StudyRunner.hpp"
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"

@@ -11,6 +11,7 @@
 #include "evolution/PhysicsPool.hpp"
 #include "sinew/common/Config.hpp"
 #include "sinew/master/run/Run.hpp"
+#include "sinew/master/run/RunDirectory.hpp"
 #include "support/Process.hpp"
 #include "support/TestPaths.hpp"
 

@@ -7,6 +7,7 @@
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/master/run/Run.hpp"
+#include "sinew/master/run/RunDirectory.hpp"
 #include "sinew/v1/checkpoint.pb.h"
 
 namespace sinew::master {

@@ -12,6 +12,7 @@
 #include "sinew/common/Error.hpp"
 #include "sinew/master/run/Csv.hpp"
 #include "sinew/master/run/Run.hpp"
+#include "sinew/master/run/RunDirectory.hpp"
 #include "sinew/master/stats/Stats.hpp"
 
 namespace sinew::master {

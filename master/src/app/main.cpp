@@ -33,7 +33,10 @@
 #include "sinew/master/report/Report.hpp"
 #include "sinew/master/run/Calibration.hpp"
 #include "sinew/master/run/Run.hpp"
+#include "sinew/master/run/RunDirectory.hpp"
+#include "sinew/master/run/RunFiles.hpp"
 #include "sinew/master/study/Study.hpp"
+#include "sinew/master/study/StudyFiles.hpp"
 #include "sinew/master/study/StudyRunner.hpp"
 
 namespace {
@@ -333,36 +336,37 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
   pool.show_on(dashboard.get());
   if (!resuming)
     master::prepare_run_directory(dir, config);
-  setup_logging("sinew", parse_log_level(a.log_level), dir / "log.txt");
+  setup_logging("sinew", parse_log_level(a.log_level), master::RunFiles(dir).log());
   spdlog::info("run {}: {} generations of {} ({}, {}), seed {}", dir.string(), config.generations(),
                config.has_neat() ? config.neat().population() : config.ga().population(),
                config.name(), config.has_neat() ? "NEAT" : "GA", config.seed());
   if (config.dispatch().calibrate())
-    pool.calibrate({master::calibration_task(config)}, dir / "calibration.json");
-  pool.start(dir / "workers");
+    pool.calibrate({master::calibration_task(config)}, master::RunFiles(dir).calibration());
+  pool.start(master::RunFiles(dir).workers());
 
   master::RunOptions run_opts;
   run_opts.out_dir = dir;
   run_opts.resume = resuming;
   {
     const bool network = config.has_neat();
-    run_opts.on_generation = [network, quiet = a.quiet,
-                              dashboard = dashboard.get()](const master::GenerationReport& r) {
-      if (dashboard != nullptr)
-        dashboard->publish_generation(r);
-      if (quiet)
-        return;
-      const std::string shape =
-          network ? fmt::format("  ({} links, {} hidden, {} species{})", r.connections,
-                                r.hidden_nodes, r.species, r.solved > 0 ? ", solved" : "")
-                  : std::string();
-      spdlog::info(
-          "gen {:>{}} ({}/{})  best {:.5g}{}  mean {:.5g}  {:.1f} evals/s  {} worker{}  "
-          "{} left",
-          r.generation, std::to_string(r.generations - 1).size(), r.generation + 1, r.generations,
-          r.best, shape, r.mean, r.evaluations_per_second, r.workers, r.workers == 1 ? "" : "s",
-          hms(r.remaining_seconds));
-    };
+    run_opts.observers.push_back(master::observe_generations(
+        [network, quiet = a.quiet, dashboard = dashboard.get()](const master::GenerationReport& r,
+                                                                const master::GenerationView&) {
+          if (dashboard != nullptr)
+            dashboard->publish_generation(r);
+          if (quiet)
+            return;
+          const std::string shape =
+              network ? fmt::format("  ({} links, {} hidden, {} species{})", r.connections,
+                                    r.hidden_nodes, r.species, r.solved > 0 ? ", solved" : "")
+                      : std::string();
+          spdlog::info(
+              "gen {:>{}} ({}/{})  best {:.5g}{}  mean {:.5g}  {:.1f} evals/s  {} worker{}  "
+              "{} left",
+              r.generation, std::to_string(r.generations - 1).size(), r.generation + 1,
+              r.generations, r.best, shape, r.mean, r.evaluations_per_second, r.workers,
+              r.workers == 1 ? "" : "s", hms(r.remaining_seconds));
+        }));
   }
   const master::RunSummary summary = master::run_experiment(config, pool.dispatcher(), run_opts);
   pool.close(summary.interrupted ? "run interrupted" : "run finished");
@@ -380,8 +384,8 @@ int execute_run(const v1::ExperimentConfig& config, const fs::path& dir, bool re
   std::cout << "results: " << dir.string() << "\n"
             << "best fitness " << summary.best_fitness << " (generation " << summary.best_generation
             << ")\n"
-            << "check the champion: sinew-eval --config " << (dir / "config.yaml").string()
-            << " --champion " << (dir / "champions" / "best.json").string() << "\n";
+            << "check the champion: sinew-eval --config " << master::RunFiles(dir).config().string()
+            << " --champion " << master::RunFiles(dir).best().string() << "\n";
   return 0;
 }
 
@@ -445,7 +449,7 @@ int run_study_runs(const std::vector<master::StudyRun>& runs, const v1::Experime
     files.rlim_cur = files.rlim_max;
     ::setrlimit(RLIMIT_NOFILE, &files);
   }
-  setup_logging("sinew", parse_log_level(a.run.log_level), out / "log.txt");
+  setup_logging("sinew", parse_log_level(a.run.log_level), master::RunFiles(out).log());
   if (runs.front().config.dispatch().calibrate()) {
     // One calibration task per scenario of the study (a treatment may
     // change the robot or the world), from its first run.
@@ -457,9 +461,9 @@ int run_study_runs(const std::vector<master::StudyRun>& runs, const v1::Experime
       if (seen.insert(hash).second)
         tasks.push_back(master::calibration_task(r.config, hash));
     }
-    pool.calibrate(std::move(tasks), out / "calibration.json");
+    pool.calibrate(std::move(tasks), master::RunFiles(out).calibration());
   }
-  pool.start(out / "workers");
+  pool.start(master::RunFiles(out).workers());
   master::StudyRunOptions options;
   options.concurrent_runs = a.concurrent_runs ? *a.concurrent_runs : plan.concurrent_runs();
   const std::size_t width = std::to_string(runs.size()).size();
@@ -478,8 +482,11 @@ int run_study_runs(const std::vector<master::StudyRun>& runs, const v1::Experime
     spdlog::error("[{:>{}}/{}] {} failed: {}", i + 1, width, runs.size(), name(i), why);
   };
   if (dashboard) {
-    options.on_generation = [&dashboard](std::size_t i, const master::GenerationReport& g) {
-      dashboard->publish_run_generation(i, g);
+    options.observe_run = [&dashboard](std::size_t i) {
+      return master::observe_generations(
+          [&dashboard, i](const master::GenerationReport& g, const master::GenerationView&) {
+            dashboard->publish_run_generation(i, g);
+          });
     };
   }
   if (!a.run.quiet || dashboard) {
@@ -550,8 +557,9 @@ int command_experiment(const StudyArgs& a) {
       return code;
   }
   std::cout << master::write_study_summary(out, runs) << "\nwrote "
-            << (out / "summary.csv").string() << ", " << (out / "curves.csv").string() << " and "
-            << (out / "comparison.md").string() << "\n";
+            << master::StudyFiles(out).summary().string() << ", "
+            << master::StudyFiles(out).curves().string() << " and "
+            << master::StudyFiles(out).comparison().string() << "\n";
   return code;
 }
 

@@ -37,6 +37,7 @@
 #include "sinew/master/evolution/Evolver.hpp"
 #include "sinew/master/pool/InProcessPool.hpp"
 #include "sinew/master/run/Run.hpp"
+#include "sinew/master/run/RunDirectory.hpp"
 #include "sinew/master/stats/Stats.hpp"
 #include "sinew/tasks/Task.hpp"
 
@@ -317,7 +318,10 @@ RunResult run_one(const Study& study, std::uint64_t seed) {
       });
   RunResult result;
   master::RunOptions options;  // no out_dir: no files
-  options.observe = [&](const master::GenerationView& g) { observe(study, seed, g, result); };
+  options.observers.push_back(master::observe_generations(
+      [&](const master::GenerationReport&, const master::GenerationView& g) {
+        observe(study, seed, g, result);
+      }));
   master::run_experiment(config, pool, options);
   return result;
 }

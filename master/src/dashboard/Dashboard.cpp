@@ -21,6 +21,7 @@
 #include "report/Assets.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/master/report/Report.hpp"
+#include "sinew/master/run/RunFiles.hpp"
 
 namespace sinew::master {
 namespace {
@@ -274,7 +275,7 @@ Json Dashboard::State::workers_json() {
 // files are now. Runs on a server thread: the run goes on meanwhile.
 ReportView Dashboard::State::build_page() {
   if (options.runs.empty()) {
-    if (!fs::exists(options.dir / "generations.csv")) {
+    if (!fs::exists(RunFiles(options.dir).generations())) {
       return report_notice("Run " + options.name,
                            "No generation recorded yet: the charts appear with generation 0.");
     }

@@ -14,6 +14,7 @@
 
 #include "report/Page.hpp"
 #include "sinew/common/Error.hpp"
+#include "sinew/master/run/RunFiles.hpp"
 #include "sinew/v1/replay.pb.h"
 
 namespace sinew::master::report {
@@ -24,9 +25,9 @@ namespace fs = std::filesystem;
 constexpr const char* kFormat = "sinew recording 1";
 
 std::string make_command(const fs::path& dir) {
-  return "sinew-eval --config " + (dir / "config.yaml").string() + " --champion " +
-         (dir / "champions" / "best.json").string() + " --replay " +
-         (dir / "replay.html").string() + " --record " + (dir / "replay.json").string();
+  return "sinew-eval --config " + RunFiles(dir).config().string() + " --champion " +
+         RunFiles(dir).best().string() + " --replay " + RunFiles(dir).replay_page().string() +
+         " --record " + RunFiles(dir).replay_record().string();
 }
 
 v1::Recording read_recording(const fs::path& file) {
@@ -151,7 +152,7 @@ void square_axes(Json& spec, const double (&box)[4]) {
 
 Section gait_section(const fs::path& dir, const v1::ChampionRecord& champion, Json& datasets) {
   Section s{"gait", "The champion's gait and replay", "", "", {}};
-  const fs::path file = dir / "replay.json";
+  const fs::path file = RunFiles(dir).replay_record();
   if (!fs::exists(file)) {
     s.text =
         "No recording of the champion in this directory. Make its 3D replay and the "
@@ -194,7 +195,7 @@ Section gait_section(const fs::path& dir, const v1::ChampionRecord& champion, Js
 }
 
 void link_replay(Page& page, const fs::path& dir, const fs::path& report_file) {
-  const fs::path replay = dir / "replay.html";
+  const fs::path replay = RunFiles(dir).replay_page();
   std::error_code ec;
   if (!fs::exists(replay, ec))
     return;

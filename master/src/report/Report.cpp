@@ -6,6 +6,8 @@
 #include "report/Page.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Pages.hpp"
+#include "sinew/master/run/RunFiles.hpp"
+#include "sinew/master/study/StudyFiles.hpp"
 
 namespace sinew::master {
 namespace {
@@ -19,11 +21,11 @@ report::Page page_of(const fs::path& dir, std::string& kind) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw ConfigError(dir.string() + ": not a directory (give a run or a study directory)");
-  if (fs::exists(dir / "generations.csv")) {
+  if (fs::exists(RunFiles(dir).generations())) {
     kind = "run";
     return report::run_page(dir);
   }
-  if (fs::exists(dir / "summary.csv")) {
+  if (fs::exists(StudyFiles(dir).summary())) {
     kind = "study";
     return report::study_page(dir);
   }

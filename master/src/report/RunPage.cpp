@@ -14,6 +14,7 @@
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Dmm.hpp"
 #include "sinew/common/Error.hpp"
+#include "sinew/master/run/RunFiles.hpp"
 #include "sinew/v1/wire.pb.h"
 
 namespace sinew::master::report {
@@ -80,8 +81,7 @@ Section overview(const fs::path& dir, const v1::ExperimentConfig& config,
   s.text = "From " + dir.string() +
            ": config.yaml, generations.csv, timings.csv and champions/best.json. Check the "
            "champion with: sinew-eval --config " +
-           (dir / "config.yaml").string() + " --champion " +
-           (dir / "champions" / "best.json").string();
+           RunFiles(dir).config().string() + " --champion " + RunFiles(dir).best().string();
   s.html = html_table({"", ""}, rows);
   return s;
 }
@@ -104,8 +104,8 @@ Section fitness_section(const v1::ExperimentConfig& config) {
 
 Section neat_section(const fs::path& dir, Json& datasets) {
   Section s{"neat", "Species and network size", "", "", {}};
-  if (fs::exists(dir / "species.csv")) {
-    datasets["species"] = csv_rows(read_csv(dir / "species.csv"));
+  if (fs::exists(RunFiles(dir).species())) {
+    datasets["species"] = csv_rows(read_csv(RunFiles(dir).species()));
     s.charts.push_back(chart("species", "run_species_stacked", "Species",
                              "Each species' size (genomes) in each generation, stacked, by "
                              "species id (species.csv)."));
@@ -336,10 +336,10 @@ void add_champion_sections(const v1::ExperimentConfig& config, const v1::Champio
 }  // namespace
 
 Page run_page(const fs::path& dir) {
-  const v1::ExperimentConfig config = load_experiment(dir / "config.yaml");
-  const CsvTable generations = read_csv(dir / "generations.csv");
+  const v1::ExperimentConfig config = load_experiment(RunFiles(dir).config());
+  const CsvTable generations = read_csv(RunFiles(dir).generations());
   v1::ChampionRecord champion;
-  const bool has_champion = read_champion(dir / "champions" / "best.json", champion);
+  const bool has_champion = read_champion(RunFiles(dir).best(), champion);
 
   Page page;
   page.title = "Run " + directory_name(dir);
@@ -359,8 +359,8 @@ Page run_page(const fs::path& dir) {
     add_champion_sections(config, champion, page);
   if (has_champion && !config.scenario().has_task())
     page.sections.push_back(gait_section(dir, champion, page.datasets));
-  if (fs::exists(dir / "timings.csv")) {
-    page.datasets["timings"] = csv_rows(read_csv(dir / "timings.csv"));
+  if (fs::exists(RunFiles(dir).timings())) {
+    page.datasets["timings"] = csv_rows(read_csv(RunFiles(dir).timings()));
     Section s{"timings", "Throughput", "", "", {}};
     s.charts.push_back(chart("throughput", "run_throughput", "Evaluations per second and workers",
                              "From timings.csv, which depends on the machines and is not "

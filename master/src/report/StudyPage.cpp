@@ -10,6 +10,7 @@
 #include "report/Page.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/master/stats/Stats.hpp"
+#include "sinew/master/study/StudyFiles.hpp"
 
 namespace sinew::master::report {
 namespace {
@@ -196,13 +197,13 @@ Json curve_rows(const CsvTable& curves, const Replicates& r) {
 }  // namespace
 
 Page study_page(const fs::path& dir) {
-  const CsvTable summary = read_csv(dir / "summary.csv");
-  const CsvTable curves = read_csv(dir / "curves.csv");
+  const CsvTable summary = read_csv(StudyFiles(dir).summary());
+  const CsvTable curves = read_csv(StudyFiles(dir).curves());
   if (summary.column("treatment") != 0 || summary.column("best_fitness") < 0)
-    throw Error((dir / "summary.csv").string() + ": not a study summary (no treatment column)");
+    throw Error(StudyFiles(dir).summary().string() + ": not a study summary (no treatment column)");
   const Replicates r = replicates(summary);
   if (r.order.empty())
-    throw Error((dir / "summary.csv").string() + ": no finished runs to report");
+    throw Error(StudyFiles(dir).summary().string() + ": no finished runs to report");
   const auto sweep = find_sweep(r.order);
 
   Page page;

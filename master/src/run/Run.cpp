@@ -1,135 +1,29 @@
 #include "sinew/master/run/Run.hpp"
 
-#include <spdlog/spdlog.h>
-
-#include <algorithm>
-#include <fstream>
-#include <optional>
-#include <utility>
-
-#include "sinew/common/Config.hpp"
-#include "sinew/common/Error.hpp"
-#include "sinew/common/Scenario.hpp"
 #include "sinew/master/run/RunLoop.hpp"
-#include "sinew/master/run/RunRecorder.hpp"
-#include "sinew/v1/checkpoint.pb.h"
 
 namespace sinew::master {
 
-namespace fs = std::filesystem;
+namespace {
 
-void prepare_run_directory(const fs::path& dir, const v1::ExperimentConfig& config) {
-  std::error_code ec;
-  if (fs::exists(dir / "generations.csv", ec) || fs::exists(dir / "config.yaml", ec)) {
-    throw Error(dir.string() + ": already holds a run; choose another --out");
+class GenerationsObserver final : public RunObserver {
+ public:
+  explicit GenerationsObserver(
+      std::function<void(const GenerationReport&, const GenerationView&)> f)
+      : f_(std::move(f)) {}
+  void on_generation(const GenerationReport& report, const GenerationView& view) override {
+    f_(report, view);
   }
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw ConfigError(dir.string() + ": is a file, not a directory; choose another --out");
-  if (fs::is_directory(dir, ec) && !fs::is_empty(dir, ec)) {
-    throw ConfigError(dir.string() +
-                      ": is not empty and holds no run; give a new or empty directory as --out");
-  }
-  fs::create_directories(dir / "champions", ec);
-  if (ec)
-    throw Error(dir.string() + ": cannot create the run directory: " + ec.message());
-  // config.yaml marks a run directory: from the moment it exists the run
-  // can be resumed (from its checkpoint, or from the start if none yet).
-  write_file_atomically(dir / "config.yaml", message_to_yaml(config));
-}
 
-v1::ExperimentConfig load_run_config(const fs::path& dir) {
-  if (!fs::exists(dir / "config.yaml")) {
-    throw ConfigError(dir.string() + ": not a run directory (no config.yaml to resume from)");
-  }
-  return load_experiment(dir / "config.yaml");
-}
+ private:
+  std::function<void(const GenerationReport&, const GenerationView&)> f_;
+};
 
-std::vector<fs::path> find_runs(const fs::path& dir) {
-  if (!fs::is_directory(dir))
-    throw ConfigError(dir.string() + ": not a directory");
-  if (fs::exists(dir / "config.yaml"))
-    return {dir};
-  std::vector<fs::path> runs;
-  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    if (entry.is_directory() && fs::exists(entry.path() / "config.yaml"))
-      runs.push_back(entry.path());
-  }
-  std::sort(runs.begin(), runs.end());
-  if (runs.empty())
-    throw ConfigError(dir.string() + ": no run directory (config.yaml) in it");
-  return runs;
-}
+}  // namespace
 
-std::uint64_t config_identity(v1::ExperimentConfig config) {
-  config.clear_generations();
-  clear_defaults(config);
-  std::string bytes;
-  if (!config.SerializeToString(&bytes))
-    throw Error("cannot serialise the config to hash it");
-  return fnv1a(bytes);
-}
-
-bool belongs_to(const v1::RunCheckpoint& checkpoint, const v1::ExperimentConfig& config) {
-  if (checkpoint.config_hash() == config_identity(config))
-    return true;
-  v1::ExperimentConfig every_value = config;
-  every_value.clear_generations();
-  return checkpoint.config_hash() == fnv1a(message_to_yaml(every_value));
-}
-
-void require_belongs(const v1::RunCheckpoint& checkpoint, const v1::ExperimentConfig& config,
-                     const fs::path& dir) {
-  if (!belongs_to(checkpoint, config)) {
-    throw Error((dir / "checkpoint.pb").string() + ": belongs to another config than " +
-                (dir / "config.yaml").string() +
-                " (a value in config.yaml was changed, or a key's default changed since the "
-                "run was written)");
-  }
-}
-
-v1::ExperimentConfig extend_run(const fs::path& dir, v1::ExperimentConfig config, int generations) {
-  if (generations < config.generations()) {
-    throw ConfigError("--generations " + std::to_string(generations) + ": the run in " +
-                      dir.string() + " has " + std::to_string(config.generations()) +
-                      " generations; a resumed run can be extended, not shortened");
-  }
-  if (generations == config.generations())
-    return config;
-  if (const auto checkpoint = read_checkpoint(dir / "checkpoint.pb"))
-    require_belongs(*checkpoint, config, dir);
-  config.set_generations(generations);
-  write_file_atomically(dir / "config.yaml", message_to_yaml(config));
-  spdlog::info("{}: extended to {} generations", dir.string(), generations);
-  return config;
-}
-
-std::optional<v1::RunCheckpoint> read_checkpoint(const fs::path& file) {
-  std::error_code ec;
-  if (!fs::exists(file, ec))
-    return std::nullopt;
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    throw Error(file.string() + ": cannot open the checkpoint");
-  v1::RunCheckpoint cp;
-  const auto size = fs::file_size(file, ec);
-  if (size == 0) {
-    throw Error(file.string() +
-                ": is empty (0 bytes): the checkpoint was truncated; restore it or remove the "
-                "run");
-  }
-  // Every checkpoint written has its config hash, so one without it was cut short.
-  if (!cp.ParseFromIstream(&in) || !cp.has_config_hash()) {
-    throw Error(file.string() + ": is truncated or damaged (" + std::to_string(size) +
-                " bytes that do not parse as a checkpoint); restore it or remove the run");
-  }
-  return cp;
-}
-
-v1::RunCheckpoint read_final_generation(const fs::path& dir) {
-  auto checkpoint = read_checkpoint(dir / "checkpoint.pb");
-  if (!checkpoint)
-    throw Error(dir.string() + ": no checkpoint.pb yet (the run has not recorded a generation)");
-  return std::move(*checkpoint);
+std::shared_ptr<RunObserver> observe_generations(
+    std::function<void(const GenerationReport&, const GenerationView&)> f) {
+  return std::make_shared<GenerationsObserver>(std::move(f));
 }
 
 RunSummary run_experiment(const v1::ExperimentConfig& config, BatchEvaluator& evaluator,

@@ -13,6 +13,7 @@
 #include "sinew/common/Results.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
+#include "sinew/master/run/RunFiles.hpp"
 #include "sinew/master/stats/Stats.hpp"
 
 namespace sinew::master {
@@ -60,7 +61,7 @@ const std::vector<v1::Task>& RunLoop::batch() const {
 // generation 0 depends only on the config and seed.
 void RunLoop::start() {
   const fs::path& dir = options_.out_dir;
-  const fs::path checkpoint_path = dir / "checkpoint.pb";
+  const fs::path checkpoint_path = RunFiles(dir).checkpoint();
   const std::optional<v1::RunCheckpoint> checkpoint =
       options_.resume ? read_checkpoint(checkpoint_path) : std::nullopt;
   if (options_.resume && !checkpoint)
@@ -277,23 +278,23 @@ void RunLoop::go_back(std::uint32_t generation) {
   open_individuals();
   std::error_code ec;
   for (std::uint32_t g = to; g <= from; ++g)
-    fs::remove(dir / "champions" / fmt::format("gen_{:05d}.json", g), ec);
+    fs::remove(RunFiles(dir).champion(g), ec);
   // champions/solver.json holds the last solver: one found at or after `to`
   // belongs to the history undone.
-  if (std::ifstream solver(dir / "champions" / "solver.json"); solver) {
+  if (std::ifstream solver(RunFiles(dir).solver()); solver) {
     std::stringstream text;
     text << solver.rdbuf();
     v1::ChampionRecord record;
     if (!google::protobuf::util::JsonStringToMessage(text.str(), &record).ok() ||
         record.generation() >= to)
-      fs::remove(dir / "champions" / "solver.json", ec);
+      fs::remove(RunFiles(dir).solver(), ec);
   }
   if (state) {
     recorder_->best(best_);
     recorder_->checkpoint(*state);
   } else {
-    fs::remove(dir / "champions" / "best.json", ec);
-    fs::remove(dir / "checkpoint.pb", ec);  // a resume starts from generation 0, as it would
+    fs::remove(RunFiles(dir).best(), ec);
+    fs::remove(RunFiles(dir).checkpoint(), ec);  // a resume starts from generation 0, as it would
   }
   first_ = std::min(first_, to);
   ++summary_.went_back;
@@ -302,6 +303,8 @@ void RunLoop::go_back(std::uint32_t generation) {
       "a worker proven to have lied gave results to generation {}: {} goes back from generation "
       "{} to generation {} and goes on without it ({} results of other workers kept for reuse)",
       generation, dir.string(), from, to, provenance_.results_kept());
+  for (const auto& observer : options_.observers)
+    observer->on_went_back(from, to);
   make_tasks();
 }
 
@@ -358,7 +361,7 @@ void RunLoop::combine(const std::vector<v1::Result>& trial_results) {
     throw Error("generation " + std::to_string(generation_) +
                 ": every evaluation failed, so the run stops; the last reason: " +
                 trial_results.back().error() + " (all in " +
-                (options_.out_dir / "failures.csv").string() + ")");
+                RunFiles(options_.out_dir).failures().string() + ")");
   }
   results_.resize(evolver_->size());
   fitness_.resize(evolver_->size());
@@ -478,11 +481,7 @@ void RunLoop::record(const std::optional<v1::Result>& solve_test) {
                            ? batch_busy_seconds_ / (batch_workers_ * wall_seconds_)
                            : 0.0;
   recorder_->timing(timing);
-  if (options_.observe) {
-    options_.observe(GenerationView{gen, results_, solve_test ? &*solve_test : nullptr,
-                                    evolver_.get(), breed_seconds_});
-  }
-  if (options_.on_generation) {
+  if (!options_.observers.empty()) {
     const double per_generation = timing.elapsed_seconds / static_cast<double>(gen + 1 - first_);
     GenerationReport report{
         gen,
@@ -498,7 +497,10 @@ void RunLoop::record(const std::optional<v1::Result>& solve_test) {
     }
     report.species = row.species;
     report.solved = row.solved;
-    options_.on_generation(report);
+    const GenerationView view{gen, results_, solve_test ? &*solve_test : nullptr, evolver_.get(),
+                              breed_seconds_};
+    for (const auto& observer : options_.observers)
+      observer->on_generation(report, view);
   }
   ++generation_;
   make_tasks();

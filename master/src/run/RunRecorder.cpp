@@ -13,6 +13,7 @@
 
 #include "sinew/common/Error.hpp"
 #include "sinew/master/run/Csv.hpp"
+#include "sinew/master/run/RunFiles.hpp"
 
 namespace sinew::master {
 namespace {
@@ -120,25 +121,27 @@ RunRecorder::RunRecorder(const fs::path& dir, bool neat, std::optional<std::uint
     : dir_(dir), resume_from_(resume_from) {
   if (dir.empty())
     return;  // records nothing
-  fs::create_directories(dir / "champions");
-  const auto keep = [&](const char* name, const char* header) -> long {
+  fs::create_directories(RunFiles(dir).champions());
+  const auto keep = [&](const fs::path& path, const char* header) -> long {
     if (!resume_from)
       return -1;
     // A file of an older schema or none at all (a run from before it
     // existed) starts afresh; generations.csv (below) must be there and match.
-    const fs::path path = dir / name;
     std::ifstream in(path, std::ios::binary);
     std::string line;
     if (!in || !std::getline(in, line) || line != header)
       return -1;
     return count_rows_before(path, *resume_from);
   };
-  generations_.emplace(dir / "generations.csv", kGenerationsHeader,
+  generations_.emplace(RunFiles(dir).generations(), kGenerationsHeader,
                        resume_from ? static_cast<long>(*resume_from) : -1L);
-  timings_.emplace(dir / "timings.csv", kTimingsHeader, keep("timings.csv", kTimingsHeader));
-  failures_.emplace(dir / "failures.csv", kFailuresHeader, keep("failures.csv", kFailuresHeader));
+  timings_.emplace(RunFiles(dir).timings(), kTimingsHeader,
+                   keep(RunFiles(dir).timings(), kTimingsHeader));
+  failures_.emplace(RunFiles(dir).failures(), kFailuresHeader,
+                    keep(RunFiles(dir).failures(), kFailuresHeader));
   if (neat)
-    species_.emplace(dir / "species.csv", kSpeciesHeader, keep("species.csv", kSpeciesHeader));
+    species_.emplace(RunFiles(dir).species(), kSpeciesHeader,
+                     keep(RunFiles(dir).species(), kSpeciesHeader));
 }
 
 void RunRecorder::generation(const GenerationRow& r) {
@@ -185,24 +188,22 @@ void RunRecorder::species(std::uint32_t generation, const std::vector<SpeciesSiz
 void RunRecorder::champion(const v1::ChampionRecord& record, bool best) {
   if (dir_.empty())
     return;
-  char name[32];
-  std::snprintf(name, sizeof name, "gen_%05u.json", record.generation());
   const std::string json = champion_json(record);
-  write_file_atomically(dir_ / "champions" / name, json);
+  write_file_atomically(RunFiles(dir_).champion(record.generation()), json);
   if (best)
-    write_file_atomically(dir_ / "champions" / "best.json", json);
+    write_file_atomically(RunFiles(dir_).best(), json);
 }
 
 void RunRecorder::best(const v1::ChampionRecord& record) {
   if (dir_.empty())
     return;
-  write_file_atomically(dir_ / "champions" / "best.json", champion_json(record));
+  write_file_atomically(RunFiles(dir_).best(), champion_json(record));
 }
 
 void RunRecorder::solver(const v1::ChampionRecord& record) {
   if (dir_.empty())
     return;
-  write_file_atomically(dir_ / "champions" / "solver.json", champion_json(record));
+  write_file_atomically(RunFiles(dir_).solver(), champion_json(record));
 }
 
 void RunRecorder::checkpoint(const v1::RunCheckpoint& state) {
@@ -249,7 +250,7 @@ void RunRecorder::open_individuals(const std::vector<std::string>& genes,
     header += "," + g;
   for (const auto& m : metrics)
     header += "," + m;
-  const fs::path path = dir_ / "individuals.csv";
+  const fs::path path = RunFiles(dir_).individuals();
   if (resume_from_) {
     const std::uintmax_t keep = offset_of_generation(path, header, *resume_from_);
     std::error_code ec;
@@ -303,11 +304,11 @@ void RunRecorder::individuals(std::uint32_t generation, std::span<const v1::Geno
   individuals_->write(out.data(), static_cast<std::streamsize>(out.size()));
   individuals_->flush();
   if (!*individuals_)
-    throw Error((dir_ / "individuals.csv").string() + ": write failed");
+    throw Error(RunFiles(dir_).individuals().string() + ": write failed");
 }
 
 std::vector<GenerationRow> RunRecorder::read_generations(const fs::path& dir) {
-  const CsvTable t = read_csv(dir / "generations.csv");
+  const CsvTable t = read_csv(RunFiles(dir).generations());
   std::vector<GenerationRow> rows(t.rows.size());
   const bool network = t.column("best_connections") >= 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {

@@ -14,8 +14,11 @@
 #include "sinew/common/Error.hpp"
 #include "sinew/master/run/Csv.hpp"
 #include "sinew/master/run/Run.hpp"
+#include "sinew/master/run/RunDirectory.hpp"
+#include "sinew/master/run/RunFiles.hpp"
 #include "sinew/master/run/RunRecorder.hpp"
 #include "sinew/master/stats/Stats.hpp"
+#include "sinew/master/study/StudyFiles.hpp"
 #include "sinew/v1/checkpoint.pb.h"
 
 namespace sinew::master {
@@ -206,9 +209,9 @@ std::vector<StudyRun> plan_study(const fs::path& plan_file, const StudyOverrides
 }
 
 RunState run_state(const StudyRun& run) {
-  if (!fs::exists(run.dir / "config.yaml"))
+  if (!fs::exists(RunFiles(run.dir).config()))
     return RunState::kNew;
-  if (read_text(run.dir / "config.yaml") != message_to_yaml(run.config)) {
+  if (read_text(RunFiles(run.dir).config()) != message_to_yaml(run.config)) {
     // Other text: another config, a shorter run, or one written before a
     // key was added (at its default: the same config).
     const v1::ExperimentConfig stored = load_run_config(run.dir);
@@ -227,7 +230,7 @@ RunState run_state(const StudyRun& run) {
   }
   // A run directory is resumable from the moment it has its config.yaml:
   // from its checkpoint, or from generation 0 if it has none yet.
-  const auto cp = read_checkpoint(run.dir / "checkpoint.pb");
+  const auto cp = read_checkpoint(RunFiles(run.dir).checkpoint());
   if (!cp)
     return RunState::kPartial;
   const bool done = cp->generation() + 1 >= static_cast<std::uint32_t>(run.config.generations());
@@ -252,18 +255,18 @@ void check_study_directory(const fs::path& dir, const std::vector<StudyRun>& run
     return;
   if (!fs::is_directory(dir, ec))
     throw ConfigError(dir.string() + ": is a file, not a study directory; give another --out");
-  if (fs::exists(dir / "plan.yaml", ec))
+  if (fs::exists(StudyFiles(dir).plan(), ec))
     return;
   // Empty, or holding only the cut-short plan of a study killed while
   // writing it: a study that has not begun.
   bool only_plan_tmp = true;
   for (const auto& entry : fs::directory_iterator(dir, ec))
-    only_plan_tmp =
-        only_plan_tmp && entry.path().filename() == atomic_temporary("plan.yaml").filename();
+    only_plan_tmp = only_plan_tmp &&
+                    entry.path().filename() == atomic_temporary(StudyFiles(dir).plan()).filename();
   if (only_plan_tmp)
     return;
   for (const StudyRun& run : runs) {
-    if (fs::exists(run.dir / "config.yaml", ec))
+    if (fs::exists(RunFiles(run.dir).config(), ec))
       return;  // a study of this plan, from before plan.yaml was written
   }
   throw ConfigError(dir.string() +
@@ -271,7 +274,7 @@ void check_study_directory(const fs::path& dir, const std::vector<StudyRun>& run
 }
 
 void write_study_plan(const fs::path& dir, const v1::ExperimentPlan& plan) {
-  write_file_atomically(dir / "plan.yaml", message_to_yaml(plan));
+  write_file_atomically(StudyFiles(dir).plan(), message_to_yaml(plan));
 }
 
 std::string write_study_summary(const fs::path& out_dir, const std::vector<StudyRun>& runs) {
@@ -282,7 +285,7 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
       order.push_back(run.treatment);
     // Finished runs only: a run still going (or stopped) would bias the
     // comparison towards fewer generations.
-    if (!fs::exists(run.dir / "generations.csv") || run_state(run) != RunState::kDone)
+    if (!fs::exists(RunFiles(run.dir).generations()) || run_state(run) != RunState::kDone)
       continue;
     const std::vector<GenerationRow> gens = RunRecorder::read_generations(run.dir);
     if (gens.empty())
@@ -319,7 +322,7 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
                fmt(r.height, 10) + "," + fmt(r.mean_last, 10) + "," +
                std::to_string(r.best_curve.size()) + "\n";
   }
-  std::ofstream(out_dir / "summary.csv", std::ios::binary) << summary;
+  std::ofstream(StudyFiles(out_dir).summary(), std::ios::binary) << summary;
 
   std::map<std::string, std::vector<const RunRow*>> by;
   for (const auto& r : rows)
@@ -347,7 +350,7 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
                 fmt(sm.ci95, 8) + "\n";
     }
   }
-  std::ofstream(out_dir / "curves.csv", std::ios::binary) << curves;
+  std::ofstream(StudyFiles(out_dir).curves(), std::ios::binary) << curves;
 
   auto values = [&](const std::string& name, auto field) {
     std::vector<double> v;
@@ -399,7 +402,7 @@ std::string write_study_summary(const fs::path& out_dir, const std::vector<Study
         return values(name, measure == 0 ? +best_of : measure == 1 ? +links_of : +hidden_of);
       },
       networks);
-  std::ofstream(out_dir / "comparison.md", std::ios::binary) << md;
+  std::ofstream(StudyFiles(out_dir).comparison(), std::ios::binary) << md;
   return md;
 }
 

@@ -12,7 +12,9 @@
 
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Scenario.hpp"
+#include "sinew/master/run/RunFiles.hpp"
 #include "sinew/master/run/RunLoop.hpp"
+#include "sinew/master/study/StudyFiles.hpp"
 
 namespace sinew::master {
 namespace {
@@ -23,7 +25,7 @@ using Clock = std::chrono::steady_clock;
 // A run's own log: its directory's log.txt, as when it runs alone, and
 // not the console (the study's progress line speaks for it there).
 std::shared_ptr<spdlog::logger> run_logger(const fs::path& dir) {
-  auto sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((dir / "log.txt").string());
+  auto sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>(RunFiles(dir).log().string());
   sink->set_pattern("%Y-%m-%dT%H:%M:%S.%e [%n] %l %v");
   auto logger = std::make_shared<spdlog::logger>("sinew", sink);
   logger->set_level(spdlog::level::debug);
@@ -120,11 +122,14 @@ class Scheduler {
     options.log->info("run {} (study run {} of {}): {} generations, seed {}{}", r.dir.string(),
                       i + 1, runs_.size(), r.config.generations(), r.config.seed(),
                       resuming ? ", resuming" : "");
-    options.on_generation = [this, i, log = options.log](const GenerationReport& g) {
-      log_generation(*log, g);
-      if (options_.on_generation)
-        options_.on_generation(i, g);
-    };
+    options.observers.push_back(
+        observe_generations([log = options.log](const GenerationReport& g, const GenerationView&) {
+          log_generation(*log, g);
+        }));
+    if (options_.observe_run) {
+      if (auto observer = options_.observe_run(i))
+        options.observers.push_back(std::move(observer));
+    }
     const std::uint64_t hash = pool_.add_scenario(compile_scenario(r.config.scenario()));
     auto loop = std::make_unique<RunLoop>(r.config, options, static_cast<std::uint32_t>(i), hash);
     if (loop->finished()) {
@@ -253,7 +258,7 @@ std::size_t concurrent_runs_for(int workers, std::size_t tasks_per_generation,
 }
 
 void append_study_session(const fs::path& out_dir, const StudyOutcome& o) {
-  const fs::path file = out_dir / "pool.csv";
+  const fs::path file = StudyFiles(out_dir).pool();
   const bool fresh = !fs::exists(file);
   std::ofstream out(file, std::ios::binary | std::ios::app);
   if (fresh)

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "sinew/master/pool/PoolSnapshot.hpp"
-#include "sinew/master/run/Run.hpp"
+#include "sinew/master/run/RunOptions.hpp"
 #include "sinew/master/study/Study.hpp"
 #include "sinew/master/study/StudyRunner.hpp"
 

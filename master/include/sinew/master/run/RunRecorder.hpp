@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sinew/master/evolution/Evolver.hpp"
+#include "sinew/master/run/RunFiles.hpp"
 #include "sinew/v1/checkpoint.pb.h"
 #include "sinew/v1/config.pb.h"
 #include "sinew/v1/wire.pb.h"
@@ -104,7 +105,7 @@ class RunRecorder {
   void individuals(std::uint32_t generation, std::span<const v1::Genome* const> genomes,
                    std::span<const v1::Result> results);
 
-  std::filesystem::path checkpoint_path() const { return dir_ / "checkpoint.pb"; }
+  std::filesystem::path checkpoint_path() const { return RunFiles(dir_).checkpoint(); }
 
   // The rows of a run's generations.csv, for studies and reports. Throws
   // sinew::Error naming the file, row and column of a cell that is not a

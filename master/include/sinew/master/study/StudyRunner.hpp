@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "sinew/master/pool/TaskPool.hpp"
-#include "sinew/master/run/Run.hpp"
+#include "sinew/master/run/RunOptions.hpp"
 #include "sinew/master/study/Study.hpp"
 
 namespace sinew::master {
@@ -31,8 +31,9 @@ struct StudyRunOptions {
   std::chrono::milliseconds progress_interval{2000};
   // Called when a run finishes (or fails), with its index in `runs`.
   std::function<void(std::size_t run, const RunSummary&)> on_run_done;
-  // Called after each generation of a run, with its index in `runs`.
-  std::function<void(std::size_t run, const GenerationReport&)> on_generation;
+  // An observer for each run (its index in `runs`), told of its generations
+  // after the run's own log; may be empty, or return none.
+  std::function<std::shared_ptr<RunObserver>(std::size_t run)> observe_run;
   // Called when a run fails (its error; the study goes on with the others).
   std::function<void(std::size_t run, const std::string& error)> on_run_failed;
 };
