@@ -478,26 +478,21 @@ Measurement measure(int connections, Workload& w, const Options& o) {
     d_opts.run_id = "dispatch-bench";
     d_opts.stop = &g_stop;
     d_opts.config.set_prefetch(o.prefetch);
-    // The dashboard as `sinew run --dashboard` wires it: the dispatcher's
-    // tick publishes its counters, each generation its summary.
+    // The dashboard as `sinew run --dashboard` feeds it: the pool's
+    // snapshots (at most 4 a second), each generation its summary.
     std::unique_ptr<master::Dashboard> dashboard;
-    master::Dispatcher* published = nullptr;
     if (o.dashboard_clients >= 0) {
       master::DashboardOptions dash;
       dash.address = master::parse_dashboard_address("127.0.0.1:0");
       dash.dir = std::filesystem::temp_directory_path();  // no run there: a notice page
       dash.name = "dispatch-bench";
       dashboard = std::make_unique<master::Dashboard>(dash);
-      d_opts.on_tick = [&] {
-        if (published != nullptr)
-          dashboard->publish_pool(published->snapshot());
-      };
     }
     master::Dispatcher d(d_opts, w.scenario);
-    published = &d;
     DashboardClients clients(dashboard.get(), std::max(0, o.dashboard_clients));
     const auto after_batch = [&](std::uint32_t generation) {
       if (dashboard) {
+        dashboard->publish_pool(d.snapshot());
         master::GenerationReport g;
         g.generation = generation;
         dashboard->publish_generation(g);

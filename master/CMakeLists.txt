@@ -66,7 +66,9 @@ add_dependencies(sinew-no-sockets sinew_report sinew_analysis sinew_study sinew_
 # The command line (app/): sinew, and NEAT's benchmark studies in process
 # (docs/neat.md; the tasks are plain C++ without ODE, so linking them here
 # keeps the master free of physics).
-add_executable(sinew ${master_src}/app/main.cpp)
+file(GLOB sinew_app_sources CONFIGURE_DEPENDS ${master_src}/app/*.cpp)
+list(REMOVE_ITEM sinew_app_sources ${master_src}/app/neat_bench.cpp)
+add_executable(sinew ${sinew_app_sources})
 target_include_directories(sinew PRIVATE ${master_src})
 target_link_libraries(sinew PRIVATE sinew_master sinew_cli)
 add_executable(sinew-neat-bench ${master_src}/app/neat_bench.cpp)

@@ -42,10 +42,16 @@ for b in $budgets; do
   for w in "${which[@]}"; do
     g=$((base[$w] * b))
     out="$studies/${folder[$w]}"
+    dest="docs/results/${folder[$w]}/g$g"
+    # A budget already copied out is finished: its runs have gone further
+    # since, and a run never shrinks back to fewer generations.
+    if [ -f "$dest/summary.csv" ]; then
+      echo "budget-studies: $w at ${b}x ($g generations) done already ($dest)"
+      continue
+    fi
     echo "budget-studies: $w at ${b}x ($g generations) in $out, $(date -u +%FT%TZ)"
     nice -n "${SINEW_NICE:-19}" "$sinew" experiment "${plan[$w]}" -g "$g" --out "$out" --quiet \
       --set dispatch.liveness=60 --set dispatch.min_task_deadline_ms=300000
-    dest="docs/results/${folder[$w]}/g$g"
     mkdir -p "$dest"
     cp "$out/summary.csv" "$out/curves.csv" "$out/comparison.md" "$dest/"
     echo "budget-studies: $w at ${b}x done, $(date -u +%FT%TZ); outputs in $dest"

@@ -1,5 +1,6 @@
 # One test binary per component; a test file per source file inside each.
 include(GoogleTest)
+find_program(SINEW_PYTHON3 python3 REQUIRED)  # the layering and findings checks
 
 # sinew_test(NAME DIR [SERIAL] LIBS...): SERIAL tests run alone, nothing else
 # beside them (they load the machine on purpose).
@@ -100,7 +101,6 @@ endif()
 # outputs (docs/results/) and against `sinew config` of every config they
 # audit: scripts/findings.py --check (python3, standard library; about 2 s).
 if(SINEW_BUILD_INTEGRATION_TESTS)
-  find_program(SINEW_PYTHON3 python3 REQUIRED)
   add_test(NAME FindingsPageMatchesStudies
            COMMAND ${SINEW_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/findings.py --check
                    --sinew $<TARGET_FILE:sinew>)
@@ -117,6 +117,18 @@ endif()
 # The algorithms and the run loop link without ZeroMQ (master/CMakeLists.txt,
 # sinew-no-sockets): the program exists only if that holds.
 add_test(NAME NoSocketsInEvolutionOrRunLoop COMMAND sinew-no-sockets)
+
+# master/'s layering (docs/architecture.md): every #include on an arrow of the
+# map, ZeroMQ only in dispatch/, CLI11 only in app/, run files named only by
+# RunFiles and StudyFiles; and the check fails on a planted upward include.
+add_test(NAME Layering
+         COMMAND ${SINEW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME LayeringCatchesAPlantedUpwardInclude
+         COMMAND ${SINEW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.py
+                 ${CMAKE_CURRENT_SOURCE_DIR}/layering/planted)
+set_tests_properties(LayeringCatchesAPlantedUpwardInclude PROPERTIES
+    PASS_REGULAR_EXPRESSION "run/ includes dispatch/.*Dispatcher.hpp.*an arrow not in the map")
 
 # The image build (docker/Dockerfile) gets every folder and file this build
 # reads, and .dockerignore keeps none of them out: a static check in a second,

@@ -144,6 +144,15 @@ bool LocalWorkers::owns(pid_t pid) const {
   return pid > 0 && std::find(pids_.begin(), pids_.end(), pid) != pids_.end();
 }
 
+std::set<std::uint32_t> LocalWorkers::pids() const {
+  std::set<std::uint32_t> out;
+  for (pid_t pid : pids_) {
+    if (pid > 0)
+      out.insert(static_cast<std::uint32_t>(pid));
+  }
+  return out;
+}
+
 int LocalWorkers::running() const {
   int n = 0;
   for (pid_t pid : pids_)

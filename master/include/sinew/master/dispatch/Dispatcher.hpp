@@ -31,14 +31,6 @@ struct DispatcherOptions {
   v1::DispatchConfig config;                  // heartbeats, credit, size limit, attempts
   std::string run_id;
   const std::atomic<bool>* stop = nullptr;  // set by a signal handler; checked every poll
-  std::function<void()> on_tick;            // called every poll (e.g. to restart local workers)
-  // Called with the host and pid a worker gave in its hello when its session
-  // expires for silence (e.g. to kill a local worker that is stopped).
-  std::function<void(const std::string& host, std::uint32_t pid)> on_silent_worker;
-  // Whether the worker that gave this host and pid in its hello is one of
-  // the master's own (sinew run's local workers): its calibration result
-  // may define a reference at once.
-  std::function<bool(const std::string& host, std::uint32_t pid)> is_local_worker;
   // CURVE: encrypt, and admit only workers whose public key is allowed. The
   // authentication handler fails closed: any key not in the list is refused.
   bool curve = false;
@@ -49,8 +41,8 @@ struct DispatcherOptions {
   std::string curve_own_key;
 };
 
-// The load-balancing broker inside the master (DESIGN.md, "Master and worker
-// protocol"), serving the open batches of every run of a study at once: a
+// The load-balancing broker inside the master (docs/protocol.md), serving
+// the open batches of every run of a study at once: a
 // ROUTER socket; workers say hello and get welcome or reject; results are
 // matched to open tasks by (run, generation, individual, trial), so late and
 // duplicate ones are dropped; a silent worker expires after liveness
@@ -98,6 +90,14 @@ class Dispatcher final : public TaskPool {
 
   // Tells every known worker the run is over.
   void say_goodbye(const std::string& reason);
+
+  // The master's own worker processes (`sinew run`'s local workers) on
+  // `host`: a session whose hello names one of them is trusted (its
+  // calibration result may define a reference at once; its losses count).
+  void own_workers(std::string host, std::set<std::uint32_t> pids);
+  // The processes (host, pid) whose sessions expired for silence since the
+  // last call (a local one stopped, or blocked without using CPU time).
+  std::vector<std::pair<std::string, std::uint32_t>> take_silent();
 
   // Evidence that the worker process `pid` on `host` died (`what`: how, as
   // its supervisor saw it, e.g. "killed by signal 6"): its session ends and
@@ -196,6 +196,9 @@ class Dispatcher final : public TaskPool {
     Clock::time_point at;
   };
   std::vector<Ended> recently_ended_;
+  std::string own_host_;
+  std::set<std::uint32_t> own_pids_;                           // own_workers()
+  std::vector<std::pair<std::string, std::uint32_t>> silent_;  // take_silent()
   std::uint64_t next_serial_ = 1;
   Clock::time_point last_liveness_check_{};
   Clock::time_point last_problem_log_{};

@@ -47,6 +47,8 @@ class LocalWorkers {
   int running() const;
   // Whether `pid` is one of the workers started here (and running).
   bool owns(pid_t pid) const;
+  // The pids of the workers running now.
+  std::set<std::uint32_t> pids() const;
 
  private:
   pid_t spawn(int index);

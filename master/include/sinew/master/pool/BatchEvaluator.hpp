@@ -7,7 +7,7 @@
 
 namespace sinew::master {
 
-// One seam between evolution and evaluation (STYLE.md, SharpNEAT's batch
+// One seam between evolution and evaluation (as SharpNEAT's batch
 // evaluators): the evolutionary loop hands over a generation's tasks and gets
 // one result per task, in task order, however and wherever they were run. The
 // ZeroMQ dispatcher and InProcessPool are two (both TaskPools, which serve

@@ -17,6 +17,11 @@ class StudyFiles {
   std::filesystem::path curves() const { return dir_ / "curves.csv"; }
   std::filesystem::path comparison() const { return dir_ / "comparison.md"; }
   std::filesystem::path pool() const { return dir_ / "pool.csv"; }
+  // The master's log, the calibration record and the local workers' logs,
+  // as a run directory has them.
+  std::filesystem::path log() const { return dir_ / "log.txt"; }
+  std::filesystem::path calibration() const { return dir_ / "calibration.json"; }
+  std::filesystem::path workers() const { return dir_ / "workers"; }
 
  private:
   std::filesystem::path dir_;

@@ -13,7 +13,7 @@ namespace sinew::ga {
 using Genes = std::vector<double>;
 
 // The genetic algorithm of chapters 5 and 6 over real-valued genomes
-// (SPEC.md, docs/ga.md): tournament selection over the whole population or
+// (dissertation section 6.3.1, docs/ga.md): tournament selection over the whole population or
 // among ring neighbours (geographic selection), optional elitism, crossover that takes
 // whole blocks (muscle groups) from either parent, per-parameter Gaussian
 // mutation relative to the current value, genes kept within their bounds
