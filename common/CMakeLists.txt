@@ -1,5 +1,9 @@
 add_library(sinew_common STATIC
     src/Config.cpp
+    src/ConfigOverrides.cpp
+    src/ConfigReference.cpp
+    src/ConfigRules.cpp
+    src/ConfigYaml.cpp
     src/Dmm.cpp
     src/Fingerprint.cpp
     src/Log.cpp
