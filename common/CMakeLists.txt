@@ -1,3 +1,6 @@
+# One module per robot kind (src/robots/, its row in src/robots/Registry.cpp):
+# a new robot is a new file there, picked up without editing this list.
+file(GLOB SINEW_ROBOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/robots/*.cpp)
 add_library(sinew_common STATIC
     src/Config.cpp
     src/ConfigOverrides.cpp
@@ -16,13 +19,7 @@ add_library(sinew_common STATIC
     src/Random.cpp
     src/Scenario.cpp
     src/Results.cpp
-    src/robots/Amphibian.cpp
-    src/robots/Fish.cpp
-    src/robots/Hexapod.cpp
-    src/robots/Hopper.cpp
-    src/robots/Legged.cpp
-    src/robots/Quadruped.cpp
-    src/robots/Worm.cpp)
+    ${SINEW_ROBOT_SOURCES})
 target_include_directories(sinew_common PUBLIC include PRIVATE src)
 # The build's flags, for its fingerprint (common/Fingerprint.hpp).
 string(TOUPPER "${CMAKE_BUILD_TYPE}" SINEW_BUILD_TYPE_UPPER)

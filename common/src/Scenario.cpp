@@ -5,16 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 
 #include "sinew/common/Dmm.hpp"
 #include "sinew/common/Error.hpp"
-#include "sinew/common/robots/Amphibian.hpp"
-#include "sinew/common/robots/Fish.hpp"
-#include "sinew/common/robots/Hexapod.hpp"
-#include "sinew/common/robots/Hopper.hpp"
-#include "sinew/common/robots/Quadruped.hpp"
-#include "sinew/common/robots/Worm.hpp"
+#include "sinew/common/robots/Robot.hpp"
 
 namespace sinew {
 
@@ -49,29 +43,18 @@ StationSchedule station_schedule(const ScenarioConfig& scenario) {
 
 namespace {
 
-// Medium both runs a genome in each medium with a controller for each: the
-// amphibian's genome has them; no other robot's does.
-void check_amphibious(const ScenarioConfig& scenario, const std::string& p) {
-  const bool amphibian = scenario.robot().has_amphibian();
-  if (scenario.medium() == v1::ScenarioConfig::BOTH && !amphibian) {
-    throw ConfigError(p +
-                      "scenario.medium: both needs the amphibian (scenario.robot.amphibian), "
-                      "whose genome has a controller for each medium");
-  }
-  if (amphibian && scenario.objective() != v1::ScenarioConfig::DISTANCE)
-    throw ConfigError(p + "scenario.objective: the amphibian's fitness is distance");
-  if (!amphibian)
-    return;
-  const double least = amphibian_least_total_width();
-  if (!(scenario.robot().amphibian().max_total_width() > least)) {
-    throw ConfigError(p + "scenario.robot.amphibian.max_total_width: must exceed " +
-                      std::to_string(least) +
-                      " m, the narrowest body plus two of the narrowest arms (table 4.1)");
-  }
+bool sinusoid_driven(const RobotKind& kind) {
+  return kind.sinusoid;
+}
+
+bool runs_in_both_media(const RobotKind& kind) {
+  return kind.both_media;
 }
 
 }  // namespace
 
+// The rules every robot shares, then its own (its row's check: for an
+// explicit description its names and references).
 void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
   if (scenario.objective() == v1::ScenarioConfig::STATION_KEEPING) {
     try {
@@ -80,76 +63,41 @@ void check_scenario(const ScenarioConfig& scenario, const std::string& where) {
       throw ConfigError((where.empty() ? "" : where + ": ") + e.what());
     }
   }
-  // The sinusoid controller's genes are the hopper's (table 5.1) or the
-  // amphibian's (table 4.1): one without the other has no genome.
-  const bool sine_robot = scenario.robot().has_hopper() || scenario.robot().has_amphibian();
+  const RobotKind* kind = find_robot_kind(scenario.robot());
+  // The sinusoid controller's genes are the robot's own (the hopper's table
+  // 5.1, the amphibian's table 4.1): one without the other has no genome.
+  const bool sine_robot = kind != nullptr && kind->sinusoid;
   const std::string prefix = where.empty() ? "" : where + ": ";
   if (sine_robot != scenario.controller().has_sinusoid()) {
-    throw ConfigError(prefix + (sine_robot
-                                    ? "scenario.controller: the hopper and the amphibian are "
-                                      "driven by the sinusoid controller "
-                                      "(scenario.controller.sinusoid)"
-                                    : "scenario.controller.sinusoid: drives the hopper or the "
-                                      "amphibian only (scenario.robot.hopper, "
-                                      "scenario.robot.amphibian)"));
+    const auto driven = std::count_if(robot_kinds().begin(), robot_kinds().end(),
+                                      [](const RobotKind* k) { return k->sinusoid; });
+    throw ConfigError(prefix +
+                      (sine_robot ? "scenario.controller: " + robot_names(sinusoid_driven, "and") +
+                                        (driven > 1 ? " are" : " is") +
+                                        " driven by the sinusoid controller "
+                                        "(scenario.controller.sinusoid)"
+                                  : "scenario.controller.sinusoid: drives " +
+                                        robot_names(sinusoid_driven, "or") + " only (" +
+                                        robot_keys(sinusoid_driven) + ")"));
   }
-  check_amphibious(scenario, prefix);
-  if (!scenario.robot().has_description())
-    return;
-  const auto& robot = scenario.robot().description();
-  const std::string base = (where.empty() ? "" : where + ": ") + "scenario.robot.description.";
-  std::set<std::string> names;
-  for (int i = 0; i < robot.bodies_size(); ++i) {
-    const auto& b = robot.bodies(i);
-    const std::string p = base + "bodies[" + std::to_string(i) + "]";
-    if (b.name().empty())
-      throw ConfigError(p + ".name: every body needs a name");
-    if (!names.insert(b.name()).second) {
-      throw ConfigError(p + ".name: '" + b.name() + "' is used twice");
-    }
-    const auto& s = b.size();
-    const bool ok = b.shape() == v1::Body::BOX       ? s.x() > 0 && s.y() > 0 && s.z() > 0
-                    : b.shape() == v1::Body::CAPSULE ? s.x() > 0 && s.z() >= 0
-                                                     : s.x() > 0;
-    if (!ok)
-      throw ConfigError(p + ".size: dimensions must be positive for its shape");
+  // Medium both runs a genome in each medium with a controller for each.
+  if (scenario.medium() == v1::ScenarioConfig::BOTH && !(kind != nullptr && kind->both_media)) {
+    throw ConfigError(
+        prefix + "scenario.medium: both needs " + robot_names(runs_in_both_media, "or") + " (" +
+        robot_keys(runs_in_both_media) + "), whose genome has a controller for each medium");
   }
-  if (robot.bodies_size() == 0)
-    throw ConfigError(base + "bodies: a robot needs at least one body");
-  if (!names.contains(robot.torso())) {
-    throw ConfigError(base + "torso: '" + robot.torso() + "' is not one of the bodies");
-  }
-  for (int i = 0; i < robot.joints_size(); ++i) {
-    const auto& j = robot.joints(i);
-    const std::string p = base + "joints[" + std::to_string(i) + "]";
-    for (const auto* end : {&j.parent(), &j.child()}) {
-      if (!names.contains(*end)) {
-        throw ConfigError(p + ": body '" + *end + "' is not one of the bodies");
-      }
-    }
-    if (j.parent() == j.child())
-      throw ConfigError(p + ": parent and child are the same body");
-    if (j.drive() == v1::Joint::VELOCITY && j.type() != v1::Joint::HINGE)
-      throw ConfigError(p + ".drive: velocity drive is for hinges only");
-    if (!(j.lo1() < j.hi1()) || !(j.lo2() < j.hi2())) {
-      throw ConfigError(p + ": each lower limit must be below its upper limit");
-    }
-  }
+  if (kind != nullptr && kind->check != nullptr)
+    kind->check(scenario, prefix);
 }
 
 ScenarioConfig compile_scenario(const ScenarioConfig& scenario) {
   ScenarioConfig out = scenario;
   if (scenario.has_task())
     return out;
-  if (scenario.robot().has_quadruped()) {
-    *out.mutable_robot()->mutable_description() = make_quadruped(scenario.robot().quadruped());
-  } else if (scenario.robot().has_hexapod()) {
-    *out.mutable_robot()->mutable_description() = make_hexapod(scenario.robot().hexapod());
-  } else if (scenario.robot().has_worm()) {
-    *out.mutable_robot()->mutable_description() = make_worm(scenario.robot().worm());
-  } else if (scenario.robot().has_fish()) {
-    *out.mutable_robot()->mutable_description() = make_fish(scenario.robot().fish());
-  }
+  // A robot made from parameters becomes its description.
+  const RobotKind* kind = find_robot_kind(scenario.robot());
+  if (kind != nullptr && kind->describe != nullptr)
+    *out.mutable_robot()->mutable_description() = kind->describe(scenario.robot());
   return out;
 }
 
@@ -204,11 +152,10 @@ const GeneConstraint* broken_constraint(const GeneLayout& layout, std::span<cons
 GeneLayout gene_layout(const ScenarioConfig& compiled) {
   if (compiled.has_task())
     return {};
-  if (compiled.robot().has_amphibian())
-    return amphibian_gene_layout(compiled.robot().amphibian());
-  if (compiled.robot().has_hopper()) {
-    return hopper_gene_layout(compiled.robot().hopper(), compiled.controller().sinusoid());
-  }
+  // A robot with a genome of its own (the hopper's, the amphibian's).
+  if (const RobotKind* kind = find_robot_kind(compiled.robot());
+      kind != nullptr && kind->gene_layout != nullptr)
+    return kind->gene_layout(compiled);
   if (!compiled.robot().has_description()) {
     throw Error("gene_layout needs a compiled scenario (robot description)");
   }

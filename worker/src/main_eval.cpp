@@ -23,7 +23,7 @@
 #include "sinew/common/Results.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
-#include "sinew/common/robots/Amphibian.hpp"
+#include "sinew/common/robots/Robot.hpp"
 #include "sinew/worker/Simulation.hpp"
 
 namespace {
@@ -163,21 +163,27 @@ void write_replay(const ReplayRequest& request, const sinew::v1::Recording& reco
     replay::write_file(request.recording, replay::json(recording), replay::kRecordingTag);
 }
 
-// The swap test: the amphibian's morphology genes from another champion.
+bool has_body_genes(const sinew::RobotKind& kind) {
+  return kind.body_genes > 0;
+}
+
+// The swap test (the amphibian's, section 4.3.5): the genes that make the
+// body (its row's body_genes) from another champion.
 void swap_body(const sinew::v1::ExperimentConfig& config, const fs::path& file,
                sinew::v1::Genome& g) {
-  if (!config.scenario().robot().has_amphibian())
-    throw sinew::ConfigError(
-        "--body-from: only the amphibian (scenario.robot.amphibian) has a "
-        "body in its genome");
+  const sinew::RobotKind* kind = sinew::find_robot_kind(config.scenario().robot());
+  if (kind == nullptr || !has_body_genes(*kind))
+    throw sinew::ConfigError("--body-from: only " + sinew::robot_names(has_body_genes, "or") +
+                             " (" + sinew::robot_keys(has_body_genes) +
+                             ") has a body in its genome");
   sinew::v1::ChampionRecord body;
   parse_json(file, body);
-  const int n = sinew::kAmphibianBodyGenes;
-  if (body.genome().genes_size() != sinew::kAmphibianGenes ||
-      g.genes_size() != sinew::kAmphibianGenes)
+  const int genes =
+      static_cast<int>(sinew::gene_layout(sinew::compile_scenario(config.scenario())).genes.size());
+  if (body.genome().genes_size() != genes || g.genes_size() != genes)
     throw sinew::ConfigError("--body-from: " + file.string() + " and the evaluated genome must " +
-                             "both have the amphibian's 11 genes");
-  for (int i = 0; i < n; ++i)
+                             "both have " + kind->name + "'s " + std::to_string(genes) + " genes");
+  for (int i = 0; i < kind->body_genes; ++i)
     g.set_genes(i, body.genome().genes(i));
 }
 

@@ -6,6 +6,8 @@
 #include <numbers>
 
 #include "robots/Legged.hpp"
+#include "sinew/common/Error.hpp"
+#include "sinew/common/Results.hpp"
 
 namespace sinew {
 namespace {
@@ -182,4 +184,115 @@ double amphibious_fitness(double terr, double aqua) {
   return f * f;
 }
 
+namespace robots {
+namespace {
+
+constexpr const char* kMetrics[] = {"land_distance", "water_distance"};
+
+GeneLayout gene_layout(const v1::ScenarioConfig& scenario) {
+  return amphibian_gene_layout(scenario.robot().amphibian());
+}
+
+void check(const v1::ScenarioConfig& scenario, const std::string& prefix) {
+  if (scenario.objective() != v1::ScenarioConfig::DISTANCE)
+    throw ConfigError(prefix + "scenario.objective: the amphibian's fitness is distance");
+  const double least = amphibian_least_total_width();
+  if (!(scenario.robot().amphibian().max_total_width() > least)) {
+    throw ConfigError(prefix + "scenario.robot.amphibian.max_total_width: must exceed " +
+                      std::to_string(least) +
+                      " m, the narrowest body plus two of the narrowest arms (table 4.1)");
+  }
+}
+
+bool on_land(const v1::ScenarioConfig& scenario) {
+  return scenario.medium() != v1::ScenarioConfig::WATER;  // medium land or both
+}
+
+bool in_water(const v1::ScenarioConfig& scenario) {
+  return scenario.medium() != v1::ScenarioConfig::LAND;  // medium water or both
+}
+
+// Its nominal shape in the first medium it runs in; the fitness
+// references checked first.
+RobotPass nominal(const v1::ScenarioConfig& scenario) {
+  for (double r :
+       {scenario.amphibious().land_reference(), scenario.amphibious().water_reference()}) {
+    if (!(r > 0) || !std::isfinite(r)) {
+      throw ConfigError("scenario.amphibious: land_reference and water_reference must be positive");
+    }
+  }
+  const v1::AmphibianConfig& cfg = scenario.robot().amphibian();
+  RobotPass pass;
+  pass.robot = make_amphibian(cfg, amphibian_nominal(),
+                              on_land(scenario) ? AmphibianMedium::kLand : AmphibianMedium::kWater);
+  pass.start_posed = cfg.start_at_first_target();
+  return pass;
+}
+
+// Chapter 4: the amphibian's shape follows its genome, and it runs in each
+// of its media (land first) with that medium's controller genes, under the
+// same seed. One medium: that run's result, with its distance also as
+// land_distance or water_distance. Both: eq. 4.1 from the two distances
+// (docs/physics.md, "The amphibian"); a run that did not end OK makes the
+// result, its error naming the medium.
+v1::Result evaluate(const v1::ScenarioConfig& scenario, std::span<const double> genes,
+                    bool physics_only, const RunPass& run_pass) {
+  const v1::AmphibianConfig& cfg = scenario.robot().amphibian();
+  AmphibianGenes decoded = amphibian_nominal();
+  std::string error;
+  if (!physics_only && !decode_amphibian(cfg, genes, decoded, error))
+    return invalid_genome(error);
+  const bool both = on_land(scenario) && in_water(scenario);
+  v1::Result result;
+  double distance[2] = {0.0, 0.0};  // land, water
+  for (const AmphibianMedium medium : {AmphibianMedium::kLand, AmphibianMedium::kWater}) {
+    const bool land = medium == AmphibianMedium::kLand;
+    if (!(land ? on_land(scenario) : in_water(scenario)))
+      continue;
+    RobotPass pass;
+    pass.robot = make_amphibian(cfg, decoded, medium, &pass.drives);
+    pass.medium = land ? RobotPass::Medium::kLand : RobotPass::Medium::kWater;
+    pass.start_posed = cfg.start_at_first_target();
+    v1::Result part = run_pass(pass);
+    const char* name = land ? "land" : "water";
+    distance[land ? 0 : 1] = metric(part, "distance", 0.0);
+    if (part.outcome() != v1::OUTCOME_OK) {
+      part.set_error(std::string(name) + ": " + part.error());
+      return part;
+    }
+    if (!both) {
+      add_metric(part, land ? "land_distance" : "water_distance", distance[land ? 0 : 1]);
+      return part;
+    }
+    if (land)
+      result = part;  // its mean_torso_height and pose stay
+  }
+  const double terr = distance[0] / scenario.amphibious().land_reference();
+  const double aqua = distance[1] / scenario.amphibious().water_reference();
+  result.set_fitness(amphibious_fitness(terr, aqua));
+  add_metric(result, "land_distance", distance[0]);
+  add_metric(result, "water_distance", distance[1]);
+  add_metric(result, "terr", terr);
+  add_metric(result, "aqua", aqua);
+  return result;
+}
+
+constexpr GenomeShape kShape{nominal, evaluate};
+
+}  // namespace
+
+extern constinit const RobotKind kAmphibian{
+    .kind = v1::RobotConfig::kAmphibian,
+    .key = "amphibian",
+    .name = "the amphibian",
+    .genome_shape = &kShape,
+    .gene_layout = gene_layout,
+    .check = check,
+    .sinusoid = true,
+    .both_media = true,
+    .body_genes = kAmphibianBodyGenes,
+    .metrics = kMetrics,
+};
+
+}  // namespace robots
 }  // namespace sinew

@@ -4,6 +4,7 @@
 
 #include "robots/Legged.hpp"
 #include "sinew/common/Error.hpp"
+#include "sinew/common/robots/Robot.hpp"
 
 namespace sinew {
 
@@ -75,4 +76,21 @@ v1::RobotDescription make_fish(const v1::FishConfig& cfg) {
   return robot;
 }
 
+namespace robots {
+namespace {
+
+v1::RobotDescription describe(const v1::RobotConfig& robot) {
+  return make_fish(robot.fish());
+}
+
+}  // namespace
+
+extern constinit const RobotKind kFish{
+    .kind = v1::RobotConfig::kFish,
+    .key = "fish",
+    .name = "the fish",
+    .describe = describe,
+};
+
+}  // namespace robots
 }  // namespace sinew

@@ -1,6 +1,7 @@
 #include "sinew/common/robots/Hexapod.hpp"
 
 #include "robots/Legged.hpp"
+#include "sinew/common/robots/Robot.hpp"
 
 namespace sinew {
 
@@ -11,4 +12,21 @@ v1::RobotDescription make_hexapod(const v1::HexapodConfig& cfg) {
   return robots::make_legged(robots::legged_body(cfg), kLegs);
 }
 
+namespace robots {
+namespace {
+
+v1::RobotDescription describe(const v1::RobotConfig& robot) {
+  return make_hexapod(robot.hexapod());
+}
+
+}  // namespace
+
+extern constinit const RobotKind kHexapod{
+    .kind = v1::RobotConfig::kHexapod,
+    .key = "hexapod",
+    .name = "the hexapod",
+    .describe = describe,
+};
+
+}  // namespace robots
 }  // namespace sinew

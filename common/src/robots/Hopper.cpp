@@ -276,4 +276,48 @@ v1::RobotDescription make_hopper(const v1::HopperConfig& cfg, const HopperGenes&
   return robot;
 }
 
+namespace robots {
+namespace {
+
+GeneLayout gene_layout(const v1::ScenarioConfig& scenario) {
+  return hopper_gene_layout(scenario.robot().hopper(), scenario.controller().sinusoid());
+}
+
+RobotPass nominal(const v1::ScenarioConfig& scenario) {
+  const v1::HopperConfig& cfg = scenario.robot().hopper();
+  RobotPass pass;
+  pass.robot = make_hopper(cfg, hopper_nominal(cfg));
+  return pass;
+}
+
+// The hopper's shape follows its genome (centre of mass, joint power,
+// tail): one pass, with the robot built from the decoded genes (the nominal
+// shape for physics_only) and its joints' sinusoids. Its water is the
+// nominal body's (RobotPass::Medium::kAsCompiled).
+v1::Result evaluate(const v1::ScenarioConfig& scenario, std::span<const double> genes,
+                    bool physics_only, const RunPass& run_pass) {
+  const v1::HopperConfig& cfg = scenario.robot().hopper();
+  HopperGenes decoded = hopper_nominal(cfg);
+  std::string error;
+  if (!physics_only && !decode_hopper(cfg, scenario.controller().sinusoid(), genes, decoded, error))
+    return invalid_genome(error);
+  RobotPass pass;
+  pass.robot = make_hopper(cfg, decoded, &pass.drives);
+  return run_pass(pass);
+}
+
+constexpr GenomeShape kShape{nominal, evaluate};
+
+}  // namespace
+
+extern constinit const RobotKind kHopper{
+    .kind = v1::RobotConfig::kHopper,
+    .key = "hopper",
+    .name = "the hopper",
+    .genome_shape = &kShape,
+    .gene_layout = gene_layout,
+    .sinusoid = true,
+};
+
+}  // namespace robots
 }  // namespace sinew

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "robots/Legged.hpp"
+#include "sinew/common/robots/Robot.hpp"
 
 namespace sinew {
 
@@ -57,4 +58,21 @@ v1::RobotDescription make_worm(const v1::WormConfig& cfg) {
   return robot;
 }
 
+namespace robots {
+namespace {
+
+v1::RobotDescription describe(const v1::RobotConfig& robot) {
+  return make_worm(robot.worm());
+}
+
+}  // namespace
+
+extern constinit const RobotKind kWorm{
+    .kind = v1::RobotConfig::kWorm,
+    .key = "worm",
+    .name = "the worm",
+    .describe = describe,
+};
+
+}  // namespace robots
 }  // namespace sinew

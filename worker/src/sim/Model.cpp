@@ -6,8 +6,7 @@
 
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Scenario.hpp"
-#include "sinew/common/robots/Amphibian.hpp"
-#include "sinew/common/robots/Hopper.hpp"
+#include "sinew/common/robots/Robot.hpp"
 
 namespace sinew::worker {
 namespace {
@@ -164,8 +163,7 @@ void compile_controller(const v1::ScenarioConfig& scenario, CompiledScenario& ou
     if (!(n.position_range > 0) || !std::isfinite(n.position_range))
       fail("controller.network.sensors.position_range", "must be positive");
   } else if (controller.has_sinusoid()) {
-    c.kind = ControllerKind::kSinusoid;
-    out.sinusoid = controller.sinusoid();
+    c.kind = ControllerKind::kSinusoid;  // the drives come from the robot's GenomeShape
   } else {
     fail("controller", "needs a controller: dmm, network or sinusoid");
   }
@@ -238,28 +236,19 @@ JointModel compile_joint(const v1::Joint& j, const std::unordered_map<std::strin
   return m;
 }
 
-// The amphibian's media and fitness references, and its nominal shape in
-// the first medium it runs in.
-void compile_amphibian(const v1::ScenarioConfig& scenario, CompiledScenario& out) {
-  CompiledScenario::Amphibian a;
-  a.robot = scenario.robot().amphibian();
-  a.land = scenario.medium() != v1::ScenarioConfig::WATER;
-  a.in_water = scenario.medium() != v1::ScenarioConfig::LAND;
-  a.water.set_medium(v1::ScenarioConfig::WATER);
-  *a.water.mutable_water() = scenario.water();
-  a.land_reference = scenario.amphibious().land_reference();
-  a.water_reference = scenario.amphibious().water_reference();
-  for (double r : {a.land_reference, a.water_reference}) {
-    if (!(r > 0) || !std::isfinite(r))
-      fail("amphibious", "land_reference and water_reference must be positive");
-  }
+// A robot shaped by its genome: its nominal shape, and what evaluate()
+// needs to rebuild it per genome.
+void compile_genome_shape(const RobotKind& kind, const v1::ScenarioConfig& scenario,
+                          CompiledScenario& out) {
+  check_scenario(scenario, "");
+  RobotPass nominal_pass = kind.genome_shape->nominal(scenario);
   v1::ScenarioConfig nominal;
-  *nominal.mutable_robot()->mutable_description() = make_amphibian(
-      a.robot, amphibian_nominal(), a.land ? AmphibianMedium::kLand : AmphibianMedium::kWater);
+  *nominal.mutable_robot()->mutable_description() = std::move(nominal_pass.robot);
   check_scenario(nominal, "");
   compile_robot(nominal.robot().description(), out);
-  out.start_posed = a.robot.start_at_first_target();
-  out.amphibian = std::move(a);
+  out.genome_shape = kind.genome_shape;
+  out.scenario = std::make_shared<const v1::ScenarioConfig>(scenario);
+  out.start_posed = nominal_pass.start_posed;
 }
 
 }  // namespace
@@ -294,18 +283,9 @@ std::shared_ptr<const CompiledScenario> compile(const v1::ScenarioConfig& scenar
   if (scenario.has_task())
     return compile_task(scenario);
   auto out = std::make_shared<CompiledScenario>();
-  if (scenario.robot().has_hopper()) {
-    check_scenario(scenario, "");
-    // Its nominal shape: what describe() reports and physics_only runs.
-    out->hopper = scenario.robot().hopper();
-    v1::ScenarioConfig nominal;
-    *nominal.mutable_robot()->mutable_description() =
-        make_hopper(*out->hopper, hopper_nominal(*out->hopper));
-    check_scenario(nominal, "");
-    compile_robot(nominal.robot().description(), *out);
-  } else if (scenario.robot().has_amphibian()) {
-    check_scenario(scenario, "");
-    compile_amphibian(scenario, *out);
+  const RobotKind* kind = find_robot_kind(scenario.robot());
+  if (kind != nullptr && kind->genome_shape != nullptr) {
+    compile_genome_shape(*kind, scenario, *out);
   } else if (scenario.robot().has_description()) {
     check_scenario(scenario, "");
     compile_robot(scenario.robot().description(), *out);

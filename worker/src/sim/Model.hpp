@@ -6,13 +6,14 @@
 
 #include <array>
 #include <cstdint>
-#include <optional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "sim/Water.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/neat/Network.hpp"
+#include "sinew/common/robots/Robot.hpp"
 #include "sinew/tasks/Task.hpp"
 #include "sinew/worker/Simulation.hpp"
 
@@ -133,26 +134,14 @@ class CompiledScenario {
   StationModel station;
   ControlModel control;
   NetworkModel network;  // control.kind == kNetwork only
-  // The chapter 5 hopper (control.kind == kSinusoid): bodies and joints
-  // above are its nominal shape (hopper_nominal); each evaluation rebuilds
-  // them from the genome with compile_robot.
-  std::optional<v1::HopperConfig> hopper;
-  v1::SinusoidControllerConfig sinusoid;
-  // The chapter 4 amphibian (control.kind == kSinusoid): bodies and joints
-  // above are its nominal shape; each evaluation rebuilds them (and the
-  // water's faces) from the genome, once per medium it runs in.
-  struct Amphibian {
-    v1::AmphibianConfig robot;
-    v1::ScenarioConfig water;      // medium water and scenario.water, for compile_water
-    bool land = false;             // runs on land (medium land or both)
-    bool in_water = false;         // runs in water (medium water or both)
-    double land_reference = 1.0;   // m (medium both)
-    double water_reference = 1.0;  // m (medium both)
-  };
-  std::optional<Amphibian> amphibian;
+  // A robot shaped by its genome (the hopper, the amphibian;
+  // common/robots/Robot.hpp): bodies and joints above are its nominal
+  // shape, and each evaluation rebuilds them with compile_robot for every
+  // pass genome_shape->evaluate asks for, from `scenario`.
+  const GenomeShape* genome_shape = nullptr;
+  std::shared_ptr<const v1::ScenarioConfig> scenario;
   // Before the first step, turn each driven hinge to the controller's first
-  // target (World::pose); else every joint starts at 0 (the amphibian's
-  // start_at_first_target).
+  // target (World::pose); else every joint starts at 0 (RobotPass).
   bool start_posed = false;
 };
 

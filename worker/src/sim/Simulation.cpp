@@ -20,7 +20,7 @@
 #include "sim/World.hpp"
 #include "sinew/common/Fingerprint.hpp"
 #include "sinew/common/Random.hpp"
-#include "sinew/common/robots/Amphibian.hpp"
+#include "sinew/common/robots/Robot.hpp"
 
 namespace sinew::worker {
 namespace {
@@ -113,48 +113,44 @@ void reserve_trace(EvaluationTrace& t, const CompiledScenario& model) {
   }
 }
 
-v1::Result invalid_genome(const std::string& error) {
-  v1::Result result;
-  result.set_outcome(v1::OUTCOME_INVALID_GENOME);
-  result.set_fitness(0.0);
-  result.set_error(error);
-  return result;
-}
-
-// The hopper's shape follows its genome (centre of mass, joint power, tail):
-// `model` becomes the scenario with the robot rebuilt from the decoded genes
-// (the nominal shape for physics_only), `drives` its joints' sinusoids.
-bool prepare_hopper(const CompiledScenario& scenario, const v1::Genome& genome, bool physics_only,
-                    CompiledScenario& model, std::vector<SineDrive>& drives, std::string& error) {
-  const v1::HopperConfig& cfg = *scenario.hopper;
-  HopperGenes genes = hopper_nominal(cfg);
-  const std::span<const double> values(genome.genes().data(),
-                                       static_cast<std::size_t>(genome.genes_size()));
-  if (!physics_only && !decode_hopper(cfg, scenario.sinusoid, values, genes, error))
-    return false;
-  model = scenario;
-  compile_robot(make_hopper(cfg, genes, &drives), model);
-  return true;
-}
-
 v1::Result run_model(const CompiledScenario& model, const v1::Genome& genome, std::uint64_t seed,
                      const EvaluationOptions& options, const std::vector<SineDrive>& drives);
 
-v1::Result run_amphibian(const CompiledScenario& scenario, const v1::Genome& genome,
-                         std::uint64_t seed, const EvaluationOptions& options);
+// scenario.water in water, whatever scenario.medium says (compile_water's input).
+v1::ScenarioConfig water_only(const v1::ScenarioConfig& scenario) {
+  v1::ScenarioConfig water;
+  water.set_medium(v1::ScenarioConfig::WATER);
+  *water.mutable_water() = scenario.water();
+  return water;
+}
 
+// A robot of one shape runs as compiled. One shaped by its genome asks its
+// module for the passes of this genome (common/robots/Robot.hpp): each is
+// the scenario with the robot rebuilt, in the pass's water.
 v1::Result run(const CompiledScenario& scenario, const v1::Genome& genome, std::uint64_t seed,
                const EvaluationOptions& options) {
-  if (scenario.amphibian)
-    return run_amphibian(scenario, genome, seed, options);
-  if (!scenario.hopper)
+  if (scenario.genome_shape == nullptr)
     return run_model(scenario, genome, seed, options, {});
-  CompiledScenario model;
-  std::vector<SineDrive> drives;
-  std::string error;
-  if (!prepare_hopper(scenario, genome, options.physics_only, model, drives, error))
-    return invalid_genome(error);
-  return run_model(model, genome, seed, options, drives);
+  const std::span<const double> genes(genome.genes().data(),
+                                      static_cast<std::size_t>(genome.genes_size()));
+  const RunPass run_pass = [&](const RobotPass& pass) {
+    CompiledScenario model = scenario;
+    compile_robot(pass.robot, model);
+    model.start_posed = pass.start_posed;
+    switch (pass.medium) {
+      case RobotPass::Medium::kAsCompiled:
+        break;
+      case RobotPass::Medium::kLand:
+        model.water = WaterModel{};
+        break;
+      case RobotPass::Medium::kWater:
+        model.water =
+            compile_water(water_only(*scenario.scenario), model.physics.gravity, model.bodies);
+        break;
+    }
+    return run_model(model, genome, seed, options, pass.drives);
+  };
+  return scenario.genome_shape->evaluate(*scenario.scenario, genes, options.physics_only, run_pass);
 }
 
 v1::Result run_model(const CompiledScenario& model, const v1::Genome& genome, std::uint64_t seed,
@@ -282,55 +278,6 @@ v1::Result run_model(const CompiledScenario& model, const v1::Genome& genome, st
   add_metric(result, "simulated_time", simulated_time);
   if (model.station.enabled)
     station.add_metrics(result, static_cast<bool>(blowup));
-  return result;
-}
-
-// Chapter 4: the amphibian's shape follows its genome, and it runs in each
-// of its media (land first) with that medium's controller genes, under the
-// same seed. One medium: that run's result, with its distance also as
-// land_distance or water_distance. Both: eq. 4.1 from the two distances
-// (docs/physics.md, "The amphibian"); a run that did not end OK makes the
-// result, its error naming the medium.
-v1::Result run_amphibian(const CompiledScenario& scenario, const v1::Genome& genome,
-                         std::uint64_t seed, const EvaluationOptions& options) {
-  const CompiledScenario::Amphibian& a = *scenario.amphibian;
-  AmphibianGenes genes = amphibian_nominal();
-  std::string error;
-  const std::span<const double> values(genome.genes().data(),
-                                       static_cast<std::size_t>(genome.genes_size()));
-  if (!options.physics_only && !decode_amphibian(a.robot, values, genes, error))
-    return invalid_genome(error);
-  v1::Result result;
-  double distance[2] = {0.0, 0.0};  // land, water
-  for (const AmphibianMedium medium : {AmphibianMedium::kLand, AmphibianMedium::kWater}) {
-    const bool land = medium == AmphibianMedium::kLand;
-    if (!(land ? a.land : a.in_water))
-      continue;
-    CompiledScenario model = scenario;
-    std::vector<SineDrive> drives;
-    compile_robot(make_amphibian(a.robot, genes, medium, &drives), model);
-    model.water = land ? WaterModel{} : compile_water(a.water, model.physics.gravity, model.bodies);
-    v1::Result part = run_model(model, genome, seed, options, drives);
-    const char* name = land ? "land" : "water";
-    distance[land ? 0 : 1] = metric(part, "distance", 0.0);
-    if (part.outcome() != v1::OUTCOME_OK) {
-      part.set_error(std::string(name) + ": " + part.error());
-      return part;
-    }
-    if (!(a.land && a.in_water)) {
-      add_metric(part, land ? "land_distance" : "water_distance", distance[land ? 0 : 1]);
-      return part;
-    }
-    if (land)
-      result = part;  // its mean_torso_height and pose stay
-  }
-  const double terr = distance[0] / a.land_reference;
-  const double aqua = distance[1] / a.water_reference;
-  result.set_fitness(amphibious_fitness(terr, aqua));
-  add_metric(result, "land_distance", distance[0]);
-  add_metric(result, "water_distance", distance[1]);
-  add_metric(result, "terr", terr);
-  add_metric(result, "aqua", aqua);
   return result;
 }
 

@@ -1,14 +1,16 @@
 #pragma once
 
-// The chapter 5 controller: each driven joint follows its own sinusoid over
-// its whole range, target = middle + half range x sin(2 pi f t + phase), with
-// the frequency and phase make_hopper derived from the genome.
+// The chapters 4 and 5 controller: each driven joint follows its own
+// sinusoid over its range (or the drive's own range inside it), target =
+// middle + half range x sin(2 pi f t + phase), with the frequency and phase
+// the robot's module derived from the genome (a RobotPass's drives,
+// common/robots/Robot.hpp).
 
 #include <string>
 #include <vector>
 
 #include "sim/Model.hpp"
-#include "sinew/common/robots/Hopper.hpp"
+#include "sinew/common/robots/Robot.hpp"  // SineDrive
 
 namespace sinew::worker {
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "sinew/common/Scenario.hpp"
-#include "sinew/common/robots/Hopper.hpp"  // SineDrive
+#include "sinew/common/robots/Robot.hpp"  // SineDrive
 #include "sinew/v1/config.pb.h"
 #include "sinew/v1/robot.pb.h"
 

@@ -6,12 +6,12 @@
 // every genome and compiles the description like any other robot.
 
 #include <array>
-#include <limits>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "sinew/common/Scenario.hpp"
+#include "sinew/common/robots/Robot.hpp"  // SineDrive
 #include "sinew/v1/config.pb.h"
 #include "sinew/v1/robot.pb.h"
 
@@ -59,17 +59,6 @@ HopperGenes hopper_nominal(const v1::HopperConfig& cfg);
 // value: they wrap).
 bool decode_hopper(const v1::HopperConfig& cfg, const v1::SinusoidControllerConfig& controller,
                    std::span<const double> genes, HopperGenes& out, std::string& error);
-
-// The sinusoid of one joint, in joint order: target = middle of its range
-// + half its range x sin(2 pi frequency t + phase).
-// The amphibian gives the wave its own range inside the joint's (its evolved
-// low and high limits inside the servo's).
-struct SineDrive {
-  double frequency = 0.0;                                  // Hz
-  double phase = 0.0;                                      // rad
-  double low = std::numeric_limits<double>::quiet_NaN();   // rad; NaN: the joint's lo
-  double high = std::numeric_limits<double>::quiet_NaN();  // rad; NaN: the joint's hi
-};
 
 // The hopper as a description (docs/physics.md, "The hopper"), standing at
 // t = 0 with its toes and fore paws 1 mm above the ground. Bodies: torso,
