@@ -92,7 +92,7 @@ TEST(DmmCommand, SumsTheNodesAndOpposedNodesCancel) {
   EXPECT_DOUBLE_EQ(single.axis2, sum2);
 }
 
-// SPEC.md, dissertation fig. 6.3: nodes at 45, 135, 225 and 315 degrees; an
+// The dissertation's fig. 6.3: nodes at 45, 135, 225 and 315 degrees; an
 // input of -0.5 gives activations 0.77, 0.42 and 0.28 for nodes 0-2, and
 // node 3 (mu = 0.4) does not contract for inputs below -0.1, so the limb
 // moves away from node 3.

@@ -8,8 +8,9 @@
 
 namespace sinew {
 
-// The Digital Muscle Model (SPEC.md; dissertation ch. 6): a muscle group per
-// 2-DOF joint, N nodes per group. Node i contracts with
+// The Digital Muscle Model (dissertation ch. 6; docs/controllers.md, "The
+// DMM controller"): a muscle group per 2-DOF joint, N nodes per group. Node
+// i contracts with
 //   a_i(x) = alpha_i exp(-(x - mu_i)^2 / (2 sigma2_i))   (never negative)
 // and pulls along its angle theta_i around the joint; the group's command is
 //   sum_i a_i(x) (cos theta_i, sin theta_i), one value per joint axis.

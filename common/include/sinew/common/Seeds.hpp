@@ -8,7 +8,7 @@ namespace sinew {
 
 // The evaluation seed of one trial of one individual: a counter-based hash of
 // where it sits in the run, so it never depends on evaluation order, worker
-// count or restarts (DESIGN.md, "Determinism").
+// count or restarts (docs/architecture.md, "Determinism").
 constexpr std::uint64_t evaluation_seed(std::uint64_t run_seed, std::uint32_t generation,
                                         std::uint32_t individual, std::uint32_t trial) {
   std::uint64_t h = mix64(run_seed ^ 0x5eed5eed5eed5eedULL);

@@ -24,7 +24,9 @@ v1::BuildFingerprint physics_fingerprint();
 // A scenario compiled once: the immutable robot model (bodies, joints,
 // limits, sensors with counts precomputed) and controller layout. Each
 // evaluation builds fresh mutable state (world, space, contacts, buffers)
-// from it: the model/data split of STYLE.md.
+// from it. The model is never written after compile(), so one compiled
+// scenario serves every evaluation, and nothing an evaluation does can reach
+// the next one.
 class CompiledScenario;
 
 // Compiles a scenario whose robot is an explicit description (the master
