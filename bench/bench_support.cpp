@@ -8,7 +8,7 @@
 #include "sinew/common/Random.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/neat/Genome.hpp"
-#include "sinew/common/robots/Hopper.hpp"
+#include "sinew/common/robots/Robot.hpp"
 
 namespace sinew::bench {
 
@@ -47,10 +47,9 @@ v1::ScenarioConfig scenario_from_file(const std::string& file,
 }
 
 v1::RobotDescription nominal_robot(const v1::ScenarioConfig& compiled) {
-  if (compiled.robot().has_hopper()) {
-    const auto& cfg = compiled.robot().hopper();
-    return make_hopper(cfg, hopper_nominal(cfg));
-  }
+  if (const RobotKind* kind = find_robot_kind(compiled.robot());
+      kind != nullptr && kind->genome_shape != nullptr)
+    return kind->genome_shape->nominal(compiled).robot;
   return compiled.robot().description();
 }
 

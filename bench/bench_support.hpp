@@ -31,8 +31,8 @@ v1::ScenarioConfig scenario_from_yaml(const std::string& yaml,
 v1::ScenarioConfig scenario_from_file(const std::string& file,
                                       const std::vector<std::string>& overrides = {});
 
-// The compiled scenario's robot description; for the hopper, whose shape
-// follows the genome, its nominal shape (hopper_nominal).
+// The compiled scenario's robot description; for a robot whose shape
+// follows its genome (its row's genome_shape), its nominal shape.
 v1::RobotDescription nominal_robot(const v1::ScenarioConfig& compiled);
 
 // A genome for a network controller of the size evolution reaches (chapter 7

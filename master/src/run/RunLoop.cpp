@@ -13,6 +13,7 @@
 #include "sinew/common/Results.hpp"
 #include "sinew/common/Scenario.hpp"
 #include "sinew/common/Seeds.hpp"
+#include "sinew/common/robots/Robot.hpp"
 #include "sinew/master/run/RunFiles.hpp"
 #include "sinew/master/stats/Stats.hpp"
 
@@ -98,7 +99,7 @@ void RunLoop::start() {
 }
 
 // individuals.csv (record_individuals): the genes by the layout's names
-// (gene_<i> where it has none) and each medium's distance.
+// (gene_<i> where it has none) and the metrics its robot's row names.
 void RunLoop::open_individuals() {
   if (!config_.record_individuals())
     return;
@@ -106,11 +107,7 @@ void RunLoop::open_individuals() {
   const GeneLayout layout = gene_layout(scenario_);
   for (std::size_t i = 0; i < layout.genes.size(); ++i)
     genes.push_back(i < layout.names.size() ? layout.names[i] : "gene_" + std::to_string(i));
-  const std::vector<std::string> metrics =
-      scenario_.robot().has_amphibian()
-          ? std::vector<std::string>{"land_distance", "water_distance"}
-          : std::vector<std::string>{"distance"};
-  recorder_->open_individuals(genes, metrics);
+  recorder_->open_individuals(genes, individual_metrics(scenario_));
 }
 
 // Stage "breed": generation_'s population from the last one's fitness.
