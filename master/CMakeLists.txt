@@ -71,7 +71,7 @@ target_include_directories(sinew PRIVATE ${master_src})
 target_link_libraries(sinew PRIVATE sinew_master sinew_cli)
 add_executable(sinew-neat-bench ${master_src}/app/neat_bench.cpp)
 target_include_directories(sinew-neat-bench PRIVATE ${master_src})
-target_link_libraries(sinew-neat-bench PRIVATE sinew_run sinew_tasks sinew_cli)
+target_link_libraries(sinew-neat-bench PRIVATE sinew_study sinew_tasks sinew_cli)
 target_compile_definitions(sinew-neat-bench PRIVATE
     SINEW_BENCHMARK_CONFIGS="${PROJECT_SOURCE_DIR}/configs/benchmarks")
 

@@ -1,7 +1,8 @@
 // sinew-neat-bench end to end: the XOR and double-pole targets from
 // fresh runs (the counts are seeded, so deterministic: the thresholds are
-// the targets docs/neat.md states, not tuned to today's numbers), and its
-// command line.
+// the targets docs/neat.md states, not tuned to today's numbers), its
+// command line and its study file (the counting rules themselves are tested
+// without running it: tests/master/BenchmarkCountTest.cpp).
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,6 +10,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,6 +23,7 @@
 namespace sinew::test {
 namespace {
 
+namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 struct Row {
@@ -132,15 +136,62 @@ TEST(NeatBench, BadArgumentsAreOneLineErrors) {
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_EQ(unknown.err, "sinew-neat-bench: unknown study 'no-such-study' (see --list)\n");
 
-  const auto set = run_program({neat_bench(), "xor-multineat", "--set", "bogus: 1"});
+  // --set is sinew run's KEY=VALUE, checked against the schema.
+  const auto set = run_program({neat_bench(), "xor-multineat", "--set", "neat.bogus=1"});
   EXPECT_EQ(set.exit_code, 2);
-  EXPECT_THAT(set.err, HasSubstr("'bogus: 1' is not a NeatConfig in text format"));
-  EXPECT_THAT(set.err, HasSubstr("bogus"));
+  EXPECT_THAT(set.err, HasSubstr("study xor-multineat: --set neat.bogus: unknown key"));
   EXPECT_EQ(std::count(set.err.begin(), set.err.end(), '\n'), 1) << set.err;
+  const auto text = run_program({neat_bench(), "xor-multineat", "--set", "bogus: 1"});
+  EXPECT_EQ(text.exit_code, 2);
+  EXPECT_THAT(text.err, HasSubstr("--set 'bogus: 1': expected KEY=VALUE"));
+  EXPECT_EQ(std::count(text.err.begin(), text.err.end(), '\n'), 1) << text.err;
+  // Every study named is resolved before any runs.
+  const auto late = run_program({neat_bench(), "xor-stanley", "no-such-study", "--seeds", "1"});
+  EXPECT_EQ(late.exit_code, 2);
+  EXPECT_EQ(late.out, "");
 
-  const auto configs = run_program({neat_bench(), "xor-multineat", "--configs", "/nonexistent"});
-  EXPECT_NE(configs.exit_code, 0);
-  EXPECT_THAT(configs.err, HasSubstr("/nonexistent"));
+  const auto studies = run_program({neat_bench(), "xor-multineat", "--studies", "/nonexistent"});
+  EXPECT_EQ(studies.exit_code, 2);
+  EXPECT_EQ(studies.err, "sinew-neat-bench: /nonexistent: cannot open the study file\n");
+}
+
+// A study file of one's own: its config by absolute path, its overrides,
+// seeds and blocks, run as the default; the command line's --set after it.
+TEST(NeatBench, AStudyFileOfOnesOwn) {
+  const fs::path dir = scratch_dir("neat-bench-studies");
+  const fs::path file = dir / "mine.yml";
+  std::ofstream(file) << "studies:\n"
+                         "  - name: small-xor\n"
+                         "    description: XOR at population 60\n"
+                         "    config: "
+                      << (source_dir() / "configs" / "benchmarks" / "xor_stanley.yaml").string()
+                      << "\n"
+                         "    set: [neat.population=60, generations=40]\n"
+                         "    seeds: 3\n"
+                         "    block: 2\n"
+                         "    reference: a figure\n"
+                         "    default: true\n"
+                         "  - name: not-run\n"
+                         "    description: not a default\n"
+                         "    config: elsewhere.yaml\n";
+  const auto r = run_program({neat_bench(), "--studies", file.string(), "--jobs", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\nsmall-xor: XOR at population 60\n"
+                               "population 60, 3 seeds from 1, at most 40 generations\n"));
+  EXPECT_THAT(r.out, HasSubstr("\n| 1-2 | "));
+  EXPECT_THAT(r.out, HasSubstr("\n| 3-3 | "));
+  EXPECT_THAT(r.out, HasSubstr(" | a figure |\n"));
+  EXPECT_EQ(r.out.find("not-run"), std::string::npos) << r.out;
+
+  const auto set = run_program({neat_bench(), "--studies", file.string(), "small-xor", "--set",
+                                "neat.population=30", "--seeds", "1"});
+  ASSERT_EQ(set.exit_code, 0) << set.err;
+  EXPECT_THAT(set.out, HasSubstr("population 30, 1 seeds from 1, at most 40 generations\n"));
+
+  const auto list = run_program({neat_bench(), "--studies", file.string(), "--list"});
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_THAT(list.out, HasSubstr("not-run                        not a default (100 seeds; "
+                                  "elsewhere.yaml)\n"));
 }
 
 TEST(NeatBench, ListNamesEveryStudyWithItsConfig) {
