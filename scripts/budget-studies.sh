@@ -5,11 +5,13 @@
 # (a finished budget costs nothing; an interrupted run resumes from its last
 # checkpoint). After each budget the study's summary.csv, curves.csv and
 # comparison.md are copied to a folder named by its generations (g300, ...)
-# in docs/results/chapter6-budget, worm-budget or hopper-budget, and
+# in docs/results/chapter6-budget, worm-budget or hopper-budget, its report
+# (sinew report: gap and p against generations) is written again there, and
 # docs/findings.md is written again (scripts/findings.py) to table them.
 #
 # Usage: scripts/budget-studies.sh [chapter6|worm|hopper ...]   (default: all three)
-# Environment: SINEW_BIN (default build/release/master/sinew), SINEW_NICE
+# Environment: SINEW_BIN (default build/release/master/sinew; the studies'
+# binary), SINEW_REPORT_BIN (the reports', default build/release/master/sinew), SINEW_NICE
 # (default 19), SINEW_STUDIES (default studies/), SINEW_BUDGETS (default "1 4 10").
 #
 # The studies run at the lowest CPU priority beside other work, so their
@@ -21,6 +23,9 @@ cd "$(dirname "$0")/.."
 sinew=${SINEW_BIN:-build/release/master/sinew}
 studies=${SINEW_STUDIES:-studies}
 budgets=${SINEW_BUDGETS:-1 4 10}
+# The budget report needs a sinew that has it (a frozen SINEW_BIN may not).
+reporter=${SINEW_REPORT_BIN:-build/release/master/sinew}
+[ -x "$reporter" ] || reporter=$sinew
 [ -x "$sinew" ] || { echo "budget-studies: no sinew binary at $sinew (scripts/build.sh release)" >&2; exit 2; }
 
 # name: plan, output folder, the reduced study's generations
@@ -55,6 +60,9 @@ for b in $budgets; do
     mkdir -p "$dest"
     cp "$out/summary.csv" "$out/curves.csv" "$out/comparison.md" "$dest/"
     echo "budget-studies: $w at ${b}x done, $(date -u +%FT%TZ); outputs in $dest"
+    # The gap and p against generations, over every budget copied so far.
+    "$reporter" report "docs/results/${folder[$w]}" ||
+      echo "budget-studies: sinew report docs/results/${folder[$w]} failed; run it again before committing" >&2
     # docs/findings.md tables every budget committed: write it again with them.
     scripts/findings.py --sinew "$sinew" ||
       echo "budget-studies: scripts/findings.py failed; run it again before committing $dest" >&2

@@ -844,6 +844,10 @@ def budget_sections(findings, results):
                     cells += [f"{mean(xa) - mean(xb):+.3f}", f"{pval(p)} ({pval(ph)})", v]
                 out.append("| " + " | ".join(cells) + " |")
             out.append("")
+        if (folder / "report.html").exists():
+            out.append(f"The gap and p of every pair against generations, charted: "
+                       f"`docs/results/{b['folder']}/report.html` (`sinew report docs/results/{b['folder']}`).")
+            out.append("")
     return out
 
 

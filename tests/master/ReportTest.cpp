@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -341,6 +342,87 @@ TEST(Report, NamesAreEscapedInThePage) {
   const std::string html = read(write_report(dir, {}).file);
   EXPECT_EQ(html.find("<b>x</b>"), std::string::npos);
   EXPECT_NE(html.find("&lt;b&gt;x&lt;/b&gt;"), std::string::npos);  // in the tables
+}
+
+// A study's summary.csv whose runs of each treatment score `best[t] + r`.
+void write_summary(const fs::path& dir, const std::vector<std::string>& treatments,
+                   const std::vector<double>& best) {
+  std::string summary =
+      "treatment,replicate,seed,best_fitness,best_generation,best_connections,best_hidden_nodes,"
+      "best_mean_torso_height,last_mean_fitness,generations\n";
+  for (std::size_t t = 0; t < treatments.size(); ++t) {
+    for (int r = 0; r < 4; ++r)
+      summary += treatments[t] + "," + std::to_string(r) + "," + std::to_string(r + 1) + "," +
+                 std::to_string(best[t] + r) + ",1,0,0,0.2,1,2\n";
+  }
+  fs::create_directories(dir);
+  write(dir / "summary.csv", summary);
+}
+
+// The gap (first minus second) and Holm-adjusted p of each pair at each
+// budget, from the page's data.
+std::map<std::pair<long, std::string>, std::pair<double, double>> gaps(const Json& data) {
+  std::map<std::pair<long, std::string>, std::pair<double, double>> out;
+  for (const auto& row : data["datasets"]["budget_pairs"])
+    out[{row["generations"].get<long>(), row["pair"].get<std::string>()}] = {
+        row["gap"].get<double>(), row["holm"].get<double>()};
+  return out;
+}
+
+TEST(Report, BudgetPageFollowsEachPairsGapAndPAcrossBudgets) {
+  const fs::path dir = test::scratch_dir("report-budget");
+  // Budgets out of name order; a folder without a summary and one not
+  // named g<N> are not budgets.
+  write_summary(dir / "g120", {"dmm", "ann"}, {20, 10});
+  write_summary(dir / "g30", {"dmm", "ann"}, {0, 10});
+  fs::create_directories(dir / "g60");
+  write_summary(dir / "latest", {"dmm", "ann"}, {99, 0});
+  const auto r = write_report(dir, {});
+  EXPECT_EQ(r.kind, "budget");
+  const Json data = page_data(read(r.file));
+  EXPECT_EQ(chart_ids(data), (std::set<std::string>{"budget_means", "budget_gap", "budget_p"}));
+  // R: wilcox.test(0:3, 10:13)$p.value = 0.02857; one pair, so Holm leaves it.
+  const auto g = gaps(data);
+  ASSERT_EQ(g.size(), 2u);
+  EXPECT_DOUBLE_EQ(g.at({30, "dmm vs ann"}).first, -10.0);
+  EXPECT_DOUBLE_EQ(g.at({120, "dmm vs ann"}).first, 10.0);
+  EXPECT_NEAR(g.at({30, "dmm vs ann"}).second, 0.028571, 1e-5);
+  EXPECT_NEAR(g.at({120, "dmm vs ann"}).second, 0.028571, 1e-5);
+  std::vector<long> order;
+  for (const auto& row : data["datasets"]["budget_means"])
+    if (row["treatment"] == "dmm")
+      order.push_back(row["generations"].get<long>());
+  EXPECT_EQ(order, (std::vector<long>{30, 120}));
+}
+
+TEST(Report, BudgetPageComparesASweepAtTheSameValueAndHolmsEachBudget) {
+  const fs::path dir = test::scratch_dir("report-budget-sweep");
+  const std::vector<std::string> t = {"sc-j3", "ic-j3", "ann-j3", "sc-j12", "ic-j12", "ann-j12"};
+  write_summary(dir / "g50", t, {0, 10, 20, 0, 10, 20});
+  // A treatment that has not finished a run at the longer budget yet.
+  write_summary(dir / "g200", {"sc-j3", "ic-j3", "ann-j3", "sc-j12", "ic-j12"}, {0, 10, 20, 0, 10});
+  const auto g = gaps(page_data(read(write_report(dir, {}).file)));
+  EXPECT_EQ(g.size(), 6u + 4u);
+  EXPECT_FALSE(g.contains({50, "sc-j3 vs sc-j12"}));
+  EXPECT_FALSE(g.contains({200, "sc-j12 vs ann-j12"}));
+  // Six pairs at 50 generations: the smallest of six equal p's times 6.
+  EXPECT_NEAR(g.at({50, "sc-j3 vs ic-j3"}).second, std::min(1.0, 6 * 0.028571), 1e-4);
+  EXPECT_NEAR(g.at({200, "sc-j3 vs ic-j3"}).second, 4 * 0.028571, 1e-4);
+  EXPECT_DOUBLE_EQ(g.at({200, "sc-j12 vs ic-j12"}).first, -10.0);
+}
+
+TEST(Report, BudgetFolderWithABrokenSummaryNamesTheFile) {
+  const fs::path dir = test::scratch_dir("report-budget-broken");
+  write_summary(dir / "g10", {"a", "b"}, {0, 1});
+  fs::create_directories(dir / "g20");
+  write(dir / "g20" / "summary.csv", "seed,best_fitness\n1,2\n");
+  try {
+    write_report(dir, {});
+    FAIL() << "a summary without treatments was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("g20/summary.csv: not a study summary"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Report, RefusesWhatIsNotARunOrAStudyAndNeverOverwritesOtherFiles) {

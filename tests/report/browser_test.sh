@@ -33,6 +33,11 @@ mkdir -p "$out"
 "$sinew" report "$out/run"
 "$sinew" report "$out/xor"
 "$sinew" report "$out/study"
+# The study by budget: its summary as two budgets' folders (the page draws
+# what the folders hold; tests/master/ReportTest.cpp checks its numbers).
+rm -rf "$out/budget" && mkdir -p "$out/budget/g2" "$out/budget/g20"
+cp "$out/study/summary.csv" "$out/budget/g2/" && cp "$out/study/summary.csv" "$out/budget/g20/"
+"$sinew" report "$out/budget"
 neat_run=$out/study/sc-j3/seed_2
 "$sinew" report "$neat_run" -o "$out/neat-run.html"
 
@@ -139,6 +144,15 @@ cat >"$out/study.checks.json" <<JSON
   "sweep": [{"type": "line", "series": 8, "points": 2}, {"type": "area", "series": 8, "points": 2}]},
  "tables": {"#treatments table tbody tr": 4, "#tests table tbody tr": 2}}
 JSON
+# The budget page: 4 treatments at 2 budgets; 2 pairs (the same joint count).
+cat >"$out/budget.checks.json" <<JSON
+{"report": "$out/budget/report.html", "screenshot": "$out/budget-report.png",
+ "charts": {
+  "budget_means": [{"type": "line", "series": 4, "points": 2}, {"type": "area", "series": 4, "points": 2}],
+  "budget_gap": [{"type": "line", "series": 2, "points": 2}],
+  "budget_p": [{"type": "line", "series": 2, "points": 2}]},
+ "tables": {"#budgets table tbody tr": 2, "#gaps table tbody tr": 2}}
+JSON
 cd "$src/web"
 node test/report_test.js "$out/replay.checks.json" "$out/fish-replay.checks.json" "$out/run.checks.json" "$out/neat-run.checks.json" "$out/xor.checks.json" \
-  "$out/study.checks.json"
+  "$out/study.checks.json" "$out/budget.checks.json"

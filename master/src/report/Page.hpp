@@ -67,6 +67,10 @@ Json page_data(const Page& page);
 // Pages of a run directory and of a study directory (RunPage.cpp, StudyPage.cpp).
 Page run_page(const std::filesystem::path& dir);
 Page study_page(const std::filesystem::path& dir);
+// A study followed with budget (BudgetPage.cpp): dir's folders g<N>/ that
+// hold a study's summary.csv, by N; and the page of them.
+std::vector<std::filesystem::path> budget_folders(const std::filesystem::path& dir);
+Page budget_page(const std::filesystem::path& dir);
 
 // The run page's section on the champion's gait (Gait.cpp), id "gait":
 // its joint angles, footfalls and the torso's path from dir/replay.json

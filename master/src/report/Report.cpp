@@ -29,8 +29,13 @@ report::Page page_of(const fs::path& dir, std::string& kind) {
     kind = "study";
     return report::study_page(dir);
   }
+  if (!report::budget_folders(dir).empty()) {
+    kind = "budget";
+    return report::budget_page(dir);
+  }
   throw ConfigError(dir.string() +
-                    ": neither a run (no generations.csv) nor a study (no summary.csv)");
+                    ": neither a run (no generations.csv), a study (no summary.csv) nor a "
+                    "study by budget (no g<N>/summary.csv)");
 }
 
 void replace_all(std::string& text, const std::string& from, const std::string& to) {
@@ -66,7 +71,8 @@ ReportView report_view(const fs::path& dir, const fs::path& shown_as) {
   std::string kind;
   report::Page page = page_of(dir, kind);
   if (!shown_as.empty()) {
-    page.title = (kind == "study" ? "Study " : "Run ") + report::directory_name(shown_as);
+    page.title = (kind == "run" ? "Run " : "Study ") + report::directory_name(shown_as) +
+                 (kind == "budget" ? " by budget" : "");
     for (auto& section : page.sections)
       replace_all(section.text, dir.string(), shown_as.string());
   }

@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "report/Page.hpp"
+#include "report/Replicates.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/master/stats/Stats.hpp"
 #include "sinew/master/study/StudyFiles.hpp"
@@ -16,75 +17,6 @@ namespace sinew::master::report {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Metric {
-  const char* column;  // in summary.csv
-  const char* title;
-};
-constexpr Metric kMetrics[] = {{"best_fitness", "best fitness"},
-                               {"best_mean_torso_height", "torso height (m)"},
-                               {"best_connections", "connections"},
-                               {"best_hidden_nodes", "hidden nodes"}};
-
-// summary.csv by treatment, in the study's order.
-struct Replicates {
-  std::vector<std::string> order;
-  std::vector<const Metric*> metrics;  // network sizes only when some run has a network
-  std::map<std::string, std::map<std::string, std::vector<double>>> values;  // treatment, column
-
-  const std::vector<double>& of(const std::string& treatment, const Metric& m) const {
-    return values.at(treatment).at(m.column);
-  }
-};
-
-Replicates replicates(const CsvTable& summary) {
-  Replicates r;
-  bool network = false;
-  for (std::size_t row = 0; row < summary.rows.size(); ++row) {
-    const std::string& t = summary.rows[row][0];
-    if (!r.values.contains(t))
-      r.order.push_back(t);
-    for (const auto& m : kMetrics) {
-      const double v = summary.number(row, m.column);
-      r.values[t][m.column].push_back(v);
-      network = network || (m.column == std::string("best_connections") && v > 0);
-    }
-  }
-  for (const auto& m : kMetrics) {
-    if (network || m.column == std::string("best_fitness") ||
-        m.column == std::string("best_mean_torso_height"))
-      r.metrics.push_back(&m);
-  }
-  return r;
-}
-
-// A sweep's treatments are named GROUP-LABELVALUE (sc-j3, ic-j12): the
-// study's plan writes them so. Every treatment must fit, with one label and
-// at least two values.
-struct Sweep {
-  std::string label;
-  std::map<std::string, std::pair<std::string, double>> of;  // treatment -> (group, value)
-};
-
-std::optional<Sweep> find_sweep(const std::vector<std::string>& treatments) {
-  static const std::regex kName(R"(^(.+)-([A-Za-z_]+)(-?[0-9]+(?:\.[0-9]+)?)$)");
-  Sweep sweep;
-  std::vector<double> values;
-  for (const auto& t : treatments) {
-    std::smatch m;
-    if (!std::regex_match(t, m, kName))
-      return std::nullopt;
-    if (!sweep.label.empty() && sweep.label != m[2].str())
-      return std::nullopt;
-    sweep.label = m[2].str();
-    sweep.of[t] = {m[1].str(), std::stod(m[3].str())};
-    values.push_back(std::stod(m[3].str()));
-  }
-  std::sort(values.begin(), values.end());
-  if (std::unique(values.begin(), values.end()) - values.begin() < 2)
-    return std::nullopt;
-  return sweep;
-}
 
 std::string treatment_table(const Replicates& r) {
   std::vector<std::string> header = {"treatment", "runs",   "best fitness mean",
@@ -117,13 +49,7 @@ std::string treatment_table(const Replicates& r) {
 // metric's family of them.
 std::string p_value_table(const Replicates& r, const std::optional<Sweep>& sweep,
                           std::size_t* pairs_out) {
-  std::vector<std::pair<std::string, std::string>> pairs;
-  for (std::size_t i = 0; i < r.order.size(); ++i) {
-    for (std::size_t j = i + 1; j < r.order.size(); ++j) {
-      if (!sweep || sweep->of.at(r.order[i]).second == sweep->of.at(r.order[j]).second)
-        pairs.emplace_back(r.order[i], r.order[j]);
-    }
-  }
+  const auto pairs = compared_pairs(r, sweep);
   *pairs_out = pairs.size();
   std::vector<std::string> header = {"treatments"};
   std::vector<std::vector<std::string>> rows(pairs.size());

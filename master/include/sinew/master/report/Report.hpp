@@ -6,7 +6,7 @@
 namespace sinew::master {
 
 struct ReportResult {
-  std::string kind;  // "run" or "study"
+  std::string kind;  // "run", "study" or "budget"
   int charts = 0;
   std::filesystem::path file;
 };
@@ -29,7 +29,7 @@ ReportResult write_report(const std::filesystem::path& dir, const std::filesyste
 // directory the page names instead of `dir` (a study's summaries written
 // elsewhere). Throws as write_report does.
 struct ReportView {
-  std::string kind;  // "run", "study" or "notice"
+  std::string kind;  // "run", "study", "budget" or "notice"
   std::string html;
   std::string data;
   int charts = 0;
