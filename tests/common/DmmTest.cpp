@@ -148,6 +148,62 @@ TEST(DmmDecode, ReadsGenesInOrderMuSigma2AlphaTheta) {
   EXPECT_EQ(nodes[1].theta, 0.8);
 }
 
+// The other activations (dmm.activation) from the same genes: a node with
+// mu 0.2, sigma2 0.25 (sigma 0.5), alpha 0.8.
+TEST(MuscleActivation, SquareSigmoidAndStepFromTheGaussiansGenes) {
+  const MuscleNode n{0.2, 0.25, 0.8, 0.0};
+  using C = v1::DmmConfig;
+  // Square: alpha inside the Gaussian's inflection points mu +- sigma.
+  EXPECT_EQ(muscle_activation(n, 0.2, C::SQUARE), 0.8);
+  EXPECT_EQ(muscle_activation(n, 0.2 + 0.49, C::SQUARE), 0.8);
+  EXPECT_EQ(muscle_activation(n, 0.2 - 0.49, C::SQUARE), 0.8);
+  EXPECT_EQ(muscle_activation(n, 0.2 + 0.51, C::SQUARE), 0.0);
+  EXPECT_EQ(muscle_activation(n, 0.2 - 0.51, C::SQUARE), 0.0);
+  // Sigmoid: alpha / 2 at mu, rising with slope set by sigma.
+  EXPECT_DOUBLE_EQ(muscle_activation(n, 0.2, C::SIGMOID), 0.4);
+  EXPECT_DOUBLE_EQ(muscle_activation(n, 0.7, C::SIGMOID), 0.8 / (1.0 + std::exp(-1.0)));
+  EXPECT_DOUBLE_EQ(muscle_activation(n, -0.3, C::SIGMOID), 0.8 / (1.0 + std::exp(1.0)));
+  // Step: alpha from mu up.
+  EXPECT_EQ(muscle_activation(n, 0.2, C::STEP), 0.8);
+  EXPECT_EQ(muscle_activation(n, 0.19, C::STEP), 0.0);
+  EXPECT_EQ(muscle_activation(n, 1.0, C::STEP), 0.8);
+  // The default is the Gaussian, bit for bit.
+  for (double x = -1.0; x <= 1.0; x += 0.05)
+    EXPECT_EQ(muscle_activation(n, x), muscle_activation(n, x, C::GAUSSIAN));
+}
+
+// Every activation contracts between 0 and alpha, never pushes.
+TEST(MuscleActivation, EveryFunctionStaysBetweenZeroAndAlpha) {
+  for (int f = v1::DmmConfig::Activation_MIN; f <= v1::DmmConfig::Activation_MAX; ++f) {
+    ASSERT_TRUE(v1::DmmConfig::Activation_IsValid(f));
+    const auto fn = static_cast<v1::DmmConfig::Activation>(f);
+    for (const MuscleNode& n :
+         {MuscleNode{-0.4, 0.01, 1.0, 0.0}, MuscleNode{0.3, 0.5, 0.35, 0.0}}) {
+      for (double x = -1.0; x <= 1.0; x += 0.01) {
+        const double a = muscle_activation(n, x, fn);
+        EXPECT_GE(a, 0.0) << v1::DmmConfig::Activation_Name(fn) << " at " << x;
+        EXPECT_LE(a, n.alpha) << v1::DmmConfig::Activation_Name(fn) << " at " << x;
+      }
+    }
+  }
+}
+
+// The group command uses the activation it is given, for both drives.
+TEST(MuscleGroup, CommandUsesTheGivenActivation) {
+  const std::vector<MuscleNode> nodes{{0.0, 0.04, 0.5, 0.0}, {0.5, 0.04, 0.7, 1.5707963267948966}};
+  const std::vector<double> inputs{0.1, 0.1};
+  for (auto f : {v1::DmmConfig::SQUARE, v1::DmmConfig::STEP}) {
+    const AxisCommand single = muscle_group_command(nodes, 0.1, f);
+    const AxisCommand each = muscle_group_command(nodes, inputs, f);
+    EXPECT_EQ(single.axis1, each.axis1);
+    EXPECT_EQ(single.axis2, each.axis2);
+    // At x = 0.1 the first node is on (within sigma 0.2 of mu 0, and above
+    // it), the second off (below its mu 0.5, beyond its sigma).
+    EXPECT_DOUBLE_EQ(single.axis1, 0.5);
+    EXPECT_NEAR(single.axis2, 0.0, 1e-12);
+  }
+}
+
 TEST(DmmDecode, RejectsWhatTheModelCannotUse) {
   std::vector<MuscleNode> nodes;
   const std::vector<double> good{0.0, 0.1, 0.5, 1.0};

@@ -158,6 +158,48 @@ TEST_F(Chapter6, RandomGenomesMoveAndStayUpright) {
   EXPECT_GT(farthest, 0.2);
 }
 
+// dmm.activation reaches every node: the servo targets follow the chosen
+// function of the shared sinusoid (a step's node is all or nothing, so its
+// group's targets take only a few values), and the Gaussian is the default.
+TEST(Simulation, TheDmmActivationShapesTheTargets) {
+  init_physics();
+  const auto targets = [](const std::string& activation) {
+    const v1::ScenarioConfig s = chapter6({"scenario.controller.dmm.activation=" + activation});
+    EvaluationTrace trace;
+    EvaluationOptions options;
+    options.trace = &trace;
+    const v1::Result r = evaluate(*compile(s), random_genome(s, 5), 5, options);
+    EXPECT_EQ(r.outcome(), v1::OUTCOME_OK) << activation << ": " << r.error();
+    return trace.target;
+  };
+  const auto gaussian = targets("gaussian");
+  EXPECT_EQ(gaussian, [&] {
+    const v1::ScenarioConfig s = chapter6();
+    EvaluationTrace trace;
+    EvaluationOptions options;
+    options.trace = &trace;
+    evaluate(*compile(s), random_genome(s, 5), 5, options);
+    return trace.target;
+  }());
+  for (const char* f : {"square", "sigmoid", "step"})
+    EXPECT_NE(targets(f), gaussian) << f;
+  // Under STEP and SQUARE each node is 0 or alpha, so each axis has at most
+  // 2^4 targets; the Gaussian's vary smoothly.
+  const auto distinct = [](const std::vector<double>& t, std::size_t axis) {
+    std::vector<double> v;
+    for (std::size_t k = axis; k < t.size(); k += 16)
+      v.push_back(t[k]);
+    std::sort(v.begin(), v.end());
+    return static_cast<std::size_t>(std::unique(v.begin(), v.end()) - v.begin());
+  };
+  for (const char* f : {"square", "step"}) {
+    const auto t = targets(f);
+    for (std::size_t axis = 0; axis < 16; ++axis)
+      EXPECT_LE(distinct(t, axis), 16u) << f << " axis " << axis;
+  }
+  EXPECT_GT(distinct(gaussian, 0), 16u);
+}
+
 TEST_F(Chapter6, TraceFollowsTheControllerPeriod) {
   EvaluationTrace trace;
   EvaluationOptions options;

@@ -293,8 +293,10 @@ Section muscle_section(const v1::DmmConfig& cfg, const std::vector<MuscleNode>& 
                         {"sigma", std::sqrt(n.sigma2)}});
       for (int k = 0; k <= kSamples; ++k) {
         const double x = lo + (hi - lo) * k / kSamples;
-        curves.push_back(
-            {{"group", g}, {"node", i}, {"input", x}, {"activation", muscle_activation(n, x)}});
+        curves.push_back({{"group", g},
+                          {"node", i},
+                          {"input", x},
+                          {"activation", muscle_activation(n, x, cfg.activation())}});
       }
     }
   }

@@ -52,9 +52,10 @@ AxisCommand MuscleGroups::command(int group, const double* x, std::size_t node_s
   const std::size_t first = static_cast<std::size_t>(group) * n;
   // muscle_group_command(), with the node directions precomputed: the same
   // operations in the same order, so the same bits.
+  const DmmActivation f = model_->control.activation;
   AxisCommand cmd;
   for (std::size_t i = 0; i < n; ++i) {
-    const double a = muscle_activation(nodes_[first + i], x[i * node_stride]);
+    const double a = muscle_activation(nodes_[first + i], x[i * node_stride], f);
     cmd.axis1 += a * directions_[first + i][0];
     cmd.axis2 += a * directions_[first + i][1];
   }

@@ -145,6 +145,7 @@ void compile_controller(const v1::ScenarioConfig& scenario, CompiledScenario& ou
     c.signal_frequency = controller.dmm().signal_frequency();
     check_finite(c.signal_frequency, "controller.dmm.signal_frequency");
     c.nodes_per_group = controller.dmm().nodes_per_group();
+    c.activation = controller.dmm().activation();
     if (c.nodes_per_group < 1)
       fail("controller.dmm.nodes_per_group", "must be at least 1");
   } else if (controller.has_network()) {
@@ -153,6 +154,7 @@ void compile_controller(const v1::ScenarioConfig& scenario, CompiledScenario& ou
     c.signal_frequency = net.signal_frequency();
     check_finite(c.signal_frequency, "controller.network.signal_frequency");
     c.nodes_per_group = net.dmm().nodes_per_group();
+    c.activation = net.dmm().activation();
     if (c.nodes_per_group < 1)
       fail("controller.network.dmm.nodes_per_group", "must be at least 1");
     NetworkModel& n = out.network;

@@ -90,6 +90,7 @@ struct ControlModel {
   double control_period = 0.02;   // s: steps_per_control * timestep
   double signal_frequency = 1.0;  // Hz, of the sinusoid (DMM drive or network input)
   int nodes_per_group = 4;        // DMM nodes per muscle group (dmm, sc, ic)
+  v1::DmmConfig::Activation activation = v1::DmmConfig::GAUSSIAN;  // of every DMM node
   int muscle_groups = 0;
   int genes = 0;  // real-valued genes: the DMM's, or a hybrid's DMM half; 0 for ann
 };

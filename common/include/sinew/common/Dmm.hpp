@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sinew/common/Scenario.hpp"
+#include "sinew/v1/config.pb.h"
 
 namespace sinew {
 
@@ -12,7 +13,8 @@ namespace sinew {
 // DMM controller"): a muscle group per 2-DOF joint, N nodes per group. Node
 // i contracts with
 //   a_i(x) = alpha_i exp(-(x - mu_i)^2 / (2 sigma2_i))   (never negative)
-// and pulls along its angle theta_i around the joint; the group's command is
+// (or another of DmmConfig's activations, from the same genes) and pulls
+// along its angle theta_i around the joint; the group's command is
 //   sum_i a_i(x) (cos theta_i, sin theta_i), one value per joint axis.
 struct MuscleNode {
   double mu = 0.0;      // centre of the Gaussian, in input units
@@ -24,9 +26,21 @@ struct MuscleNode {
 // Genes per node, in genome order: mu, sigma2, alpha, theta.
 inline constexpr int kDmmGenesPerNode = 4;
 
-inline double muscle_activation(const MuscleNode& node, double x) {
+using DmmActivation = v1::DmmConfig::Activation;
+
+inline double muscle_activation(const MuscleNode& node, double x,
+                                DmmActivation f = v1::DmmConfig::GAUSSIAN) {
   const double d = x - node.mu;
-  return node.alpha * std::exp(-(d * d) / (2.0 * node.sigma2));
+  switch (f) {
+    case v1::DmmConfig::SQUARE:
+      return d * d <= node.sigma2 ? node.alpha : 0.0;
+    case v1::DmmConfig::SIGMOID:
+      return node.alpha / (1.0 + std::exp(-d / std::sqrt(node.sigma2)));
+    case v1::DmmConfig::STEP:
+      return d >= 0.0 ? node.alpha : 0.0;
+    default:
+      return node.alpha * std::exp(-(d * d) / (2.0 * node.sigma2));
+  }
 }
 
 struct AxisCommand {
@@ -35,10 +49,11 @@ struct AxisCommand {
 };
 
 // Singly driven group: every node sees the same input x.
-inline AxisCommand muscle_group_command(std::span<const MuscleNode> nodes, double x) {
+inline AxisCommand muscle_group_command(std::span<const MuscleNode> nodes, double x,
+                                        DmmActivation f = v1::DmmConfig::GAUSSIAN) {
   AxisCommand c;
   for (const auto& n : nodes) {
-    const double a = muscle_activation(n, x);
+    const double a = muscle_activation(n, x, f);
     c.axis1 += a * std::cos(n.theta);
     c.axis2 += a * std::sin(n.theta);
   }
@@ -47,10 +62,11 @@ inline AxisCommand muscle_group_command(std::span<const MuscleNode> nodes, doubl
 
 // Individually driven group: node i sees inputs[i].
 inline AxisCommand muscle_group_command(std::span<const MuscleNode> nodes,
-                                        std::span<const double> inputs) {
+                                        std::span<const double> inputs,
+                                        DmmActivation f = v1::DmmConfig::GAUSSIAN) {
   AxisCommand c;
   for (std::size_t i = 0; i < nodes.size(); ++i) {
-    const double a = muscle_activation(nodes[i], inputs[i]);
+    const double a = muscle_activation(nodes[i], inputs[i], f);
     c.axis1 += a * std::cos(nodes[i].theta);
     c.axis2 += a * std::sin(nodes[i].theta);
   }
