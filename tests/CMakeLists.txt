@@ -108,10 +108,11 @@ if(SINEW_BUILD_INTEGRATION_TESTS)
 endif()
 
 # The water tests check the drag model's functions (worker/src/sim/Water.hpp)
-# directly, besides whole evaluations.
+# directly, besides whole evaluations, and step the world (sim/World.hpp, ODE)
+# themselves for prescribed strokes.
 if(TARGET test_worker)
   target_include_directories(test_worker PRIVATE ${PROJECT_SOURCE_DIR}/worker/src)
-  target_link_libraries(test_worker PRIVATE Eigen3::Eigen)
+  target_link_libraries(test_worker PRIVATE Eigen3::Eigen PkgConfig::ODE)
 endif()
 
 # The algorithms and the run loop link without ZeroMQ (master/CMakeLists.txt,

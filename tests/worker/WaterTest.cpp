@@ -7,13 +7,16 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "sim/Model.hpp"
 #include "sim/Water.hpp"
+#include "sim/World.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Random.hpp"
 #include "sinew/common/neat/Genome.hpp"
@@ -259,12 +262,48 @@ TEST(Water, ASymmetricStrokeGivesNoThrustAnAsymmetricOneDoes) {
   EXPECT_LT(std::abs(lin[0]), 1e-3 * lin[1]);
 }
 
-// Can the fish beat the chapter 3 flow at all? With drag only, thrust comes
-// from the fin's return strokes towards the axis being faster than its
-// outward strokes. The best such stroke the servo allows (out at half its
-// top speed, back at its top speed, to both sides) must push harder than
-// the water pulls on the whole fish held still against the trial 1 flow;
-// docs/physics.md, "Limits", quotes both numbers.
+// The water's velocity `world` (m/s, world frame) in a body's own frame, at
+// the body's starting orientation (World turns a `rotated` body with
+// dRFromZAxis, and leaves the others in the world's axes).
+Vec3 in_body_frame(const BodyModel& body, const Vec3& world) {
+  if (!body.rotated)
+    return world;
+  dMatrix3 r;  // row-major 3 x 4: the body's axes are its columns
+  dRFromZAxis(r, body.z_axis[0], body.z_axis[1], body.z_axis[2]);
+  Vec3 local{};
+  for (int c = 0; c < 3; ++c)
+    local[c] = r[0 * 4 + c] * world[0] + r[1 * 4 + c] * world[1] + r[2 * 4 + c] * world[2];
+  return local;
+}
+
+// Drag (N, against the motion) on the whole fish held still at its start
+// pose, the water coming at `speed` from `from` (a unit vector, world frame).
+double still_fish_drag(const CompiledScenario& model, const Vec3& from, double speed) {
+  double drag = 0.0;
+  for (std::size_t b = 0; b < model.bodies.size(); ++b) {
+    // The fish moves into the water: its velocity relative to the water is
+    // `from` x speed.
+    const Vec3 v =
+        in_body_frame(model.bodies[b], {from[0] * speed, from[1] * speed, from[2] * speed});
+    Vec6 u;
+    u << v[0], v[1], v[2], 0, 0, 0;
+    Vec6 f = Vec6::Zero();
+    drag_wrench(model.water, model.water.bodies[b], u, 0.0, nullptr, 0.0, f);
+    drag -= (f[0] * v[0] + f[1] * v[1] + f[2] * v[2]) / speed;
+  }
+  return drag;
+}
+
+// Can the fish beat the chapter 3 flow at all, with its hinge held still?
+// With drag only and the hinge fixed, thrust comes from the fin's return
+// strokes towards the axis being faster than its outward strokes. The best
+// such stroke the servo allows (out at half its top speed, back at its top
+// speed, to both sides) must push harder than the water pulls on the whole
+// fish held still against the trial 1 flow, nose-on: the capsule's long
+// axis is the world's x (its own z, common/src/robots/Fish.cpp), so the
+// flow from the front meets its round end and the fins' edges. Side-on it
+// would meet the capsule's side. docs/physics.md, "Limits", quotes the
+// numbers; the free fish (FreeFish below) swims on other terms.
 TEST(Water, TheCaudalFinCanOutpushTheChapter3Flow) {
   const v1::ScenarioConfig scenario = fish_scenario();
   const v1::FishConfig& fish = scenario.robot().fish();
@@ -282,16 +321,151 @@ TEST(Water, TheCaudalFinCanOutpushTheChapter3Flow) {
   const double thrust = fin_impulse(*model, stroke, 2 * half)[0] / (2 * half);
 
   const double flow = scenario.water().flow().speed();  // the configs' 2 cm/s
-  double drag = 0.0;
-  for (const BodyWater& body : model->water.bodies) {
-    Vec6 u;
-    u << flow, 0, 0, 0, 0, 0;  // the fish still, the water coming from its front
-    Vec6 f = Vec6::Zero();
-    drag_wrench(model->water, body, u, 0.0, nullptr, 0.0, f);
-    drag -= f[0];
+  const double nose_on = still_fish_drag(*model, {1, 0, 0}, flow);
+  const double side_on = still_fish_drag(*model, {0, 1, 0}, flow);
+  // Nose-on every patch meets the flow head-on, so the quadratic law's
+  // closed form holds: rho Cd v^2 / 2 x the frontal area, the capsule's end
+  // (pi r^2), the caudal fin's edge (height x thickness) and the two
+  // flippers' leading edges (span x thickness).
+  const double r = model->bodies[0].size[0];
+  const auto& caudal = model->bodies[3].size;
+  const auto& flipper = model->bodies[1].size;
+  const double frontal = kPi * r * r + caudal[1] * caudal[2] + 2 * flipper[1] * flipper[2];
+  EXPECT_NEAR(nose_on,
+              0.5 * scenario.water().density() * scenario.water().drag_coefficient() * flow * flow *
+                  frontal,
+              1e-12);
+  EXPECT_NEAR(nose_on, 1.15e-3, 0.01e-3);  // N, as docs/physics.md says
+  EXPECT_NEAR(side_on, 2.16e-3, 0.01e-3);  // the capsule's side (2 r L more) and the fins' faces
+  EXPECT_GT(thrust, 3.5 * nose_on) << "thrust " << thrust << " N";
+}
+
+// The free fish: recoil included. The 3-D fish of trial 1 (2 cm/s from the
+// front) with its caudal fin's servo driven by a prescribed stroke of time
+// (rad), its flippers held at 0 rad/s, stepped as an evaluation steps it.
+// Returns the centre of mass's mean velocity (m/s, world x and y; +x is
+// upstream) from `from` to `to` s, and how far the body's nose turned
+// from +x (rad) at `to`.
+struct FreeSwim {
+  double vx = 0.0, vy = 0.0, heading = 0.0;
+};
+
+template <typename Stroke>
+FreeSwim free_fish(const CompiledScenario& model, Stroke caudal, double from, double to) {
+  init_physics();
+  dRandSetSeed(1);
+  World world(model);
+  const auto axes = static_cast<std::size_t>(model.motor_axes);
+  std::vector<double> angles(axes, 0.0), targets(axes, 0.0);
+  int fin = -1;
+  for (const JointModel& j : model.joints)
+    if (j.name == "caudal")
+      fin = j.first_axis;
+  EXPECT_GE(fin, 0);
+  const double dt = model.control.timestep;
+  const auto first = static_cast<int>(std::lround(from / dt));
+  const auto last = static_cast<int>(std::lround(to / dt));
+  Vec3 a{};
+  for (int k = 0; k < last; ++k) {
+    if (k == first)
+      a = world.centre_of_mass();
+    const Blowup b = world.find_blowup();
+    EXPECT_FALSE(b) << "body " << b.body << " at step " << k;
+    if (b)
+      return {};
+    world.read_angles(angles.data());
+    targets[static_cast<std::size_t>(fin)] = caudal(k * dt);
+    world.actuate(targets.data(), angles.data());
+    world.apply_water(k * dt);
+    world.collide();
+    world.step();
   }
-  EXPECT_NEAR(drag, 1.96e-3, 0.05e-3);  // N
-  EXPECT_GT(thrust, 1.5 * drag) << "thrust " << thrust << " N";
+  const Vec3 e = world.centre_of_mass();
+  double pose[7];
+  world.pose(0, pose);  // the capsule: its local z is the nose's direction
+  const double w = pose[3], x = pose[4], y = pose[5], z = pose[6];
+  const double nose_x = 2 * (x * z + w * y), nose_y = 2 * (y * z - w * x);
+  return {(e[0] - a[0]) / (to - from), (e[1] - a[1]) / (to - from), std::atan2(nose_y, nose_x)};
+}
+
+// docs/physics.md, "The free fish": symmetric strokes of the caudal fin,
+// +-30 degrees, on the free fish. On a fixed hinge they make no thrust
+// (ASymmetricStrokeGivesNoThrustAnAsymmetricOneDoes); free, the body's
+// recoil changes that. The table in the docs is this test's output.
+TEST(FreeFish, SymmetricCaudalStrokesAgainstTheStillFish) {
+  const auto config =
+      load_experiment(test::source_dir() / "configs/chapter3/trial1_front.yaml", {});
+  const auto model = compile(compile_scenario(config.scenario()));
+  const double amplitude = config.scenario().robot().fish().caudal_limit_deg() * kPi / 180;
+  const double top = config.scenario().robot().fish().caudal_max_speed();
+  const double from = 30, to = 60;
+  const FreeSwim still = free_fish(
+      *model, [](double) { return 0.0; }, from, to);
+  auto sine = [&](double hz) {
+    return free_fish(
+        *model, [&](double t) { return amplitude * std::sin(2 * kPi * hz * t); }, from, to);
+  };
+  // The servo's triangle: the target itself moves at the servo's top speed
+  // between the stops, so the fin follows it at that speed both ways.
+  const double period = 4 * amplitude / top;
+  const FreeSwim triangle = free_fish(
+      *model,
+      [&](double t) {
+        const double s = std::fmod(t, period) / period;  // 0 -> +A -> 0 -> -A -> 0
+        return amplitude * (s < 0.25 ? 4 * s : s < 0.75 ? 2 - 4 * s : 4 * s - 4);
+      },
+      from, to);
+  const FreeSwim s1 = sine(1), s2 = sine(2), s24 = sine(2.4);
+  // The fixed hinge's best stroke (TheCaudalFinCanOutpushTheChapter3Flow):
+  // out at half the top speed, back at the top speed, to both sides.
+  const double out = amplitude / (top / 2), back = amplitude / top, half = out + back;
+  auto paddle_stroke = [&](double t) {
+    double s = std::fmod(t, 2 * half);
+    const double side = s < half ? 1.0 : -1.0;
+    s = std::fmod(s, half);
+    return side * (s < out ? top / 2 * s : amplitude - top * (s - out));
+  };
+  const FreeSwim paddle = free_fish(*model, paddle_stroke, from, to);
+  // Algorithm 1's linear law, k = 10 N s/m^3.
+  v1::ScenarioConfig linear_config = config.scenario();
+  linear_config.mutable_water()->set_drag_law(v1::WaterConfig::LINEAR);
+  const auto linear = compile(compile_scenario(linear_config));
+  const FreeSwim linear_still = free_fish(
+      *linear, [](double) { return 0.0; }, from, to);
+  const FreeSwim linear_triangle = free_fish(
+      *linear,
+      [&](double t) {
+        const double s = std::fmod(t, period) / period;
+        return amplitude * (s < 0.25 ? 4 * s : s < 0.75 ? 2 - 4 * s : 4 * s - 4);
+      },
+      from, to);
+  for (const auto& [name, r] :
+       {std::pair{"still", still}, std::pair{"sine 1 Hz", s1}, std::pair{"sine 2 Hz", s2},
+        std::pair{"sine 2.4 Hz", s24}, std::pair{"triangle", triangle}, std::pair{"paddle", paddle},
+        std::pair{"linear still", linear_still}, std::pair{"linear triangle", linear_triangle}})
+    std::printf("free fish %-16s vx %+8.3f mm/s  vy %+8.3f mm/s  heading %+7.2f deg\n", name,
+                r.vx * 1e3, r.vy * 1e3, r.heading * 180 / kPi);
+
+  const double flow = config.scenario().water().flow().speed();
+  EXPECT_LT(still.vx, -0.5 * flow);  // the still fish drifts downstream
+  // Free, every symmetric stroke slows the drift (on a fixed hinge they make
+  // no thrust), the more the faster the fin moves: a 1 Hz sine least, the
+  // servo's triangle (its top speed throughout) most.
+  EXPECT_GT(s1.vx, still.vx);
+  EXPECT_GT(s2.vx, s1.vx);
+  EXPECT_GT(s24.vx, s2.vx);
+  EXPECT_GT(triangle.vx, s24.vx);
+  // None holds the 3-D fish against the trial 1 flow; the fixed hinge's
+  // asymmetric stroke swims upstream.
+  EXPECT_LT(triangle.vx, 0.0);
+  EXPECT_GT(paddle.vx, 0.0);
+  // The strokes keep the fish heading into the flow, within 5 degrees.
+  for (const FreeSwim& r : {s1, s2, s24, triangle, paddle})
+    EXPECT_LT(std::abs(r.heading), 5 * kPi / 180);
+  // Under Algorithm 1's linear law the triangle gains less than a tenth of
+  // what it gains under the quadratic one (here it drifts faster than the
+  // still fish).
+  EXPECT_LT(linear_triangle.vx - linear_still.vx, 0.1 * (triangle.vx - still.vx));
 }
 
 // The implicit drag never adds kinetic energy, for every body of the fish
