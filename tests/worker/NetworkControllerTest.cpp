@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sinew/common/Error.hpp"
 #include "sinew/common/neat/Genome.hpp"
 #include "sinew/worker/Simulation.hpp"
 #include "worker/Fixtures.hpp"
@@ -334,6 +335,83 @@ TEST(NetworkController, GenomesThatDoNotFitAreInvalidWithOneLine) {
   v1::Genome ann_genes = with_network(test::random_network(21, 16, 0, 0, 1.0, 3));
   ann_genes.add_genes(0.5);
   EXPECT_THAT(invalid(*ann, ann_genes), HasSubstr("the ann controller takes none"));
+}
+
+// docs/controllers.md, "Servo outputs": under servo_output amplitude or
+// swing a position servo's output sets an oscillation at servo_frequency;
+// a velocity-driven joint (the fish's flippers) keeps its speed. The fish's
+// three outputs, fed by the bias only: flippers at commands 0.3 and -0.7,
+// the caudal fin at `caudal`.
+TEST(NetworkController, ServoOutputsSetTheAmplitudeOrSwingOfAnOscillation) {
+  const double limit = 30 * std::numbers::pi / 180;  // the caudal fin's +-30 degrees
+  for (const char* mapping : {"target", "amplitude", "swing"}) {
+    for (double caudal : {-1.0, -0.5, 0.2, 1.0}) {
+      SCOPED_TRACE(std::string(mapping) + " " + std::to_string(caudal));
+      const auto scenario = scenario_from_yaml(std::string(R"(
+scenario:
+  duration: 1
+  timestep: 0.005
+  control_period: 0.005
+  medium: water
+  robot: {fish: {}}
+  controller:
+    network:
+      servo_output: )") + mapping +
+                                               R"(
+      servo_frequency: 1.5
+      sensors: {sinusoid: false, touch: false, joint_angles: false, previous_outputs: true,
+                position: true, station_offset: true}
+)");
+      const Simulated r = simulate(
+          scenario, bias_network(9, {0.3, -0.7, caudal}, {Act::LINEAR, Act::LINEAR, Act::LINEAR}));
+      ASSERT_EQ(r.result.outcome(), v1::OUTCOME_OK) << r.result.error();
+      const double dt = 0.005;
+      double widest = 0.0;
+      for (std::size_t k = 0; k < r.trace.time.size(); ++k) {
+        // The targets of trace step k were set by the update at k dt.
+        const double phase = 2 * std::numbers::pi * 1.5 * (static_cast<double>(k) * dt);
+        const double* t = &r.trace.target[k * 3];
+        ASSERT_NEAR(t[0], 0.3 * 6, 1e-12);  // rad/s
+        ASSERT_NEAR(t[1], -0.7 * 6, 1e-12);
+        const double expected = std::string(mapping) == "target" ? caudal * limit
+                                : std::string(mapping) == "amplitude"
+                                    ? (caudal + 1) / 2 * limit * std::sin(phase)
+                                    : caudal * limit * (1 - std::cos(phase)) / 2;
+        ASSERT_NEAR(t[2], expected, 1e-12) << "step " << k;
+        widest = std::max(widest, std::abs(r.trace.angle[k * 3 + 2]));
+      }
+      // The fin follows: its angle reaches most of the oscillation's reach
+      // (the servo at 8 rad/s keeps up with a 30 degree, 1.5 Hz sine).
+      const double reach =
+          std::string(mapping) == "amplitude" ? (caudal + 1) / 2 * limit : std::abs(caudal) * limit;
+      EXPECT_NEAR(widest, reach, 0.1 * limit);
+    }
+  }
+}
+
+TEST(NetworkController, AnOscillatingServoOutputNeedsTheAnnMapping) {
+  auto scenario = scenario_from_yaml(kQuadrupedSc);
+  scenario.mutable_controller()->mutable_network()->set_servo_output(
+      v1::NetworkControllerConfig::AMPLITUDE);
+  try {
+    compile(scenario);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("controller.network.servo_output"));
+    EXPECT_THAT(e.what(), Not(HasSubstr("\n")));
+  }
+  auto ann = scenario_from_yaml(kQuadrupedAnn);
+  ann.mutable_controller()->mutable_network()->set_servo_output(v1::NetworkControllerConfig::SWING);
+  EXPECT_NO_THROW(compile(ann));
+  ann.mutable_controller()->mutable_network()->set_servo_frequency(0.0);
+  EXPECT_THROW(compile(ann), ConfigError);
+  // Through the schema, a value out of range names its key.
+  try {
+    scenario_from_yaml(kQuadrupedAnn, {"scenario.controller.network.servo_frequency=0"});
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("servo_frequency"));
+  }
 }
 
 // An evolved-size network (30 hidden neurons, recurrent links) on the SC

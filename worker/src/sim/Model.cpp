@@ -162,6 +162,14 @@ void compile_controller(const v1::ScenarioConfig& scenario, CompiledScenario& ou
     n.position_range = net.sensors().position_range();
     if (!(n.position_range > 0) || !std::isfinite(n.position_range))
       fail("controller.network.sensors.position_range", "must be positive");
+    n.servo_output = net.servo_output();
+    n.servo_frequency = net.servo_frequency();
+    if (n.servo_output != v1::NetworkControllerConfig::TARGET &&
+        n.mapping != v1::NetworkControllerConfig::ANN)
+      fail("controller.network.servo_output",
+           "an oscillation (amplitude or swing) needs mapping ann: sc and ic drive DMM groups");
+    if (!(n.servo_frequency > 0) || !std::isfinite(n.servo_frequency))
+      fail("controller.network.servo_frequency", "must be positive");
   } else if (controller.has_sinusoid()) {
     c.kind = ControllerKind::kSinusoid;  // the drives come from the robot's GenomeShape
   } else {

@@ -101,6 +101,11 @@ struct NetworkModel {
   neat::Network::Options options;  // activation mode and bias value
   NetworkShape shape;              // inputs (bias not counted) and outputs
   double position_range = 1.0;     // m: position and station inputs of 1
+  // ann: what an output means to a position servo (docs/controllers.md,
+  // "Servo outputs"): its angle, or the amplitude (swing: and offset) of an
+  // oscillation at servo_frequency.
+  v1::NetworkControllerConfig::ServoOutput servo_output = v1::NetworkControllerConfig::TARGET;
+  double servo_frequency = 2.0;  // Hz
 };
 
 // A benchmark task instead of a robot (scenario.task): no world at all.

@@ -60,7 +60,7 @@ void NetworkController::update(double t, const double* angles, const std::uint8_
                                const Vec3& position, double* out) {
   sense(t, angles, touch, position);
   think();
-  act(out);
+  act(t, out);
 }
 
 void NetworkController::sense(double t, const double* angles, const std::uint8_t* touch,
@@ -103,15 +103,38 @@ void NetworkController::think() {
     commands_[o] = output_to_command(kinds_[o], y[o]);
 }
 
-void NetworkController::act(double* out) const {
+double servo_target(v1::NetworkControllerConfig::ServoOutput mapping, double command, double lo,
+                    double hi, double phase) {
+  const double target = command_to_target(command, lo, hi);
+  const double middle = (lo + hi) / 2;
+  switch (mapping) {
+    case v1::NetworkControllerConfig::AMPLITUDE:
+      return middle + (target - lo) / 2 * std::sin(phase);
+    case v1::NetworkControllerConfig::SWING:
+      return middle + (target - middle) * (1 - std::cos(phase)) / 2;
+    case v1::NetworkControllerConfig::TARGET:
+      break;
+  }
+  return target;
+}
+
+void NetworkController::act(double t, double* out) const {
   const double* c = commands_.data();
-  switch (model_->network.mapping) {
-    case v1::NetworkControllerConfig::ANN:
+  const NetworkModel& net = model_->network;
+  switch (net.mapping) {
+    case v1::NetworkControllerConfig::ANN: {
+      const double phase = 2.0 * std::numbers::pi * net.servo_frequency * t;
       for (const JointModel& j : model_->joints) {
-        for (int a = 0; a < j.axes; ++a)
-          out[j.first_axis + a] = command_to_target(c[j.first_axis + a], j.lo[a], j.hi[a]);
+        for (int a = 0; a < j.axes; ++a) {
+          const double command = c[j.first_axis + a];
+          // A velocity drive's "target" is its speed: never an oscillation.
+          out[j.first_axis + a] =
+              j.velocity ? command_to_target(command, j.lo[a], j.hi[a])
+                         : servo_target(net.servo_output, command, j.lo[a], j.hi[a], phase);
+        }
       }
       break;
+    }
     case v1::NetworkControllerConfig::SC:
       groups_.targets(c, 1, 0, out);
       break;

@@ -22,6 +22,15 @@ namespace sinew::worker {
 // range's middle commands the middle of the joint; else clamp(y, -1, 1).
 double output_to_command(neat::Activation activation, double y);
 
+// A position servo's target (rad) for a command in [-1, 1] under
+// network.servo_output, the oscillation at `phase` = 2 pi servo_frequency t
+// (docs/controllers.md, "Servo outputs"): target, the command's angle over
+// lo..hi; amplitude, the middle plus (command + 1) / 2 of the half range
+// times sin(phase); swing, between the middle and the command's angle,
+// (1 - cos(phase)) / 2 of the way.
+double servo_target(v1::NetworkControllerConfig::ServoOutput mapping, double command, double lo,
+                    double hi, double phase);
+
 class NetworkController {
  public:
   // Decodes genome.neat (validated by neat::from_proto) and, for sc and ic,
@@ -45,7 +54,7 @@ class NetworkController {
  private:
   void sense(double t, const double* angles, const std::uint8_t* touch, const Vec3& position);
   void think();
-  void act(double* out) const;
+  void act(double t, double* out) const;
 
   const CompiledScenario* model_ = nullptr;
   neat::Network network_;
