@@ -646,6 +646,64 @@ TEST(StationKeeping, ANineInputNetworkWithATwoNeuronOscillatorHoldsStation) {
   EXPECT_GT(metric(still, "mean_station_distance"), 0.2);
 }
 
+// docs/study-station.md, "The third output governs oscillation": the last
+// generation's champion of seed 5 (trial 1) of the reduced study under
+// servo_output amplitude (2.4 Hz), nine inputs and no clock. Under that
+// mapping it stays near the station; the same genome read as target angles,
+// today's default, does not; a fin beating at full amplitude with no
+// network at all (every output fed by the bias) beats the still fish but
+// not the champion; and the champion loses its margin when its commands are
+// held for 10 ms instead of 5: its extra thrust rides on a flicker of its
+// amplitude command at every update.
+TEST(StationKeeping, AnEvolvedChampionOfTheAmplitudeMappingKeepsStation) {
+  auto scenario = [](const std::vector<std::string>& more) {
+    std::vector<ConfigOverride> o = {
+        parse_override("scenario.duration=30"),
+        parse_override("scenario.station_keeping.transient=15"),
+        parse_override("scenario.station_keeping.reward_radius=0.3"),
+        parse_override("scenario.controller.network.servo_frequency=2.4")};
+    for (const auto& m : more)
+      o.push_back(parse_override(m));
+    return compile(compile_scenario(
+        load_experiment(test::source_dir() / "configs/chapter3/trial1_front.yaml", o).scenario()));
+  };
+  v1::Genome champion;
+  ASSERT_TRUE(
+      google::protobuf::util::JsonStringToMessage(
+          test::read_file(test::source_dir() /
+                          "docs/results/station-oscillation/trial1-amplitude-seed5.genome.json"),
+          &champion)
+          .ok());
+  ASSERT_EQ(champion.neat().inputs(), 9u);
+  const auto amplitude = scenario({"scenario.controller.network.servo_output=amplitude"});
+  const v1::Result held = evaluate(*amplitude, champion, 0);
+  ASSERT_EQ(held.outcome(), v1::OUTCOME_OK) << held.error();
+  EXPECT_GT(held.fitness(), 0.8);
+  EXPECT_LT(metric(held, "mean_station_distance"), 0.06);  // m
+
+  EvaluationOptions still_options;
+  still_options.physics_only = true;
+  const double still = evaluate(*amplitude, v1::Genome{}, 0, still_options).fitness();
+  EXPECT_GT(held.fitness(), still + 0.4);
+
+  const v1::Result as_targets = evaluate(*scenario({}), champion, 0);
+  ASSERT_EQ(as_targets.outcome(), v1::OUTCOME_OK) << as_targets.error();
+  EXPECT_LT(as_targets.fitness(), still);
+
+  v1::Genome beat;  // the caudal output 1 (full amplitude), the flippers 0
+  neat::Genome bias = neat::seed_genome(9, 3, v1::NeatNeuronGene::LINEAR);
+  for (auto& l : bias.links)
+    l.weight = l.from == bias.bias_id() && l.to == bias.first_output_id() + 2 ? 1.0 : 0.0;
+  *beat.mutable_neat() = neat::to_proto(bias);
+  const double beating = evaluate(*amplitude, beat, 0).fitness();
+  EXPECT_GT(beating, still);
+  EXPECT_LT(beating, held.fitness() - 0.2);
+
+  const auto slower = scenario(
+      {"scenario.controller.network.servo_output=amplitude", "scenario.control_period=0.01"});
+  EXPECT_LT(evaluate(*slower, champion, 0).fitness(), beating);
+}
+
 TEST(StationKeeping, ATransientThatLeavesNoSampleIsAConfigError) {
   // The master's check: a 60 s transient in a 5 s evaluation.
   try {
