@@ -22,8 +22,8 @@
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Results.hpp"
 #include "sinew/common/Scenario.hpp"
-#include "sinew/common/Seeds.hpp"
 #include "sinew/common/robots/Robot.hpp"
+#include "sinew/worker/EvaluateOne.hpp"
 #include "sinew/worker/Simulation.hpp"
 
 namespace {
@@ -60,44 +60,21 @@ void print_text(const sinew::v1::Result& r) {
     std::printf("error %s\n", r.error().c_str());
 }
 
+// The trace's columns (sinew::worker::trace_columns) at full precision.
 void write_trace(const fs::path& path, const sinew::worker::EvaluationTrace& t) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out)
     throw sinew::ConfigError(path.string() + ": cannot create file");
-  out << "time,torso_x,torso_y,torso_z,torso_up,joint_gap,contacts";
-  for (int i = 0; i < t.touch_sensors; ++i)
-    out << ",touch_" << i;
-  for (int i = 0; i < t.motor_axes; ++i)
-    out << ",target_" << i;
-  for (int i = 0; i < t.motor_axes; ++i)
-    out << ",angle_" << i;
-  for (int i = 0; i < t.network_inputs; ++i)
-    out << ",input_" << i;
+  const auto columns = sinew::worker::trace_columns(t);
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    out << (c == 0 ? "" : ",") << columns[c].name;
   out << '\n';
   char num[32];
-  auto put = [&](double v) {
-    std::snprintf(num, sizeof num, ",%.17g", v);
-    out << num;
-  };
-  const auto axes = static_cast<std::size_t>(t.motor_axes);
-  const auto touches = static_cast<std::size_t>(t.touch_sensors);
-  const auto inputs = static_cast<std::size_t>(t.network_inputs);
   for (std::size_t k = 0; k < t.time.size(); ++k) {
-    std::snprintf(num, sizeof num, "%.17g", t.time[k]);
-    out << num;
-    for (double v : t.torso_position[k])
-      put(v);
-    put(t.torso_up[k]);
-    put(t.joint_error[k]);
-    out << ',' << t.contacts[k];
-    for (std::size_t i = 0; i < touches; ++i)
-      out << ',' << int{t.touch[k * touches + i]};
-    for (std::size_t i = 0; i < axes; ++i)
-      put(t.target[k * axes + i]);
-    for (std::size_t i = 0; i < axes; ++i)
-      put(t.angle[k * axes + i]);
-    for (std::size_t i = 0; i < inputs; ++i)
-      put(t.inputs[k * inputs + i]);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      std::snprintf(num, sizeof num, c == 0 ? "%.17g" : ",%.17g", columns[c].values[k]);
+      out << num;
+    }
     out << '\n';
   }
   if (!out.flush())
@@ -267,19 +244,15 @@ int main(int argc, char** argv) {
     const auto config = sinew::load_experiment(config_file, parsed);
 
     sinew::v1::Genome g;
-    std::uint64_t eval_seed = 0;
     sinew::v1::ChampionRecord record;
     if (!champion_file.empty()) {
       parse_json(champion_file, record);
       if (!record.has_genome())
         throw sinew::ConfigError(champion_file + ": has no genome");
       g = record.genome();
-      eval_seed = record.seed();
     } else {
       parse_json(genome_file, g);
     }
-    if (seed)
-      eval_seed = *seed;
     if (!body_file.empty())
       swap_body(config, body_file, g);
 
@@ -290,8 +263,6 @@ int main(int argc, char** argv) {
     }
     if (solve_test && !config.scenario().has_task())
       throw sinew::ConfigError("--solve-test needs a benchmark task config (scenario.task)");
-    sinew::worker::init_physics();
-    const auto compiled = sinew::worker::compile(sinew::compile_scenario(config.scenario()));
     sinew::worker::EvaluationTrace trace;
     sinew::worker::EvaluationOptions options;
     options.physics_only = physics_only;
@@ -306,30 +277,21 @@ int main(int argc, char** argv) {
     // A run with several trials per genome recorded their mean: replay every
     // trial of the champion (its seeds follow from the run seed and its
     // place in the run), unless a seed is given.
-    sinew::v1::Result result;
-    if (!champion_file.empty() && !seed && config.trials() > 1) {
-      if (options.trace != nullptr || options.recording != nullptr)
-        throw sinew::ConfigError("--trace, --replay and --record replay one trial: give a --seed");
-      std::vector<sinew::v1::Result> trials;
-      for (int k = 0; k < config.trials(); ++k) {
-        trials.push_back(sinew::worker::evaluate(
-            *compiled, g,
-            sinew::evaluation_seed(config.seed(), record.generation(), record.individual(),
-                                   static_cast<std::uint32_t>(k)),
-            options));
-      }
-      result = sinew::combine_trials(trials);
-    } else {
-      result = sinew::worker::evaluate(*compiled, g, eval_seed, options);
-    }
+    const sinew::v1::ChampionRecord* replayed = champion_file.empty() ? nullptr : &record;
+    if (sinew::worker::replays_all_trials(config, replayed, seed) &&
+        (options.trace != nullptr || options.recording != nullptr))
+      throw sinew::ConfigError("--trace, --replay and --record replay one trial: give a --seed");
+    const sinew::v1::Result result =
+        sinew::worker::evaluate_one(config, g, replayed, seed, options);
     if (!trace_file.empty())
       write_trace(trace_file, trace);
     if (replay.wanted()) {
       const std::string changed = physics_only        ? "--physics-only: the controller did not run"
                                   : body_file.empty() ? ""
                                                       : "--body-from: the body of " + body_file;
-      check_recording(champion_file.empty() ? nullptr : &record, champion_file, config, eval_seed,
-                      changed, result, recording);
+      check_recording(replayed, champion_file, config,
+                      sinew::worker::evaluation_seed_of(replayed, seed), changed, result,
+                      recording);
       write_replay(replay, recording);
     }
 
