@@ -31,12 +31,13 @@ COPY master/ master/
 COPY worker/ worker/
 
 # The same flags as the `release` preset (RelWithDebInfo: optimised, with
-# debug info for backtraces), minus tests, benchmarks and `sinew report`
-# (its browser libraries come from npm: make reports outside the image). Warnings stay
-# warnings here; CI's preset build is where they are errors.
+# debug info for backtraces), minus tests, benchmarks, the Python package
+# (python/) and `sinew report` (its browser libraries come from npm: make
+# reports outside the image). Warnings stay warnings here; CI's preset build
+# is where they are errors.
 ARG JOBS=2
 RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DSINEW_BUILD_TESTS=OFF -DSINEW_BUILD_BENCH=OFF -DSINEW_REPORT=OFF \
+      -DSINEW_BUILD_TESTS=OFF -DSINEW_BUILD_BENCH=OFF -DSINEW_REPORT=OFF -DSINEW_PYTHON=OFF \
  && nice -n 19 cmake --build build --parallel "${JOBS}" \
  && mkdir -p /out \
  && cp build/master/sinew build/worker/sinew-worker build/worker/sinew-eval /out/

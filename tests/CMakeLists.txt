@@ -136,3 +136,16 @@ set_tests_properties(LayeringCatchesAPlantedUpwardInclude PROPERTIES
 # docs/docker.md) is not part of CI.
 add_test(NAME DockerBuildContext
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docker/build_context_test.sh ${PROJECT_SOURCE_DIR})
+
+# The Python package (python/, docs/python.md) with pytest (Debian's
+# python3-pytest): reading runs and studies, and evaluations bit-identical to
+# sinew-eval, on small real runs it makes with the built programs (about
+# 15 s).
+if(TARGET _sinew AND SINEW_BUILD_INTEGRATION_TESTS)
+  add_test(NAME PythonPackage
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python-test
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(PythonPackage PROPERTIES TIMEOUT 240
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SINEW_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()

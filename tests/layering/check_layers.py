@@ -4,8 +4,8 @@
 Every `#include "sinew/master/FOLDER/..."` (and every private include of a
 folder, "FOLDER/...") in master/src/X/ or master/include/sinew/master/X/ must
 point at X itself or at a folder the table below lets X use: arrows run
-downward only. common/, worker/, tasks/ and proto/ include nothing of the
-master. In master/, only dispatch/ includes ZeroMQ, only dashboard/ the HTTP
+downward only. common/, worker/, tasks/, proto/ and python/ (the Python
+package's C++ core) include nothing of the master. In master/, only dispatch/ includes ZeroMQ, only dashboard/ the HTTP
 server, only app/ CLI11; and only run/RunFiles.hpp and study/StudyFiles.hpp
 name a run's or a study's files.
 
@@ -80,7 +80,7 @@ def check(root):
     for path in sorted(sources):
         rel = path.relative_to(root)
         top = rel.parts[0]
-        if top not in ("master", "common", "worker", "tasks", "proto"):
+        if top not in ("master", "common", "worker", "tasks", "proto", "python"):
             continue
         folder = folder_of(rel) if top == "master" else None
         text = path.read_text(errors="replace")

@@ -1,0 +1,16 @@
+"""Sinew from Python (docs/python.md): runs and studies as pandas DataFrames,
+champions as objects, and evaluations in process through the worker's own
+path, bit-identical to sinew-eval.
+
+    import sinew
+    run = sinew.open_run("runs/quick")
+    run.generations.plot(x="generation", y="best_fitness")
+    e = sinew.evaluate(run, run.best)       # == run.best.fitness, bit for bit
+"""
+
+from ._evaluate import Evaluation, evaluate, load_config
+from ._runs import Champion, Run, Study, open_run, open_study
+from ._sinew import ConfigError, Error, build
+
+__all__ = ["Champion", "ConfigError", "Error", "Evaluation", "Run", "Study", "build", "evaluate",
+           "load_config", "open_run", "open_study"]
