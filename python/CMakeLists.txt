@@ -3,7 +3,7 @@
 # PYTHONPATH=build/release/python imports it, and installed by `cmake --install`
 # into the interpreter's dist-packages (SINEW_PYTHON_INSTALL_DIR).
 
-set(sinew_python_files __init__.py _files.py _runs.py _evaluate.py)
+set(sinew_python_files __init__.py _files.py _runs.py _evaluate.py _launch.py)
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/sinew)
 
 pybind11_add_module(_sinew MODULE src/Module.cpp)

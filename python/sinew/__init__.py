@@ -6,11 +6,13 @@ path, bit-identical to sinew-eval.
     run = sinew.open_run("runs/quick")
     run.generations.plot(x="generation", y="best_fitness")
     e = sinew.evaluate(run, run.best)       # == run.best.fitness, bit for bit
+    run = sinew.run("configs/quickstart.yaml", {"ga.population": 20}, workers=2, out="runs/py")
 """
 
 from ._evaluate import Evaluation, evaluate, load_config
+from ._launch import experiment, run
 from ._runs import Champion, Run, Study, open_run, open_study
 from ._sinew import ConfigError, Error, build
 
 __all__ = ["Champion", "ConfigError", "Error", "Evaluation", "Run", "Study", "build", "evaluate",
-           "load_config", "open_run", "open_study"]
+           "experiment", "load_config", "open_run", "open_study", "run"]
