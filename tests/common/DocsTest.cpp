@@ -38,7 +38,7 @@ std::vector<fs::path> documents() {
 // shorthand and {x,y} a choice of names: both expand before the check.
 TEST(Docs, EveryFileTheyCiteExists) {
   const std::regex path(
-      R"((?:^|[^\w/.-])((?:\.\./)*(?:configs|scripts|docs|tests|master|worker|common|proto|bench|docker|notes|seeds|shared|\.ci)/[\w./{},-]*(?:\.\w+|/)))");
+      R"((?:^|[^\w/.-])((?:\.\./)*(?:configs|scripts|docs|tests|master|worker|common|proto|python|bench|docker|notes|seeds|shared|\.ci)/[\w./{},-]*(?:\.\w+|/)))");
   for (const fs::path& doc : documents()) {
     const std::string text = text_of(doc);
     for (auto it = std::sregex_iterator(text.begin(), text.end(), path);
