@@ -131,3 +131,48 @@ def evaluate(config, champion_or_genome, seed=None, *, overrides=None, trace=Fal
                           genome_json, genome_where, seed, bool(trace), bool(physics_only),
                           bool(solve_test))
     return Evaluation(out)
+
+
+def replay(config, champion_or_genome, out, *, record=None, seed=None, overrides=None,
+           rate=50.0):
+    """Writes the evaluation's 3D replay page (one offline HTML file,
+    docs/report.md) to `out` with sinew-eval --replay, and its recording
+    (the gait plots of `sinew report`) to `record` if given; returns `out`.
+    As sinew-eval, it writes nothing and raises sinew.Error if a champion's
+    replay does not give its recorded fitness bit for bit (another config or
+    overrides)."""
+    import subprocess
+    import tempfile
+
+    from . import _programs
+
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = pathlib.Path(tmp)
+        source, is_file, _ = _config_source(config)
+        if not is_file:
+            (tmp / "config.yaml").write_text(source)
+            source = str(tmp / "config.yaml")
+        champion_json, genome_json, where = _genome_source(champion_or_genome)
+        argv = [_programs.SINEW_EVAL, "--config", source]
+        if isinstance(champion_or_genome, Champion):
+            argv += ["--champion", str(champion_or_genome.path)]
+        elif isinstance(champion_or_genome, (str, os.PathLike)):
+            argv += ["--champion" if champion_json is not None else "--genome", where]
+        else:
+            path = tmp / "genome.json"
+            path.write_text(champion_json if champion_json is not None else genome_json)
+            argv += ["--champion" if champion_json is not None else "--genome", str(path)]
+        for o in _overrides(overrides):
+            argv += ["--set", o]
+        if seed is not None:
+            argv += ["--seed", str(int(seed))]
+        argv += ["--replay", str(out), "--replay-rate", repr(float(rate))]
+        if record is not None:
+            argv += ["--record", str(record)]
+        done = subprocess.run(argv, capture_output=True, text=True)
+    if done.returncode != 0:
+        lines = [line for line in done.stderr.splitlines() if line.strip()]
+        message = lines[-1] if lines else f"sinew-eval exited with status {done.returncode}"
+        message = message.removeprefix("sinew-eval: ")
+        raise (ConfigError if done.returncode == 2 else _sinew.Error)(message)
+    return pathlib.Path(out)

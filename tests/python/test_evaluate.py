@@ -1,6 +1,7 @@
 """sinew.evaluate: one evaluation in process through the worker's path,
 bit-identical to sinew-eval and to what the run recorded."""
 
+import json
 import math
 import pathlib
 import struct
@@ -132,3 +133,20 @@ def test_bad_input_is_an_exception_never_a_crash(ga_run, tmp_path):
     xor = SOURCE / "configs/benchmarks/xor_stanley.yaml"
     with pytest.raises(sinew.ConfigError, match=r"trace need a robot"):
         sinew.evaluate(xor, {"neat": {}}, trace=True)
+
+
+def test_a_replay_is_sinew_evals(ga_run, tmp_path):
+    run = sinew.open_run(ga_run)
+    page = sinew.replay(run, run.best, tmp_path / "replay.html", record=tmp_path / "replay.json")
+    assert page == tmp_path / "replay.html"
+    assert page.read_text().lstrip().lower().startswith("<!doctype html")
+    recording = json.loads((tmp_path / "replay.json").read_text())
+    assert recording["fitness_checked"] is True
+    # Another duration is not the champion's evaluation: nothing written.
+    with pytest.raises(sinew.Error, match="the replay is not the champion's evaluation"):
+        sinew.replay(run, run.best, tmp_path / "other.html",
+                     overrides={"scenario.duration": 0.5})
+    assert not (tmp_path / "other.html").exists()
+    # A bare genome (a list of genes) replays without a recorded fitness.
+    sinew.replay(run, run.best.genes, tmp_path / "genes.html", seed=run.best.seed)
+    assert (tmp_path / "genes.html").exists()
