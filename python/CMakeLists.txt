@@ -32,16 +32,19 @@ SINEW = '$<TARGET_FILE:sinew>'
 SINEW_WORKER = '$<TARGET_FILE:sinew-worker>'
 SINEW_EVAL = '$<TARGET_FILE:sinew-eval>'
 ")
-file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/installed/_programs.py CONTENT
-"# Written by CMake (python/CMakeLists.txt): the installed programs.
-SINEW = '${CMAKE_INSTALL_FULL_BINDIR}/sinew'
-SINEW_WORKER = '${CMAKE_INSTALL_FULL_BINDIR}/sinew-worker'
-SINEW_EVAL = '${CMAKE_INSTALL_FULL_BINDIR}/sinew-eval'
-")
 add_custom_target(sinew_python ALL DEPENDS ${copied})
 add_dependencies(_sinew sinew_python)
 
 install(TARGETS _sinew LIBRARY DESTINATION ${SINEW_PYTHON_INSTALL_DIR}/sinew)
 list(TRANSFORM sinew_python_files PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/sinew/)
-install(FILES ${sinew_python_files} ${CMAKE_CURRENT_BINARY_DIR}/installed/_programs.py
-        DESTINATION ${SINEW_PYTHON_INSTALL_DIR}/sinew)
+install(FILES ${sinew_python_files} DESTINATION ${SINEW_PYTHON_INSTALL_DIR}/sinew)
+# The installed programs, under the prefix given at install time
+# (`cmake --install BUILD --prefix DIR` too).
+install(CODE "
+  set(bin \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}\")
+  file(WRITE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${SINEW_PYTHON_INSTALL_DIR}/sinew/_programs.py\"
+\"# Written by cmake --install (python/CMakeLists.txt): the installed programs.
+SINEW = '\${bin}/sinew'
+SINEW_WORKER = '\${bin}/sinew-worker'
+SINEW_EVAL = '\${bin}/sinew-eval'
+\")")

@@ -16,7 +16,7 @@ packages=(
   nlohmann-json3-dev libcpp-httplib-dev
   iproute2 nftables
   python3
-  pybind11-dev python3-dev python3-pandas python3-yaml python3-pytest
+  pybind11-dev python3-dev python3-pandas python3-yaml python3-pytest python3-matplotlib
 )
 for option in "$@"; do
   case $option in

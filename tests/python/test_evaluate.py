@@ -60,6 +60,9 @@ def test_every_champion_of_a_run_is_its_recorded_evaluation(ga_run):
         for name, value in c.metrics.items():
             assert bits(e.metrics[name]) == bits(value), name
         same(e, sinew_eval("--config", run.config_file, "--champion", c.path))
+    # The resolved config as a dict (every key) is the same config again.
+    same(sinew.evaluate(run.config, run.best),
+         sinew_eval("--config", run.config_file, "--champion", run.best.path))
 
 
 def test_neat_champions_of_a_study(study):
