@@ -150,8 +150,9 @@ if(TARGET _sinew AND SINEW_BUILD_INTEGRATION_TESTS)
       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SINEW_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
 # `cmake --install` into a scratch prefix and the installed package used from
-# there (tests/python/install_test.sh; a second or two).
-if(TARGET _sinew)
+# there (tests/python/install_test.sh; a second or two). Like the two beside
+# it, not in the sanitizer build, which builds only the unit tests.
+if(TARGET _sinew AND SINEW_BUILD_INTEGRATION_TESTS)
   add_test(NAME PythonPackageInstalls
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/install_test.sh ${PROJECT_BINARY_DIR}
                    ${Python_EXECUTABLE} ${SINEW_PYTHON_INSTALL_DIR})
@@ -159,7 +160,7 @@ if(TARGET _sinew)
 endif()
 # docs/python-study.ipynb's outputs are what its cells give with this build
 # (scripts/python_notebook.py --check; matplotlib, python3-matplotlib; 2 s).
-if(TARGET _sinew)
+if(TARGET _sinew AND SINEW_BUILD_INTEGRATION_TESTS)
   add_test(NAME PythonNotebookIsCurrent
            COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/python_notebook.py --check)
   set_tests_properties(PythonNotebookIsCurrent PROPERTIES TIMEOUT 120
