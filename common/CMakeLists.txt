@@ -40,3 +40,13 @@ target_link_libraries(sinew_curve PUBLIC sinew_common PRIVATE PkgConfig::ZMQ)
 add_library(sinew_cli STATIC src/Cli.cpp)
 target_include_directories(sinew_cli PUBLIC include)
 target_link_libraries(sinew_cli PUBLIC sinew_common CLI11::CLI11)
+
+# URDF robots (sinew/common/Urdf.hpp, docs/urdf.md) need liburdfdom; kept
+# apart so sinew_common does not link it. Built when liburdfdom-dev is found.
+find_package(urdfdom CONFIG QUIET)
+if(urdfdom_FOUND)
+  add_library(sinew_urdf STATIC src/urdf/Urdf.cpp)
+  target_include_directories(sinew_urdf PUBLIC include)
+  target_include_directories(sinew_urdf SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+  target_link_libraries(sinew_urdf PUBLIC sinew_common PRIVATE ${urdfdom_LIBRARIES})
+endif()

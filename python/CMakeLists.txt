@@ -12,6 +12,12 @@ pybind11_add_module(_sinew MODULE src/Module.cpp)
 # results: -fPIC changes addressing, not arithmetic; the golden tests hold).
 set_target_properties(sinew_sim sinew_tasks sinew_common sinew_proto
                       PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# sinew.robot_from_urdf, when liburdfdom-dev is found (common/CMakeLists.txt).
+if(TARGET sinew_urdf)
+  set_target_properties(sinew_urdf PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(_sinew PRIVATE sinew_urdf)
+  target_compile_definitions(_sinew PRIVATE SINEW_HAS_URDF=1)
+endif()
 target_link_libraries(_sinew PRIVATE sinew_sim)
 set_target_properties(_sinew PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 

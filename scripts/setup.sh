@@ -17,6 +17,7 @@ packages=(
   iproute2 nftables
   python3
   pybind11-dev python3-dev python3-pandas python3-yaml python3-pytest python3-matplotlib
+  liburdfdom-dev
 )
 for option in "$@"; do
   case $option in

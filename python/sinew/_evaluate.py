@@ -176,3 +176,14 @@ def replay(config, champion_or_genome, out, *, record=None, seed=None, overrides
         message = message.removeprefix("sinew-eval: ")
         raise (ConfigError if done.returncode == 2 else _sinew.Error)(message)
     return pathlib.Path(out)
+
+
+def robot_from_urdf(path):
+    """A URDF file's robot as a robot description dict (a v1.RobotDescription,
+    docs/python.md, "URDF robots"), for a config's
+    scenario.robot.description: {"scenario": {"robot": {"description": d}}}.
+    Raises sinew.ConfigError naming the element it cannot map."""
+    path = pathlib.Path(path)
+    if not path.exists():
+        raise ConfigError(f"{path}: no such file")
+    return yaml.safe_load(_sinew.robot_from_urdf(str(path)))

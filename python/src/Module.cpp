@@ -19,6 +19,9 @@
 #include "sinew/common/Fingerprint.hpp"
 #include "sinew/worker/EvaluateOne.hpp"
 #include "sinew/worker/Simulation.hpp"
+#if SINEW_HAS_URDF
+#include "sinew/common/Urdf.hpp"
+#endif
 
 namespace py = pybind11;
 
@@ -152,6 +155,19 @@ PYBIND11_MODULE(_sinew, m) {
         py::arg("genome_where"), py::arg("seed"), py::arg("trace"), py::arg("physics_only"),
         py::arg("solve_test"),
         "One evaluation through the worker's path (sinew::worker::evaluate_one)");
+  m.def(
+      "robot_from_urdf",
+      [](const std::string& file) {
+#if SINEW_HAS_URDF
+        return sinew::message_to_yaml(sinew::robot_from_urdf(file));
+#else
+        throw sinew::Error(
+            "robot_from_urdf: this build has no URDF support (liburdfdom-dev: "
+            "scripts/setup.sh, then configure again); cannot read " +
+            file);
+#endif
+      },
+      py::arg("file"), "A URDF file's robot as a v1.RobotDescription, in YAML (docs/urdf.md)");
   m.def(
       "build", [] { return sinew::describe_fingerprint(sinew::worker::physics_fingerprint()); },
       "This build's fingerprint (Sinew's version, ODE's, the compiler, the flags)");
