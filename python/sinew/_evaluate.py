@@ -178,12 +178,24 @@ def replay(config, champion_or_genome, out, *, record=None, seed=None, overrides
     return pathlib.Path(out)
 
 
-def robot_from_urdf(path):
+def robot_from_urdf(path, *, on_ground=True, self_collision=False):
     """A URDF file's robot as a robot description dict (a v1.RobotDescription,
     docs/python.md, "URDF robots"), for a config's
     scenario.robot.description: {"scenario": {"robot": {"description": d}}}.
-    Raises sinew.ConfigError naming the element it cannot map."""
+    on_ground: lift it so that its lowest point is on the ground (else the
+    URDF's frame is the world's); self_collision: whether its bodies collide
+    with each other. Raises sinew.ConfigError naming the element it cannot
+    map."""
     path = pathlib.Path(path)
     if not path.exists():
         raise ConfigError(f"{path}: no such file")
-    return yaml.safe_load(_sinew.robot_from_urdf(str(path)))
+    return yaml.safe_load(_sinew.robot_from_urdf(str(path), bool(on_ground),
+                                                 bool(self_collision)))
+
+
+def describe_robot(config, overrides=None):
+    """The config's robot as the master sends it to the workers: a robot
+    description dict (a parametric robot's bodies and joints written out)."""
+    source, is_file, where = _config_source(config)
+    text = _sinew.describe_robot(source, is_file, where, _overrides(overrides))
+    return (yaml.safe_load(text) or {}).get("description", {})

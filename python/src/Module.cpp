@@ -17,6 +17,7 @@
 #include "sinew/common/Config.hpp"
 #include "sinew/common/Error.hpp"
 #include "sinew/common/Fingerprint.hpp"
+#include "sinew/common/Scenario.hpp"
 #include "sinew/worker/EvaluateOne.hpp"
 #include "sinew/worker/Simulation.hpp"
 #if SINEW_HAS_URDF
@@ -156,18 +157,30 @@ PYBIND11_MODULE(_sinew, m) {
         py::arg("solve_test"),
         "One evaluation through the worker's path (sinew::worker::evaluate_one)");
   m.def(
+      "describe_robot",
+      [](const std::string& source, bool is_file, const std::string& where,
+         const std::vector<std::string>& overrides) {
+        const auto config = load(source, is_file, where, overrides);
+        return sinew::message_to_yaml(sinew::compile_scenario(config.scenario()).robot());
+      },
+      py::arg("source"), py::arg("is_file"), py::arg("where"), py::arg("overrides"),
+      "The config's robot as the master sends it to the workers (compile_scenario), in YAML");
+  m.def(
       "robot_from_urdf",
-      [](const std::string& file) {
+      [](const std::string& file, bool on_ground, bool self_collision) {
 #if SINEW_HAS_URDF
-        return sinew::message_to_yaml(sinew::robot_from_urdf(file));
+        return sinew::message_to_yaml(sinew::robot_from_urdf(file, {on_ground, self_collision}));
 #else
+        (void)on_ground;
+        (void)self_collision;
         throw sinew::Error(
             "robot_from_urdf: this build has no URDF support (liburdfdom-dev: "
             "scripts/setup.sh, then configure again); cannot read " +
             file);
 #endif
       },
-      py::arg("file"), "A URDF file's robot as a v1.RobotDescription, in YAML (docs/urdf.md)");
+      py::arg("file"), py::arg("on_ground"), py::arg("self_collision"),
+      "A URDF file's robot as a v1.RobotDescription, in YAML (docs/urdf.md)");
   m.def(
       "build", [] { return sinew::describe_fingerprint(sinew::worker::physics_fingerprint()); },
       "This build's fingerprint (Sinew's version, ODE's, the compiler, the flags)");

@@ -136,3 +136,45 @@ def test_quarter_turned_boxes_and_continuous_joints(tmp_path):
     assert wheel["type"] == "hinge" and wheel["drive"] == "velocity"
     assert (wheel["max_force"], wheel["max_speed"]) == (2, 5)
     assert wheel["anchor"]["x"] == pytest.approx(0.2)
+
+
+CHAPTER6 = SOURCE / "configs/chapter6/quadruped.urdf"
+GOLDEN = DATA / "chapter6_golden.champion.json"
+
+
+def described(d):
+    """A description with proto2's defaults written out, for comparing."""
+    out = {"torso": d["torso"], "self_collision": d.get("self_collision", True), "bodies": [],
+           "joints": []}
+    for b in d["bodies"]:
+        b = dict(b)
+        b.setdefault("touch_sensor", False)
+        b["size"] = {k: b["size"].get(k, 0) for k in "xyz"}
+        out["bodies"].append(b)
+    for j in d["joints"]:
+        j = dict(j)
+        j.pop("name")  # a universal's name is its two revolute joints'
+        out["joints"].append(j)
+    return out
+
+
+def test_the_chapter6_quadruped_as_urdf_is_the_built_in_one(tmp_path):
+    built_in = sinew.describe_robot(SOURCE / "configs/chapter6/dmm_sinusoid.yaml")
+    urdf_robot = sinew.robot_from_urdf(CHAPTER6, on_ground=False, self_collision=True)
+    assert described(urdf_robot) == described(built_in)
+    # So the golden chapter 6 evaluation, bit for bit (test_evaluate.py's GOLDEN_FITNESS).
+    e = sinew.evaluate({"name": "urdf", "scenario": {"robot": {"description": urdf_robot}}}, GOLDEN)
+    assert e.fitness == 0.09554021647745263
+    # With the defaults, on the ground (1 mm lower) and without self-collision: another
+    # evaluation (docs/python.md gives both).
+    on_ground = sinew.robot_from_urdf(CHAPTER6)
+    e = sinew.evaluate({"name": "urdf", "scenario": {"robot": {"description": on_ground}}}, GOLDEN)
+    assert e.ok and e.fitness == 0.0880268578728493
+    # The committed file is what scripts/urdf_from_description.py writes.
+    import subprocess
+    import sys
+    out = tmp_path / "quadruped.urdf"
+    subprocess.run([sys.executable, SOURCE / "scripts/urdf_from_description.py",
+                    "configs/chapter6/dmm_sinusoid.yaml", out], check=True, cwd=SOURCE,
+                   capture_output=True)
+    assert out.read_bytes() == CHAPTER6.read_bytes()

@@ -86,8 +86,8 @@ class Capture : public console_bridge::OutputHandler {
 
 class Converter {
  public:
-  Converter(const urdf::ModelInterface& model, std::string where)
-      : model_(model), where_(std::move(where)) {}
+  Converter(const urdf::ModelInterface& model, std::string where, const UrdfOptions& options)
+      : model_(model), where_(std::move(where)), options_(options) {}
 
   v1::RobotDescription convert() {
     const urdf::LinkConstSharedPtr root = model_.getRoot();
@@ -98,10 +98,10 @@ class Converter {
            " (the root): no collision shape (a body needs a box, "
            "cylinder or sphere)");
     robot_.set_torso(root->name);
-    // URDF robots' collision shapes commonly overlap where links meet:
-    // only ground contacts.
-    robot_.set_self_collision(false);
+    robot_.set_self_collision(options_.self_collision);
     visit(*root, Frame{});
+    if (!options_.on_ground)
+      return robot_;
     // The lowest point of the robot on the ground.
     double lowest = std::numeric_limits<double>::infinity();
     for (const auto& b : robot_.bodies())
@@ -306,12 +306,14 @@ class Converter {
 
   const urdf::ModelInterface& model_;
   std::string where_;
+  UrdfOptions options_;
   v1::RobotDescription robot_;
 };
 
 }  // namespace
 
-v1::RobotDescription robot_from_urdf(const std::filesystem::path& file) {
+v1::RobotDescription robot_from_urdf(const std::filesystem::path& file,
+                                     const UrdfOptions& options) {
   std::ifstream in(file, std::ios::binary);
   if (!in)
     throw ConfigError(file.string() + ": cannot open file");
@@ -325,7 +327,7 @@ v1::RobotDescription robot_from_urdf(const std::filesystem::path& file) {
     throw ConfigError(file.string() + ": not a URDF robot" +
                       (capture.first().empty() ? std::string() : ": " + capture.first()));
   }
-  return Converter(*model, file.string()).convert();
+  return Converter(*model, file.string(), options).convert();
 }
 
 }  // namespace sinew

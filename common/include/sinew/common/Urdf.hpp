@@ -16,8 +16,18 @@
 
 namespace sinew {
 
+struct UrdfOptions {
+  // Lift the robot so that its lowest point is on the ground (z = 0); false:
+  // the URDF's frame is the world's, its root link's origin at the world's.
+  bool on_ground = true;
+  // Whether bodies not joined to each other collide (URDF collision shapes
+  // commonly overlap where links meet: false).
+  bool self_collision = false;
+};
+
 // Throws ConfigError naming the file and the element (link or joint) it
 // cannot map, or what urdfdom could not parse.
-v1::RobotDescription robot_from_urdf(const std::filesystem::path& file);
+v1::RobotDescription robot_from_urdf(const std::filesystem::path& file,
+                                     const UrdfOptions& options = {});
 
 }  // namespace sinew
