@@ -103,9 +103,9 @@ def two_links(joint):
     (two_links('<joint name="elbow" type="revolute"><parent link="a"/><child link="b"/>'
                '<limit lower="-3.14" upper="1" effort="1" velocity="1"/></joint>'),
      r"joint elbow: its limits must satisfy"),
-    (f'<link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" '
-     f'ixz="0" iyz="0"/></inertial><collision><origin rpy="0 0 0.7854"/><geometry>'
-     f'<box size="0.1 0.2 0.1"/></geometry></collision></link>',
+    ('<link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" '
+     'ixz="0" iyz="0"/></inertial><collision><origin rpy="0 0 0.7854"/><geometry>'
+     '<box size="0.1 0.2 0.1"/></geometry></collision></link>',
      r"link a: its box is turned other than by quarter turns"),
     ('<link name="a"', r"robot.urdf: not a URDF robot"),
 ])
