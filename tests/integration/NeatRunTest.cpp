@@ -206,6 +206,7 @@ const std::vector<Plan>& study_plans() {
       Plan{"chapter6/study.plan.yaml", {"--set", "scenario.duration=0.2"}, 2},
       Plan{"chapter3/station.plan.yaml", fish_short(4), 5},
       Plan{"studies/station_reduced.plan.yaml", fish_short(4), 2},
+      Plan{"studies/station_oscillation.plan.yaml", fish_short(4), 4},
       Plan{"chapter5/hopper.plan.yaml",
            {"--set", "ga.population=4", "--set", "scenario.duration=0.2"},
            5},
