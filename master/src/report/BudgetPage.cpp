@@ -22,7 +22,6 @@ namespace fs = std::filesystem;
 
 struct Budget {
   long generations = 0;
-  fs::path dir;
   Replicates r;
 };
 
@@ -45,7 +44,7 @@ Budgets read_budgets(const fs::path& dir) {
     if (summary.column("treatment") != 0 || summary.column("best_fitness") < 0)
       throw Error(StudyFiles(sub).summary().string() +
                   ": not a study summary (no treatment column)");
-    Budget budget{std::stol(sub.filename().string().substr(1)), sub, replicates(summary)};
+    Budget budget{std::stol(sub.filename().string().substr(1)), replicates(summary)};
     for (const auto& t : budget.r.order) {
       if (std::find(b.order.begin(), b.order.end(), t) == b.order.end())
         b.order.push_back(t);
@@ -73,14 +72,8 @@ Json mean_rows(const Budgets& b) {
       if (!has(budget, b.order[t]))
         continue;
       const auto s = stats::summarize(budget.r.of(b.order[t], kBestFitness));
-      rows.push_back({{"generations", budget.generations},
-                      {"treatment", b.order[t]},
-                      {"order", t},
-                      {"runs", s.n},
-                      {"mean", s.mean},
-                      {"ci95", s.ci95},
-                      {"low", s.mean - s.ci95},
-                      {"high", s.mean + s.ci95}});
+      rows.push_back(with_summary(
+          {{"generations", budget.generations}, {"treatment", b.order[t]}, {"order", t}}, s));
     }
   }
   return rows;
@@ -120,11 +113,12 @@ std::string mean_table(const Budgets& b, const Json& means) {
   std::vector<std::string> header = {"generations"};
   header.insert(header.end(), b.order.begin(), b.order.end());
   std::map<long, std::vector<std::string>> rows;
-  for (const auto& budget : b.at)
+  for (const auto& budget : b.at) {
     rows[budget.generations] = std::vector<std::string>(header.size(), "");
+    rows[budget.generations][0] = std::to_string(budget.generations);
+  }
   for (const auto& m : means) {
     auto& row = rows[m["generations"].get<long>()];
-    row[0] = std::to_string(m["generations"].get<long>());
     row[1 + m["order"].get<std::size_t>()] = format_number(m["mean"].get<double>()) + " +-" +
                                              format_number(m["ci95"].get<double>(), 3) + " (" +
                                              std::to_string(m["runs"].get<long>()) + ")";

@@ -31,6 +31,15 @@ Replicates replicates(const CsvTable& summary) {
   return r;
 }
 
+Json with_summary(Json row, const stats::Summary& s) {
+  row["runs"] = s.n;
+  row["mean"] = s.mean;
+  row["ci95"] = s.ci95;
+  row["low"] = s.mean - s.ci95;
+  row["high"] = s.mean + s.ci95;
+  return row;
+}
+
 std::optional<Sweep> find_sweep(const std::vector<std::string>& treatments) {
   static const std::regex kName(R"(^(.+)-([A-Za-z_]+)(-?[0-9]+(?:\.[0-9]+)?)$)");
   Sweep sweep;

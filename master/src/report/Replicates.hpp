@@ -9,7 +9,9 @@
 #include <utility>
 #include <vector>
 
+#include "report/Page.hpp"
 #include "sinew/master/run/Csv.hpp"
+#include "sinew/master/stats/Stats.hpp"
 
 namespace sinew::master::report {
 
@@ -35,6 +37,10 @@ struct Replicates {
 // Throws sinew::Error naming the file's row and column of a cell that is
 // not a number.
 Replicates replicates(const CsvTable& summary);
+
+// `row` with the runs, mean, 95% CI and the band's low and high of `s`, as
+// the study's and the budget's charts read them.
+Json with_summary(Json row, const stats::Summary& s);
 
 // A sweep's treatments are named GROUP-LABELVALUE (sc-j3, ic-j12): the
 // study's plan writes them so.

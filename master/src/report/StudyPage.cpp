@@ -96,15 +96,11 @@ Json sweep_rows(const Replicates& r, const Sweep& sweep) {
     const auto& [group, value] = sweep.of.at(t);
     for (std::size_t k = 0; k < r.metrics.size(); ++k) {
       const auto s = stats::summarize(r.of(t, *r.metrics[k]));
-      rows.push_back({{"group", group},
-                      {"value", value},
-                      {"metric", r.metrics[k]->title},
-                      {"metric_order", k},
-                      {"runs", s.n},
-                      {"mean", s.mean},
-                      {"ci95", s.ci95},
-                      {"low", s.mean - s.ci95},
-                      {"high", s.mean + s.ci95}});
+      rows.push_back(with_summary({{"group", group},
+                                   {"value", value},
+                                   {"metric", r.metrics[k]->title},
+                                   {"metric_order", k}},
+                                  s));
     }
   }
   return rows;
